@@ -66,6 +66,19 @@ SuspensionStatics suspension_statics(const Config& config) {
   return st;
 }
 
+ContactParams contact_params(const Config& config) {
+  const ContactConfig& c = config.contact;
+  ContactParams p;
+  p.summit_height_std_m = c.summit_height_std_m;
+  p.summit_density_per_m2 = c.summit_density_per_m2;
+  p.summit_radius_m = c.summit_radius_m;
+  p.composite_modulus_Pa = c.composite_modulus_Pa;
+  p.glide_height_m = c.glide_height_m;
+  p.coefficient_of_restitution = c.coefficient_of_restitution;
+  p.impact_stiffness_Pa_per_m = c.impact_stiffness_Pa_per_m;
+  return p;
+}
+
 AirBearingCase::AirBearingCase(const Config& config)
     : slider(slider_geometry_params(config)),
       reynolds(slider, make_abs_grid(slider, config.grid.nx, config.grid.ny), air_properties(config),

@@ -4,6 +4,7 @@
 
 #include "core/config.hpp"
 #include "models/annular_plate.hpp"
+#include "models/head_disk_contact.hpp"
 #include "models/reynolds.hpp"
 #include "models/shock_pulse.hpp"
 #include "models/slider_geometry.hpp"
@@ -19,6 +20,10 @@ AirProperties air_properties(const Config& config);
 DiskMotion disk_motion(const Config& config);
 ReynoldsOptions reynolds_options(const Config& config);
 SuspensionStatics suspension_statics(const Config& config);
+// The head-disk contact laws: the [contact] keys (summit statistics, composite modulus, glide
+// height, coefficient of restitution, impact stiffness); the smoothing widths, the impact-speed
+// floor and the quadrature are ContactParams' defaults.
+ContactParams contact_params(const Config& config);
 
 // The steady air-bearing model of a configuration: its slider, its grid (config grid.nx x
 // grid.ny cells, clustered and snapped to the ABS), air, disk motion and options.

@@ -140,6 +140,13 @@ class ReynoldsModel {
 
   double sigma_s() const { return sigma_s_; }  // 12 mu L^2 / (p_a h_ref^2)
 
+  // Per cell (index grid().index(i, j)): the geometric gap h_geom [m] (area-averaged recess
+  // depth minus profile) and the lever arms x - x_c, y - y_c [m] of the gap formula above
+  // (the contact models use the flow's own cells; areas are grid().area(i, j)).
+  const std::vector<double>& cell_geometric_gaps_m() const { return geometric_gap_m_; }
+  const std::vector<double>& cell_arms_x_m() const { return arm_x_m_; }
+  const std::vector<double>& cell_arms_y_m() const { return arm_y_m_; }
+
  private:
   struct CellCoefficients;
   void cell_coefficients(const Eigen::VectorXd& x, const Offsets& at,

@@ -49,3 +49,7 @@ foreach(cli_case help default-via-file default-via-stdin set-overrides bad-key b
   set_tests_properties(cli_${cli_case} PROPERTIES LABELS fast)
 endforeach()
 opshock_add_test(test_modal_structure SOURCES test_modal_structure.cpp)
+# Head-disk contact: Greenwood-Williamson pressure against an independent quadrature and closed
+# forms, slopes and load Jacobians against finite differences, Hunt-Crossley restitution of a
+# point mass at several speeds, the impact-speed memory, bad parameters.
+opshock_add_test(test_contact SOURCES test_contact.cpp)

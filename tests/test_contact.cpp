@@ -1,0 +1,543 @@
+// The head-disk contact model (models/head_disk_contact): the Greenwood-Williamson pressure
+// against an independent adaptive-Simpson evaluation of the original integral and against
+// closed forms far below the summits, its slope against finite differences and its C1 onset
+// at the glide height; the impact law's slopes; the loads on the slider against a direct sum
+// over the flow's cells and their Jacobians against finite differences; the Hunt-Crossley
+// restitution of a point mass at several speeds; the impact-speed memory; bad parameters.
+
+#include "models/case_setup.hpp"
+#include "models/head_disk_contact.hpp"
+#include "solvers/steady_flying.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace opshock {
+namespace {
+
+// ---------------------------------------------------------------------------------------
+// Independent reference: the GW integral of the header by adaptive Simpson in s.
+// ---------------------------------------------------------------------------------------
+
+double adaptive_simpson(const std::function<double(double)>& f, double a, double b, double fa,
+                        double fm, double fb, double whole, double tol, int depth) {
+  const double m = 0.5 * (a + b), lm = 0.5 * (a + m), rm = 0.5 * (m + b);
+  const double flm = f(lm), frm = f(rm);
+  const double left = (m - a) / 6.0 * (fa + 4.0 * flm + fm);
+  const double right = (b - m) / 6.0 * (fm + 4.0 * frm + fb);
+  if (depth <= 0 || std::abs(left + right - whole) <= 15.0 * tol)
+    return left + right + (left + right - whole) / 15.0;
+  return adaptive_simpson(f, a, m, fa, flm, fm, left, 0.5 * tol, depth - 1) +
+         adaptive_simpson(f, m, b, fm, frm, fb, right, 0.5 * tol, depth - 1);
+}
+
+// Integral of f over [a, b]: panels of at most `panel` (so the summit peak is never missed),
+// adaptive Simpson on each to `tol` absolute.
+double integrate(const std::function<double(double)>& f, double a, double b, double panel,
+                 double tol) {
+  if (b <= a) return 0.0;
+  const int n = std::max(1, static_cast<int>(std::ceil((b - a) / panel)));
+  double sum = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double lo = a + (b - a) * k / n, hi = a + (b - a) * (k + 1) / n;
+    const double flo = f(lo), fhi = f(hi), fm = f(0.5 * (lo + hi));
+    sum += adaptive_simpson(f, lo, hi, flo, fm, fhi, (hi - lo) / 6.0 * (flo + 4.0 * fm + fhi),
+                            tol / n, 50);
+  }
+  return sum;
+}
+
+// (4/3) eta E' sqrt(R) int_h^{h_g} (s - h)^{3/2} phi(s) ds with the truncated, renormalized
+// normal phi of the header, over the whole range [h, h_g] (no 8-sigma clip).
+double reference_asperity_pressure(const ContactParams& p, double h) {
+  if (h >= p.glide_height_m) return 0.0;
+  const double sigma = p.summit_height_std_m;
+  const double norm = 0.5 * std::erfc(-p.glide_height_m / (sigma * std::sqrt(2.0)));
+  const double k = (4.0 / 3.0) * p.summit_density_per_m2 * p.composite_modulus_Pa *
+                   std::sqrt(p.summit_radius_m);
+  auto f = [&](double s) {
+    return std::pow(std::max(s - h, 0.0), 1.5) * std::exp(-0.5 * s * s / (sigma * sigma)) /
+           (sigma * std::sqrt(2.0 * M_PI) * norm);
+  };
+  // Scale of the integral: (h_g - h)^{3/2}; tolerance 1e-14 of it.
+  const double scale = std::pow(p.glide_height_m - h, 1.5);
+  return k * integrate(f, h, p.glide_height_m, 0.25 * sigma, 1e-14 * scale);
+}
+
+// The GW quadrature against the reference: both converge far below this (the Gauss-Legendre
+// rule on a smooth integrand to ~1e-13, the reference to 1e-14 of the scale).
+constexpr double kQuadratureRelativeTolerance = 1e-9;
+
+TEST(Contact, AsperityPressureMatchesAnIndependentEvaluation) {
+  const ContactParams params;  // the configuration's defaults: sigma 1 nm, h_g 3 nm
+  const ContactLaw law(params);
+  const double gaps_nm[] = {4.0, 3.0, 2.999, 2.9, 2.0, 1.0, 0.0, -1.0, -3.0, -7.9, -8.1, -12.0, -30.0};
+  for (double g : gaps_nm) {
+    const double h = g * 1e-9;
+    const double p = law.asperity(h).pressure_Pa;
+    const double ref = reference_asperity_pressure(params, h);
+    std::printf("gap %7.3f nm: GW pressure %.12e Pa, reference %.12e Pa, relative difference "
+                "%.2e\n",
+                g, p, ref, ref > 0.0 ? (p - ref) / ref : p);
+    if (ref == 0.0) {
+      EXPECT_EQ(p, 0.0) << g << " nm";
+    } else {
+      EXPECT_NEAR(p, ref, kQuadratureRelativeTolerance * ref) << g << " nm";
+    }
+  }
+}
+
+// Far below the summits (h << -sigma), expand (s - h)^{3/2} = (-h)^{3/2} (1 + s / (-h))^{3/2}
+// in the binomial series: p = K (-h)^{3/2} sum_k C(3/2, k) m_k / (-h)^k, with m_k the moments
+// of the normal truncated at b = h_g / sigma (r = phi(b) / Phi(b)):
+//   m1 = -sigma r, m2 = sigma^2 (1 - b r), m3 = -sigma^3 (b^2 + 2) r,
+//   m4 = sigma^4 (3 - (b^3 + 3 b) r).
+// At h = -20 sigma the first omitted terms are ~ 1e-2 m5 / h^5 + 7e-3 m6 / h^6 ~ 2e-9.
+TEST(Contact, AsperityPressureFarBelowTheSummitsMatchesTheClosedForm) {
+  const ContactParams params;
+  const ContactLaw law(params);
+  const double sigma = params.summit_height_std_m;
+  const double b = params.glide_height_m / sigma;
+  const double phi_b = std::exp(-0.5 * b * b) / std::sqrt(2.0 * M_PI);
+  const double r = phi_b / (0.5 * std::erfc(-b / std::sqrt(2.0)));
+  const double m[5] = {1.0, -sigma * r, sigma * sigma * (1.0 - b * r),
+                       -std::pow(sigma, 3) * (b * b + 2.0) * r,
+                       std::pow(sigma, 4) * (3.0 - (b * b * b + 3.0 * b) * r)};
+  const double binomial[5] = {1.0, 1.5, 0.375, -0.0625, 3.0 / 128.0};
+  const double k = (4.0 / 3.0) * params.summit_density_per_m2 * params.composite_modulus_Pa *
+                   std::sqrt(params.summit_radius_m);
+  constexpr double kSeriesTolerance = 1e-8;  // 5 x the first omitted terms at -20 sigma
+  for (double depth : {20.0, 40.0}) {
+    const double d = depth * sigma;  // -h
+    double series = 0.0;
+    for (int j = 0; j < 5; ++j) series += binomial[j] * m[j] / std::pow(d, j);
+    const double closed = k * std::pow(d, 1.5) * series;
+    const double p = law.asperity(-d).pressure_Pa;
+    std::printf("gap -%g sigma: GW %.12e Pa, closed form %.12e Pa, relative %.2e\n", depth, p,
+                closed, (p - closed) / closed);
+    EXPECT_NEAR(p, closed, kSeriesTolerance * closed);
+  }
+  // Point-mass limit sigma -> 0: p -> (4/3) eta E' sqrt(R) (-h)^{3/2}, the next term
+  // 3/8 (sigma / h)^2 = 3.75e-7 at sigma = 1 pm, h = -1 nm.
+  ContactParams sharp = params;
+  sharp.summit_height_std_m = 1e-12;
+  const ContactLaw sharp_law(sharp);
+  const double h = -1e-9;
+  const double limit = k * std::pow(-h, 1.5);
+  const double p = sharp_law.asperity(h).pressure_Pa;
+  std::printf("sigma 1 pm, gap -1 nm: GW %.12e Pa, K (-h)^1.5 %.12e Pa, relative %.3e (3/8 "
+              "(sigma/h)^2 = %.3e)\n",
+              p, limit, (p - limit) / limit, 0.375 * 1e-6);
+  EXPECT_NEAR(p, limit * (1.0 + 0.375 * 1e-6), 1e-9 * limit);
+}
+
+// Central difference of f at x with step dx.
+double central(const std::function<double(double)>& f, double x, double dx) {
+  return (f(x + dx) - f(x - dx)) / (2.0 * dx);
+}
+
+TEST(Contact, AsperitySlopeMatchesFiniteDifferencesAndIsC1AtTheGlideHeight) {
+  const ContactParams params;
+  const ContactLaw law(params);
+  // Step 1e-5 of the length p varies over, min(sigma, h_g - h): truncation ~(1e-5)^2
+  // relative, round-off eps / 1e-5 ~ 2e-11.
+  constexpr double kRelativeStep = 1e-5;
+  constexpr double kSlopeTolerance = 1e-7;
+  for (double g : {2.99, 2.5, 1.0, 0.0, -2.0, -7.99, -8.01, -15.0}) {
+    const double h = g * 1e-9;
+    const double step =
+        kRelativeStep * std::min(params.summit_height_std_m, params.glide_height_m - h);
+    const double analytic = law.asperity(h).dp_dgap_Pa_per_m;
+    const double fd = central([&](double x) { return law.asperity(x).pressure_Pa; }, h, step);
+    std::printf("gap %6.2f nm: dp/dh %.10e Pa/m, central difference %.10e, relative %.2e\n", g,
+                analytic, fd, (analytic - fd) / fd);
+    EXPECT_LT(analytic, 0.0);
+    EXPECT_NEAR(analytic, fd, kSlopeTolerance * std::abs(fd)) << g << " nm";
+  }
+  // At h_g - d: p ~ K phi(h_g) (2/5) d^{5/2} / ... and dp/dh ~ d^{3/2}: both vanish at h_g
+  // (C1), and quartering d divides them by 4^{5/2} = 32 and 4^{3/2} = 8.
+  const double hg = params.glide_height_m;
+  EXPECT_EQ(law.asperity(hg).pressure_Pa, 0.0);
+  EXPECT_EQ(law.asperity(hg).dp_dgap_Pa_per_m, 0.0);
+  const ContactLaw::Asperity a1 = law.asperity(hg - 4e-13), a2 = law.asperity(hg - 1e-13);
+  std::printf("below h_g by 0.4 / 0.1 pm: p %.4e / %.4e Pa (ratio %.4f), dp/dh %.4e / %.4e Pa/m "
+              "(ratio %.4f)\n",
+              a1.pressure_Pa, a2.pressure_Pa, a1.pressure_Pa / a2.pressure_Pa, a1.dp_dgap_Pa_per_m,
+              a2.dp_dgap_Pa_per_m, a1.dp_dgap_Pa_per_m / a2.dp_dgap_Pa_per_m);
+  // The ratios hold up to the relative change of phi over d ~ h_g d / sigma^2 = 1.2e-3.
+  EXPECT_NEAR(a1.pressure_Pa / a2.pressure_Pa, 32.0, 32.0 * 2e-3);
+  EXPECT_NEAR(a1.dp_dgap_Pa_per_m / a2.dp_dgap_Pa_per_m, 8.0, 8.0 * 2e-3);
+}
+
+TEST(Contact, ImpactLawSlopesMatchFiniteDifferencesAndTheOnsetIsC1) {
+  const ContactParams params;
+  const ContactLaw law(params);
+  const double w = params.impact_smoothing_m;
+  const double v0 = 0.05;  // recorded impact speed [m/s]
+  const double k = params.impact_stiffness_Pa_per_m;
+  // Linear law below -w, zero above w, no pressure above w.
+  EXPECT_DOUBLE_EQ(law.penetration_m(-3e-9), 3e-9);
+  EXPECT_EQ(law.penetration_m(w), 0.0);
+  EXPECT_EQ(law.impact(2.0 * w, -1.0, v0).pressure_Pa, 0.0);
+  // C1 at +/- w: values and slopes from both sides.
+  double d_left, d_right;
+  EXPECT_NEAR(law.penetration_m(-w - 1e-18, &d_left), law.penetration_m(-w + 1e-18, &d_right),
+              1e-17);
+  EXPECT_NEAR(d_left, d_right, 1e-7);
+  EXPECT_NEAR(law.penetration_m(w - 1e-18, &d_left), 0.0, 1e-17);
+  EXPECT_NEAR(d_left, 0.0, 1e-7);
+  // Zero rate: p = k delta, whatever the impact speed.
+  EXPECT_DOUBLE_EQ(law.impact(-2e-9, 0.0, v0).pressure_Pa, k * 2e-9);
+  // Slopes in the gap and the gap rate, approaching and separating, undamped-clip range and
+  // its blend (1 - alpha hdot near 0: hdot ~ v0 / c).
+  const double c = law.damping_coefficient();
+  const double rates[] = {-0.03, 0.0, 0.02, v0 / c, 1.02 * v0 / c};
+  constexpr double kSlopeTolerance = 1e-7;
+  for (double g : {-3e-9, -0.05e-9, 0.05e-9}) {
+    for (double hd : rates) {
+      const ContactLaw::Impact p = law.impact(g, hd, v0);
+      const double fd_h = central([&](double x) { return law.impact(x, hd, v0).pressure_Pa; }, g,
+                                  1e-16);
+      const double fd_r = central([&](double x) { return law.impact(g, x, v0).pressure_Pa; }, hd,
+                                  1e-8);
+      const double scale_h = std::abs(k * law.penetration_m(g) / w) + std::abs(fd_h);
+      const double scale_r = std::abs(k * law.penetration_m(g) * c / v0);
+      EXPECT_NEAR(p.dp_dgap_Pa_per_m, fd_h, kSlopeTolerance * scale_h) << g << " " << hd;
+      EXPECT_NEAR(p.dp_dgap_rate_Pa_s_per_m, fd_r, kSlopeTolerance * scale_r) << g << " " << hd;
+      EXPECT_GE(p.pressure_Pa, 0.0) << "the damping must not pull";
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// Loads on the slider: the default ABS on a coarse grid, tilted onto its trailing edge.
+// ---------------------------------------------------------------------------------------
+
+Config coarse_default() {
+  Config c = default_config();
+  c.grid.nx = 32;
+  c.grid.ny = 28;
+  return c;
+}
+
+// An attitude in which the trailing pad is partly in asperity contact and partly penetrates:
+// nominal gap 0.4 nm at a flying pitch, a little roll.
+Attitude touching_attitude(const ReynoldsModel& r) {
+  return attitude_from_nominal(r, 0.4e-9, 130e-6, 8e-6);
+}
+
+TEST(Contact, LoadsAreTheSumsOverTheFlowCellsWithTheSignsOfTheAirBearing) {
+  const Config config = coarse_default();
+  const AirBearingCase c(config);
+  const HeadDiskContact contact(contact_params(config), c.reynolds);
+  ASSERT_EQ(contact.cells(), c.reynolds.cells());
+
+  // Flying at the default's ~10 nm: no contact at all.
+  const HeadDiskContact::Loads flying =
+      contact.loads(attitude_from_nominal(c.reynolds, 10e-9, 130e-6, 4e-6));
+  EXPECT_EQ(flying.cells_in_asperity_contact, 0);
+  EXPECT_EQ(flying.cells_penetrating, 0);
+  EXPECT_EQ(flying.total().norm(), 0.0);
+
+  const Attitude a = touching_attitude(c.reynolds);
+  const HeadDiskContact::Loads l = contact.loads(a);
+  std::printf("touching attitude: %d cells in asperity contact, %d penetrating; asperity "
+              "%.6e N, impact %.6e N, max pressures %.4e / %.4e Pa\n",
+              l.cells_in_asperity_contact, l.cells_penetrating, l.asperity_force_N,
+              l.impact_force_N, l.max_asperity_pressure_Pa, l.max_impact_pressure_Pa);
+  EXPECT_GT(l.cells_penetrating, 0);
+  EXPECT_GT(l.cells_in_asperity_contact, l.cells_penetrating);
+
+  // Direct sum from the Reynolds model's public gaps and the grid.
+  const Eigen::VectorXd gaps = c.reynolds.cell_gaps_m(a);
+  const Eigen::Vector2d centre = c.slider.center_m();
+  const TensorGrid& g = c.reynolds.grid();
+  Eigen::Vector3d asperity = Eigen::Vector3d::Zero(), impact = Eigen::Vector3d::Zero();
+  for (int j = 0; j < g.ny(); ++j)
+    for (int i = 0; i < g.nx(); ++i) {
+      const int cell = g.index(i, j);
+      const double pa = contact.law().asperity(gaps[cell]).pressure_Pa;
+      const double pi = contact.law().impact(gaps[cell], 0.0, 0.0).pressure_Pa;
+      const Eigen::Vector3d lever(1.0, -(g.x.centers[i] - centre.x()), g.y.centers[j] - centre.y());
+      asperity += g.area(i, j) * pa * lever;
+      impact += g.area(i, j) * pi * lever;
+    }
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(l.asperity[k], asperity[k], 1e-12 * std::abs(asperity[k]));
+    EXPECT_NEAR(l.impact[k], impact[k], 1e-12 * std::abs(impact[k]));
+  }
+  EXPECT_EQ(l.asperity_force_N, l.asperity[0]);
+  EXPECT_EQ(l.impact_force_N, l.impact[0]);
+  // Contact at the trailing edge pushes the slider up and pitches the leading edge down.
+  EXPECT_GT(l.asperity_force_N, 0.0);
+  EXPECT_GT(l.impact_force_N, 0.0);
+  EXPECT_LT(l.asperity[1], 0.0);
+  EXPECT_LT(l.impact[1], 0.0);
+
+  // The dynamic overload at zero rate is the static one.
+  const std::vector<double> speeds(static_cast<std::size_t>(contact.cells()), 0.0);
+  const HeadDiskContact::Loads d = contact.loads(a, Attitude{}, speeds, nullptr, nullptr);
+  EXPECT_EQ((d.total() - l.total()).norm(), 0.0);
+}
+
+TEST(Contact, LoadJacobiansMatchFiniteDifferences) {
+  const Config config = coarse_default();
+  const AirBearingCase c(config);
+  const HeadDiskContact contact(contact_params(config), c.reynolds);
+  const Attitude a = touching_attitude(c.reynolds);
+  // Approaching and pitching: the damping acts (some cells near its clip).
+  const Attitude rate{-0.02, 30.0, -5.0};
+  std::vector<double> speeds(static_cast<std::size_t>(contact.cells()), 0.0);
+  contact.update_impact_speeds(a, {-0.05, 0.0, 0.0}, speeds);
+
+  Eigen::Matrix3d j_att, j_rate;
+  const HeadDiskContact::Loads l0 = contact.loads(a, rate, speeds, &j_att, &j_rate);
+  ASSERT_GT(l0.cells_penetrating, 0);
+  auto total = [&](const Attitude& at, const Attitude& rt) {
+    return contact.loads(at, rt, speeds, nullptr, nullptr).total();
+  };
+  auto shifted = [](Attitude x, int k, double d) {
+    (k == 0 ? x.z_m : k == 1 ? x.pitch_rad : x.roll_rad) += d;
+    return x;
+  };
+  // Steps move the trailing-edge gaps by ~1e-13 m (1e-3 of the impact smoothing): truncation
+  // ~1e-6 relative of the columns' second derivatives, round-off ~eps / 1e-4.
+  const double att_steps[3] = {1e-13, 1e-13 / 4e-4, 1e-13 / 3.5e-4};
+  const double rate_steps[3] = {1e-6, 1e-6 / 4e-4, 1e-6 / 3.5e-4};
+  constexpr double kJacobianTolerance = 1e-5;  // of each row's scale
+  Eigen::Matrix3d fd_att, fd_rate;
+  for (int k = 0; k < 3; ++k) {
+    fd_att.col(k) = (total(shifted(a, k, att_steps[k]), rate) -
+                     total(shifted(a, k, -att_steps[k]), rate)) / (2.0 * att_steps[k]);
+    fd_rate.col(k) = (total(a, shifted(rate, k, rate_steps[k])) -
+                      total(a, shifted(rate, k, -rate_steps[k]))) / (2.0 * rate_steps[k]);
+  }
+  // Row scale: the largest load change of the row per column unit (lever ~ 4e-4 m).
+  const Eigen::Vector3d lever(1.0, 4e-4, 3.5e-4);
+  for (int row = 0; row < 3; ++row)
+    for (int col = 0; col < 3; ++col) {
+      const double s_att =
+          j_att.row(row).cwiseAbs().cwiseProduct(lever.transpose().cwiseInverse()).maxCoeff() *
+          lever[col];
+      const double s_rate =
+          j_rate.row(row).cwiseAbs().cwiseProduct(lever.transpose().cwiseInverse()).maxCoeff() *
+          lever[col];
+      std::printf("d/d attitude (%d, %d): %.8e vs %.8e (%.1e of row scale); d/d rate: %.8e vs "
+                  "%.8e (%.1e)\n",
+                  row, col, j_att(row, col), fd_att(row, col),
+                  (j_att(row, col) - fd_att(row, col)) / s_att, j_rate(row, col),
+                  fd_rate(row, col), (j_rate(row, col) - fd_rate(row, col)) / s_rate);
+      EXPECT_NEAR(j_att(row, col), fd_att(row, col), kJacobianTolerance * s_att);
+      EXPECT_NEAR(j_rate(row, col), fd_rate(row, col), kJacobianTolerance * s_rate);
+    }
+  // The static overload's Jacobian is the dynamic one at zero rate.
+  Eigen::Matrix3d j_static, j_zero;
+  contact.loads(a, &j_static);
+  contact.loads(a, Attitude{}, speeds, &j_zero, nullptr);
+  EXPECT_LT((j_static - j_zero).norm(), 1e-14 * j_zero.norm());
+}
+
+TEST(Contact, ImpactSpeedMemoryRecordsTheApproachSpeedAtTheStartOfAnImpact) {
+  const Config config = coarse_default();
+  const AirBearingCase c(config);
+  const HeadDiskContact contact(contact_params(config), c.reynolds);
+  const Attitude a = touching_attitude(c.reynolds);
+  const Eigen::VectorXd gaps = c.reynolds.cell_gaps_m(a);
+  const double w = contact.law().impact_onset_gap_m();
+  const double floor = contact.law().params().min_impact_speed_m_per_s;
+
+  std::vector<double> speeds;
+  contact.update_impact_speeds(a, {-0.04, 0.0, 0.0}, speeds);  // approaching at 4 cm/s
+  ASSERT_EQ(static_cast<int>(speeds.size()), contact.cells());
+  int recorded = 0;
+  for (int k = 0; k < contact.cells(); ++k) {
+    if (gaps[k] < w) {
+      EXPECT_DOUBLE_EQ(speeds[static_cast<std::size_t>(k)], 0.04);
+      ++recorded;
+    } else {
+      EXPECT_EQ(speeds[static_cast<std::size_t>(k)], 0.0);
+    }
+  }
+  EXPECT_GT(recorded, 0);
+  // Still penetrating a step later, now separating: the recorded speeds stay.
+  contact.update_impact_speeds(a, {0.01, 0.0, 0.0}, speeds);
+  for (int k = 0; k < contact.cells(); ++k)
+    if (gaps[k] < w) {
+      EXPECT_DOUBLE_EQ(speeds[static_cast<std::size_t>(k)], 0.04);
+    }
+  // Lifted clear: cleared; back in while separating: the floor.
+  Attitude up = a;
+  up.z_m += 20e-9;
+  contact.update_impact_speeds(up, {0.01, 0.0, 0.0}, speeds);
+  for (double v : speeds) EXPECT_EQ(v, 0.0);
+  contact.update_impact_speeds(a, {0.01, 0.0, 0.0}, speeds);
+  for (int k = 0; k < contact.cells(); ++k)
+    if (gaps[k] < w) {
+      EXPECT_EQ(speeds[static_cast<std::size_t>(k)], floor);
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Restitution.
+// ---------------------------------------------------------------------------------------
+
+// The dimensionless impact X'' = -X g(1 + c X'), X(0) = 0, X'(0) = 1, integrated by RK4 (the
+// header's clip g written out here again), and its rebound speed -X' when X returns to 0
+// (linear interpolation in the last step: its error is O(dt^2 X'') at the crossing, where
+// X'' = 0).
+double dimensionless_rebound(double c, double b) {
+  auto g = [b](double q) { return q >= b ? q : q <= -b ? 0.0 : (q + b) * (q + b) / (4.0 * b); };
+  auto acc = [&](double x, double v) { return -x * g(1.0 + c * v); };
+  const double dt = 1e-4 / std::sqrt(1.0 + c);
+  double x = 0.0, v = 1.0;
+  for (long step = 0; step < 100'000'000; ++step) {
+    const double k1x = v, k1v = acc(x, v);
+    const double k2x = v + 0.5 * dt * k1v, k2v = acc(x + 0.5 * dt * k1x, v + 0.5 * dt * k1v);
+    const double k3x = v + 0.5 * dt * k2v, k3v = acc(x + 0.5 * dt * k2x, v + 0.5 * dt * k2v);
+    const double k4x = v + dt * k3v, k4v = acc(x + dt * k3x, v + dt * k3v);
+    const double xn = x + dt / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+    const double vn = v + dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+    if (xn < 0.0) {
+      const double f = x / (x - xn);
+      return -(v + f * (vn - v));
+    }
+    x = xn;
+    v = vn;
+  }
+  ADD_FAILURE() << "no rebound at c = " << c;
+  return 0.0;
+}
+
+TEST(Contact, HuntCrossleyCalibrationSolvesTheDimensionlessImpact) {
+  constexpr double kClip = ContactParams{}.damping_clip_width;
+  // Undamped: e = 1, c = 0. Weak damping: e = 1 - 2c/3 + 4c^2/9 + O(c^3) (the series of
+  // F(c, e) = 0 of the header), at c = 1e-3 within ~c^3.
+  EXPECT_EQ(hunt_crossley_restitution(0.0, kClip), 1.0);
+  EXPECT_EQ(hunt_crossley_damping_for_restitution(1.0, kClip), 0.0);
+  const double c = 1e-3;
+  const double weak = hunt_crossley_restitution(c, kClip);
+  std::printf("c = 1e-3: e = %.15f, 1 - 2c/3 + 4c^2/9 = %.15f\n", weak,
+              1.0 - 2.0 * c / 3.0 + 4.0 * c * c / 9.0);
+  EXPECT_NEAR(weak, 1.0 - 2.0 * c / 3.0 + 4.0 * c * c / 9.0, c * c * c);
+  // The calibrated c against the ODE integrated here (RK4 at dt = 1e-4: ~1e-12; the
+  // interpolated crossing ~1e-9 at most).
+  constexpr double kOdeTolerance = 1e-8;
+  for (double e : {0.95, 0.9, 0.5, 0.2, 0.05}) {
+    const double ce = hunt_crossley_damping_for_restitution(e, kClip);
+    const double back = hunt_crossley_restitution(ce, kClip);
+    const double ode = dimensionless_rebound(ce, kClip);
+    std::printf("e = %.2f: c(e) = %.12f, e(c(e)) - e = %.2e, ODE rebound - e = %.2e\n", e, ce,
+                back - e, ode - e);
+    EXPECT_NEAR(back, e, 1e-13);
+    EXPECT_NEAR(ode, e, kOdeTolerance);
+  }
+}
+
+// A point mass m on a patch of area A under the impact law: m h'' = A p_impact(h, h', v),
+// from above the onset at speed v (the recorded impact speed), integrated with RK4 until it
+// leaves the onset again. Returns the rebound speed h' there (no force above the onset).
+struct Bounce {
+  double rebound_speed_m_per_s;
+  double max_penetration_m;
+};
+Bounce point_mass_bounce(const ContactLaw& law, double mass_kg, double area_m2, double v) {
+  const double w = law.impact_onset_gap_m();
+  const double omega = std::sqrt(law.params().impact_stiffness_Pa_per_m * area_m2 / mass_kg);
+  const double dt = M_PI / omega / 40000.0;  // 40000 steps over an undamped half period
+  auto accel = [&](double h, double hd) { return area_m2 * law.impact(h, hd, v).pressure_Pa / mass_kg; };
+  double h = w, hd = -v, deepest = w;
+  for (long step = 0; step < 10'000'000; ++step) {
+    const double k1h = hd, k1v = accel(h, hd);
+    const double k2h = hd + 0.5 * dt * k1v, k2v = accel(h + 0.5 * dt * k1h, hd + 0.5 * dt * k1v);
+    const double k3h = hd + 0.5 * dt * k2v, k3v = accel(h + 0.5 * dt * k2h, hd + 0.5 * dt * k2v);
+    const double k4h = hd + dt * k3v, k4v = accel(h + dt * k3h, hd + dt * k3v);
+    h += dt / 6.0 * (k1h + 2.0 * k2h + 2.0 * k3h + k4h);
+    hd += dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+    deepest = std::min(deepest, h);
+    if (h >= w && hd > 0.0) return {hd, -deepest};
+  }
+  ADD_FAILURE() << "no rebound";
+  return {0.0, 0.0};
+}
+
+TEST(Contact, PointMassReboundsWithTheCoefficientOfRestitutionAtAnySpeed) {
+  // A femto slider's mass on a 10 um x 10 um patch: k A = 1e7 N/m, sqrt(m / kA) = 2.4e-7 s;
+  // impacts at 3, 10, 30 cm/s penetrate 4-70 nm. The rebound ratio is e for any speed and any
+  // penetration law (header), so what is left is RK4's error at 40000 steps per half period
+  // (the C1 kinks of delta and g cost it an order locally): 1e-9 bounds it.
+  constexpr double kMass_kg = 5.8e-7;
+  constexpr double kArea_m2 = 1e-10;
+  constexpr double kRestitutionTolerance = 1e-9;
+  for (double e : {0.9, 0.5, 0.2}) {
+    ContactParams params;
+    params.coefficient_of_restitution = e;
+    const ContactLaw law(params);
+    for (double v : {0.03, 0.1, 0.3}) {
+      const Bounce b = point_mass_bounce(law, kMass_kg, kArea_m2, v);
+      const double ratio = b.rebound_speed_m_per_s / v;
+      std::printf("e = %.2f (c = %.6f), impact %.2f m/s: penetration %.3f nm, rebound %.6f m/s, "
+                  "ratio %.6f (%.1e from e)\n",
+                  e, law.damping_coefficient(), v, b.max_penetration_m * 1e9,
+                  b.rebound_speed_m_per_s, ratio, ratio - e);
+      EXPECT_NEAR(ratio, e, kRestitutionTolerance) << "e " << e << ", " << v << " m/s";
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// Bad parameters.
+// ---------------------------------------------------------------------------------------
+
+TEST(Contact, BadParametersAreRejectedNamingTheField) {
+  auto expect_rejected = [](const char* field, const std::function<void(ContactParams&)>& bad) {
+    ContactParams p;
+    bad(p);
+    try {
+      p.validate();
+      ADD_FAILURE() << field << ": accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(ContactLaw{p}, std::invalid_argument) << field;
+  };
+  expect_rejected("summit_height_std_m", [](ContactParams& p) { p.summit_height_std_m = 0.0; });
+  expect_rejected("summit_density_per_m2", [](ContactParams& p) { p.summit_density_per_m2 = -1.0; });
+  expect_rejected("summit_radius_m", [](ContactParams& p) { p.summit_radius_m = NAN; });
+  expect_rejected("composite_modulus_Pa", [](ContactParams& p) { p.composite_modulus_Pa = 0.0; });
+  expect_rejected("glide_height_m", [](ContactParams& p) { p.glide_height_m = -1e-9; });
+  expect_rejected("coefficient_of_restitution",
+                  [](ContactParams& p) { p.coefficient_of_restitution = 0.0; });
+  expect_rejected("coefficient_of_restitution",
+                  [](ContactParams& p) { p.coefficient_of_restitution = 1.5; });
+  expect_rejected("impact_stiffness_Pa_per_m",
+                  [](ContactParams& p) { p.impact_stiffness_Pa_per_m = INFINITY; });
+  expect_rejected("impact_smoothing_m", [](ContactParams& p) { p.impact_smoothing_m = 0.0; });
+  expect_rejected("damping_clip_width", [](ContactParams& p) { p.damping_clip_width = 1.0; });
+  expect_rejected("min_impact_speed_m_per_s",
+                  [](ContactParams& p) { p.min_impact_speed_m_per_s = 0.0; });
+  expect_rejected("quadrature_points", [](ContactParams& p) { p.quadrature_points = 2; });
+  EXPECT_NO_THROW(ContactParams{}.validate());
+
+  // A configuration's [contact] table reaches the model.
+  Config config = default_config();
+  config.contact.coefficient_of_restitution = 0.7;
+  config.contact.glide_height_m = 5e-9;
+  const ContactParams p = contact_params(config);
+  EXPECT_EQ(p.coefficient_of_restitution, 0.7);
+  EXPECT_EQ(p.glide_height_m, 5e-9);
+  EXPECT_EQ(p.summit_density_per_m2, config.contact.summit_density_per_m2);
+  const AirBearingCase c(coarse_default());
+  std::vector<double> wrong(3, 0.0);
+  const HeadDiskContact contact(p, c.reynolds);
+  EXPECT_THROW(contact.loads(Attitude{}, Attitude{}, wrong, nullptr, nullptr),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace opshock
