@@ -15,3 +15,8 @@ add_library(opshock_solvers
 target_link_libraries(opshock_solvers
   PUBLIC opshock_core opshock_models
   PRIVATE opshock_build_flags OpshockSuiteSparse::umfpack OpshockSuiteSparse::cholmod)
+# The inverse tool: measured modes, the fit objective with exact gradients, and its Ipopt
+# problem (solvers/suspension_fit.hpp).
+target_sources(opshock_solvers PRIVATE measured_modes.cpp suspension_fit_objective.cpp
+               suspension_fit.cpp)
+target_link_libraries(opshock_solvers PRIVATE PkgConfig::IPOPT)

@@ -53,3 +53,10 @@ opshock_add_test(test_modal_structure SOURCES test_modal_structure.cpp)
 # forms, slopes and load Jacobians against finite differences, Hunt-Crossley restitution of a
 # point mass at several speeds, the impact-speed memory, bad parameters.
 opshock_add_test(test_contact SOURCES test_contact.cpp)
+# The inverse tool (opshock fit): the measured-modes reader, the objective's exact gradient
+# against finite differences, recovery of perturbed parameters (also across a mode crossing),
+# noisy data from several starts, the parameter choice, and the defaults as the fit of the
+# shipped reference modes (tools/examples/suspension_modes_1inch.csv).
+opshock_add_test(test_suspension_fit SOURCES test_suspension_fit.cpp)
+target_compile_definitions(test_suspension_fit PRIVATE
+                           OPSHOCK_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/tools/examples")

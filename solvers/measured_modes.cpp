@@ -1,0 +1,306 @@
+#include "solvers/measured_modes.hpp"
+
+#include "core/number_format.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+#include <utility>
+
+namespace opshock {
+namespace {
+
+const char* const kFamilies[] = {"bending", "torsion", "flexure bending", "flexure torsion"};
+const char* const kOrdinalWords[] = {"first", "second",  "third",  "fourth", "fifth",
+                                     "sixth", "seventh", "eighth", "ninth",  "tenth"};
+
+std::string trim(const std::string& text) {
+  const auto first = text.find_first_not_of(" \t");
+  if (first == std::string::npos) return {};
+  const auto last = text.find_last_not_of(" \t");
+  return text.substr(first, last - first + 1);
+}
+
+std::vector<std::string> split_fields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', start);
+    std::string field = trim(line.substr(start, comma - start));
+    if (field.size() >= 2 && field.front() == '"' && field.back() == '"')
+      field = trim(field.substr(1, field.size() - 2));
+    fields.push_back(field);
+    if (comma == std::string::npos) return fields;
+    start = comma + 1;
+  }
+}
+
+// "1st", "2nd", "23rd", "11th" -> the number; 0 if `word` is no such ordinal.
+int numeric_ordinal(const std::string& word) {
+  std::size_t digits = 0;
+  while (digits < word.size() && std::isdigit(static_cast<unsigned char>(word[digits]))) ++digits;
+  if (digits == 0 || digits > 6 || word.size() != digits + 2) return 0;
+  const int n = std::stoi(word.substr(0, digits));
+  const std::string suffix = word.substr(digits);
+  const int tens = n % 100, units = n % 10;
+  const char* expected = (tens >= 11 && tens <= 13) ? "th"
+                         : units == 1               ? "st"
+                         : units == 2               ? "nd"
+                         : units == 3               ? "rd"
+                                                    : "th";
+  return n >= 1 && suffix == expected ? n : 0;
+}
+
+class Reporter {
+ public:
+  explicit Reporter(std::string source) : source_(std::move(source)) {}
+  [[noreturn]] void fail(const std::string& message) const {
+    throw std::invalid_argument(source_ + ": " + message);
+  }
+  [[noreturn]] void fail_at(int line, const std::string& column, const std::string& message) const {
+    fail("line " + std::to_string(line) + ", column \"" + column + "\": " + message);
+  }
+
+ private:
+  std::string source_;
+};
+
+double parse_number(const Reporter& report, int line, const std::string& column,
+                    const std::string& text) {
+  double value = 0.0;
+  const char* first = text.data();
+  const char* last = first + text.size();
+  const auto [end, error] = std::from_chars(first, last, value, std::chars_format::general);
+  if (text.empty() || error != std::errc() || end != last)
+    report.fail_at(line, column, "\"" + text + "\" is not a number");
+  if (!std::isfinite(value)) report.fail_at(line, column, "\"" + text + "\" is not a finite number");
+  return value;
+}
+
+std::string known_points() {
+  std::string text;
+  for (const std::string& p : suspension_shape_points()) text += (text.empty() ? "" : ", ") + p;
+  return text;
+}
+
+}  // namespace
+
+std::string to_string(const ModeCharacter& character) {
+  const int n = character.ordinal;
+  const std::string ordinal = n >= 1 && n <= 10 ? kOrdinalWords[n - 1] : std::to_string(n) + "th";
+  return ordinal + " " + character.family;
+}
+
+std::optional<ModeCharacter> parse_mode_character(const std::string& text) {
+  std::istringstream words(text);
+  std::vector<std::string> tokens;
+  for (std::string w; words >> w;) {
+    std::transform(w.begin(), w.end(), w.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    tokens.push_back(w);
+  }
+  if (tokens.empty()) return std::nullopt;
+  ModeCharacter character;
+  character.ordinal = 0;
+  std::size_t next = 0;
+  for (int k = 0; k < 10; ++k)
+    if (tokens[0] == kOrdinalWords[k]) character.ordinal = k + 1;
+  if (character.ordinal == 0) character.ordinal = numeric_ordinal(tokens[0]);
+  if (character.ordinal > 0) next = 1;
+  std::string family;
+  for (std::size_t i = next; i < tokens.size(); ++i) family += (i > next ? " " : "") + tokens[i];
+  for (const char* known : kFamilies)
+    if (family == known) {
+      character.family = family;
+      return character;
+    }
+  return std::nullopt;
+}
+
+bool MeasuredModes::has_shapes() const {
+  return std::any_of(modes.begin(), modes.end(),
+                     [](const MeasuredMode& m) { return !m.shape.empty(); });
+}
+
+const std::vector<std::string>& suspension_shape_points() {
+  static const std::vector<std::string> points = {
+      "dimple_z",          "slider_z",          "slider_pitch",          "slider_roll",
+      "load_beam_root_z",  "load_beam_mid_z",   "load_beam_tip_z",       "load_beam_root_edge_z",
+      "load_beam_mid_edge_z", "load_beam_tip_edge_z",
+  };
+  return points;
+}
+
+Eigen::RowVectorXd suspension_shape_point(const Suspension& suspension, const std::string& point) {
+  Eigen::RowVectorXd c = Eigen::RowVectorXd::Zero(suspension.dofs());
+  const SuspensionDofs& d = suspension.dof_indices();
+  const std::pair<const char*, int> dofs[] = {{"dimple_z", d.dimple_z},
+                                              {"slider_z", d.slider_z},
+                                              {"slider_pitch", d.slider_pitch},
+                                              {"slider_roll", d.slider_roll}};
+  for (const auto& [name, dof] : dofs)
+    if (point == name) {
+      c[dof] = 1.0;
+      return c;
+    }
+  const SuspensionParams& p = suspension.params();
+  const std::pair<const char*, double> stations[] = {
+      {"load_beam_root_", p.hinge_length_m},
+      {"load_beam_mid_", p.hinge_length_m + 0.5 * p.load_beam_length_m},
+      {"load_beam_tip_", p.hinge_length_m + p.load_beam_length_m},
+  };
+  for (const auto& [prefix, x_m] : stations) {
+    const std::string stem(prefix);
+    if (point != stem + "z" && point != stem + "edge_z") continue;
+    const FrameModel& frame = suspension.frame();
+    int nearest = 1;  // node 0 is the clamped base-plate edge
+    for (int n = 1; n < frame.nodes(); ++n)
+      if (std::abs(frame.position_m(n).x() - x_m) < std::abs(frame.position_m(nearest).x() - x_m))
+        nearest = n;
+    c[frame.dof_index(nearest, Dof::kUz)] = 1.0;
+    // A rotation r_x about the axis lifts the +y edge by (width / 2) r_x.
+    if (point == stem + "edge_z") c[frame.dof_index(nearest, Dof::kRx)] = 0.5 * p.load_beam_width_m;
+    return c;
+  }
+  throw std::invalid_argument("suspension shape point \"" + point + "\" is unknown; known: " +
+                              known_points());
+}
+
+MeasuredModes parse_measured_modes_csv(std::istream& in, const std::string& source) {
+  const Reporter report(source);
+  const std::vector<std::string>& points = suspension_shape_points();
+  MeasuredModes data;
+  data.source = source;
+  int frequency_column = -1, weight_column = -1, character_column = -1;
+  std::vector<int> shape_columns;
+  std::vector<std::string> header;
+  int header_line = 0;
+  std::vector<std::string> character_text;  // per mode, the raw cell
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 BOM
+    const std::string content = trim(line);
+    if (content.empty() || content[0] == '#') continue;
+    const std::vector<std::string> fields = split_fields(content);
+
+    if (header.empty()) {
+      for (std::size_t f = 0; f < fields.size(); ++f) {
+        const std::string& name = fields[f];
+        if (std::find(header.begin(), header.end(), name) != header.end())
+          report.fail_at(number, name, "appears twice in the header");
+        const int column = static_cast<int>(f);
+        if (name == "frequency_Hz") {
+          frequency_column = column;
+        } else if (name == "weight") {
+          weight_column = column;
+        } else if (name == "character") {
+          character_column = column;
+        } else if (std::find(points.begin(), points.end(), name) != points.end()) {
+          shape_columns.push_back(column);
+          data.shape_points.push_back(name);
+        } else {
+          report.fail("line " + std::to_string(number) + " (header), field " +
+                      std::to_string(f + 1) + ": unknown column \"" + name +
+                      "\"; allowed: frequency_Hz (required), weight, character, and shape "
+                      "values at " + known_points());
+        }
+        header.push_back(name);
+      }
+      if (frequency_column < 0)
+        report.fail("line " + std::to_string(number) +
+                    " (header): the required column \"frequency_Hz\" is missing");
+      header_line = number;
+      continue;
+    }
+
+    if (fields.size() != header.size())
+      report.fail("line " + std::to_string(number) + ": " + std::to_string(fields.size()) +
+                  " fields, the header (line " + std::to_string(header_line) + ") has " +
+                  std::to_string(header.size()));
+    MeasuredMode mode;
+    mode.line = number;
+    mode.frequency_Hz = parse_number(report, number, "frequency_Hz", fields[frequency_column]);
+    if (!(mode.frequency_Hz > 0.0))
+      report.fail_at(number, "frequency_Hz", format_shortest(mode.frequency_Hz) + " must be > 0");
+    for (const MeasuredMode& other : data.modes)
+      if (other.frequency_Hz == mode.frequency_Hz)
+        report.fail_at(number, "frequency_Hz",
+                       format_shortest(mode.frequency_Hz) + " Hz duplicates line " +
+                           std::to_string(other.line));
+    if (weight_column >= 0) {
+      mode.weight = parse_number(report, number, "weight", fields[weight_column]);
+      if (!(mode.weight > 0.0))
+        report.fail_at(number, "weight", format_shortest(mode.weight) + " must be > 0");
+    }
+    character_text.push_back(character_column >= 0 ? fields[character_column] : "");
+    if (!character_text.back().empty()) {
+      mode.character = parse_mode_character(character_text.back());
+      if (!mode.character)
+        report.fail_at(number, "character",
+                       "\"" + character_text.back() +
+                           "\" is not a mode character; expected [ordinal] bending, torsion, "
+                           "flexure bending or flexure torsion (e.g. \"first torsion\")");
+    }
+    std::size_t given = 0;
+    for (const int c : shape_columns) given += fields[c].empty() ? 0 : 1;
+    if (given != 0 && given != shape_columns.size())
+      report.fail("line " + std::to_string(number) + ": " + std::to_string(given) + " of " +
+                  std::to_string(shape_columns.size()) +
+                  " shape values given; give all of them or none (no shape for this mode)");
+    if (given > 0) {
+      double norm = 0.0;
+      for (std::size_t k = 0; k < shape_columns.size(); ++k) {
+        mode.shape.push_back(
+            parse_number(report, number, data.shape_points[k], fields[shape_columns[k]]));
+        norm = std::max(norm, std::abs(mode.shape.back()));
+      }
+      if (norm == 0.0)
+        report.fail("line " + std::to_string(number) + ": the shape values are all zero");
+    }
+    data.modes.push_back(mode);
+  }
+  if (in.bad()) report.fail("read error");
+  if (header.empty()) report.fail("empty: expected a header row with a frequency_Hz column");
+  if (data.modes.empty())
+    report.fail("no modes: the header (line " + std::to_string(header_line) +
+                ") is not followed by a row");
+
+  // Ordinals: a family without one takes the next of its family in ascending frequency.
+  std::vector<std::size_t> order(data.modes.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return data.modes[a].frequency_Hz < data.modes[b].frequency_Hz;
+  });
+  std::map<std::string, int> highest;
+  std::map<std::pair<std::string, int>, int> line_of;
+  for (const std::size_t i : order) {
+    MeasuredMode& mode = data.modes[i];
+    if (!mode.character) continue;
+    int& top = highest[mode.character->family];
+    if (mode.character->ordinal == 0) mode.character->ordinal = top + 1;
+    top = std::max(top, mode.character->ordinal);
+    const auto key = std::make_pair(mode.character->family, mode.character->ordinal);
+    const auto [it, fresh] = line_of.emplace(key, mode.line);
+    if (!fresh)
+      report.fail_at(mode.line, "character",
+                     "\"" + character_text[i] + "\" is the " + to_string(*mode.character) +
+                         ", as line " + std::to_string(it->second) +
+                         "; each character names one mode");
+  }
+  return data;
+}
+
+MeasuredModes read_measured_modes_csv(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path.string() + ": cannot open the measured-modes file");
+  return parse_measured_modes_csv(in, path.string());
+}
+
+}  // namespace opshock
