@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace opshock {
@@ -139,6 +140,13 @@ class SuspensionFitNlp : public Ipopt::TNLP {
   Eigen::VectorXd solution_;
 };
 
+// Three significant digits, for messages.
+std::string brief(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", value);
+  return text;
+}
+
 bool is_parameter(const std::string& name) {
   const std::vector<std::string>& names = SuspensionParams::parameter_names();
   return std::find(names.begin(), names.end(), name) != names.end();
@@ -251,18 +259,18 @@ ParameterSelection select_determinable_parameters(const SuspensionParams& start,
         selection.rank > 0 ? (column - basis * (basis.transpose() * column)).norm() : norm;
     std::string reason;
     if (norm <= rank_tolerance * largest) {
-      reason = "the data barely sense it: |d ln f / d ln p| = " + format_shortest(norm) +
-               ", below " + format_shortest(rank_tolerance) + " of the largest parameter's " +
-               format_shortest(largest);
+      reason = "the data barely sense it: |d ln f / d ln p| = " + brief(norm) +
+               ", below " + brief(rank_tolerance) + " of the largest parameter's " +
+               brief(largest);
     } else if (selection.rank == data) {
       reason = "the " + std::to_string(data) + " measured frequencies determine only " +
                std::to_string(data) +
                " parameters, and the kept ones are sensed more independently "
-               "(|d ln f / d ln p| = " + format_shortest(norm) + ")";
+               "(|d ln f / d ln p| = " + brief(norm) + ")";
     } else {
       reason = "its sensitivities are a combination of the kept parameters' within the rank "
-               "tolerance " + format_shortest(rank_tolerance) + " (independent part " +
-               format_shortest(independent) + " of |d ln f / d ln p| = " + format_shortest(norm) +
+               "tolerance " + brief(rank_tolerance) + " (independent part " +
+               brief(independent) + " of |d ln f / d ln p| = " + brief(norm) +
                ")";
     }
     selection.dropped.push_back({names[k], reason});

@@ -60,3 +60,10 @@ opshock_add_test(test_contact SOURCES test_contact.cpp)
 opshock_add_test(test_suspension_fit SOURCES test_suspension_fit.cpp)
 target_compile_definitions(test_suspension_fit PRIVATE
                            OPSHOCK_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/tools/examples")
+# opshock fit on the shipped example (report, fitted.toml valid) and on bad measured files.
+foreach(cli_case fit fit-bad-file)
+  add_test(NAME cli_${cli_case}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:opshock> ${cli_case}
+                   ${CMAKE_CURRENT_BINARY_DIR}/cli/${cli_case})
+  set_tests_properties(cli_${cli_case} PROPERTIES LABELS fast)
+endforeach()

@@ -105,6 +105,44 @@ case $case_name in
     expect_in st/structure.json "od_peak_difference_percent"
     expect_in st/config.toml "amplitude_G = 200"
     ;;
+  fit)
+    # The shipped 1-inch reference modes: fitted exactly; fitted.toml is a valid, runnable case.
+    examples=$(cd "$(dirname "$0")/../tools/examples" && pwd) || fail "no tools/examples"
+    expect_status 0 "$opshock" fit --modes "$examples/suspension_modes_1inch.csv" --out fitout --quiet
+    expect_in out.txt "Ipopt SUCCESS"
+    expect_in out.txt "first torsion (character)"
+    expect_in out.txt "not fitted: suspension.dimple_stiffness_N_per_m"
+    for key in '"ipopt_status": "SUCCESS"' '"converged": true' '"fitted_Hz"' '"error_percent"' \
+               '"initial_Hz"' '"mac": null' '"at_bound": "no"' '"iterations"' '"not_fitted"'; do
+      expect_in fitout/fit_report.json "$key"
+    done
+    expect_status 0 "$opshock" check-config fitout/fitted.toml
+    expect_in out.txt "hinge_torsion_stiffness_Nm_per_rad = 5.3866"
+    # Named parameters (names or config keys) with regularization.
+    expect_status 0 "$opshock" fit --modes "$examples/suspension_modes_1inch.csv" --quiet \
+      --params suspension.hinge_stiffness_Nm_per_rad,roll_stiffness_Nm_per_rad \
+      --regularization 1e-3 --out fit2
+    expect_in fit2/fit_report.json '"config_key": "suspension.roll_stiffness_Nm_per_rad"'
+    ;;
+  fit-bad-file)
+    # Bad measured files and options: status 2 and a message naming the line and column.
+    printf 'frequency_Hz,weight\n300,1\n300,2\n' > dup.csv
+    expect_status 2 "$opshock" fit --modes dup.csv --out badfit
+    expect_in err.txt 'dup.csv: line 3, column "frequency_Hz": 300 Hz duplicates line 2'
+    printf 'frequency_Hz\n300\nnan\n' > nan.csv
+    expect_status 2 "$opshock" fit --modes nan.csv --out badfit
+    expect_in err.txt 'nan.csv: line 3, column "frequency_Hz": "nan" is not a finite number'
+    printf '# nothing measured\nfrequency_Hz,character\n' > empty.csv
+    expect_status 2 "$opshock" fit --modes empty.csv --out badfit
+    expect_in err.txt 'empty.csv: no modes'
+    printf 'frequency_Hz\n300\n' > one.csv
+    expect_status 2 "$opshock" fit --modes one.csv --out badfit \
+      --params hinge_stiffness_Nm_per_rad,load_beam_bending_stiffness_Nm2
+    expect_in err.txt '2 parameters to fit but one.csv gives only 1 measured frequencies'
+    expect_status 2 "$opshock" fit --modes no-such-file.csv --out badfit
+    expect_in err.txt 'no-such-file.csv: cannot open'
+    expect_status 2 "$opshock" fit --out badfit
+    ;;
   *)
     fail "unknown case"
     ;;

@@ -7,6 +7,7 @@ add_executable(opshock
   fly_command.cpp
   modes_command.cpp
   structure_command.cpp
+  fit_command.cpp
   plot.cpp
 )
 target_compile_definitions(opshock PRIVATE OPSHOCK_VERSION="${PROJECT_VERSION}")

@@ -26,5 +26,6 @@ Command add_check_config_command(CLI::App& parent);
 Command add_fly_command(CLI::App& parent);
 Command add_modes_command(CLI::App& parent);
 Command add_structure_command(CLI::App& parent);
+Command add_fit_command(CLI::App& parent);
 
 }  // namespace opshock::cli

@@ -24,6 +24,7 @@ constexpr Command (*kCommands[])(CLI::App&) = {
     opshock::cli::add_fly_command,
     opshock::cli::add_modes_command,
     opshock::cli::add_structure_command,
+    opshock::cli::add_fit_command,
 };
 
 int run_reporting_errors(const Command& command) {
