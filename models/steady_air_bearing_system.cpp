@@ -1,6 +1,8 @@
 #include "models/steady_air_bearing_system.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 namespace opshock {
 
@@ -36,13 +38,20 @@ JacobianEntries load_entries(const ReynoldsModel& r, AttitudeMode mode) {
 
 SteadyAirBearingSystem::SteadyAirBearingSystem(const ReynoldsModel& reynolds, AttitudeMode mode,
                                                const Attitude& attitude,
-                                               const SuspensionStatics& suspension)
+                                               const SuspensionStatics& suspension,
+                                               const HeadDiskContact* contact)
     : reynolds_(reynolds),
       mode_(mode),
       fixed_attitude_(attitude),
       suspension_(suspension),
+      contact_(contact),
       reynolds_block_(reynolds_entries(reynolds, mode, reynolds_keep_)),
-      load_block_(load_entries(reynolds, mode)) {}
+      load_block_(load_entries(reynolds, mode)) {
+  if (contact_ && contact_->cells() != reynolds_.cells())
+    throw std::invalid_argument("SteadyAirBearingSystem: the contact model has " +
+                                std::to_string(contact_->cells()) + " cells, the Reynolds model " +
+                                std::to_string(reynolds_.cells()));
+}
 
 void SteadyAirBearingSystem::declare_pattern(SparsityPatternBuilder& pattern) const {
   reynolds_block_.declare(pattern);
@@ -103,10 +112,13 @@ void SteadyAirBearingSystem::evaluate(const Eigen::VectorXd& x, Eigen::VectorXd&
   const AirBearingLoads loads = reynolds_.loads(full, offsets(), jacobian ? &dl : nullptr);
   const SuspensionStatics& s = suspension_;
   const Attitude a = attitude(x);
-  residual[n] = loads.force_N - s.gram_load_N;
-  residual[n + 1] = loads.pitch_moment_Nm + s.gram_load_N * s.load_offset_x_m -
+  Eigen::Vector3d contact = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d d_contact = Eigen::Matrix3d::Zero();
+  if (contact_) contact = contact_->loads(a, jacobian ? &d_contact : nullptr).total();
+  residual[n] = loads.force_N + contact[0] - s.gram_load_N;
+  residual[n + 1] = loads.pitch_moment_Nm + contact[1] + s.gram_load_N * s.load_offset_x_m -
                     s.pitch_stiffness_Nm_per_rad * (a.pitch_rad - s.pitch_static_attitude_rad);
-  residual[n + 2] = loads.roll_moment_Nm - s.gram_load_N * s.load_offset_y_m -
+  residual[n + 2] = loads.roll_moment_Nm + contact[2] - s.gram_load_N * s.load_offset_y_m -
                     s.roll_stiffness_Nm_per_rad * (a.roll_rad - s.roll_static_attitude_rad);
   if (jacobian) {
     std::vector<double> lv;
@@ -114,7 +126,7 @@ void SteadyAirBearingSystem::evaluate(const Eigen::VectorXd& x, Eigen::VectorXd&
     for (int row = 0; row < 3; ++row) {
       for (int c = 0; c < n; ++c) lv.push_back(dl.d_pressure(row, c));
       for (int col = 0; col < 3; ++col) {
-        double d = dl.d_attitude(row, col);
+        double d = dl.d_attitude(row, col) + d_contact(row, col);
         if (row == 1 && col == 1) d -= s.pitch_stiffness_Nm_per_rad;
         if (row == 2 && col == 2) d -= s.roll_stiffness_Nm_per_rad;
         lv.push_back(d);

@@ -5,12 +5,16 @@
 //    the suspension's static loads: gram load (toward the disk) at the load point (the slider
 //    centre plus the load offset), and the gimbal's pitch and roll springs, torque-free at the
 //    static attitudes. The disk plane is at rest (z = pitch = roll = 0).
-// Rows of the flying attitude, SI: force  F_air - W = 0 [N];
-//   pitch  M_pitch,air + W offset_x - k_pitch (pitch - PSA) = 0 [N m];
-//   roll   M_roll,air - W offset_y - k_roll (roll - RSA) = 0 [N m].
+// Rows of the flying attitude, SI: force  F_air + F_contact - W = 0 [N];
+//   pitch  M_pitch,air + M_pitch,contact + W offset_x - k_pitch (pitch - PSA) = 0 [N m];
+//   roll   M_roll,air + M_roll,contact - W offset_y - k_roll (roll - RSA) = 0 [N m],
+// with the head-disk contact's static loads (asperity + impact penalty at zero rate,
+// head_disk_contact.hpp) when a contact model is given, so a slider whose air bearing cannot
+// carry the gram load clear of the disk settles partly on the asperities.
 
 #include "core/jacobian_block.hpp"
 #include "core/nonlinear_system.hpp"
+#include "models/head_disk_contact.hpp"
 #include "models/reynolds.hpp"
 
 namespace opshock {
@@ -31,8 +35,11 @@ enum class AttitudeMode { kFixed, kFlying };
 class SteadyAirBearingSystem final : public NonlinearSystem {
  public:
   // `attitude`: the fixed attitude (kFixed); ignored for kFlying, whose attitude is unknown.
+  // `contact` (may be null: no contact; referenced, not copied, built on the same Reynolds
+  // cells): its static loads join the flying rows; unused for kFixed.
   SteadyAirBearingSystem(const ReynoldsModel& reynolds, AttitudeMode mode, const Attitude& attitude,
-                         const SuspensionStatics& suspension);
+                         const SuspensionStatics& suspension,
+                         const HeadDiskContact* contact = nullptr);
 
   int size() const override { return reynolds_.cells() + (mode_ == AttitudeMode::kFlying ? 3 : 0); }
   void declare_pattern(SparsityPatternBuilder& pattern) const override;
@@ -54,12 +61,14 @@ class SteadyAirBearingSystem final : public NonlinearSystem {
   ReynoldsModel::Offsets offsets() const { return {0, reynolds_.cells()}; }
   AttitudeMode mode() const { return mode_; }
   const ReynoldsModel& reynolds() const { return reynolds_; }
+  const HeadDiskContact* contact() const { return contact_; }
 
  private:
   const ReynoldsModel& reynolds_;
   AttitudeMode mode_;
   Attitude fixed_attitude_;
   SuspensionStatics suspension_;
+  const HeadDiskContact* contact_;
   std::vector<int> reynolds_keep_;  // indices of Reynolds entries kept (before the blocks:
                                     // reynolds_block_'s initializer fills it)
   JacobianBlock reynolds_block_;    // Reynolds rows (attitude columns dropped when fixed)

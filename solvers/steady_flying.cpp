@@ -28,8 +28,9 @@ void accumulate(SteadySolution& s, const NewtonSummary& summary) {
 }
 
 // Loads, fly heights and stiffness of a converged pressure field at attitude a.
-void finish(const ReynoldsModel& reynolds, const Attitude& a, const Eigen::VectorXd& pressure,
-            const NewtonOptions& newton_options, SteadySolution& s) {
+void finish(const ReynoldsModel& reynolds, const HeadDiskContact* contact, const Attitude& a,
+            const Eigen::VectorXd& pressure, const NewtonOptions& newton_options,
+            SteadySolution& s) {
   const int n = reynolds.cells();
   const ReynoldsModel::Offsets at{0, n};
   Eigen::VectorXd full(n + 3);
@@ -41,6 +42,15 @@ void finish(const ReynoldsModel& reynolds, const Attitude& a, const Eigen::Vecto
   const Eigen::Vector2d np = reynolds.slider().params().nominal_point_m;
   s.nominal_fly_height_m = reynolds.gap_at_m(np.x(), np.y(), a);
   s.min_gap = reynolds.min_gap(a);
+  // To (nominal fly height, pitch, roll): z = fh - g(np) + pitch (x_n - x_c) - roll (y_n - y_c).
+  const Eigen::Vector2d c = reynolds.slider().center_m();
+  Eigen::Matrix3d dz;  // d(z, pitch, roll) / d(fh, pitch, roll)
+  dz << 1.0, np.x() - c.x(), -(np.y() - c.y()), 0.0, 1.0, 0.0, 0.0, 0.0, 1.0;
+  if (contact) {
+    Eigen::Matrix3d dc;
+    s.contact = contact->loads(a, &dc);
+    s.contact_stiffness = -dc * dz;
+  }
 
   // Stiffness: with R(P, q) = 0, dP/dq = -R_P^-1 R_q and dL/dq = G dP/dq (G = dL/dP).
   SteadyAirBearingSystem fixed(reynolds, AttitudeMode::kFixed, a, SuspensionStatics{});
@@ -67,17 +77,13 @@ void finish(const ReynoldsModel& reynolds, const Attitude& a, const Eigen::Vecto
     lu->solve(-rq.col(col), dp);
     dl_dq.col(col) += dl.d_pressure * dp;
   }
-  // To (nominal fly height, pitch, roll): z = fh - g(np) + pitch (x_n - x_c) - roll (y_n - y_c).
-  const Eigen::Vector2d c = reynolds.slider().center_m();
-  Eigen::Matrix3d dz;  // d(z, pitch, roll) / d(fh, pitch, roll)
-  dz << 1.0, np.x() - c.x(), -(np.y() - c.y()), 0.0, 1.0, 0.0, 0.0, 0.0, 1.0;
   s.stiffness = -dl_dq * dz;
 }
 
 }  // namespace
 
 SteadySolution solve_fixed_attitude(const ReynoldsModel& reynolds, const Attitude& attitude,
-                                    const SteadyOptions& options) {
+                                    const SteadyOptions& options, const HeadDiskContact* contact) {
   options.validate();
   SteadySolution s;
   SteadyAirBearingSystem system(reynolds, AttitudeMode::kFixed, attitude, SuspensionStatics{});
@@ -88,19 +94,20 @@ SteadySolution solve_fixed_attitude(const ReynoldsModel& reynolds, const Attitud
   accumulate(s, summary);
   s.converged = summary.converged();
   s.message = summary.converged() ? "converged" : summary.report();
-  finish(reynolds, attitude, x, options.newton, s);
+  finish(reynolds, contact, attitude, x, options.newton, s);
   return s;
 }
 
 SteadySolution solve_flying_attitude(const ReynoldsModel& reynolds,
                                      const SuspensionStatics& suspension, const Attitude& start,
-                                     const SteadyOptions& options) {
+                                     const SteadyOptions& options,
+                                     const HeadDiskContact* contact) {
   options.validate();
   SteadySolution s;
   const int n = reynolds.cells();
 
   // 1. The pressure at the start attitude: a consistent start for the coupled system.
-  const SteadySolution at_start = solve_fixed_attitude(reynolds, start, options);
+  const SteadySolution at_start = solve_fixed_attitude(reynolds, start, options, contact);
   for (const auto& sum : at_start.solves) accumulate(s, sum);
   Eigen::VectorXd x(n + 3);
   x.head(n) = at_start.converged ? at_start.pressure : Eigen::VectorXd::Ones(n);
@@ -108,7 +115,7 @@ SteadySolution solve_flying_attitude(const ReynoldsModel& reynolds,
 
   // 2. The coupled solve; on failure, continuation in the gram load from the start force.
   auto coupled = [&](const SuspensionStatics& statics, Eigen::VectorXd& guess) {
-    SteadyAirBearingSystem system(reynolds, AttitudeMode::kFlying, start, statics);
+    SteadyAirBearingSystem system(reynolds, AttitudeMode::kFlying, start, statics, contact);
     NewtonSolver newton(options.newton);
     newton.bind(system);
     const NewtonSummary summary = newton.solve(guess);
@@ -118,7 +125,8 @@ SteadySolution solve_flying_attitude(const ReynoldsModel& reynolds,
   Eigen::VectorXd trial = x;
   bool at_target = coupled(suspension, trial).converged();
   if (!at_target && options.max_continuation_stages > 0 && at_start.converged) {
-    const double f0 = at_start.loads.force_N;
+    // The start's load: air bearing plus contact (if the start touches).
+    const double f0 = at_start.loads.force_N + at_start.contact.total()[0];
     const double w = suspension.gram_load_N;
     Eigen::VectorXd stage_x = x;  // the last converged stage (or the start)
     double done = 0.0;            // fraction of the way from f0 to w reached
@@ -127,7 +135,7 @@ SteadySolution solve_flying_attitude(const ReynoldsModel& reynolds,
            step >= 1e-3) {
       const double target = std::min(1.0, done + step);
       SuspensionStatics staged = suspension;
-      staged.gram_load_N = f0 + target * (w - f0);
+      staged.gram_load_N = target < 1.0 ? f0 + target * (w - f0) : w;  // the last stage: w itself
       trial = stage_x;
       ++s.continuation_stages;
       if (coupled(staged, trial).converged()) {
@@ -148,7 +156,7 @@ SteadySolution solve_flying_attitude(const ReynoldsModel& reynolds,
   if (s.converged) s.message = "converged";
   else if (s.message.empty()) s.message = s.solves.back().report();
   const Attitude a{trial[n], trial[n + 1], trial[n + 2]};
-  finish(reynolds, a, trial.head(n), options.newton, s);
+  finish(reynolds, contact, a, trial.head(n), options.newton, s);
   return s;
 }
 

@@ -4,7 +4,11 @@
 //  - flying attitude: pressure and attitude together in one Newton system, from a generic
 //    start, with automatic load continuation when the direct solve fails;
 //  - the 3x3 air-bearing stiffness at a solution, from the converged system's own Jacobian.
+// With a head-disk contact model the flying rows carry its static loads (asperity + impact
+// penalty), so a gram load beyond the air bearing's capacity clear of the disk settles
+// partly on the asperities; the solution reports the contact loads apart.
 
+#include "models/head_disk_contact.hpp"
 #include "models/reynolds.hpp"
 #include "models/steady_air_bearing_system.hpp"
 #include "solvers/newton_solver.hpp"
@@ -36,18 +40,28 @@ struct SteadySolution {
   // K(i, j) = -dL_i / dq_j, rows force [N], pitch moment [N m], roll moment [N m]; columns
   // nominal fly height [m], pitch [rad], roll [rad] (each varied with the others fixed).
   Eigen::Matrix3d stiffness = Eigen::Matrix3d::Zero();
+  // The head-disk contact at the attitude (static: zero rate); zero without a contact model.
+  HeadDiskContact::Loads contact;
+  // Its stiffness, as `stiffness`: -d(contact force, pitch, roll moment) / d(nominal fly height,
+  // pitch, roll).
+  Eigen::Matrix3d contact_stiffness = Eigen::Matrix3d::Zero();
   int newton_iterations = 0;
   int factorizations = 0;
   int continuation_stages = 0;
   std::vector<NewtonSummary> solves;
 };
 
+// `contact` (may be null) is only evaluated for the report: the attitude is given.
 SteadySolution solve_fixed_attitude(const ReynoldsModel& reynolds, const Attitude& attitude,
-                                    const SteadyOptions& options = {});
+                                    const SteadyOptions& options = {},
+                                    const HeadDiskContact* contact = nullptr);
 
+// `contact` (may be null: the air bearing alone) joins the force and moment balance in every
+// solve, the load-continuation stages included; converged means balanced at the full gram load.
 SteadySolution solve_flying_attitude(const ReynoldsModel& reynolds,
                                      const SuspensionStatics& suspension,
-                                     const Attitude& start, const SteadyOptions& options = {});
+                                     const Attitude& start, const SteadyOptions& options = {},
+                                     const HeadDiskContact* contact = nullptr);
 
 // Attitude from the nominal fly height [m], pitch and roll: the z of the centre that puts
 // the nominal point at that gap.

@@ -2,11 +2,14 @@
 // against an independent adaptive-Simpson evaluation of the original integral and against
 // closed forms far below the summits, its slope against finite differences and its C1 onset
 // at the glide height; the impact law's slopes; the loads on the slider against a direct sum
-// over the flow's cells and their Jacobians against finite differences; the Hunt-Crossley
-// restitution of a point mass at several speeds; the impact-speed memory; bad parameters.
+// over the flow's cells and their Jacobians against finite differences, also inside the steady
+// flying system; the Hunt-Crossley restitution of a point mass at several speeds; the
+// impact-speed memory; bad parameters.
 
+#include "core/jacobian_check.hpp"
 #include "models/case_setup.hpp"
 #include "models/head_disk_contact.hpp"
+#include "models/steady_air_bearing_system.hpp"
 #include "solvers/steady_flying.hpp"
 
 #include <gtest/gtest.h>
@@ -341,6 +344,34 @@ TEST(Contact, LoadJacobiansMatchFiniteDifferences) {
   contact.loads(a, &j_static);
   contact.loads(a, Attitude{}, speeds, &j_zero, nullptr);
   EXPECT_LT((j_static - j_zero).norm(), 1e-14 * j_zero.norm());
+}
+
+// The flying rows of the steady system with the contact's static loads: the whole Jacobian
+// (pressures and attitude) against central differences at the touching attitude, where the
+// contact's attitude derivatives dominate the force row.
+TEST(Contact, SteadyFlyingSystemWithContactJacobianMatchesFiniteDifferences) {
+  const Config config = coarse_default();
+  const AirBearingCase c(config);
+  const HeadDiskContact contact(contact_params(config), c.reynolds);
+  SteadyAirBearingSystem system(c.reynolds, AttitudeMode::kFlying, {}, suspension_statics(config),
+                                &contact);
+  const Attitude a = touching_attitude(c.reynolds);
+  Eigen::VectorXd x = system.initial_guess(a);
+  for (int k = 0; k < c.reynolds.cells(); ++k) x[k] = 1.0 + 0.8 * std::sin(0.37 * k) * std::cos(0.11 * k);
+  ASSERT_GT(contact.loads(a).cells_penetrating, 0);
+  JacobianCheckOptions o;
+  o.relative_tolerance = 1e-5;  // as the flying rows' check in test_reynolds
+  const JacobianCheckResult res = check_jacobian(system, x, o);
+  EXPECT_TRUE(res.passed()) << res.report();
+  // The contact is in the rows: the force residual differs from the contact-free one by it.
+  SteadyAirBearingSystem bare(c.reynolds, AttitudeMode::kFlying, {}, suspension_statics(config));
+  Eigen::VectorXd r(system.size()), r_bare(system.size());
+  system.evaluate(x, r, nullptr);
+  bare.evaluate(x, r_bare, nullptr);
+  const Eigen::Vector3d loads = contact.loads(a).total();
+  const int n = c.reynolds.cells();
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(r[n + k] - r_bare[n + k], loads[k], 1e-12 * std::abs(loads[k]) + 1e-15);
 }
 
 TEST(Contact, ImpactSpeedMemoryRecordsTheApproachSpeedAtTheStartOfAnImpact) {

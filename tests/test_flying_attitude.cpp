@@ -2,10 +2,13 @@
 // like a femto slider in force balance, its Newton converges quadratically, the grid
 // convergence of fly height, pitch and load is measured, the 2-D solver tends to the 1-D
 // plane slider as the width grows, and the air-bearing stiffness has the physical signs and
-// matches finite differences of fixed-attitude solves. (The skew x gram-load sweep and the
-// finest grid are in test_flying_attitude_long.cpp.)
+// matches finite differences of fixed-attitude solves; with the head-disk contact, 3 gf (beyond
+// the air bearing's capacity clear of the disk) settles partly on the asperities and the
+// default case is unchanged. (The skew x gram-load sweep and the finest grid are in
+// test_flying_attitude_long.cpp.)
 
 #include "core/nonlinear_system.hpp"
+#include "models/head_disk_contact.hpp"
 #include "models/steady_air_bearing_system.hpp"
 #include "solvers/newton_solver.hpp"
 #include "support/flying_case.hpp"
@@ -15,6 +18,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -348,6 +352,91 @@ TEST(FlyingAttitude, StiffnessHasPhysicalSignsAndMatchesFiniteDifferences) {
       EXPECT_NEAR(k(row, col), fd[row], kFdTolerance * scale) << "K(" << row << ", " << col << ")";
     }
   }
+}
+
+// --------------------------------------------------------------------------------------
+// 7. With the head-disk contact: beyond the air bearing's capacity the slider settles on the
+//    asperities; at the default load nothing changes.
+// --------------------------------------------------------------------------------------
+
+// A flying solve of `config` with its head-disk contact model ([contact]), as opshock fly runs
+// it, from the generic start, timed.
+testing::FlyingRun fly_with_contact(const Config& config) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const AirBearingCase c(config);
+  const HeadDiskContact contact(contact_params(config), c.reynolds);
+  testing::FlyingRun run;
+  run.solution = solve_flying_attitude(c.reynolds, suspension_statics(config),
+                                       testing::generic_start(c.reynolds), steady_options(config),
+                                       &contact);
+  run.seconds = testing::seconds_since(t0);
+  return run;
+}
+
+// The force and moment rows of the flying system, air bearing plus contact, against the
+// suspension, each relative to its scale (W, W L).
+Eigen::Vector3d scaled_balance(const SteadySolution& s, const Config& config) {
+  const SuspensionStatics susp = suspension_statics(config);
+  const double w = susp.gram_load_N, l = config.slider.length_m;
+  const Eigen::Vector3d c = s.contact.total();
+  return {(s.loads.force_N + c[0] - w) / w,
+          (s.loads.pitch_moment_Nm + c[1] + w * susp.load_offset_x_m -
+           susp.pitch_stiffness_Nm_per_rad * (s.attitude.pitch_rad - susp.pitch_static_attitude_rad)) /
+              (w * l),
+          (s.loads.roll_moment_Nm + c[2] - w * susp.load_offset_y_m -
+           susp.roll_stiffness_Nm_per_rad * (s.attitude.roll_rad - susp.roll_static_attitude_rad)) /
+              (w * l)};
+}
+
+// Issue 3's open criterion at its heaviest load: the default slider touches the disk above
+// about 2.3 gf, so at 3 gf the flying solve must converge with part of the load on the
+// asperities (Greenwood-Williamson below the glide height), balanced at the full gram load.
+TEST(FlyingAttitudeBeyondCapacity, ThreeGramsForceConvergesPartlyOnTheAsperities) {
+  Config config = default_case_on_grid(64, 56);
+  config.suspension.gram_load_N = 3.0 * testing::kGramForce_N;
+  const testing::FlyingRun run = fly_with_contact(config);
+  const SteadySolution& s = run.solution;
+  const Eigen::Vector3d balance = scaled_balance(s, config);
+  std::printf("3 gf with contact: %s (%s), %d iterations, %d continuation stages, %.2f s\n",
+              s.converged ? "converged" : "NOT converged", s.message.c_str(), s.newton_iterations,
+              s.continuation_stages, run.seconds);
+  std::printf("  nominal %.4f nm, min %.4f nm at (%.4f, %.4f) mm, pitch %.3f urad, roll %.4f "
+              "urad\n",
+              s.nominal_fly_height_m * 1e9, s.min_gap.gap_m * 1e9, s.min_gap.x_m * 1e3,
+              s.min_gap.y_m * 1e3, s.attitude.pitch_rad * 1e6, s.attitude.roll_rad * 1e6);
+  std::printf("  air bearing %.6e N, asperity contact %.6e N (%d cells, max %.4e Pa), impact "
+              "%.6e N (%d cells); scaled balance %.2e %.2e %.2e\n",
+              s.loads.force_N, s.contact.asperity_force_N, s.contact.cells_in_asperity_contact,
+              s.contact.max_asperity_pressure_Pa, s.contact.impact_force_N,
+              s.contact.cells_penetrating, balance[0], balance[1], balance[2]);
+  ASSERT_TRUE(s.converged) << s.message;
+  // Balanced at the full gram load, to the Newton tolerance of each row's scale.
+  const double tol = config.solver.newton_residual_tolerance;
+  for (int k = 0; k < 3; ++k) EXPECT_LE(std::abs(balance[k]), tol) << "row " << k;
+  // Partly on the asperities: a positive contact force, a minimum gap below the glide height.
+  EXPECT_GT(s.contact.asperity_force_N, 0.0);
+  EXPECT_GT(s.contact.cells_in_asperity_contact, 0);
+  EXPECT_LT(s.min_gap.gap_m, config.contact.glide_height_m);
+  // The contact takes the load the air bearing cannot: the air bearing still carries most of
+  // it (its capacity clear of the disk is about 2.3-2.4 gf).
+  EXPECT_GT(s.loads.force_N, 0.5 * config.suspension.gram_load_N);
+  EXPECT_LT(s.loads.force_N, config.suspension.gram_load_N);
+}
+
+// At the default 1.5 gf the slider flies at ~10 nm, far above the glide height: the contact
+// model adds nothing (exactly: no cell is below its onsets), so the solve is the same.
+TEST(FlyingAttitudeWithContact, DefaultCaseIsUnchangedByTheContactModel) {
+  const SteadySolution& without = default_flight().solution;
+  const testing::FlyingRun run = fly_with_contact(default_config());
+  const SteadySolution& with = run.solution;
+  ASSERT_TRUE(with.converged) << with.message;
+  EXPECT_EQ(with.contact.cells_in_asperity_contact, 0);
+  EXPECT_EQ(with.contact.cells_penetrating, 0);
+  EXPECT_EQ(with.contact.total().norm(), 0.0);
+  EXPECT_EQ(with.attitude.z_m, without.attitude.z_m);
+  EXPECT_EQ(with.attitude.pitch_rad, without.attitude.pitch_rad);
+  EXPECT_EQ(with.attitude.roll_rad, without.attitude.roll_rad);
+  EXPECT_EQ(with.newton_iterations, without.newton_iterations);
 }
 
 }  // namespace

@@ -1,11 +1,14 @@
 // The long flying-attitude tests (label "long"): convergence from the generic start over the
-// issue's skew x gram-load range, and the grid on which the default case's nominal fly
+// issue's skew x gram-load range (with the head-disk contact, which carries what the air
+// bearing cannot above about 2.3 gf), and the grid on which the default case's nominal fly
 // height has converged to 0.2 nm.
 
+#include "models/head_disk_contact.hpp"
 #include "support/flying_case.hpp"
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -17,63 +20,82 @@ namespace {
 using testing::default_case_on_grid;
 using testing::kGramForce_N;
 
+// A flying solve of `config` with its head-disk contact model ([contact]), as opshock fly runs
+// it, from the generic start, timed.
+testing::FlyingRun fly_with_contact(const Config& config) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const AirBearingCase c(config);
+  const HeadDiskContact contact(contact_params(config), c.reynolds);
+  testing::FlyingRun run;
+  run.solution = solve_flying_attitude(c.reynolds, suspension_statics(config),
+                                       testing::generic_start(c.reynolds),
+                                       testing::steady_options(config), &contact);
+  run.seconds = testing::seconds_since(t0);
+  return run;
+}
+
 // From the generic start (30 nm, 200 urad, 0), without hand-tuning, over skew -15..15
-// degrees and gram loads 0.5-2 gf; on 64 x 56 cells. One test per skew. Above about 2.3 gf the
-// default slider (built to fly 10 nm at 1.5 gf at the 1-inch drive's 3.8 m/s) touches the
-// disk: with Fukui-Kaneko slip its load capacity clear of the disk saturates near 2.4 gf, so
-// the steady air bearing alone has no flying solution there (see the next test).
+// degrees and gram loads 0.5-3 gf, with the head-disk contact model; on 64 x 56 cells. One
+// test per skew. The default slider (built to fly 10 nm at 1.5 gf at the 1-inch drive's
+// 3.8 m/s) has an air-bearing capacity clear of the disk of about 2.3-2.4 gf with
+// Fukui-Kaneko slip: above it the slider settles partly on the asperities.
 class FlyingAttitudeBySkew : public ::testing::TestWithParam<double> {};
 
 TEST_P(FlyingAttitudeBySkew, ConvergesFromAGenericStartOverTheGramLoads) {
   const double skew = GetParam();
-  const double loads_gf[] = {0.5, 1.0, 1.5, 2.0};
-  std::vector<double> fh;
+  const double loads_gf[] = {0.5, 1.0, 1.5, 2.0, 2.5, 3.0};
+  std::vector<SteadySolution> runs;
   for (double gf : loads_gf) {
     Config config = default_case_on_grid(64, 56);
     config.operating.skew_deg = skew;
     config.suspension.gram_load_N = gf * kGramForce_N;
-    const testing::FlyingRun run = testing::fly(config);
+    const testing::FlyingRun run = fly_with_contact(config);
     const SteadySolution& s = run.solution;
+    const double carried = s.loads.force_N + s.contact.total()[0];
     std::printf("skew %6.1f deg, %.1f gf: %s, nominal %.4f nm, min %.4f nm, pitch %.3f urad, "
-                "roll %.4f urad, F - W %.3e N, %d iterations, %d continuation stages, %.2f s\n",
+                "roll %.4f urad, contact %.4e N (%d cells), impact %.3e N, F - W %.3e N, %d "
+                "iterations, %d continuation stages, %.2f s\n",
                 skew, gf, s.converged ? "converged" : "FAILED", s.nominal_fly_height_m * 1e9,
                 s.min_gap.gap_m * 1e9, s.attitude.pitch_rad * 1e6, s.attitude.roll_rad * 1e6,
-                s.loads.force_N - config.suspension.gram_load_N, s.newton_iterations,
-                s.continuation_stages, run.seconds);
+                s.contact.asperity_force_N, s.contact.cells_in_asperity_contact,
+                s.contact.impact_force_N, carried - config.suspension.gram_load_N,
+                s.newton_iterations, s.continuation_stages, run.seconds);
     EXPECT_TRUE(s.converged) << gf << " gf: " << s.message;
     // Force balance to the Newton tolerance (the force row is scaled by the gram load): a
-    // converged flag must mean this gram load is carried.
-    EXPECT_LE(std::abs(s.loads.force_N - config.suspension.gram_load_N),
+    // converged flag must mean this gram load is carried, by air bearing and contact.
+    EXPECT_LE(std::abs(carried - config.suspension.gram_load_N),
               config.solver.newton_residual_tolerance * config.suspension.gram_load_N)
         << gf << " gf";
-    // Flying: clear of the disk everywhere (the steady air bearing has no contact model;
-    // below zero the flow sees its floored gap).
-    EXPECT_GT(s.min_gap.gap_m, 0.0) << gf << " gf";
-    fh.push_back(s.nominal_fly_height_m);
+    if (s.contact.cells_in_asperity_contact == 0) {
+      // Clear of the asperities: flying clear of the disk everywhere.
+      EXPECT_GT(s.min_gap.gap_m, 0.0) << gf << " gf";
+      EXPECT_EQ(s.contact.cells_penetrating, 0) << gf << " gf";
+    }
+    if (gf <= 1.5) {
+      // Up to the default load: clear of the asperities over the whole skew range.
+      EXPECT_EQ(s.contact.cells_in_asperity_contact, 0) << gf << " gf";
+    }
+    if (gf >= 3.0) {
+      // Beyond the capacity: partly on the asperities.
+      EXPECT_GT(s.contact.asperity_force_N, 0.0) << gf << " gf";
+      EXPECT_LT(s.min_gap.gap_m, config.contact.glide_height_m) << gf << " gf";
+    }
+    runs.push_back(s);
   }
-  for (std::size_t k = 0; k + 1 < fh.size(); ++k)
-    EXPECT_LT(fh[k + 1], fh[k]) << "the fly height must fall as the gram load rises from "
-                                << loads_gf[k] << " to " << loads_gf[k + 1] << " gf";
-}
-
-// Beyond the load capacity the solver says so instead of reporting a flying state: either no
-// convergence (the continuation reports how much of the load it carried) or a converged
-// balance whose minimum gap is below zero, which the fly command reports as contact.
-TEST(FlyingAttitudeBeyondCapacity, ThreeGramsForceIsReportedAsNotFlyingClearOfTheDisk) {
-  Config config = default_case_on_grid(64, 56);
-  config.suspension.gram_load_N = 3.0 * kGramForce_N;
-  const testing::FlyingRun run = testing::fly(config);
-  const SteadySolution& s = run.solution;
-  std::printf("3 gf: %s, nominal %.4f nm, min %.4f nm, F - W %.3e N, %s\n",
-              s.converged ? "converged" : "not converged", s.nominal_fly_height_m * 1e9,
-              s.min_gap.gap_m * 1e9, s.loads.force_N - config.suspension.gram_load_N,
-              s.message.c_str());
-  if (s.converged) {
-    EXPECT_LE(std::abs(s.loads.force_N - config.suspension.gram_load_N),
-              config.solver.newton_residual_tolerance * config.suspension.gram_load_N);
-    EXPECT_LT(s.min_gap.gap_m, 0.0);
-  } else {
-    EXPECT_NE(s.message.find("load continuation reached"), std::string::npos) << s.message;
+  for (std::size_t k = 0; k + 1 < runs.size(); ++k) {
+    const SteadySolution &lighter = runs[k], &heavier = runs[k + 1];
+    const char* what = " gf to the next load";
+    // The slider pitches down as the load rises ...
+    EXPECT_LT(heavier.attitude.pitch_rad, lighter.attitude.pitch_rad) << loads_gf[k] << what;
+    // ... and sinks while it flies clear; once it touches it pivots on the trailing pad's
+    // lowest point, which crown and the falling pitch move toward the pad's front (the
+    // trailing edge may then rise), and the contact takes ever more load.
+    if (heavier.contact.cells_in_asperity_contact == 0) {
+      EXPECT_LT(heavier.nominal_fly_height_m, lighter.nominal_fly_height_m) << loads_gf[k] << what;
+    } else {
+      EXPECT_GT(heavier.contact.asperity_force_N, lighter.contact.asperity_force_N)
+          << loads_gf[k] << what;
+    }
   }
 }
 

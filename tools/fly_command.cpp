@@ -1,6 +1,7 @@
 // opshock fly [CONFIG] [--fixed FH_NM,PITCH_URAD,ROLL_URAD] [--set ...] [--out DIR]: the
 // steady air bearing. Without --fixed, the flying attitude (pressure and attitude in one
-// Newton system, from a generic start); with it, the pressure field at that attitude.
+// Newton system, from a generic start, with the head-disk contact's static loads in the balance);
+// with it, the pressure field at that attitude (and the contact there, reported).
 // Writes DIR/steady.json, DIR/pressure.csv, DIR/gap.csv and PNG maps, prints a table.
 
 #include "core/output.hpp"
@@ -47,6 +48,20 @@ nlohmann::json steady_json(const SteadySolution& s, const ReynoldsModel& r, bool
   j["shear_pitch_moment_Nm"] = s.loads.shear_pitch_moment_Nm;
   j["shear_roll_moment_Nm"] = s.loads.shear_roll_moment_Nm;
   j["moments_about"] = "the load point: slider centre, a slider thickness above the ABS";
+  // The head-disk contact at the attitude (static): Greenwood-Williamson asperity contact below
+  // the glide height, impact penalty where the gap is negative; moments about the slider centre.
+  const HeadDiskContact::Loads& c = s.contact;
+  j["in_contact"] = c.cells_in_asperity_contact > 0 || c.cells_penetrating > 0;
+  j["contact_force_N"] = c.asperity_force_N;
+  j["contact_pitch_moment_Nm"] = c.asperity[1];
+  j["contact_roll_moment_Nm"] = c.asperity[2];
+  j["impact_force_N"] = c.impact_force_N;
+  j["impact_pitch_moment_Nm"] = c.impact[1];
+  j["impact_roll_moment_Nm"] = c.impact[2];
+  j["contact_cells"] = c.cells_in_asperity_contact;
+  j["penetrating_cells"] = c.cells_penetrating;
+  j["max_contact_pressure_Pa"] = c.max_asperity_pressure_Pa;
+  j["max_impact_pressure_Pa"] = c.max_impact_pressure_Pa;
   nlohmann::json k = nlohmann::json::array();
   for (int row = 0; row < 3; ++row)
     k.push_back({s.stiffness(row, 0), s.stiffness(row, 1), s.stiffness(row, 2)});
@@ -55,6 +70,11 @@ nlohmann::json steady_json(const SteadySolution& s, const ReynoldsModel& r, bool
   j["stiffness_columns"] = {"nominal_fly_height_m", "pitch_rad", "roll_rad"};
   j["stiffness_definition"] =
       "K[i][j] = -d(load_i)/d(coordinate_j), each coordinate varied with the other two fixed";
+  nlohmann::json kc = nlohmann::json::array();
+  for (int row = 0; row < 3; ++row)
+    kc.push_back({s.contact_stiffness(row, 0), s.contact_stiffness(row, 1),
+                  s.contact_stiffness(row, 2)});
+  j["contact_stiffness"] = kc;  // the same for the contact's loads (asperity + impact)
   j["grid"] = {{"nx", r.grid().nx()}, {"ny", r.grid().ny()}};
   j["newton_iterations"] = s.newton_iterations;
   j["factorizations"] = s.factorizations;
@@ -131,10 +151,22 @@ void print_table(const SteadySolution& s, const ReynoldsModel& r, bool flying) {
               s.loads.shear_roll_moment_Nm);
   std::printf("  shear force x, y     %10.4e, %.4e N\n", s.loads.shear_force_x_N,
               s.loads.shear_force_y_N);
+  std::printf("  asperity contact     %10.4f mN on %d cells (max %.4g MPa)\n",
+              s.contact.asperity_force_N * 1e3, s.contact.cells_in_asperity_contact,
+              s.contact.max_asperity_pressure_Pa * 1e-6);
+  std::printf("  impact penalty       %10.4f mN on %d cells (max %.4g MPa)\n",
+              s.contact.impact_force_N * 1e3, s.contact.cells_penetrating,
+              s.contact.max_impact_pressure_Pa * 1e-6);
   std::printf("  stiffness -dL/dq (rows F, M_pitch, M_roll; columns FH [m], pitch, roll [rad]):\n");
   for (int row = 0; row < 3; ++row)
     std::printf("    %12.4e %12.4e %12.4e\n", s.stiffness(row, 0), s.stiffness(row, 1),
                 s.stiffness(row, 2));
+  if (s.contact.cells_in_asperity_contact > 0 || s.contact.cells_penetrating > 0) {
+    std::printf("  contact stiffness, the same for the contact's loads:\n");
+    for (int row = 0; row < 3; ++row)
+      std::printf("    %12.4e %12.4e %12.4e\n", s.contact_stiffness(row, 0),
+                  s.contact_stiffness(row, 1), s.contact_stiffness(row, 2));
+  }
 }
 
 int run_fly(const FlyOptions& o) {
@@ -143,6 +175,7 @@ int run_fly(const FlyOptions& o) {
     throw std::invalid_argument("--fixed takes FH_NM,PITCH_URAD,ROLL_URAD (three numbers)");
   const std::filesystem::path dir = prepare_output_directory(o.run, config);
   const AirBearingCase c(config);
+  const HeadDiskContact contact(contact_params(config), c.reynolds);
   SteadyOptions so;
   so.newton = newton_options(config);
   const bool flying = o.fixed.empty();
@@ -150,11 +183,11 @@ int run_fly(const FlyOptions& o) {
   if (flying) {
     const Attitude start =
         attitude_from_nominal(c.reynolds, o.start[0] * 1e-9, o.start[1] * 1e-6, o.start[2] * 1e-6);
-    s = solve_flying_attitude(c.reynolds, suspension_statics(config), start, so);
+    s = solve_flying_attitude(c.reynolds, suspension_statics(config), start, so, &contact);
   } else {
     const Attitude a =
         attitude_from_nominal(c.reynolds, o.fixed[0] * 1e-9, o.fixed[1] * 1e-6, o.fixed[2] * 1e-6);
-    s = solve_fixed_attitude(c.reynolds, a, so);
+    s = solve_fixed_attitude(c.reynolds, a, so, &contact);
   }
   write_fields(dir, s, c.reynolds);
   write_json(dir / "steady.json", steady_json(s, c.reynolds, flying));
@@ -164,13 +197,11 @@ int run_fly(const FlyOptions& o) {
     std::cerr << "opshock fly: the solve did not converge: " << s.message << "\n";
     return kExitFailure;
   }
-  if (flying && s.min_gap.gap_m <= 0.0) {
-    std::cerr << "opshock fly: the slider touches the disk (minimum gap "
-              << s.min_gap.gap_m * 1e9
-              << " nm): the air bearing alone cannot carry this load clear of the disk; the "
-                 "flow saw its floored gap, so the attitude is not a flying state\n";
-    return kExitFailure;
-  }
+  if (flying && (s.contact.cells_in_asperity_contact > 0 || s.contact.cells_penetrating > 0))
+    std::cout << "opshock fly: the air bearing alone cannot carry the gram load clear of the "
+                 "disk; the slider rests partly on the asperities ("
+              << (s.contact.asperity_force_N + s.contact.impact_force_N) * 1e3
+              << " mN of contact, minimum gap " << s.min_gap.gap_m * 1e9 << " nm)\n";
   return kExitSuccess;
 }
 
