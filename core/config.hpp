@@ -96,6 +96,7 @@ struct DiskConfig {
   double modal_damping_ratio = 0.0;
   int max_nodal_diameters = 0;
   int elements = 0;  // radial Hermite elements
+  double mode_cutoff_Hz = 0.0;  // highest disk mode kept in the shock run
 };
 
 struct ShockConfig {
@@ -123,6 +124,7 @@ struct SolverConfig {
   int newton_max_iterations = 0;
   double newton_residual_tolerance = 0.0;
   double newton_step_tolerance = 0.0;
+  double time_step_residual_tolerance = 0.0;  // Newton of each time step of the shock run
   bool reuse_factorization = false;
   double time_rtol = 0.0;
   double time_atol_m = 0.0;

@@ -222,8 +222,10 @@ std::vector<KeySpec> build_keys() {
            "vertical stiffness of the dimple between load beam and flexure (N/m)"),
       real(OPSHOCK_FIELD(suspension, modal_damping_ratio), 0.02, right_open(0.0, 1.0),
            "damping ratio of every suspension mode (1)"),
-      real(OPSHOCK_FIELD(suspension, mode_cutoff_Hz), 20000.0, left_open(0.0, 1e6),
-           "highest suspension mode frequency kept in the modal reduction (Hz)"),
+      real(OPSHOCK_FIELD(suspension, mode_cutoff_Hz), 1e6, left_open(0.0, 1e7),
+           "highest suspension mode frequency kept in the modal reduction (Hz); the default "
+           "keeps the slider's own modes on the dimple and gimbal (about 150 kHz), which the "
+           "air bearing holds"),
       path(OPSHOCK_FIELD(suspension, modal_file), "",
            "CSV of suspension modes from an external FE program (header frequency_Hz, "
            "damping_ratio, dimple_z, slider_z, slider_pitch, slider_roll, participation_z; "
@@ -265,10 +267,12 @@ std::vector<KeySpec> build_keys() {
               "largest nodal-diameter count n of the disk modes computed"),
       integer(OPSHOCK_FIELD(disk, elements), 24, closed(2, 1000),
               "radial Hermite plate elements from clamp to outer radius"),
+      real(OPSHOCK_FIELD(disk, mode_cutoff_Hz), 100e3, left_open(0.0, 1e7),
+           "highest axisymmetric disk mode frequency kept in the shock run (Hz)"),
 
       // [shock]
       choice(OPSHOCK_FIELD(shock, shape), ShockShape::kHalfSine, "shape of the shock pulse"),
-      real(OPSHOCK_FIELD(shock, amplitude_G), 0.0, closed(-1e5, 1e5),
+      real(OPSHOCK_FIELD(shock, amplitude_G), 200.0, closed(-1e5, 1e5),
            "peak base acceleration (G); > 0 pulls the head away from the disk"),
       real(OPSHOCK_FIELD(shock, width_s), 0.5e-3, left_open(0.0, 1.0), "pulse width (s)"),
       path(OPSHOCK_FIELD(shock, table_file), "",
@@ -310,6 +314,9 @@ std::vector<KeySpec> build_keys() {
            "Newton converges when the scaled max-norm of the residual is below this (1)"),
       real(OPSHOCK_FIELD(solver, newton_step_tolerance), 1e-8, open(0.0, 1.0),
            "... or when the scaled max-norm of a full Newton step is below this (1)"),
+      real(OPSHOCK_FIELD(solver, time_step_residual_tolerance), 1e-7, open(0.0, 1.0),
+           "Newton tolerance of each time step of the shock run (scaled max-norm of the "
+           "residual); the transient Reynolds rows' evaluation noise is about 1e-8 (1)"),
       boolean(OPSHOCK_FIELD(solver, reuse_factorization), false,
               "reuse a Jacobian factorization over Newton iterations, refactoring when "
               "convergence slows"),

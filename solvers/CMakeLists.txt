@@ -11,6 +11,8 @@ add_library(opshock_solvers
   modal_response.cpp
   disk_modes.cpp
   modal_structures.cpp
+  bdf2_integrator.cpp
+  shock_run.cpp
 )
 target_link_libraries(opshock_solvers
   PUBLIC opshock_core opshock_models

@@ -3,6 +3,7 @@
 #include "core/scoped_timer.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -19,6 +20,7 @@ void BorderedSolver::split_pattern(const CscMatrix& a) {
   pattern_.cols = a.cols;
   pattern_.col_ptr = a.col_ptr;
   pattern_.row_index = a.row_index;
+  pattern_.values.assign(a.row_index.size(), 0.0);
   a11_ = CscMatrix{};
   a11_.rows = a11_.cols = m;
   a11_.col_ptr.assign(static_cast<std::size_t>(m) + 1, 0);
@@ -43,6 +45,7 @@ FactorizationStatus BorderedSolver::factorize(const CscMatrix& a) {
   }
   if (!a.same_pattern(pattern_)) split_pattern(a);
   const int m = a.rows - k_;
+  pattern_.values = a.values;  // kept for the refinement's residuals
   for (std::size_t i = 0; i < a11_source_.size(); ++i)
     a11_.values[i] = a.values[static_cast<std::size_t>(a11_source_[i])];
 
@@ -81,13 +84,20 @@ FactorizationStatus BorderedSolver::factorize(const CscMatrix& a) {
     }
     x12_.col(j) = col;
   }
-  const Eigen::MatrixXd schur = a22_ - a21_ * x12_;
+  // Equilibrate the Schur complement (rows, then columns, to unit largest entries: the border
+  // mixes units) and judge singularity by the pivots of the equilibrated matrix.
+  Eigen::MatrixXd schur = a22_ - a21_ * x12_;
+  schur_row_scale_ = schur.cwiseAbs().rowwise().maxCoeff().cwiseInverse();
+  schur = schur_row_scale_.asDiagonal() * schur;
+  schur_col_scale_ = schur.cwiseAbs().colwise().maxCoeff().transpose().cwiseInverse();
+  schur = schur * schur_col_scale_.asDiagonal();
+  if (!schur_row_scale_.allFinite() || !schur_col_scale_.allFinite()) {
+    last_error_ = "bordered solver: the border's Schur complement has a zero row or column";
+    return FactorizationStatus::kSingular;
+  }
   schur_.compute(schur);
-  // PartialPivLU does not report singularity: judge by the pivots against the matrix size.
   const Eigen::VectorXd pivots = schur_.matrixLU().diagonal().cwiseAbs();
-  const double scale = schur.cwiseAbs().maxCoeff();
-  if (!(scale > 0.0) || !std::isfinite(scale) ||
-      pivots.minCoeff() <= 1e-14 * scale * static_cast<double>(k_)) {
+  if (pivots.minCoeff() <= 1e-14 * static_cast<double>(k_)) {
     last_error_ = "bordered solver: the border's Schur complement is singular";
     return FactorizationStatus::kSingular;
   }
@@ -105,17 +115,37 @@ bool BorderedSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
     return false;
   }
   ScopedTimer timer(stats_.solve_time_s);
+  if (!solve_once(b, x)) return false;
+  // Iterative refinement: x += A^-1 (b - A x), two steps.
+  double previous = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd r(b.size()), d;
+  for (int step = 0; step < 2; ++step) {
+    r = b;
+    for (int c = 0; c < pattern_.cols; ++c)
+      for (int s = pattern_.col_ptr[c]; s < pattern_.col_ptr[c + 1]; ++s)
+        r[pattern_.row_index[s]] -= pattern_.values[static_cast<std::size_t>(s)] * x[c];
+    const double norm = r.lpNorm<Eigen::Infinity>();
+    if (!(norm < 4.0 * previous) || norm == 0.0) break;  // stop if it diverges
+    previous = norm;
+    if (!solve_once(r, d)) return false;
+    x += d;
+  }
+  ++stats_.solves;
+  return true;
+}
+
+bool BorderedSolver::solve_once(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   const int m = pattern_.rows - k_;
   Eigen::VectorXd y1;
   if (!inner_->solve(b.head(m), y1)) {
     last_error_ = "bordered solver, leading block solve: " + inner_->last_error();
     return false;
   }
-  const Eigen::VectorXd x2 = schur_.solve(b.tail(k_) - a21_ * y1);
+  const Eigen::VectorXd x2 = schur_col_scale_.cwiseProduct(
+      schur_.solve(schur_row_scale_.cwiseProduct(b.tail(k_) - a21_ * y1)));
   x.resize(b.size());
   x.head(m) = y1 - x12_ * x2;
   x.tail(k_) = x2;
-  ++stats_.solves;
   return true;
 }
 

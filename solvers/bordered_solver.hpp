@@ -7,7 +7,10 @@
 // then X = A11^-1 A12 (k solves) and the Schur complement S = A22 - A21 X (dense k x k, LU
 // with partial pivoting). Factorizing the whole matrix instead lets the border's dense rows
 // and columns fill the factors: on the 129 x 129 flying-attitude Jacobian UMFPACK needs ~40x
-// the flops of A11 alone.
+// the flops of A11 alone. The border's unknowns may differ from the rest by many orders of
+// magnitude (loads in N beside pressures and attitudes in m): the Schur complement is
+// factorized with full pivoting and every solve is followed by up to two steps of iterative
+// refinement on the whole matrix, which recover the accuracy the elimination loses.
 
 #include "solvers/linear_solver.hpp"
 
@@ -36,7 +39,9 @@ class BorderedSolver final : public SparseLinearSolver {
   CscMatrix a11_;                // leading block; its values refreshed on each factorize
   std::vector<int> a11_source_;  // a11_.values[i] = a.values[a11_source_[i]]
   Eigen::MatrixXd a12_, a21_, a22_, x12_;
-  Eigen::PartialPivLU<Eigen::MatrixXd> schur_;
+  Eigen::FullPivLU<Eigen::MatrixXd> schur_;  // of the equilibrated Schur complement
+  Eigen::VectorXd schur_row_scale_, schur_col_scale_;
+  bool solve_once(const Eigen::VectorXd& b, Eigen::VectorXd& x);
   bool factorized_ = false;
 };
 

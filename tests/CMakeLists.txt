@@ -53,6 +53,9 @@ opshock_add_test(test_modal_structure SOURCES test_modal_structure.cpp)
 # forms, slopes and load Jacobians against finite differences, Hunt-Crossley restitution of a
 # point mass at several speeds, the impact-speed memory, bad parameters.
 opshock_add_test(test_contact SOURCES test_contact.cpp)
+# The operational-shock run: the whole step Jacobian against finite differences, the rest
+# state, BDF2's order (oscillator, moderate shock), zero shock on the default case.
+opshock_add_test(test_shock_run SOURCES test_shock_run.cpp)
 # The inverse tool (opshock fit): the measured-modes reader, the objective's exact gradient
 # against finite differences, recovery of perturbed parameters (also across a mode crossing),
 # noisy data from several starts, the parameter choice, and the defaults as the fit of the

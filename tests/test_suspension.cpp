@@ -662,7 +662,7 @@ TEST_F(ModalCsv, ConfigTakesTheImportedFileOrTheBuiltInModel) {
   const fs::path path = write("fe.csv", std::string(kHeader) + "310,0.03,1,2,3,4,5\n" +
                                             "510,0.01,1,2,3,4,5\n" + "25000,0.02,1,2,3,4,5\n");
   const Config config = load_config(std::nullopt, {"suspension.modal_file=\"" + path.string() +
-                                                   "\""});
+                                                   "\"", "suspension.mode_cutoff_Hz=20000"});
   const SuspensionModalData imported = suspension_modal_data(config);
   ASSERT_EQ(imported.modes.size(), 2u);  // 25 kHz is above the 20 kHz cut-off
   EXPECT_EQ(imported.modes[0].damping_ratio, 0.03);

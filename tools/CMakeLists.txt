@@ -8,6 +8,7 @@ add_executable(opshock
   modes_command.cpp
   structure_command.cpp
   fit_command.cpp
+  run_command.cpp
   plot.cpp
 )
 target_compile_definitions(opshock PRIVATE OPSHOCK_VERSION="${PROJECT_VERSION}")

@@ -39,10 +39,9 @@ cmake --build "$build_dir" -j "$jobs"
 case "$mode" in
   run)
     out="$here/results/default"
-    # The shock run (`opshock run`) is not built yet: until it is, the main job is the most
-    # complete one opshock has, the steady flying attitude of the embedded default case.
-    echo "opshock: the shock run is not implemented yet; running the steady flying attitude"
-    "$build_dir/tools/opshock" fly --out "$out"
+    # The main job: the operational-shock run of the embedded default case (+200 G, 0.5 ms
+    # half-sine on the 1-inch drive), with its history, summary and plots.
+    "$build_dir/tools/opshock" run --out "$out"
     echo "opshock: results in $out"
     ;;
   test)

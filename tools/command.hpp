@@ -27,5 +27,6 @@ Command add_fly_command(CLI::App& parent);
 Command add_modes_command(CLI::App& parent);
 Command add_structure_command(CLI::App& parent);
 Command add_fit_command(CLI::App& parent);
+Command add_run_command(CLI::App& parent);
 
 }  // namespace opshock::cli

@@ -25,6 +25,7 @@ constexpr Command (*kCommands[])(CLI::App&) = {
     opshock::cli::add_modes_command,
     opshock::cli::add_structure_command,
     opshock::cli::add_fit_command,
+    opshock::cli::add_run_command,
 };
 
 int run_reporting_errors(const Command& command) {

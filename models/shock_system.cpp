@@ -1,0 +1,359 @@
+#include "models/shock_system.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace opshock {
+
+namespace {
+
+ShockSystemLayout make_layout(int cells, int ns, int nd) {
+  ShockSystemLayout l;
+  l.pressure = 0;
+  l.suspension_q = cells;
+  l.suspension_v = l.suspension_q + ns;
+  l.disk_q = l.suspension_v + ns;
+  l.disk_v = l.disk_q + nd;
+  l.slider = l.disk_v + nd;
+  l.plane = l.slider + 3;
+  l.rate = l.plane + 3;
+  l.relative = l.rate + 3;
+  l.loads = l.relative + 3;
+  l.size = l.loads + 3;
+  return l;
+}
+
+std::vector<int> point_indices(const ModalStructure& s, const char* z, const char* pitch,
+                               const char* roll) {
+  return {s.point_index(z), s.point_index(pitch), s.point_index(roll)};
+}
+
+Eigen::Matrix<double, 3, Eigen::Dynamic> point_rows(const ModalStructure& s,
+                                                     const std::vector<int>& points) {
+  Eigen::Matrix<double, 3, Eigen::Dynamic> m(3, s.modes());
+  for (int k = 0; k < 3; ++k) m.row(k) = s.point_values().row(points[static_cast<std::size_t>(k)]);
+  return m;
+}
+
+// The constant coupling entries (rows of s, d, w, r and the modal rows' load columns), then
+// the load rows' entries, in the order evaluate() writes them.
+JacobianEntries coupling_entries(const ShockSystemLayout& l, int cells, int ns, int nd) {
+  JacobianEntries e;
+  for (int i = 0; i < ns; ++i)
+    for (int k = 0; k < 3; ++k) e.emplace_back(l.suspension_v + i, l.loads + k);
+  for (int i = 0; i < nd; ++i)
+    for (int k = 0; k < 3; ++k) e.emplace_back(l.disk_v + i, l.loads + k);
+  for (int k = 0; k < 3; ++k) {
+    e.emplace_back(l.slider + k, l.slider + k);
+    for (int i = 0; i < ns; ++i) e.emplace_back(l.slider + k, l.suspension_q + i);
+  }
+  for (int k = 0; k < 3; ++k) {
+    e.emplace_back(l.plane + k, l.plane + k);
+    for (int i = 0; i < nd; ++i) e.emplace_back(l.plane + k, l.disk_q + i);
+  }
+  for (int k = 0; k < 3; ++k) {
+    e.emplace_back(l.rate + k, l.rate + k);
+    for (int i = 0; i < ns; ++i) e.emplace_back(l.rate + k, l.suspension_v + i);
+    for (int i = 0; i < nd; ++i) e.emplace_back(l.rate + k, l.disk_v + i);
+  }
+  for (int k = 0; k < 3; ++k) {
+    e.emplace_back(l.relative + k, l.relative + k);
+    e.emplace_back(l.relative + k, l.slider + k);
+    e.emplace_back(l.relative + k, l.plane + k);
+  }
+  for (int k = 0; k < 3; ++k) {
+    for (int c = 0; c < cells; ++c) e.emplace_back(l.loads + k, l.pressure + c);
+    for (int j = 0; j < 3; ++j) e.emplace_back(l.loads + k, l.relative + j);
+    for (int j = 0; j < 3; ++j) e.emplace_back(l.loads + k, l.rate + j);
+    e.emplace_back(l.loads + k, l.loads + k);
+  }
+  return e;
+}
+
+}  // namespace
+
+ShockSystem::ShockSystem(const ReynoldsModel& reynolds, const ModalStructure& suspension,
+                         const ModalStructure& disk, const ShockPulse& pulse,
+                         const Eigen::VectorXd& steady_pressure, const Attitude& s0,
+                         const HeadDiskContact* contact)
+    : reynolds_(reynolds),
+      suspension_(suspension),
+      disk_(disk),
+      pulse_(pulse),
+      contact_(contact),
+      p0_(steady_pressure),
+      s0_(s0),
+      layout_(make_layout(reynolds.cells(), suspension.modes(), disk.modes())),
+      suspension_points_(suspension.points()),
+      disk_points_(disk.points()),
+      slider_point_(point_indices(suspension, "slider_z", "slider_pitch", "slider_roll")),
+      plane_point_(point_indices(disk, "plane_z", "plane_pitch", "plane_roll")),
+      reynolds_block_(reynolds.jacobian_entries({layout_.pressure, layout_.relative})),
+      suspension_block_(
+          suspension.jacobian_entries({layout_.suspension_q, layout_.suspension_v})),
+      disk_block_(disk.jacobian_entries({layout_.disk_q, layout_.disk_v})),
+      coupling_block_(
+          coupling_entries(layout_, reynolds.cells(), suspension.modes(), disk.modes())) {
+  if (contact_ && contact_->cells() != reynolds.cells())
+    throw std::invalid_argument("ShockSystem: the contact model has another cell count");
+  phi_slider_ = point_rows(suspension, slider_point_);
+  phi_plane_ = point_rows(disk, plane_point_);
+  if (p0_.size() != reynolds.cells())
+    throw std::invalid_argument("ShockSystem: one steady pressure per cell expected");
+  history_reynolds_ = Eigen::VectorXd::Zero(reynolds.cells());
+  history_suspension_ = Eigen::VectorXd::Zero(2 * suspension.modes());
+  history_disk_ = Eigen::VectorXd::Zero(2 * disk.modes());
+  impact_speed_m_per_s_.assign(static_cast<std::size_t>(reynolds.cells()), 0.0);
+  // The steady loads (f = 0 at rest).
+  static_loads_.setZero();
+  Eigen::VectorXd x = initial_state();
+  HeadDiskContact::Loads contact_at_rest;
+  contact_loads(x, contact_at_rest, nullptr, nullptr);
+  const AirBearingLoads air = reynolds_.loads(x, {layout_.pressure, layout_.relative});
+  static_loads_ = Eigen::Vector3d(air.force_N, air.pitch_moment_Nm, air.roll_moment_Nm) +
+                  contact_at_rest.asperity + contact_at_rest.impact;
+}
+
+void ShockSystem::declare_pattern(SparsityPatternBuilder& pattern) const {
+  reynolds_block_.declare(pattern);
+  suspension_block_.declare(pattern);
+  disk_block_.declare(pattern);
+  coupling_block_.declare(pattern);
+}
+
+void ShockSystem::bind_jacobian(const CscMatrix& jacobian) {
+  reynolds_block_.bind(jacobian);
+  suspension_block_.bind(jacobian);
+  disk_block_.bind(jacobian);
+  coupling_block_.bind(jacobian);
+}
+
+Attitude ShockSystem::attitude_at(const Eigen::VectorXd& x, int offset) const {
+  return {x[offset], x[offset + 1], x[offset + 2]};
+}
+
+void ShockSystem::contact_loads(const Eigen::VectorXd& x, HeadDiskContact::Loads& loads,
+                                Eigen::Matrix3d* d_attitude, Eigen::Matrix3d* d_rate) const {
+  if (!contact_) {
+    loads = HeadDiskContact::Loads{};
+    if (d_attitude) d_attitude->setZero();
+    if (d_rate) d_rate->setZero();
+    return;
+  }
+  loads = contact_->loads(attitude_at(x, layout_.relative), attitude_at(x, layout_.rate),
+                          impact_speed_m_per_s_, d_attitude, d_rate);
+}
+
+void ShockSystem::evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& residual,
+                           CscMatrix* jacobian) const {
+  const ShockSystemLayout& l = layout_;
+  const int n = reynolds_.cells(), ns = suspension_.modes(), nd = disk_.modes();
+  const double a = pulse_.acceleration_m_per_s2(time_s_);
+  if (jacobian) jacobian->set_zero();
+
+  // Reynolds rows.
+  std::vector<double> values;
+  const ReynoldsTimeTerm reynolds_time{c0_per_s_, &history_reynolds_};
+  reynolds_.evaluate(x, {l.pressure, l.relative}, transient_ ? &reynolds_time : nullptr,
+                     residual, jacobian ? &values : nullptr);
+  if (jacobian) reynolds_block_.scatter_add(values, *jacobian);
+
+  // Structures, loaded by f at the slider and by -f at the disk plane.
+  const Eigen::Vector3d f = x.segment<3>(l.loads);
+  Eigen::VectorXd suspension_loads = Eigen::VectorXd::Zero(suspension_points_);
+  Eigen::VectorXd disk_loads = Eigen::VectorXd::Zero(disk_points_);
+  for (int k = 0; k < 3; ++k) {
+    suspension_loads[slider_point_[static_cast<std::size_t>(k)]] = f[k];
+    disk_loads[plane_point_[static_cast<std::size_t>(k)]] = -f[k];
+  }
+  const ModalTimeTerm suspension_time{c0_per_s_, &history_suspension_};
+  const ModalTimeTerm disk_time{c0_per_s_, &history_disk_};
+  suspension_.evaluate(x, {l.suspension_q, l.suspension_v},
+                       transient_ ? &suspension_time : nullptr, a, suspension_loads, residual,
+                       jacobian ? &values : nullptr);
+  if (jacobian) suspension_block_.scatter_add(values, *jacobian);
+  disk_.evaluate(x, {l.disk_q, l.disk_v}, transient_ ? &disk_time : nullptr, a, disk_loads,
+                 residual, jacobian ? &values : nullptr);
+  if (jacobian) disk_block_.scatter_add(values, *jacobian);
+
+  // Kinematic rows.
+  const Eigen::Vector3d s = x.segment<3>(l.slider), d = x.segment<3>(l.plane);
+  const Eigen::Vector3d w = x.segment<3>(l.rate), r = x.segment<3>(l.relative);
+  const Eigen::Vector3d s0(s0_.z_m, s0_.pitch_rad, s0_.roll_rad);
+  residual.segment<3>(l.slider) = s - s0 - phi_slider_ * x.segment(l.suspension_q, ns);
+  residual.segment<3>(l.plane) = d - phi_plane_ * x.segment(l.disk_q, nd);
+  residual.segment<3>(l.rate) =
+      w - phi_slider_ * x.segment(l.suspension_v, ns) + phi_plane_ * x.segment(l.disk_v, nd);
+  residual.segment<3>(l.relative) = r - s + d;
+
+  // Load rows.
+  AirBearingLoadJacobian dl;
+  const AirBearingLoads air =
+      reynolds_.loads(x, {l.pressure, l.relative}, jacobian ? &dl : nullptr);
+  HeadDiskContact::Loads contact;
+  Eigen::Matrix3d dc_attitude, dc_rate;
+  contact_loads(x, contact, jacobian ? &dc_attitude : nullptr, jacobian ? &dc_rate : nullptr);
+  const Eigen::Vector3d l_air(air.force_N, air.pitch_moment_Nm, air.roll_moment_Nm);
+  residual.segment<3>(l.loads) = f - (l_air + contact.asperity + contact.impact - static_loads_);
+
+  if (!jacobian) return;
+  values.clear();
+  values.reserve(static_cast<std::size_t>(coupling_block_.size()));
+  for (int i = 0; i < ns; ++i)
+    for (int k = 0; k < 3; ++k) values.push_back(-phi_slider_(k, i));
+  for (int i = 0; i < nd; ++i)
+    for (int k = 0; k < 3; ++k) values.push_back(phi_plane_(k, i));
+  for (int k = 0; k < 3; ++k) {
+    values.push_back(1.0);
+    for (int i = 0; i < ns; ++i) values.push_back(-phi_slider_(k, i));
+  }
+  for (int k = 0; k < 3; ++k) {
+    values.push_back(1.0);
+    for (int i = 0; i < nd; ++i) values.push_back(-phi_plane_(k, i));
+  }
+  for (int k = 0; k < 3; ++k) {
+    values.push_back(1.0);
+    for (int i = 0; i < ns; ++i) values.push_back(-phi_slider_(k, i));
+    for (int i = 0; i < nd; ++i) values.push_back(phi_plane_(k, i));
+  }
+  for (int k = 0; k < 3; ++k) {
+    values.push_back(1.0);
+    values.push_back(-1.0);
+    values.push_back(1.0);
+  }
+  for (int k = 0; k < 3; ++k) {
+    for (int c = 0; c < n; ++c) values.push_back(-dl.d_pressure(k, c));
+    for (int j = 0; j < 3; ++j) values.push_back(-(dl.d_attitude(k, j) + dc_attitude(k, j)));
+    for (int j = 0; j < 3; ++j) values.push_back(-dc_rate(k, j));
+    values.push_back(1.0);
+  }
+  coupling_block_.scatter_add(values, *jacobian);
+}
+
+Eigen::VectorXd ShockSystem::residual_scale() const {
+  const ShockSystemLayout& l = layout_;
+  Eigen::VectorXd s = unknown_scale();
+  s.head(reynolds_.cells()) = reynolds_.residual_scale();
+  // Modal rows: R_q ~ v, R_v ~ omega^2 q for a micrometre at the points (the structures move
+  // micrometres in a shock; a residual of 1e-8 of it is a 1e-14 m equilibrium error, while a
+  // nanometre reference would put the rows' rounding floor above Newton's tolerance).
+  const auto modal = [&](const ModalStructure& m, int q, int v) {
+    for (int i = 0; i < m.modes(); ++i) {
+      const double w = std::max(m.mode(i).omega_rad_per_s, 1.0);
+      const double q_ref = 1e3 * s[q + i];
+      s[q + i] = w * q_ref;
+      s[v + i] = w * w * q_ref;
+    }
+  };
+  modal(suspension_, l.suspension_q, l.suspension_v);
+  modal(disk_, l.disk_q, l.disk_v);
+  return s;
+}
+
+Eigen::VectorXd ShockSystem::unknown_scale() const {
+  const ShockSystemLayout& l = layout_;
+  Eigen::VectorXd s = Eigen::VectorXd::Ones(size());
+  const double z = 1e-9;                                         // a nanometre
+  const double angle = z / (0.5 * reynolds_.slider().params().length_m);
+  const double rate = 1e4;                                      // 1/s: a 10 kHz motion
+  const double load = std::max(static_loads_[0], 1e-6);
+  const double length = reynolds_.slider().params().length_m;
+  const auto modal = [&](const ModalStructure& m, int q, int v) {
+    for (int i = 0; i < m.modes(); ++i) {
+      const double phi = std::max(m.point_values().col(i).cwiseAbs().maxCoeff(), 1e-30);
+      s[q + i] = z / phi;
+      s[v + i] = std::max(m.mode(i).omega_rad_per_s, 1.0) * z / phi;
+    }
+  };
+  modal(suspension_, l.suspension_q, l.suspension_v);
+  modal(disk_, l.disk_q, l.disk_v);
+  for (int base : {l.slider, l.plane, l.relative}) {
+    s[base] = z;
+    s[base + 1] = s[base + 2] = angle;
+  }
+  s[l.rate] = z * rate;
+  s[l.rate + 1] = s[l.rate + 2] = angle * rate;
+  s[l.loads] = load;
+  s[l.loads + 1] = s[l.loads + 2] = load * length;
+  return s;
+}
+
+bool ShockSystem::project(Eigen::VectorXd& x) const {
+  return reynolds_.project(x, {layout_.pressure, layout_.relative});
+}
+
+int ShockSystem::storage_size() const {
+  return reynolds_.cells() + 2 * suspension_.modes() + 2 * disk_.modes();
+}
+
+Eigen::VectorXd ShockSystem::storage(const Eigen::VectorXd& x) const {
+  const int n = reynolds_.cells(), ns = suspension_.modes(), nd = disk_.modes();
+  Eigen::VectorXd s(storage_size());
+  s.head(n) = reynolds_.storage(x, {layout_.pressure, layout_.relative});
+  s.segment(n, 2 * ns) = suspension_.storage(x, {layout_.suspension_q, layout_.suspension_v});
+  s.tail(2 * nd) = disk_.storage(x, {layout_.disk_q, layout_.disk_v});
+  return s;
+}
+
+void ShockSystem::set_time_level(double time_s, double c0_per_s,
+                                 const Eigen::VectorXd& history_per_s) {
+  if (history_per_s.size() != storage_size())
+    throw std::invalid_argument("ShockSystem::set_time_level: history has the wrong size");
+  const int n = reynolds_.cells(), ns = suspension_.modes(), nd = disk_.modes();
+  time_s_ = time_s;
+  c0_per_s_ = c0_per_s;
+  transient_ = c0_per_s != 0.0;
+  history_reynolds_ = history_per_s.head(n);
+  history_suspension_ = history_per_s.segment(n, 2 * ns);
+  history_disk_ = history_per_s.tail(2 * nd);
+}
+
+void ShockSystem::set_error_tolerance(double displacement_tolerance_m) {
+  if (!(displacement_tolerance_m > 0.0) || !std::isfinite(displacement_tolerance_m))
+    throw std::invalid_argument("ShockSystem: the displacement tolerance must be positive");
+  displacement_tolerance_m_ = displacement_tolerance_m;
+}
+
+Eigen::VectorXd ShockSystem::error_tolerance() const {
+  Eigen::VectorXd t = Eigen::VectorXd::Zero(size());
+  const double angle =
+      displacement_tolerance_m_ / (0.5 * reynolds_.slider().params().length_m);
+  for (int base : {layout_.slider, layout_.plane, layout_.relative}) {
+    t[base] = displacement_tolerance_m_;
+    t[base + 1] = t[base + 2] = angle;
+  }
+  return t;
+}
+
+void ShockSystem::accept_step(double time_s, const Eigen::VectorXd& x) {
+  (void)time_s;
+  if (contact_)
+    contact_->update_impact_speeds(attitude_at(x, layout_.relative), attitude_at(x, layout_.rate),
+                                   impact_speed_m_per_s_);
+}
+
+Eigen::VectorXd ShockSystem::initial_state() const {
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(size());
+  x.head(reynolds_.cells()) = p0_;
+  const Eigen::Vector3d s0(s0_.z_m, s0_.pitch_rad, s0_.roll_rad);
+  x.segment<3>(layout_.slider) = s0;
+  x.segment<3>(layout_.relative) = s0;
+  return x;
+}
+
+ShockSystemOutputs ShockSystem::outputs(const Eigen::VectorXd& x) const {
+  ShockSystemOutputs o;
+  o.slider = attitude_at(x, layout_.slider);
+  o.plane = attitude_at(x, layout_.plane);
+  o.relative = attitude_at(x, layout_.relative);
+  o.relative_rate = attitude_at(x, layout_.rate);
+  o.air = reynolds_.loads(x, {layout_.pressure, layout_.relative});
+  contact_loads(x, o.contact, nullptr, nullptr);
+  const Eigen::Vector2d np = reynolds_.slider().params().nominal_point_m;
+  o.nominal_fly_height_m = reynolds_.gap_at_m(np.x(), np.y(), o.relative);
+  o.min_gap = reynolds_.min_gap(o.relative);
+  return o;
+}
+
+}  // namespace opshock

@@ -1,0 +1,134 @@
+#pragma once
+// One implicit time step of the operational-shock problem as one nonlinear system
+// (DESIGN.md 3): the air bearing's cell pressures, the suspension's and the disk's modal
+// coordinates and velocities, the slider's and the disk plane's attitude, the relative attitude
+// and its rate, and the loads the air bearing and the head-disk contact put on the slider.
+//
+// Unknowns, in this order (the last six are the dense border the linear solver eliminates):
+//   P        cells()      non-dimensional pressures (Reynolds rows, with d(PH)/dt)
+//   q_s, v_s Ns each      suspension modes (the slider is part of the suspension's structure:
+//                         its attitude is the modes' value at the slider points)
+//   q_d, v_d Nd each      disk modes (axisymmetric, with the disk plane under the slider)
+//   s        3            slider attitude (z_m, pitch_rad, roll_rad), absolute (disk frame)
+//   d        3            disk plane under the slider (z_m, pitch_rad, roll_rad), absolute
+//   w        3            relative rate d(s - d)/dt (m/s, rad/s)
+//   r        3            relative attitude s - d, the attitude the gap sees
+//   f        3            loads on the slider beyond the static preload (N, N m, N m)
+// Rows:
+//   Reynolds(P, r; d(PH)/dt)                                         = 0
+//   modal rows of the suspension with loads f at slider_z/pitch/roll = 0 (ModalStructure)
+//   modal rows of the disk with loads -f at plane_z/pitch/roll       = 0 (the reaction)
+//   s - s0 - Phi_s q_s = 0,   d - Phi_d q_d = 0,   w - Phi_s v_s + Phi_d v_d = 0,
+//   r - s + d = 0,
+//   f - (L_air(P, r) + L_contact(r, w) - L_static) = 0,
+// s0 the slider's steady flying attitude (the structures at rest, q = 0, under the preload)
+// and L_static the loads the steady air bearing and contact carry there: the steady solve made
+// them equal to the suspension's static loads on the slider (the gram load at the load offset
+// and the gimbal's torques at s0, DESIGN.md 2.3), to its tolerance; taking them from the
+// steady pressures makes the state at rest an exact solution, so with no shock every row
+// vanishes and the state stays put.
+// The structures' linear models are about that loaded equilibrium, so only load changes f
+// drive them; the shock enters through the modes' participation factors (body force +m a(t)).
+
+#include "core/jacobian_block.hpp"
+#include "core/transient_system.hpp"
+#include "models/head_disk_contact.hpp"
+#include "models/modal_structure.hpp"
+#include "models/reynolds.hpp"
+#include "models/shock_pulse.hpp"
+#include "models/steady_air_bearing_system.hpp"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace opshock {
+
+struct ShockSystemLayout {
+  int pressure = 0, suspension_q = 0, suspension_v = 0, disk_q = 0, disk_v = 0;
+  int slider = 0, plane = 0, rate = 0, relative = 0, loads = 0, size = 0;
+};
+
+// Everything a history row needs at a state.
+struct ShockSystemOutputs {
+  Attitude slider, plane, relative, relative_rate;
+  AirBearingLoads air;
+  HeadDiskContact::Loads contact{};
+  double nominal_fly_height_m = 0.0;
+  ReynoldsModel::MinGap min_gap{};
+};
+
+class ShockSystem final : public TransientSystem {
+ public:
+  // `contact` may be null (no head-disk contact). Models are referenced, not copied.
+  // steady_pressure (cells()) and steady_slider_attitude: the steady flying solution.
+  ShockSystem(const ReynoldsModel& reynolds, const ModalStructure& suspension,
+              const ModalStructure& disk, const ShockPulse& pulse,
+              const Eigen::VectorXd& steady_pressure, const Attitude& steady_slider_attitude,
+              const HeadDiskContact* contact);
+
+  const ShockSystemLayout& layout() const { return layout_; }
+
+  // NonlinearSystem
+  int size() const override { return layout_.size; }
+  void declare_pattern(SparsityPatternBuilder& pattern) const override;
+  void bind_jacobian(const CscMatrix& jacobian) override;
+  void evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& residual,
+                CscMatrix* jacobian) const override;
+  Eigen::VectorXd residual_scale() const override;
+  Eigen::VectorXd unknown_scale() const override;
+  int dense_border_size() const override { return 6; }
+  bool project(Eigen::VectorXd& x) const override;
+
+  // TransientSystem
+  int storage_size() const override;
+  Eigen::VectorXd storage(const Eigen::VectorXd& x) const override;
+  void set_time_level(double time_s, double c0_per_s,
+                      const Eigen::VectorXd& history_per_s) override;
+  // Displacements and angles (slider, plane, relative) at `displacement_tolerance_m` (angles
+  // through the slider's half length); pressures, modal coordinates, rates and loads are not
+  // controlled. Set by set_error_tolerance (default 1e-11 m).
+  Eigen::VectorXd error_tolerance() const override;
+  void accept_step(double time_s, const Eigen::VectorXd& x) override;
+
+  void set_error_tolerance(double displacement_tolerance_m);
+
+  // The state at rest: the steady pressures, structures at rest, s = r = s0, d = 0, f = 0.
+  Eigen::VectorXd initial_state() const;
+
+  ShockSystemOutputs outputs(const Eigen::VectorXd& x) const;
+  double time_s() const { return time_s_; }
+  const ReynoldsModel& reynolds() const { return reynolds_; }
+  const Eigen::Vector3d& static_loads() const { return static_loads_; }
+
+ private:
+  Attitude attitude_at(const Eigen::VectorXd& x, int offset) const;
+  void contact_loads(const Eigen::VectorXd& x, HeadDiskContact::Loads& loads,
+                     Eigen::Matrix3d* d_attitude, Eigen::Matrix3d* d_rate) const;
+
+  const ReynoldsModel& reynolds_;
+  const ModalStructure& suspension_;
+  const ModalStructure& disk_;
+  const ShockPulse& pulse_;
+  const HeadDiskContact* contact_;
+  Eigen::VectorXd p0_;
+  Attitude s0_;
+  Eigen::Vector3d static_loads_;
+  ShockSystemLayout layout_;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> phi_slider_;  // suspension modes at the slider
+  Eigen::Matrix<double, 3, Eigen::Dynamic> phi_plane_;   // disk modes at the disk plane
+  int suspension_points_ = 0, disk_points_ = 0;
+  std::vector<int> slider_point_, plane_point_;  // point indices of z, pitch, roll
+  double displacement_tolerance_m_ = 1e-11;
+
+  // The time level.
+  double time_s_ = 0.0;
+  double c0_per_s_ = 0.0;
+  Eigen::VectorXd history_reynolds_, history_suspension_, history_disk_;
+  bool transient_ = false;
+  std::vector<double> impact_speed_m_per_s_;  // the contact model's memory, per cell
+
+  JacobianBlock reynolds_block_, suspension_block_, disk_block_, coupling_block_;
+};
+
+}  // namespace opshock

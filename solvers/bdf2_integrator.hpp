@@ -1,0 +1,91 @@
+#pragma once
+// Variable-step BDF2 (backward Euler start) for a TransientSystem, every step one solve of the
+// one Newton solver (DESIGN.md 3). With step h = t_{n+1} - t_n and ratio w = h / h_{n-1},
+//   dS/dt (t_{n+1}) = [ (1 + 2w)/(1 + w) S_{n+1} - (1 + w) S_n + w^2/(1 + w) S_{n-1} ] / h.
+// Local error: the quadratic predictor through the last three accepted states is compared with
+// the corrector, e = E / (E + P) (x_{n+1} - x_pred), E and P the two formulas' error constants
+// for the current step ratios (Milne's device), so e estimates the BDF2 local error
+// E h^3 x'''. A step is accepted when |e_i| <= atol_i + rtol |x_i| for every controlled
+// unknown; the next step is h * clamp(0.9 err^(-1/3), 0.2, 2), within [min_step, max_step].
+// A step whose Newton solve fails is retried at a quarter of its size. The first two steps
+// (backward Euler, then BDF2 with only two past states) have no error estimate and are taken
+// at the initial step. Breakpoints (the shock pulse's start, kinks and end) and the final time
+// are step boundaries; a step that would stop just short of one is shortened to land on it
+// in two.
+
+#include "core/transient_system.hpp"
+#include "solvers/newton_solver.hpp"
+
+#include <Eigen/Core>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace opshock {
+
+struct Bdf2Options {
+  double rtol = 1e-4;
+  double initial_step_s = 1e-7;
+  double max_step_s = 2e-5;
+  double min_step_s = 1e-12;
+  // Fixed steps of initial_step_s (no error control; breakpoints still land): for measuring
+  // the order of convergence.
+  bool fixed_step = false;
+  double safety = 0.9;
+  double max_growth = 2.0;   // <= 1 + sqrt(2), BDF2's zero-stability bound on step ratios
+  double min_shrink = 0.2;
+  double newton_failure_shrink = 0.25;
+  void validate() const;  // std::invalid_argument naming the bad field and value
+};
+
+struct Bdf2StepInfo {
+  double time_s = 0.0;       // end of the accepted step
+  double step_s = 0.0;
+  int order = 1;             // 1: backward Euler, 2: BDF2
+  double error_norm = 0.0;   // max_i |e_i| / tol_i; NaN where no estimate exists
+  int newton_iterations = 0;
+  int rejected_before = 0;   // attempts of this step that were rejected (error or Newton)
+};
+
+struct Bdf2Summary {
+  bool completed = false;
+  std::string message;
+  double final_time_s = 0.0;
+  int steps = 0;
+  int rejected_error = 0;    // steps rejected by the error test
+  int rejected_newton = 0;   // steps whose Newton solve failed
+  int newton_iterations = 0;
+  int factorizations = 0;
+  int linear_solves = 0;
+  std::string last_newton_failure;  // the message of the last failed Newton solve, if any
+  int rejected() const { return rejected_error + rejected_newton; }
+};
+
+class Bdf2Integrator {
+ public:
+  using Observer = std::function<void(const Bdf2StepInfo&, const Eigen::VectorXd& x)>;
+
+  // The system must already be bound to `newton` (NewtonSolver::bind).
+  Bdf2Integrator(TransientSystem& system, NewtonSolver& newton, const Bdf2Options& options);
+
+  // Integrates from (t0, x) to t_end; x is updated to the state at the last accepted step.
+  // x must be a consistent initial state (the algebraic rows satisfied). `on_accept` is called
+  // after each accepted step.
+  Bdf2Summary integrate(double t0_s, double t_end_s, Eigen::VectorXd& x,
+                        const std::vector<double>& breakpoints_s, const Observer& on_accept);
+
+ private:
+  TransientSystem& system_;
+  NewtonSolver& newton_;
+  Bdf2Options options_;
+};
+
+// BDF2's coefficients for a step h after a step h / ratio: dS/dt = c0 S_{n+1} + c1 S_n +
+// c2 S_{n-1}; backward Euler when ratio = 0 (c2 = 0).
+struct Bdf2Coefficients {
+  double c0, c1, c2;
+};
+Bdf2Coefficients bdf2_coefficients(double step_s, double ratio);
+
+}  // namespace opshock

@@ -1,0 +1,91 @@
+#pragma once
+// The operational-shock run of a configuration (DESIGN.md 3, 5): the steady flying attitude
+// (with the structures at rest under the preload) as initial state, then the whole coupled
+// problem (models/shock_system.hpp) by variable-step BDF2, one monolithic Newton solve per
+// step, from the pulse's start to shock.duration_s; the pulse's start, kinks and end are step
+// boundaries. Every accepted step is one history row.
+
+#include "core/config.hpp"
+#include "models/reynolds.hpp"
+#include "solvers/bdf2_integrator.hpp"
+#include "solvers/steady_flying.hpp"
+
+#include <functional>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace opshock {
+
+// One accepted step (the initial state is row 0): SI units.
+struct ShockHistoryRow {
+  double time_s = 0.0;
+  double shock_m_per_s2 = 0.0;
+  Attitude slider;    // absolute (disk frame, from the undeformed disk surface)
+  Attitude plane;     // the disk plane under the slider, absolute
+  Attitude relative;  // slider minus plane
+  double nominal_fly_height_m = 0.0;
+  double min_fly_height_m = 0.0;
+  double air_bearing_force_N = 0.0;
+  double positive_force_N = 0.0;
+  double negative_force_N = 0.0;
+  double contact_force_N = 0.0;  // asperity (Greenwood-Williamson)
+  double impact_force_N = 0.0;
+  double step_s = 0.0;
+  int newton_iterations = 0;
+};
+
+// How "the air bearing broke" is decided: the nominal fly height exceeded this multiple of its
+// steady value at some time (the slider lifted off its bearing).
+inline constexpr double kLiftOffFlyHeightRatio = 5.0;
+
+struct ShockRunSummary {
+  double shock_G = 0.0;
+  double steady_nominal_fly_height_m = 0.0;
+  double steady_pitch_rad = 0.0;
+  double max_nominal_fly_height_m = 0.0;
+  double min_nominal_fly_height_m = 0.0;
+  double min_fly_height_m = 0.0;
+  double max_air_bearing_force_N = 0.0;
+  double min_air_bearing_force_N = 0.0;
+  double max_contact_force_N = 0.0;
+  double max_impact_force_N = 0.0;
+  bool air_bearing_broke = false;
+  double break_time_s = std::numeric_limits<double>::quiet_NaN();
+  double first_contact_time_s = std::numeric_limits<double>::quiet_NaN();  // NaN: none
+  double first_impact_time_s = std::numeric_limits<double>::quiet_NaN();
+  Bdf2Summary integration;
+  int steady_newton_iterations = 0;
+  double wall_time_s = 0.0;
+};
+
+struct ShockRunResult {
+  bool completed = false;  // the steady state converged and the integration reached the end
+  std::string message;
+  SteadySolution steady;
+  std::vector<ShockHistoryRow> history;
+  ShockRunSummary summary;
+  int unknowns = 0;
+  int jacobian_nonzeros = 0;
+};
+
+struct ShockRunProgress {
+  double time_s, end_time_s, step_s, wall_time_s;
+};
+
+struct ShockRunControls {
+  std::function<void(const ShockRunProgress&)> progress;  // after each accepted step
+  // Replaces the step control of the [solver] keys (e.g. fixed steps for order studies).
+  std::optional<Bdf2Options> integrator;
+};
+
+// Runs the configured shock (config.shock.*) on the configured drive. Throws
+// std::invalid_argument for a configuration the models reject.
+ShockRunResult run_shock(const Config& config, const ShockRunControls& controls = {});
+
+// The summary's extrema and events over a history.
+ShockRunSummary summarize_history(const std::vector<ShockHistoryRow>& history,
+                                  double steady_nominal_fly_height_m);
+
+}  // namespace opshock

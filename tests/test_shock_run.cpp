@@ -1,0 +1,256 @@
+// The operational-shock run (models/shock_system.hpp, solvers/bdf2_integrator.hpp,
+// solvers/shock_run.hpp): the whole step Jacobian against finite differences, equilibrium
+// under zero shock, BDF2's measured order on an ODE with a known solution and on a moderate
+// shock, and the step control.
+
+#include "core/config.hpp"
+#include "core/jacobian_check.hpp"
+#include "models/case_setup.hpp"
+#include "models/shock_system.hpp"
+#include "solvers/bdf2_integrator.hpp"
+#include "solvers/modal_structures.hpp"
+#include "solvers/shock_run.hpp"
+#include "solvers/solver_setup.hpp"
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <sstream>
+
+namespace opshock {
+namespace {
+
+// A damped oscillator with a known solution as a TransientSystem: unknowns (u, v),
+// du/dt - v = 0, dv/dt + 2 zeta w v + w^2 u = 0, u(0) = 1, v(0) = 0.
+class Oscillator final : public TransientSystem {
+ public:
+  Oscillator(double omega, double zeta, double atol = 1e-8) : w_(omega), z_(zeta), atol_(atol) {}
+  int size() const override { return 2; }
+  void declare_pattern(SparsityPatternBuilder& p) const override {
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j) p.add(i, j);
+  }
+  void evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& r, CscMatrix* j) const override {
+    r[0] = c0_ * x[0] + h_[0] - x[1];
+    r[1] = c0_ * x[1] + h_[1] + 2 * z_ * w_ * x[1] + w_ * w_ * x[0];
+    if (!j) return;
+    j->set_zero();
+    j->values[static_cast<std::size_t>(j->required_slot(0, 0))] = c0_;
+    j->values[static_cast<std::size_t>(j->required_slot(0, 1))] = -1.0;
+    j->values[static_cast<std::size_t>(j->required_slot(1, 0))] = w_ * w_;
+    j->values[static_cast<std::size_t>(j->required_slot(1, 1))] = c0_ + 2 * z_ * w_;
+  }
+  int storage_size() const override { return 2; }
+  Eigen::VectorXd storage(const Eigen::VectorXd& x) const override { return x; }
+  void set_time_level(double, double c0, const Eigen::VectorXd& h) override {
+    c0_ = c0;
+    h_ = h;
+  }
+  Eigen::VectorXd error_tolerance() const override { return Eigen::Vector2d(atol_, 0.0); }
+  double exact(double t) const {
+    const double wd = w_ * std::sqrt(1 - z_ * z_);
+    return std::exp(-z_ * w_ * t) * (std::cos(wd * t) + z_ * w_ / wd * std::sin(wd * t));
+  }
+
+ private:
+  double w_, z_, atol_, c0_ = 0.0;
+  Eigen::VectorXd h_ = Eigen::VectorXd::Zero(2);
+};
+
+double oscillator_error(double step, bool fixed, int* steps = nullptr, double atol = 1e-8) {
+  Oscillator osc(2 * M_PI * 1000.0, 0.05, atol);
+  NewtonSolver newton;
+  newton.bind(osc);
+  Bdf2Options o;
+  o.fixed_step = fixed;
+  o.initial_step_s = step;
+  o.max_step_s = fixed ? step : 1e-4;
+  o.min_step_s = 1e-12;
+  o.rtol = 1e-12;
+  Bdf2Integrator integrator(osc, newton, o);
+  Eigen::VectorXd x = Eigen::Vector2d(1.0, 0.0);
+  const Bdf2Summary s = integrator.integrate(0.0, 2e-3, x, {}, nullptr);
+  EXPECT_TRUE(s.completed) << s.message;
+  if (steps) *steps = s.steps;
+  return std::abs(x[0] - osc.exact(2e-3));
+}
+
+TEST(Bdf2Integrator, FixedStepOrderIsTwoOnAnOscillator) {
+  const double e1 = oscillator_error(4e-6, true), e2 = oscillator_error(2e-6, true),
+               e3 = oscillator_error(1e-6, true);
+  const double p1 = std::log2(e1 / e2), p2 = std::log2(e2 / e3);
+  std::printf("BDF2 on a 1 kHz oscillator: errors %.3e %.3e %.3e, orders %.3f %.3f\n", e1, e2,
+              e3, p1, p2);
+  EXPECT_NEAR(p2, 2.0, 0.1);
+}
+
+// The step control keeps the local error of each step at the tolerance, so the step count
+// grows as tol^(-1/3) (a third-order local error) and the global error as tol^(2/3).
+TEST(Bdf2Integrator, ErrorControlScalesWithTheTolerance) {
+  int steps1 = 0, steps2 = 0;
+  const double e1 = oscillator_error(1e-7, false, &steps1, 8e-8);
+  const double e2 = oscillator_error(1e-7, false, &steps2, 1e-8);
+  std::printf("BDF2 with step control: atol 8e-8: %d steps, error %.3e; atol 1e-8: %d steps, "
+              "error %.3e (ratio %.2f, steps x %.2f)\n",
+              steps1, e1, steps2, e2, e1 / e2, double(steps2) / steps1);
+  // Error per step at the tolerance: the global error goes as N tol ~ tol^(2/3), 8^(2/3) = 4.
+  EXPECT_GT(e1 / e2, 3.0);
+  EXPECT_LT(e1 / e2, 5.5);
+  EXPECT_NEAR(double(steps2) / steps1, 2.0, 0.4);
+  // And it is far cheaper than fixed steps of the same accuracy: error ~ 1.6e-4 (h / 4 us)^2.
+  EXPECT_LT(e2, 1e-4);
+}
+
+TEST(Bdf2Integrator, CoefficientsAreExactForQuadratics) {
+  const double h = 0.3, ratio = 1.7, h1 = h / ratio;
+  const Bdf2Coefficients c = bdf2_coefficients(h, ratio);
+  // y = t^2 at t = h (new), 0 (n), -h1 (n-1): y' (h) = 2 h.
+  const double d = c.c0 * h * h + c.c1 * 0.0 + c.c2 * h1 * h1;
+  EXPECT_NEAR(d, 2 * h, 1e-12);
+  const double d_linear = c.c0 * h + c.c1 * 0.0 + c.c2 * (-h1);
+  EXPECT_NEAR(d_linear, 1.0, 1e-12);
+}
+
+// The default drive on a small grid with fewer modes, so finite differences stay cheap.
+Config small_case(int nx, int ny) {
+  Config c = default_config();
+  c.grid.nx = nx;
+  c.grid.ny = ny;
+  c.suspension.mode_cutoff_Hz = 40e3;
+  c.disk.mode_cutoff_Hz = 60e3;
+  return c;
+}
+
+TEST(ShockSystem, StepJacobianMatchesFiniteDifferences) {
+  const Config config = small_case(24, 20);
+  const AirBearingCase ab(config);
+  const ReynoldsModel& reynolds = ab.reynolds;
+  const HeadDiskContact contact(contact_params(config), reynolds);
+  const ModalStructure suspension = suspension_modal_structure(config);
+  const ModalStructure disk = disk_modal_structure(config, config.operating.rpm, 60e3);
+  const ShockPulse pulse(ShockShape::kHalfSine, 300.0, 0.5e-3);
+  const Attitude s0 = attitude_from_nominal(reynolds, 10e-9, 150e-6, 2e-6);
+  ShockSystem system(reynolds, suspension, disk, pulse,
+                     Eigen::VectorXd::Ones(reynolds.cells()), s0, &contact);
+  ASSERT_GT(suspension.modes(), 5);
+  ASSERT_GT(disk.modes(), 1);
+
+  // A state away from equilibrium: the trailing edge below the glide height and partly
+  // penetrating, every block perturbed, inside the pulse, with a BDF time level.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const ShockSystemLayout& l = system.layout();
+  Eigen::VectorXd x = system.initial_state();
+  const Eigen::VectorXd scale = system.unknown_scale();
+  for (int i = 0; i < system.size(); ++i) x[i] += 0.3 * scale[i] * u(rng);
+  for (int c = 0; c < reynolds.cells(); ++c) x[l.pressure + c] = 1.0 + 0.5 * (1.0 + u(rng));
+  const Attitude touching = attitude_from_nominal(reynolds, -0.5e-9, 150e-6, 2e-6);
+  x[l.relative] = touching.z_m;
+  x[l.rate] = -3e-3;  // approaching the disk at 3 mm/s
+  x[l.rate + 1] = 2.0;
+  const Eigen::VectorXd history = Eigen::VectorXd::Random(system.storage_size()) * 1e5;
+  system.set_time_level(0.25e-3, 1.0 / 2e-6, history);
+
+  const ShockSystemOutputs o = system.outputs(x);
+  ASSERT_GT(o.contact.cells_in_asperity_contact, 0);
+  ASSERT_GT(o.contact.cells_penetrating, 0);
+  JacobianCheckOptions options;
+  options.relative_tolerance = 2e-5;
+  const JacobianCheckResult r = check_jacobian(system, x, options);
+  std::printf("step Jacobian FD check: %s\n", r.report().c_str());
+  EXPECT_TRUE(r.passed()) << r.report();
+}
+
+TEST(ShockSystem, RestStateIsAnExactSolutionWithoutShock) {
+  const Config config = small_case(32, 28);
+  const AirBearingCase ab(config);
+  const HeadDiskContact contact(contact_params(config), ab.reynolds);
+  const ModalStructure suspension = suspension_modal_structure(config);
+  const ModalStructure disk = disk_modal_structure(config, config.operating.rpm, 60e3);
+  const ShockPulse pulse(ShockShape::kHalfSine, 0.0, 0.5e-3);
+  SteadyOptions so;
+  so.newton = newton_options(config);
+  const SteadySolution steady =
+      solve_flying_attitude(ab.reynolds, suspension_statics(config),
+                            attitude_from_nominal(ab.reynolds, 30e-9, 200e-6, 0.0), so);
+  ASSERT_TRUE(steady.converged) << steady.message;
+  ShockSystem system(ab.reynolds, suspension, disk, pulse, steady.pressure, steady.attitude,
+                     &contact);
+  const Eigen::VectorXd x = system.initial_state();
+  // The steady loads the system holds are the suspension's static loads to the steady
+  // solve's tolerance.
+  const SuspensionStatics st = suspension_statics(config);
+  EXPECT_NEAR(system.static_loads()[0], st.gram_load_N, 1e-6 * st.gram_load_N);
+  // A BDF time level whose history is that of a state at rest: dS/dt = c0 (S - S_rest).
+  const double c0 = 1.0 / 1e-6;
+  system.set_time_level(1e-4, c0, -c0 * system.storage(x));
+  Eigen::VectorXd r(system.size());
+  system.evaluate(x, r, nullptr);
+  const Eigen::VectorXd scaled = r.cwiseQuotient(system.residual_scale()).cwiseAbs();
+  Eigen::Index worst = 0;
+  const double norm = scaled.maxCoeff(&worst);
+  // The steady solve's own tolerance (its residual rows are these Reynolds rows).
+  EXPECT_LT(norm, so.newton.residual_tolerance)
+      << "the state at rest must satisfy every row of a step; worst row " << worst;
+}
+
+// The default case at zero shock for 1 ms: the state stays put.
+TEST(ShockRun, ZeroShockKeepsTheSteadyState) {
+  Config config = default_config();
+  config.shock.amplitude_G = 0.0;
+  config.shock.duration_s = 1e-3;
+  const ShockRunResult r = run_shock(config);
+  ASSERT_TRUE(r.completed) << r.message;
+  double fh_drift = 0.0, pitch_drift = 0.0;
+  for (const ShockHistoryRow& row : r.history) {
+    fh_drift = std::max(fh_drift, std::abs(row.nominal_fly_height_m -
+                                           r.steady.nominal_fly_height_m));
+    pitch_drift = std::max(pitch_drift, std::abs(row.relative.pitch_rad -
+                                                 r.steady.attitude.pitch_rad));
+  }
+  std::printf("zero shock, 1 ms: %d steps, fly-height drift %.2e nm, pitch drift %.2e urad\n",
+              r.summary.integration.steps, fh_drift * 1e9, pitch_drift * 1e6);
+  EXPECT_LT(fh_drift, 0.01e-9);
+  EXPECT_LT(pitch_drift, 0.1e-6);
+}
+
+// Fixed steps h, h/2, h/4 on a moderate shock: the nominal fly height and relative pitch at
+// the end converge with order about 2.
+TEST(ShockRun, TimeStepConvergenceOrderIsAboutTwo) {
+  Config config = small_case(40, 36);
+  config.suspension.mode_cutoff_Hz = 12e3;
+  config.disk.mode_cutoff_Hz = 10e3;
+  config.shock.amplitude_G = -100.0;
+  config.shock.width_s = 0.2e-3;
+  config.shock.duration_s = 0.25e-3;
+  std::vector<double> fh, pitch;
+  for (double h : {2e-6, 1e-6, 0.5e-6}) {
+    ShockRunControls controls;
+    Bdf2Options o;
+    o.fixed_step = true;
+    o.initial_step_s = h;
+    o.max_step_s = h;
+    o.min_step_s = h / 64;
+    controls.integrator = o;
+    const ShockRunResult r = run_shock(config, controls);
+    ASSERT_TRUE(r.completed) << r.message;
+    fh.push_back(r.history.back().nominal_fly_height_m);
+    pitch.push_back(r.history.back().relative.pitch_rad);
+  }
+  const double p_fh = std::log2(std::abs(fh[0] - fh[1]) / std::abs(fh[1] - fh[2]));
+  const double p_pitch =
+      std::log2(std::abs(pitch[0] - pitch[1]) / std::abs(pitch[1] - pitch[2]));
+  std::printf("-100 G, 0.2 ms: nominal FH %.6f %.6f %.6f nm (order %.2f), pitch %.5f %.5f "
+              "%.5f urad (order %.2f)\n",
+              fh[0] * 1e9, fh[1] * 1e9, fh[2] * 1e9, p_fh, pitch[0] * 1e6, pitch[1] * 1e6,
+              pitch[2] * 1e6, p_pitch);
+  EXPECT_NEAR(p_fh, 2.0, 0.3);
+  EXPECT_NEAR(p_pitch, 2.0, 0.3);
+}
+
+}  // namespace
+}  // namespace opshock
+

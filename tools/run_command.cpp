@@ -1,0 +1,211 @@
+// opshock run [CONFIG] [--shock-g G] [--set ...] [--out DIR]: the operational-shock run
+// (solvers/shock_run.hpp). Writes DIR/history.csv (one row per accepted step), DIR/summary.json
+// and PNG plots of attitudes, fly heights and forces; a progress line on stderr.
+
+#include "core/output.hpp"
+#include "models/shock_pulse.hpp"
+#include "solvers/shock_run.hpp"
+#include "tools/cli_options.hpp"
+#include "tools/command.hpp"
+#include "tools/plot.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+namespace opshock::cli {
+
+namespace {
+
+struct RunCommandOptions {
+  RunOptions run;
+  std::optional<double> shock_g;
+};
+
+const std::vector<std::string>& history_columns() {
+  static const std::vector<std::string> columns{
+      "time_s",
+      "shock_acceleration_G",
+      "slider_z_m",
+      "slider_pitch_rad",
+      "slider_roll_rad",
+      "disk_z_m",
+      "disk_pitch_rad",
+      "disk_roll_rad",
+      "relative_z_m",
+      "relative_pitch_rad",
+      "relative_roll_rad",
+      "nominal_fly_height_m",
+      "min_fly_height_m",
+      "air_bearing_force_N",
+      "positive_force_N",
+      "negative_force_N",
+      "contact_force_N",
+      "impact_force_N",
+      "step_s",
+      "newton_iterations"};
+  return columns;
+}
+
+void write_history(const std::filesystem::path& file, const std::vector<ShockHistoryRow>& rows) {
+  CsvWriter csv(file, history_columns());
+  for (const ShockHistoryRow& r : rows)
+    csv.write_row({r.time_s, r.shock_m_per_s2 / kStandardGravity_m_per_s2, r.slider.z_m,
+                   r.slider.pitch_rad, r.slider.roll_rad, r.plane.z_m, r.plane.pitch_rad,
+                   r.plane.roll_rad, r.relative.z_m, r.relative.pitch_rad, r.relative.roll_rad,
+                   r.nominal_fly_height_m, r.min_fly_height_m, r.air_bearing_force_N,
+                   r.positive_force_N, r.negative_force_N, r.contact_force_N, r.impact_force_N,
+                   r.step_s, static_cast<double>(r.newton_iterations)});
+}
+
+nlohmann::json time_or_null(double t) { return std::isnan(t) ? nlohmann::json() : nlohmann::json(t); }
+
+nlohmann::json summary_json(const ShockRunResult& r) {
+  const ShockRunSummary& s = r.summary;
+  nlohmann::json j;
+  j["completed"] = r.completed;
+  j["message"] = r.message;
+  j["shock_g"] = s.shock_G;
+  j["steady_nominal_fly_height_nm"] = s.steady_nominal_fly_height_m * 1e9;
+  j["steady_pitch_urad"] = s.steady_pitch_rad * 1e6;
+  j["max_nominal_fly_height_nm"] = s.max_nominal_fly_height_m * 1e9;
+  j["min_nominal_fly_height_nm"] = s.min_nominal_fly_height_m * 1e9;
+  j["min_fly_height_nm"] = s.min_fly_height_m * 1e9;
+  j["max_air_bearing_force_N"] = s.max_air_bearing_force_N;
+  j["min_air_bearing_force_N"] = s.min_air_bearing_force_N;
+  j["max_contact_force_N"] = s.max_contact_force_N;
+  j["max_impact_force_N"] = s.max_impact_force_N;
+  j["air_bearing_broke"] = s.air_bearing_broke;
+  j["air_bearing_broke_criterion"] =
+      "the nominal fly height exceeded " + std::to_string(kLiftOffFlyHeightRatio).substr(0, 3) +
+      " times its steady value";
+  j["break_time_s"] = time_or_null(s.break_time_s);
+  j["first_contact_time_s"] = time_or_null(s.first_contact_time_s);
+  j["first_impact_time_s"] = time_or_null(s.first_impact_time_s);
+  j["steps"] = s.integration.steps;
+  j["rejected_steps"] = s.integration.rejected();
+  j["rejected_steps_error"] = s.integration.rejected_error;
+  j["rejected_steps_newton"] = s.integration.rejected_newton;
+  j["last_newton_failure"] = s.integration.last_newton_failure;
+  j["newton_iterations"] = s.integration.newton_iterations;
+  j["factorizations"] = s.integration.factorizations;
+  j["linear_solves"] = s.integration.linear_solves;
+  j["steady_newton_iterations"] = s.steady_newton_iterations;
+  j["unknowns"] = r.unknowns;
+  j["jacobian_nonzeros"] = r.jacobian_nonzeros;
+  j["final_time_s"] = s.integration.final_time_s;
+  j["wall_time_s"] = s.wall_time_s;
+  return j;
+}
+
+void plot_history(const std::filesystem::path& dir, bool quiet) {
+  using plot::Curve;
+  using plot::LinePlot;
+  const std::filesystem::path csv = dir / "history.csv";
+  const std::string t = "time (ms)";
+  const auto curve = [](const char* column, const char* title, double factor) {
+    return Curve{"time_s", column, title, 1e3, factor};
+  };
+  const std::vector<LinePlot> plots{
+      {csv, dir / "absolute_z.png", "Absolute z: slider centre and disk plane", t, "z (nm)",
+       {curve("slider_z_m", "slider", 1e9), curve("disk_z_m", "disk", 1e9)}},
+      {csv, dir / "absolute_pitch.png", "Absolute pitch", t, "pitch (urad)",
+       {curve("slider_pitch_rad", "slider", 1e6), curve("disk_pitch_rad", "disk", 1e6)}},
+      {csv, dir / "absolute_roll.png", "Absolute roll", t, "roll (urad)",
+       {curve("slider_roll_rad", "slider", 1e6), curve("disk_roll_rad", "disk", 1e6)}},
+      {csv, dir / "relative_attitude.png", "Relative attitude (slider minus disk)", t,
+       "z (nm), pitch and roll (urad)",
+       {curve("relative_z_m", "z (nm)", 1e9), curve("relative_pitch_rad", "pitch (urad)", 1e6),
+        curve("relative_roll_rad", "roll (urad)", 1e6)}},
+      {csv, dir / "fly_height.png", "Nominal and minimum fly height", t, "fly height (nm)",
+       {curve("nominal_fly_height_m", "nominal", 1e9),
+        curve("min_fly_height_m", "minimum", 1e9)}},
+      {csv, dir / "air_bearing_force.png", "Air-bearing force", t, "force (mN)",
+       {curve("air_bearing_force_N", "total", 1e3), curve("positive_force_N", "positive", 1e3),
+        curve("negative_force_N", "negative (suction)", 1e3)}},
+      {csv, dir / "contact_force.png", "Contact and impact force", t, "force (mN)",
+       {curve("contact_force_N", "asperity contact", 1e3),
+        curve("impact_force_N", "impact", 1e3)}},
+      {csv, dir / "shock.png", "Shock pulse", t, "acceleration (G)",
+       {Curve{"time_s", "shock_acceleration_G", "shock", 1e3, 1.0}}},
+  };
+  try {
+    for (const LinePlot& p : plots) plot::render(p);
+  } catch (const plot::PlotUnavailable& e) {
+    if (!quiet) std::cerr << "opshock run: warning: " << e.what() << "\n";
+  }
+}
+
+void print_summary(const ShockRunResult& r) {
+  const ShockRunSummary& s = r.summary;
+  const auto when = [](double t) {
+    return std::isnan(t) ? std::string("none") : std::to_string(t * 1e3).substr(0, 6) + " ms";
+  };
+  std::printf("opshock run: %+.1f G, %s (%d steps, %d rejected, %d Newton iterations, "
+              "%.1f s)\n",
+              s.shock_G, r.completed ? "completed" : "STOPPED", s.integration.steps,
+              s.integration.rejected(), s.integration.newton_iterations, s.wall_time_s);
+  std::printf("  steady nominal fly height   %10.3f nm, pitch %.2f urad\n",
+              s.steady_nominal_fly_height_m * 1e9, s.steady_pitch_rad * 1e6);
+  std::printf("  nominal fly height          %10.3f .. %.3f nm\n",
+              s.min_nominal_fly_height_m * 1e9, s.max_nominal_fly_height_m * 1e9);
+  std::printf("  minimum fly height          %10.3f nm\n", s.min_fly_height_m * 1e9);
+  std::printf("  air-bearing force           %10.4f .. %.4f mN\n",
+              s.min_air_bearing_force_N * 1e3, s.max_air_bearing_force_N * 1e3);
+  std::printf("  max contact / impact force  %10.4f / %.4f mN\n", s.max_contact_force_N * 1e3,
+              s.max_impact_force_N * 1e3);
+  std::printf("  air bearing broke           %10s%s\n", s.air_bearing_broke ? "yes" : "no",
+              s.air_bearing_broke ? (" at " + when(s.break_time_s)).c_str() : "");
+  std::printf("  first contact, impact       %10s, %s\n", when(s.first_contact_time_s).c_str(),
+              when(s.first_impact_time_s).c_str());
+}
+
+int run_run(const RunCommandOptions& o) {
+  Config config = config_from_options(o.run.config);
+  if (o.shock_g) {
+    config.shock.amplitude_G = *o.shock_g;
+    validate_config(config);
+  }
+  const std::filesystem::path dir = prepare_output_directory(o.run, config);
+  ShockRunControls callbacks;
+  if (!o.run.quiet)
+    callbacks.progress = [last = -1.0](const ShockRunProgress& p) mutable {
+      const double done = p.time_s / p.end_time_s;
+      // A few updates a second, and the last one.
+      if (done < 1.0 && p.wall_time_s - last < 0.25) return;
+      last = p.wall_time_s;
+      const double eta = done > 0.0 ? p.wall_time_s * (1.0 - done) / done : 0.0;
+      std::fprintf(stderr, "\r  t = %8.4f ms of %.3f ms  step %9.3e s  %5.1f%%  ETA %6.1f s ",
+                   p.time_s * 1e3, p.end_time_s * 1e3, p.step_s, 100.0 * done, eta);
+      if (done >= 1.0) std::fprintf(stderr, "\n");
+    };
+  const ShockRunResult r = run_shock(config, callbacks);
+  if (!o.run.quiet && !r.completed) std::fprintf(stderr, "\n");
+  write_history(dir / "history.csv", r.history);
+  write_json(dir / "summary.json", summary_json(r));
+  plot_history(dir, o.run.quiet);
+  print_summary(r);
+  if (!r.completed) {
+    std::cerr << "opshock run: the run stopped: " << r.message << "\n";
+    return kExitFailure;
+  }
+  return kExitSuccess;
+}
+
+}  // namespace
+
+Command add_run_command(CLI::App& parent) {
+  CLI::App* command = parent.add_subcommand(
+      "run", "operational-shock run: the shock pulse from the steady flying state, one Newton "
+             "system per time step; writes history.csv, summary.json and PNG plots");
+  auto options = std::make_shared<RunCommandOptions>();
+  add_run_options(*command, options->run);
+  command->add_option("--shock-g", options->shock_g,
+                      "shock amplitude (G), overriding shock.amplitude_G; > 0 pulls the head "
+                      "away from the disk");
+  return {command, [options] { return run_run(*options); }};
+}
+
+}  // namespace opshock::cli
