@@ -5,3 +5,7 @@ target_link_libraries(bench_linear_solvers PRIVATE opshock_solvers opshock_core
 add_executable(bench_steady_flying bench_steady_flying.cpp)
 target_link_libraries(bench_steady_flying PRIVATE opshock_solvers opshock_models opshock_core
                       opshock_build_flags benchmark::benchmark)
+
+add_executable(bench_shock_run bench_shock_run.cpp)
+target_link_libraries(bench_shock_run PRIVATE opshock_solvers opshock_models opshock_core
+                      opshock_build_flags benchmark::benchmark)

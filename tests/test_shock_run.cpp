@@ -13,6 +13,8 @@
 #include "solvers/solver_setup.hpp"
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -254,3 +256,140 @@ TEST(ShockRun, TimeStepConvergenceOrderIsAboutTwo) {
 }  // namespace
 }  // namespace opshock
 
+
+namespace opshock {
+namespace {
+
+// The linear limit: a 1 G shock's relative attitude from the full nonlinear run against the
+// linearized system built independently here: the structures' modes coupled at the slider and
+// the disk plane by the linearized Reynolds equation about the steady state (its stiffness,
+// squeeze and compressibility terms, i.e. the air bearing's frequency-dependent stiffness and
+// damping), y = (dP, Q, V):
+//   M_PP dP' + M_Pr phi V + J_PP dP + J_Pr phi Q = 0,   Q' = V,
+//   V' = -2 zeta omega V - omega^2 Q + Gamma a(t) + phi' (L_P dP + L_r phi Q),
+// phi the modes' relative attitude (suspension at the slider minus disk at the plane), J and L
+// the steady Jacobian and load derivatives, M the time term's d(PH) derivatives. Integrated by
+// the trapezoidal rule with a fixed step and a sparse LU (no BDF2, no Newton).
+TEST(ShockRun, OneGShockMatchesTheLinearizedSystem) {
+  Config config = small_case(40, 36);
+  config.suspension.mode_cutoff_Hz = 20e3;
+  config.disk.mode_cutoff_Hz = 30e3;
+  config.shock.amplitude_G = 1.0;
+  config.shock.duration_s = 1.5e-3;
+  config.solver.time_atol_m = 1e-14;
+  config.solver.time_rtol = 1e-6;
+  const ShockRunResult run = run_shock(config);
+  ASSERT_TRUE(run.completed) << run.message;
+
+  const AirBearingCase ab(config);
+  const ReynoldsModel& reynolds = ab.reynolds;
+  const int n = reynolds.cells();
+  const Attitude a0 = run.steady.attitude;
+  Eigen::VectorXd x0(n + 3);
+  x0.head(n) = run.steady.pressure;
+  x0.tail<3>() << a0.z_m, a0.pitch_rad, a0.roll_rad;
+  const ReynoldsModel::Offsets at{0, n};
+  const JacobianEntries entries = reynolds.jacobian_entries(at);
+  std::vector<double> steady_values, timed_values;
+  Eigen::VectorXd rows(n + 3);
+  reynolds.evaluate(x0, at, nullptr, rows, &steady_values);
+  const Eigen::VectorXd zero_history = Eigen::VectorXd::Zero(n);
+  const ReynoldsTimeTerm unit_time{1.0, &zero_history};
+  reynolds.evaluate(x0, at, &unit_time, rows, &timed_values);
+  AirBearingLoadJacobian dl;
+  reynolds.loads(x0, at, &dl);
+
+  const ModalStructure sus = suspension_modal_structure(config);
+  const ModalStructure disk = disk_modal_structure(config, config.operating.rpm, 30e3);
+  const int ns = sus.modes(), nd = disk.modes(), m = ns + nd;
+  Eigen::MatrixXd phi(3, m);
+  const std::string slider_points[3] = {"slider_z", "slider_pitch", "slider_roll"};
+  const std::string plane_points[3] = {"plane_z", "plane_pitch", "plane_roll"};
+  for (int k = 0; k < 3; ++k) {
+    phi.block(k, 0, 1, ns) = sus.point_values().row(sus.point_index(slider_points[k]));
+    phi.block(k, ns, 1, nd) = -disk.point_values().row(disk.point_index(plane_points[k]));
+  }
+  Eigen::VectorXd omega(m), zeta(m), gamma(m);
+  for (int i = 0; i < m; ++i) {
+    const ModalStructureMode& mode = i < ns ? sus.mode(i) : disk.mode(i - ns);
+    omega[i] = mode.omega_rad_per_s;
+    zeta[i] = mode.damping_ratio;
+    gamma[i] = mode.participation;
+  }
+
+  // E y' = A y + b a(t), sizes n + 2m.
+  const int size = n + 2 * m;
+  std::vector<Eigen::Triplet<double>> e_t, a_t;
+  const Eigen::MatrixXd lr_phi = dl.d_attitude * phi;  // 3 x m
+  Eigen::MatrixXd jpr(n, 3), mpr(n, 3);
+  jpr.setZero();
+  mpr.setZero();
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    const auto [row, col] = entries[k];
+    const double j = steady_values[k], mass = timed_values[k] - steady_values[k];
+    if (col < n) {
+      a_t.emplace_back(row, col, -j);
+      if (mass != 0.0) e_t.emplace_back(row, col, mass);
+    } else {
+      jpr(row, col - n) += j;
+      mpr(row, col - n) += mass;
+    }
+  }
+  const Eigen::MatrixXd jpr_phi = jpr * phi, mpr_phi = mpr * phi;  // n x m
+  for (int row = 0; row < n; ++row)
+    for (int i = 0; i < m; ++i) {
+      a_t.emplace_back(row, n + i, -jpr_phi(row, i));      // Q
+      a_t.emplace_back(row, n + m + i, -mpr_phi(row, i));  // V (the M_Pr phi Q' term)
+    }
+  const Eigen::MatrixXd coupling_p = phi.transpose() * dl.d_pressure;  // m x n
+  const Eigen::MatrixXd coupling_q = phi.transpose() * lr_phi;          // m x m
+  for (int i = 0; i < m; ++i) {
+    e_t.emplace_back(n + i, n + i, 1.0);
+    e_t.emplace_back(n + m + i, n + m + i, 1.0);
+    a_t.emplace_back(n + i, n + m + i, 1.0);
+    a_t.emplace_back(n + m + i, n + m + i, -2.0 * zeta[i] * omega[i]);
+    a_t.emplace_back(n + m + i, n + i, -omega[i] * omega[i]);
+    for (int j = 0; j < m; ++j) a_t.emplace_back(n + m + i, n + j, coupling_q(i, j));
+    for (int c = 0; c < n; ++c) a_t.emplace_back(n + m + i, c, coupling_p(i, c));
+  }
+  Eigen::SparseMatrix<double> e(size, size), a(size, size);
+  e.setFromTriplets(e_t.begin(), e_t.end());
+  a.setFromTriplets(a_t.begin(), a_t.end());
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(size);
+  b.segment(n + m, m) = gamma;
+
+  const double h = 0.5e-6;
+  const Eigen::SparseMatrix<double> left = e - 0.5 * h * a, right = e + 0.5 * h * a;
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(left);
+  ASSERT_EQ(lu.info(), Eigen::Success);
+  const ShockPulse pulse = shock_pulse(config);
+  std::vector<double> times{0.0}, linear_z{0.0};
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(size);
+  for (int k = 0; (k + 1) * h <= config.shock.duration_s + 1e-15; ++k) {
+    const double t0 = k * h, t1 = (k + 1) * h;
+    const Eigen::VectorXd rhs =
+        right * y + 0.5 * h * b * (pulse.acceleration_m_per_s2(t0) + pulse.acceleration_m_per_s2(t1));
+    y = lu.solve(rhs);
+    times.push_back(t1);
+    linear_z.push_back((phi * y.segment(n, m))[0]);
+  }
+  // Compare at the run's accepted times (linear interpolation of the fine linear history).
+  double max_linear = 0.0, max_difference = 0.0;
+  for (const ShockHistoryRow& row : run.history) {
+    const double f = row.time_s / h;
+    const std::size_t k = std::min(static_cast<std::size_t>(f), times.size() - 2);
+    const double w = f - static_cast<double>(k);
+    const double lin = (1 - w) * linear_z[k] + w * linear_z[k + 1];
+    max_linear = std::max(max_linear, std::abs(lin));
+    max_difference = std::max(max_difference, std::abs(row.relative.z_m - a0.z_m - lin));
+  }
+  std::printf("1 G: relative z response peak %.4e nm, largest difference full - linear %.3e nm "
+              "(%.2f%% of the peak), %zu run steps\n",
+              max_linear * 1e9, max_difference * 1e9, 100 * max_difference / max_linear,
+              run.history.size());
+  EXPECT_GT(max_linear, 1e-13);
+  EXPECT_LT(max_difference, 0.02 * max_linear);
+}
+
+}  // namespace
+}  // namespace opshock

@@ -1,0 +1,57 @@
+// A short window of the default operational-shock run (default_config(): 128 x 112 cells,
+// +200 G, 0.5 ms half-sine): the first `window` of simulated time of run_shock, which includes
+// the steady flying solve that starts every run, and the steady solve alone, so their
+// difference is the time stepping. Counters: accepted and rejected steps, Newton iterations,
+// factorizations and linear solves per step, unknowns, and the wall time per step.
+// Run: bench_shock_run --benchmark_counters_tabular=true ; compare times within one run.
+
+#include "core/config.hpp"
+#include "models/case_setup.hpp"
+#include "solvers/shock_run.hpp"
+#include "solvers/solver_setup.hpp"
+#include "solvers/steady_flying.hpp"
+
+#include <benchmark/benchmark.h>
+
+namespace opshock {
+namespace {
+
+void BM_ShockRunWindow(benchmark::State& state) {
+  Config config = default_config();
+  config.shock.duration_s = static_cast<double>(state.range(0)) * 1e-6;
+  ShockRunResult result;
+  for (auto _ : state) {
+    result = run_shock(config);
+    benchmark::DoNotOptimize(result.history.data());
+  }
+  if (!result.completed) state.SkipWithError(result.message.c_str());
+  const Bdf2Summary& s = result.summary.integration;
+  const double steps = std::max(1, s.steps);
+  state.counters["steps"] = s.steps;
+  state.counters["rejected"] = s.rejected();
+  state.counters["newton/step"] = s.newton_iterations / steps;
+  state.counters["factor/step"] = s.factorizations / steps;
+  state.counters["solves/step"] = s.linear_solves / steps;
+  state.counters["unknowns"] = result.unknowns;
+  state.counters["s/step"] = (result.summary.wall_time_s) / steps;
+}
+BENCHMARK(BM_ShockRunWindow)->Arg(100)->Arg(300)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+void BM_SteadyStart(benchmark::State& state) {
+  const Config config = default_config();
+  const AirBearingCase ab(config);
+  SteadyOptions o;
+  o.newton = newton_options(config);
+  for (auto _ : state) {
+    const SteadySolution s = solve_flying_attitude(
+        ab.reynolds, suspension_statics(config),
+        attitude_from_nominal(ab.reynolds, 30e-9, 200e-6, 0.0), o);
+    benchmark::DoNotOptimize(s.nominal_fly_height_m);
+  }
+}
+BENCHMARK(BM_SteadyStart)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+}  // namespace opshock
+
+BENCHMARK_MAIN();
