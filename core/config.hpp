@@ -121,6 +121,8 @@ struct ContactConfig {
 struct SolverConfig {
   LinearSolverKind linear_solver = LinearSolverKind::kUmfpack;
   CouplingScheme coupling = CouplingScheme::kMonolithic;
+  double partition_tolerance_m = 0.0;  // partitioned coupling: attitude change to stop at
+  int partition_max_iterations = 0;    // partitioned coupling: iterations before a step fails
   int newton_max_iterations = 0;
   double newton_residual_tolerance = 0.0;
   double newton_step_tolerance = 0.0;

@@ -308,6 +308,12 @@ std::vector<KeySpec> build_keys() {
       choice(OPSHOCK_FIELD(solver, coupling), CouplingScheme::kMonolithic,
              "one Newton system per time step, or the partitioned iteration of the reference "
              "study"),
+      real(OPSHOCK_FIELD(solver, partition_tolerance_m), 1e-12, left_open(0.0, 1e-6),
+           "partitioned coupling: a step is solved when an iteration changes the relative "
+           "attitude by less than this (m; angles times the slider's half length)"),
+      integer(OPSHOCK_FIELD(solver, partition_max_iterations), 50, closed(1, 10000),
+              "partitioned coupling: iterations per step before the step fails (and is retried "
+              "smaller)"),
       integer(OPSHOCK_FIELD(solver, newton_max_iterations), 30, closed(1, 1000),
               "Newton iterations per solve before it is declared failed"),
       real(OPSHOCK_FIELD(solver, newton_residual_tolerance), 1e-8, open(0.0, 1.0),

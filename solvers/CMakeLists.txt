@@ -22,3 +22,8 @@ target_link_libraries(opshock_solvers
 target_sources(opshock_solvers PRIVATE measured_modes.cpp suspension_fit_objective.cpp
                suspension_fit.cpp)
 target_link_libraries(opshock_solvers PRIVATE PkgConfig::IPOPT)
+# The partitioned coupling scheme of the reference study, kept to be measured against the
+# monolithic step: the step-solver interface, subsystem views of one system, the partitioned
+# iteration and the shock system's air-bearing / structure split.
+target_sources(opshock_solvers PRIVATE subsystem_view.cpp partitioned_step_solver.cpp
+               shock_partition.cpp)

@@ -72,7 +72,16 @@ Bdf2Coefficients bdf2_coefficients(double h, double w) {
 
 Bdf2Integrator::Bdf2Integrator(TransientSystem& system, NewtonSolver& newton,
                                const Bdf2Options& options)
-    : system_(system), newton_(newton), options_(options) {
+    : system_(system),
+      owned_step_solver_(std::make_unique<MonolithicStepSolver>(newton)),
+      step_solver_(*owned_step_solver_),
+      options_(options) {
+  options_.validate();
+}
+
+Bdf2Integrator::Bdf2Integrator(TransientSystem& system, StepSolver& step_solver,
+                               const Bdf2Options& options)
+    : system_(system), step_solver_(step_solver), options_(options) {
   options_.validate();
 }
 
@@ -132,10 +141,12 @@ Bdf2Summary Bdf2Integrator::integrate(double t0, double t_end, Eigen::VectorXd& 
     }
     Eigen::VectorXd x_new = x_pred;
     system_.project(x_new);
-    const NewtonSummary newton = newton_.solve(x_new);
+    const StepSolveSummary solved = step_solver_.solve(x_new);
+    const NewtonSummary& newton = solved.newton;
     summary.newton_iterations += newton.iterations;
     summary.factorizations += newton.factorizations;
     summary.linear_solves += newton.linear_solves;
+    summary.partition_iterations += solved.partition_iterations;
 
     const auto shrink_or_fail = [&](double factor, const std::string& why) {
       h = step * factor;
@@ -200,6 +211,7 @@ Bdf2Summary Bdf2Integrator::integrate(double t0, double t_end, Eigen::VectorXd& 
       info.order = accepted == 0 ? 1 : 2;
       info.error_norm = error_norm;
       info.newton_iterations = newton.iterations;
+      info.partition_iterations = solved.partition_iterations;
       info.rejected_before = rejected_here;
       on_accept(info, x);
     }

@@ -1,24 +1,28 @@
 #pragma once
-// Variable-step BDF2 (backward Euler start) for a TransientSystem, every step one solve of the
-// one Newton solver (DESIGN.md 3). With step h = t_{n+1} - t_n and ratio w = h / h_{n-1},
+// Variable-step BDF2 (backward Euler start) for a TransientSystem, every step one solve of a
+// StepSolver (DESIGN.md 3): the one Newton solver on the whole system, or the partitioned
+// iteration (solvers/partitioned_step_solver.hpp). With step h = t_{n+1} - t_n and ratio
+// w = h / h_{n-1},
 //   dS/dt (t_{n+1}) = [ (1 + 2w)/(1 + w) S_{n+1} - (1 + w) S_n + w^2/(1 + w) S_{n-1} ] / h.
 // Local error: the quadratic predictor through the last three accepted states is compared with
 // the corrector, e = E / (E + P) (x_{n+1} - x_pred), E and P the two formulas' error constants
 // for the current step ratios (Milne's device), so e estimates the BDF2 local error
 // E h^3 x'''. A step is accepted when |e_i| <= atol_i + rtol |x_i| for every controlled
 // unknown; the next step is h * clamp(0.9 err^(-1/3), 0.2, 2), within [min_step, max_step].
-// A step whose Newton solve fails is retried at a quarter of its size. The first two steps
-// (backward Euler, then BDF2 with only two past states) have no error estimate and are taken
-// at the initial step. Breakpoints (the shock pulse's start, kinks and end) and the final time
-// are step boundaries; a step that would stop just short of one is shortened to land on it
-// in two.
+// A step whose Newton (or partition) solve fails is retried at a quarter of its size. The first
+// two steps (backward Euler, then BDF2 with only two past states) have no error estimate and
+// are taken at the initial step. Breakpoints (the shock pulse's start, kinks and end) and the
+// final time are step boundaries; a step that would stop just short of one is shortened to land
+// on it in two.
 
 #include "core/transient_system.hpp"
 #include "solvers/newton_solver.hpp"
+#include "solvers/step_solver.hpp"
 
 #include <Eigen/Core>
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -45,6 +49,7 @@ struct Bdf2StepInfo {
   int order = 1;             // 1: backward Euler, 2: BDF2
   double error_norm = 0.0;   // max_i |e_i| / tol_i; NaN where no estimate exists
   int newton_iterations = 0;
+  int partition_iterations = 0;  // 0 for a monolithic step
   int rejected_before = 0;   // attempts of this step that were rejected (error or Newton)
 };
 
@@ -54,10 +59,11 @@ struct Bdf2Summary {
   double final_time_s = 0.0;
   int steps = 0;
   int rejected_error = 0;    // steps rejected by the error test
-  int rejected_newton = 0;   // steps whose Newton solve failed
-  int newton_iterations = 0;
+  int rejected_newton = 0;   // steps whose Newton (or partition) solve failed
+  int newton_iterations = 0;  // every attempt's, summed over sub-solves when partitioned
   int factorizations = 0;
   int linear_solves = 0;
+  int partition_iterations = 0;  // every attempt's; 0 for monolithic steps
   std::string last_newton_failure;  // the message of the last failed Newton solve, if any
   int rejected() const { return rejected_error + rejected_newton; }
 };
@@ -66,8 +72,10 @@ class Bdf2Integrator {
  public:
   using Observer = std::function<void(const Bdf2StepInfo&, const Eigen::VectorXd& x)>;
 
-  // The system must already be bound to `newton` (NewtonSolver::bind).
+  // The system must already be bound to `newton` (NewtonSolver::bind): monolithic steps.
   Bdf2Integrator(TransientSystem& system, NewtonSolver& newton, const Bdf2Options& options);
+  // Steps solved by `step_solver`, which solves `system` and must outlive the integrator.
+  Bdf2Integrator(TransientSystem& system, StepSolver& step_solver, const Bdf2Options& options);
 
   // Integrates from (t0, x) to t_end; x is updated to the state at the last accepted step.
   // x must be a consistent initial state (the algebraic rows satisfied). `on_accept` is called
@@ -77,7 +85,8 @@ class Bdf2Integrator {
 
  private:
   TransientSystem& system_;
-  NewtonSolver& newton_;
+  std::unique_ptr<StepSolver> owned_step_solver_;  // the monolithic adapter, if constructed so
+  StepSolver& step_solver_;
   Bdf2Options options_;
 };
 

@@ -5,11 +5,14 @@
 #include "models/head_disk_contact.hpp"
 #include "models/shock_system.hpp"
 #include "solvers/modal_structures.hpp"
+#include "solvers/shock_partition.hpp"
 #include "solvers/solver_setup.hpp"
+#include "solvers/step_solver.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 
 namespace opshock {
 
@@ -107,15 +110,29 @@ ShockRunResult run_shock(const Config& config, const ShockRunControls& controls)
   NewtonOptions newton_opts = newton_options(config);
   newton_opts.reuse_across_solves = config.solver.reuse_factorization;
   newton_opts.residual_tolerance = config.solver.time_step_residual_tolerance;
-  NewtonSolver newton(newton_opts);
-  newton.bind(system);
+  // The step solver: one Newton solve of the whole system, or the partitioned iteration of
+  // the air bearing and the structures (each a view of the same system, with the same Newton
+  // options).
+  std::unique_ptr<NewtonSolver> newton;
+  std::unique_ptr<StepSolver> step_solver;
+  if (config.solver.coupling == CouplingScheme::kMonolithic) {
+    newton = std::make_unique<NewtonSolver>(newton_opts);
+    newton->bind(system);
+    result.jacobian_nonzeros = newton->jacobian().nnz();
+    step_solver = std::make_unique<MonolithicStepSolver>(*newton);
+  } else {
+    step_solver = std::make_unique<PartitionedStepSolver>(
+        system, air_bearing_structure_partition(system), newton_opts,
+        partitioned_options(config));
+    result.jacobian_nonzeros = build_jacobian_pattern(system).nnz();
+  }
   result.unknowns = system.size();
-  result.jacobian_nonzeros = static_cast<int>(newton.jacobian().values.size());
 
   Eigen::VectorXd x = system.initial_state();
   result.history.push_back(history_row(system, pulse, 0.0, x));
   const double t_end = config.shock.duration_s;
-  Bdf2Integrator integrator(system, newton, controls.integrator.value_or(bdf2_options(config)));
+  Bdf2Integrator integrator(system, *step_solver,
+                            controls.integrator.value_or(bdf2_options(config)));
   const Bdf2Summary integration = integrator.integrate(
       0.0, t_end, x, pulse.breakpoints_s(),
       [&](const Bdf2StepInfo& info, const Eigen::VectorXd& state) {
@@ -131,6 +148,8 @@ ShockRunResult run_shock(const Config& config, const ShockRunControls& controls)
   result.summary.shock_G = pulse.amplitude_G();
   result.summary.steady_pitch_rad = result.steady.attitude.pitch_rad;
   result.summary.integration = integration;
+  result.summary.coupling = config.solver.coupling;
+  result.summary.partition_iterations = integration.partition_iterations;
   result.summary.steady_newton_iterations = result.steady.newton_iterations;
   result.summary.wall_time_s = seconds_since(start);
   result.completed = integration.completed;

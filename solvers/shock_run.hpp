@@ -2,8 +2,9 @@
 // The operational-shock run of a configuration (DESIGN.md 3, 5): the steady flying attitude
 // (with the structures at rest under the preload) as initial state, then the whole coupled
 // problem (models/shock_system.hpp) by variable-step BDF2, one monolithic Newton solve per
-// step, from the pulse's start to shock.duration_s; the pulse's start, kinks and end are step
-// boundaries. Every accepted step is one history row.
+// step (or, with solver.coupling = "partitioned", the reference study's partitioned iteration,
+// solvers/shock_partition.hpp), from the pulse's start to shock.duration_s; the pulse's start,
+// kinks and end are step boundaries. Every accepted step is one history row.
 
 #include "core/config.hpp"
 #include "models/reynolds.hpp"
@@ -56,6 +57,8 @@ struct ShockRunSummary {
   double first_contact_time_s = std::numeric_limits<double>::quiet_NaN();  // NaN: none
   double first_impact_time_s = std::numeric_limits<double>::quiet_NaN();
   Bdf2Summary integration;
+  CouplingScheme coupling = CouplingScheme::kMonolithic;
+  int partition_iterations = 0;  // over every step attempt; 0 when monolithic
   int steady_newton_iterations = 0;
   double wall_time_s = 0.0;
 };

@@ -70,3 +70,6 @@ foreach(cli_case fit fit-bad-file)
                    ${CMAKE_CURRENT_BINARY_DIR}/cli/${cli_case})
   set_tests_properties(cli_${cli_case} PROPERTIES LABELS fast)
 endforeach()
+# The partitioned coupling scheme: subsystem views' Jacobians (finite differences, the full
+# Jacobian's blocks), one step partitioned vs monolithic, a moderate shock run with both.
+opshock_add_test(test_partitioned SOURCES test_partitioned.cpp)

@@ -92,6 +92,8 @@ nlohmann::json summary_json(const ShockRunResult& r) {
   j["newton_iterations"] = s.integration.newton_iterations;
   j["factorizations"] = s.integration.factorizations;
   j["linear_solves"] = s.integration.linear_solves;
+  j["coupling"] = to_string(s.coupling);
+  j["partition_iterations"] = s.partition_iterations;
   j["steady_newton_iterations"] = s.steady_newton_iterations;
   j["unknowns"] = r.unknowns;
   j["jacobian_nonzeros"] = r.jacobian_nonzeros;
