@@ -70,6 +70,13 @@ foreach(cli_case fit fit-bad-file)
                    ${CMAKE_CURRENT_BINARY_DIR}/cli/${cli_case})
   set_tests_properties(cli_${cli_case} PROPERTIES LABELS fast)
 endforeach()
+# opshock sweep: levels one and two at a time with the same results, bad --g, a stopped level.
+foreach(cli_case sweep sweep-bad-levels sweep-failed-level)
+  add_test(NAME cli_${cli_case}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:opshock> ${cli_case}
+                   ${CMAKE_CURRENT_BINARY_DIR}/cli/${cli_case})
+  set_tests_properties(cli_${cli_case} PROPERTIES LABELS fast)
+endforeach()
 # The partitioned coupling scheme: subsystem views' Jacobians (finite differences, the full
 # Jacobian's blocks), one step partitioned vs monolithic, a moderate shock run with both.
 opshock_add_test(test_partitioned SOURCES test_partitioned.cpp)

@@ -143,6 +143,71 @@ case $case_name in
     expect_in err.txt 'no-such-file.csv: cannot open'
     expect_status 2 "$opshock" fit --out badfit
     ;;
+  sweep)
+    # Three levels on a tiny grid, one and two at a time: each level's run in its folder, one
+    # sweep.csv row per level by level, and the same results whatever --jobs (every column but
+    # the last, wall_time_s, and each level's history).
+    tiny="--set grid.nx=24 --set grid.ny=20 --set shock.duration_s=0.3e-3"
+    expect_status 0 "$opshock" sweep $tiny --g -100:100:100 --jobs 1 --out one --quiet
+    expect_in out.txt "max nFH"
+    expect_status 0 "$opshock" sweep $tiny --g=-100,0,100 --jobs 2 --out two
+    expect_in err.txt "3/3 levels done"
+    expect_in one/sweep.csv "shock_G,status,max_nominal_fly_height_nm,min_nominal_fly_height_nm,min_fly_height_nm,max_air_bearing_force_N,min_air_bearing_force_N,max_contact_force_N,max_impact_force_N,air_bearing_broke"
+    [ "$(cut -d, -f1,2 one/sweep.csv | tr '\n' ' ')" = "shock_G,status -100,ok 0,ok 100,ok " ] ||
+      fail "sweep.csv levels and status: $(cut -d, -f1,2 one/sweep.csv | tr '\n' ' ')"
+    for level in g-100 g+0 g+100; do
+      expect_in one/$level/summary.json '"completed": true'
+      expect_in one/$level/run.log "opshock run"
+      cmp -s one/$level/history.csv two/$level/history.csv || fail "$level/history.csv differs with --jobs 2"
+    done
+    expect_in one/g+100/summary.json '"shock_g": 100'
+    expect_in one/config.toml "nx = 24"
+    sed 's/,[^,]*$//' one/sweep.csv > one.csv
+    sed 's/,[^,]*$//' two/sweep.csv > two.csv
+    cmp -s one.csv two.csv || { diff one.csv two.csv >&2; fail "sweep.csv differs between --jobs 1 and 2"; }
+    if command -v gnuplot > /dev/null 2>&1; then
+      for png in fly_height_vs_G air_bearing_force_vs_G contact_force_vs_G; do
+        [ -s one/$png.png ] || fail "no $png.png"
+      done
+    fi
+    ;;
+  sweep-bad-levels)
+    # Bad --g or --jobs: status 2, a message saying what is wrong, nothing run.
+    expect_status 2 "$opshock" sweep --g 0:100:0 --out bad
+    expect_in err.txt "STEP is 0"
+    expect_status 2 "$opshock" sweep --g 100:0:10 --out bad
+    expect_in err.txt "STEP 10 goes away from STOP 0"
+    expect_status 2 "$opshock" sweep --g 0:abc:10 --out bad
+    expect_in err.txt 'STOP "abc" is not a finite number'
+    expect_status 2 "$opshock" sweep --g 0:100 --out bad
+    expect_in err.txt "a range is START:STOP:STEP"
+    expect_status 2 "$opshock" sweep --g 0:1e4:1 --out bad
+    expect_in err.txt "10001 levels, more than 1000"
+    expect_status 2 "$opshock" sweep --g 200,,300 --out bad
+    expect_in err.txt 'level "" is not a finite number'
+    expect_status 2 "$opshock" sweep --g 200,100,200 --out bad
+    expect_in err.txt "level 200 appears twice"
+    expect_status 2 "$opshock" sweep --g 0,2e5 --out bad
+    expect_in err.txt "shock.amplitude_G"
+    expect_status 2 "$opshock" sweep --g 0,100 --jobs 0 --out bad
+    expect_status 2 "$opshock" sweep --out bad
+    [ ! -e bad ] || fail "a rejected sweep wrote its output folder"
+    ;;
+  sweep-failed-level)
+    # A step-size floor of 10 us that the zero shock never meets but a 1e5 G shock does at once
+    # (its first steps fail): that level stops and is reported (CSV status, stderr, exit 1);
+    # the other level's row and run stand.
+    expect_status 1 "$opshock" sweep --set grid.nx=24 --set grid.ny=20 \
+      --set shock.duration_s=0.3e-3 --set solver.min_step_s=1e-5 --set solver.initial_step_s=1e-5 \
+      --g 0,1e5 --jobs 2 --out failed --quiet
+    expect_in err.txt "1 of 2 levels did not complete"
+    expect_in err.txt "g+100000: stopped: "
+    expect_in failed/sweep.csv "0,ok,"
+    expect_in failed/sweep.csv "100000,stopped: "
+    [ "$(wc -l < failed/sweep.csv)" -eq 3 ] || fail "sweep.csv rows"
+    expect_in failed/g+0/summary.json '"completed": true'
+    expect_in failed/g+100000/summary.json '"completed": false'
+    ;;
   *)
     fail "unknown case"
     ;;

@@ -9,6 +9,7 @@ add_executable(opshock
   structure_command.cpp
   fit_command.cpp
   run_command.cpp
+  sweep_command.cpp
   plot.cpp
 )
 target_compile_definitions(opshock PRIVATE OPSHOCK_VERSION="${PROJECT_VERSION}")

@@ -26,6 +26,7 @@ constexpr Command (*kCommands[])(CLI::App&) = {
     opshock::cli::add_structure_command,
     opshock::cli::add_fit_command,
     opshock::cli::add_run_command,
+    opshock::cli::add_sweep_command,
 };
 
 int run_reporting_errors(const Command& command) {
