@@ -56,6 +56,8 @@ opshock_add_test(test_contact SOURCES test_contact.cpp)
 # The operational-shock run: the whole step Jacobian against finite differences, the rest
 # state, BDF2's order (oscillator, moderate shock), zero shock on the default case.
 opshock_add_test(test_shock_run SOURCES test_shock_run.cpp)
+# The default case under -200, +200 and +550 G (the study's findings); minutes.
+opshock_add_test(test_shock_run_long SOURCES test_shock_run_long.cpp LABELS long)
 # The inverse tool (opshock fit): the measured-modes reader, the objective's exact gradient
 # against finite differences, recovery of perturbed parameters (also across a mode crossing),
 # noisy data from several starts, the parameter choice, and the defaults as the fit of the
