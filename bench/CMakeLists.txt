@@ -9,3 +9,8 @@ target_link_libraries(bench_steady_flying PRIVATE opshock_solvers opshock_models
 add_executable(bench_shock_run bench_shock_run.cpp)
 target_link_libraries(bench_shock_run PRIVATE opshock_solvers opshock_models opshock_core
                       opshock_build_flags benchmark::benchmark)
+
+# Monolithic vs partitioned coupling on the default run (minutes; prints its table).
+add_executable(bench_coupling bench_coupling.cpp)
+target_link_libraries(bench_coupling PRIVATE opshock_solvers opshock_models opshock_core
+                      opshock_build_flags)

@@ -82,6 +82,27 @@ case $case_name in
     [ "$(wc -l < flyout/pressure.csv)" -eq $((32 * 28 + 1)) ] || fail "pressure.csv rows"
     expect_in flyout/config.toml "nx = 32"
     ;;
+  run)
+    # A short shock run on a coarse grid: history, summary, exit status; --shock-g overrides.
+    expect_status 0 "$opshock" run --shock-g -150 --set grid.nx=24 --set grid.ny=20 \
+        --set shock.duration_s=0.2e-3 --out runout --quiet
+    expect_in out.txt "opshock run: -150.0 G, completed"
+    expect_in runout/history.csv "time_s,shock_acceleration_G,slider_z_m,slider_pitch_rad,slider_roll_rad,disk_z_m,disk_pitch_rad,disk_roll_rad,relative_z_m,relative_pitch_rad,relative_roll_rad,nominal_fly_height_m,min_fly_height_m,air_bearing_force_N,positive_force_N,negative_force_N,contact_force_N,impact_force_N,step_s,newton_iterations"
+    for key in '"shock_g": -150' max_nominal_fly_height_nm min_nominal_fly_height_nm \
+               min_fly_height_nm max_air_bearing_force_N min_air_bearing_force_N \
+               max_contact_force_N max_impact_force_N '"air_bearing_broke": false' \
+               '"first_contact_time_s": null' '"first_impact_time_s": null' '"steps"' \
+               rejected_steps newton_iterations factorizations wall_time_s '"completed": true'; do
+      expect_in runout/summary.json "$key"
+    done
+    [ "$(wc -l < runout/history.csv)" -gt 10 ] || fail "history.csv has too few rows"
+    expect_in runout/config.toml "amplitude_G = -150"
+    # Without --quiet a progress line goes to standard error.
+    expect_status 0 "$opshock" run --set grid.nx=24 --set grid.ny=20 --set shock.duration_s=0.05e-3 --out runout2
+    expect_in err.txt "ETA"
+    expect_status 2 "$opshock" run --shock-g 2e5 --out runbad --quiet
+    expect_in err.txt "shock.amplitude_G"
+    ;;
   fly-fixed)
     expect_status 0 "$opshock" fly --fixed 10,150,0 --set grid.nx=32 --set grid.ny=28 --out fixed --quiet
     expect_in fixed/steady.json '"mode": "fixed"'
