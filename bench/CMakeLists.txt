@@ -10,7 +10,8 @@ add_executable(bench_shock_run bench_shock_run.cpp)
 target_link_libraries(bench_shock_run PRIVATE opshock_solvers opshock_models opshock_core
                       opshock_build_flags benchmark::benchmark)
 
-# Monolithic vs partitioned coupling on the default run (minutes; prints its table).
+# Monolithic vs partitioned coupling on the default run (prints its table; the whole 3 ms
+# partitioned takes hours, --duration-s shortens it).
 add_executable(bench_coupling bench_coupling.cpp)
 target_link_libraries(bench_coupling PRIVATE opshock_solvers opshock_models opshock_core
                       opshock_build_flags)

@@ -9,7 +9,8 @@
 // the partitioned scheme's two subsystem views at the rest state (what a view adds to an
 // evaluation of the whole system: copying its rows and Jacobian entries through a slot map).
 //
-// A plain program rather than a Google Benchmark family: each run takes minutes and is
+// A plain program rather than a Google Benchmark family: each run takes minutes (the whole
+// 3 ms partitioned, hours: --duration-s shortens the window) and is
 // measured once; ratios are read from one run of this program (shared machines are noisy).
 //   bench_coupling [--grid NXxNY] [--duration-s T] [--shock-g G1,G2,...]
 
