@@ -359,20 +359,6 @@ TEST(FlyingAttitude, StiffnessHasPhysicalSignsAndMatchesFiniteDifferences) {
 //    asperities; at the default load nothing changes.
 // --------------------------------------------------------------------------------------
 
-// A flying solve of `config` with its head-disk contact model ([contact]), as opshock fly runs
-// it, from the generic start, timed.
-testing::FlyingRun fly_with_contact(const Config& config) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const AirBearingCase c(config);
-  const HeadDiskContact contact(contact_params(config), c.reynolds);
-  testing::FlyingRun run;
-  run.solution = solve_flying_attitude(c.reynolds, suspension_statics(config),
-                                       testing::generic_start(c.reynolds), steady_options(config),
-                                       &contact);
-  run.seconds = testing::seconds_since(t0);
-  return run;
-}
-
 // The force and moment rows of the flying system, air bearing plus contact, against the
 // suspension, each relative to its scale (W, W L).
 Eigen::Vector3d scaled_balance(const SteadySolution& s, const Config& config) {
@@ -394,7 +380,7 @@ Eigen::Vector3d scaled_balance(const SteadySolution& s, const Config& config) {
 TEST(FlyingAttitudeBeyondCapacity, ThreeGramsForceConvergesPartlyOnTheAsperities) {
   Config config = default_case_on_grid(64, 56);
   config.suspension.gram_load_N = 3.0 * testing::kGramForce_N;
-  const testing::FlyingRun run = fly_with_contact(config);
+  const testing::FlyingRun run = testing::fly_with_contact(config);
   const SteadySolution& s = run.solution;
   const Eigen::Vector3d balance = scaled_balance(s, config);
   std::printf("3 gf with contact: %s (%s), %d iterations, %d continuation stages, %.2f s\n",
@@ -427,7 +413,7 @@ TEST(FlyingAttitudeBeyondCapacity, ThreeGramsForceConvergesPartlyOnTheAsperities
 // model adds nothing (exactly: no cell is below its onsets), so the solve is the same.
 TEST(FlyingAttitudeWithContact, DefaultCaseIsUnchangedByTheContactModel) {
   const SteadySolution& without = default_flight().solution;
-  const testing::FlyingRun run = fly_with_contact(default_config());
+  const testing::FlyingRun run = testing::fly_with_contact(default_config());
   const SteadySolution& with = run.solution;
   ASSERT_TRUE(with.converged) << with.message;
   EXPECT_EQ(with.contact.cells_in_asperity_contact, 0);

@@ -20,20 +20,6 @@ namespace {
 using testing::default_case_on_grid;
 using testing::kGramForce_N;
 
-// A flying solve of `config` with its head-disk contact model ([contact]), as opshock fly runs
-// it, from the generic start, timed.
-testing::FlyingRun fly_with_contact(const Config& config) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const AirBearingCase c(config);
-  const HeadDiskContact contact(contact_params(config), c.reynolds);
-  testing::FlyingRun run;
-  run.solution = solve_flying_attitude(c.reynolds, suspension_statics(config),
-                                       testing::generic_start(c.reynolds),
-                                       testing::steady_options(config), &contact);
-  run.seconds = testing::seconds_since(t0);
-  return run;
-}
-
 // From the generic start (30 nm, 200 urad, 0), without hand-tuning, over skew -15..15
 // degrees and gram loads 0.5-3 gf, with the head-disk contact model; on 64 x 56 cells. One
 // test per skew. The default slider (built to fly 10 nm at 1.5 gf at the 1-inch drive's
@@ -49,7 +35,7 @@ TEST_P(FlyingAttitudeBySkew, ConvergesFromAGenericStartOverTheGramLoads) {
     Config config = default_case_on_grid(64, 56);
     config.operating.skew_deg = skew;
     config.suspension.gram_load_N = gf * kGramForce_N;
-    const testing::FlyingRun run = fly_with_contact(config);
+    const testing::FlyingRun run = testing::fly_with_contact(config);
     const SteadySolution& s = run.solution;
     const double carried = s.loads.force_N + s.contact.total()[0];
     std::printf("skew %6.1f deg, %.1f gf: %s, nominal %.4f nm, min %.4f nm, pitch %.3f urad, "

@@ -14,6 +14,7 @@
 #include "solvers/shock_run.hpp"
 #include "solvers/solver_setup.hpp"
 #include "solvers/subsystem_view.hpp"
+#include "support/shock_case.hpp"
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -26,16 +27,6 @@
 
 namespace opshock {
 namespace {
-
-// The default drive on a small grid with fewer modes, so finite differences stay cheap.
-Config small_case(int nx, int ny) {
-  Config c = default_config();
-  c.grid.nx = nx;
-  c.grid.ny = ny;
-  c.suspension.mode_cutoff_Hz = 40e3;
-  c.disk.mode_cutoff_Hz = 60e3;
-  return c;
-}
 
 // The models of a configuration and its shock step system about the steady flying state.
 struct StepCase {
@@ -70,31 +61,11 @@ struct StepCase {
 };
 
 TEST(SubsystemView, JacobiansMatchFiniteDifferencesAndTheFullBlocks) {
-  const Config config = small_case(24, 20);
-  const AirBearingCase ab(config);
-  const ReynoldsModel& reynolds = ab.reynolds;
-  const HeadDiskContact contact(contact_params(config), reynolds);
-  const ModalStructure suspension = suspension_modal_structure(config);
-  const ModalStructure disk = disk_modal_structure(config, config.operating.rpm, 60e3);
-  const ShockPulse pulse(ShockShape::kHalfSine, 300.0, 0.5e-3);
-  const Attitude s0 = attitude_from_nominal(reynolds, 10e-9, 150e-6, 2e-6);
-  ShockSystem system(reynolds, suspension, disk, pulse, Eigen::VectorXd::Ones(reynolds.cells()),
-                     s0, &contact);
-
+  testing::ReferenceStepCase c(testing::small_shock_case(24, 20));
+  ShockSystem& system = c.system;
   // A state away from equilibrium (as the step system's own check): every block perturbed,
   // the trailing edge penetrating, approaching the disk, inside the pulse, a BDF time level.
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const ShockSystemLayout& l = system.layout();
-  Eigen::VectorXd x = system.initial_state();
-  const Eigen::VectorXd scale = system.unknown_scale();
-  for (int i = 0; i < system.size(); ++i) x[i] += 0.3 * scale[i] * u(rng);
-  for (int c = 0; c < reynolds.cells(); ++c) x[l.pressure + c] = 1.0 + 0.5 * (1.0 + u(rng));
-  x[l.relative] = attitude_from_nominal(reynolds, -0.5e-9, 150e-6, 2e-6).z_m;
-  x[l.rate] = -3e-3;
-  x[l.rate + 1] = 2.0;
-  system.set_time_level(0.25e-3, 1.0 / 2e-6,
-                        Eigen::VectorXd::Random(system.storage_size()) * 1e5);
+  const Eigen::VectorXd x = testing::perturbed_step_state(system, 11);
   ASSERT_GT(system.outputs(x).contact.cells_penetrating, 0);
 
   const Partition partition = air_bearing_structure_partition(system);
@@ -135,7 +106,7 @@ TEST(SubsystemView, JacobiansMatchFiniteDifferencesAndTheFullBlocks) {
 // 0.2 ms): the partitioned iteration ends where the monolithic Newton solve of the same step
 // does, for steps its contraction allows.
 TEST(PartitionedStepSolver, ConvergesToTheMonolithicStep) {
-  Config config = small_case(32, 28);
+  Config config = testing::small_shock_case(32, 28);
   StepCase sc(config, 200.0);
   ASSERT_TRUE(sc.steady.converged) << sc.steady.message;
   ShockSystem& system = *sc.system;
@@ -231,7 +202,7 @@ double max_fly_height_difference_m(const std::vector<ShockHistoryRow>& a,
 // test of tests/test_shock_run.cpp, so the partitioned run's small steps stay affordable), both
 // couplings at the same tolerances, and a monolithic reference at 1/100 of them.
 TEST(PartitionedShockRun, ModerateShockAgreesWithTheMonolithicRun) {
-  Config config = small_case(32, 28);
+  Config config = testing::small_shock_case(32, 28);
   config.suspension.mode_cutoff_Hz = 12e3;
   config.disk.mode_cutoff_Hz = 10e3;
   config.shock.amplitude_G = -100.0;

@@ -11,6 +11,7 @@
 #include "solvers/modal_structures.hpp"
 #include "solvers/shock_run.hpp"
 #include "solvers/solver_setup.hpp"
+#include "support/shock_case.hpp"
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
@@ -116,46 +117,12 @@ TEST(Bdf2Integrator, CoefficientsAreExactForQuadratics) {
   EXPECT_NEAR(d_linear, 1.0, 1e-12);
 }
 
-// The default drive on a small grid with fewer modes, so finite differences stay cheap.
-Config small_case(int nx, int ny) {
-  Config c = default_config();
-  c.grid.nx = nx;
-  c.grid.ny = ny;
-  c.suspension.mode_cutoff_Hz = 40e3;
-  c.disk.mode_cutoff_Hz = 60e3;
-  return c;
-}
-
 TEST(ShockSystem, StepJacobianMatchesFiniteDifferences) {
-  const Config config = small_case(24, 20);
-  const AirBearingCase ab(config);
-  const ReynoldsModel& reynolds = ab.reynolds;
-  const HeadDiskContact contact(contact_params(config), reynolds);
-  const ModalStructure suspension = suspension_modal_structure(config);
-  const ModalStructure disk = disk_modal_structure(config, config.operating.rpm, 60e3);
-  const ShockPulse pulse(ShockShape::kHalfSine, 300.0, 0.5e-3);
-  const Attitude s0 = attitude_from_nominal(reynolds, 10e-9, 150e-6, 2e-6);
-  ShockSystem system(reynolds, suspension, disk, pulse,
-                     Eigen::VectorXd::Ones(reynolds.cells()), s0, &contact);
-  ASSERT_GT(suspension.modes(), 5);
-  ASSERT_GT(disk.modes(), 1);
-
-  // A state away from equilibrium: the trailing edge below the glide height and partly
-  // penetrating, every block perturbed, inside the pulse, with a BDF time level.
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const ShockSystemLayout& l = system.layout();
-  Eigen::VectorXd x = system.initial_state();
-  const Eigen::VectorXd scale = system.unknown_scale();
-  for (int i = 0; i < system.size(); ++i) x[i] += 0.3 * scale[i] * u(rng);
-  for (int c = 0; c < reynolds.cells(); ++c) x[l.pressure + c] = 1.0 + 0.5 * (1.0 + u(rng));
-  const Attitude touching = attitude_from_nominal(reynolds, -0.5e-9, 150e-6, 2e-6);
-  x[l.relative] = touching.z_m;
-  x[l.rate] = -3e-3;  // approaching the disk at 3 mm/s
-  x[l.rate + 1] = 2.0;
-  const Eigen::VectorXd history = Eigen::VectorXd::Random(system.storage_size()) * 1e5;
-  system.set_time_level(0.25e-3, 1.0 / 2e-6, history);
-
+  testing::ReferenceStepCase c(testing::small_shock_case(24, 20));
+  ShockSystem& system = c.system;
+  ASSERT_GT(c.suspension.modes(), 5);
+  ASSERT_GT(c.disk.modes(), 1);
+  const Eigen::VectorXd x = testing::perturbed_step_state(system, 7);
   const ShockSystemOutputs o = system.outputs(x);
   ASSERT_GT(o.contact.cells_in_asperity_contact, 0);
   ASSERT_GT(o.contact.cells_penetrating, 0);
@@ -167,7 +134,7 @@ TEST(ShockSystem, StepJacobianMatchesFiniteDifferences) {
 }
 
 TEST(ShockSystem, RestStateIsAnExactSolutionWithoutShock) {
-  const Config config = small_case(32, 28);
+  const Config config = testing::small_shock_case(32, 28);
   const AirBearingCase ab(config);
   const HeadDiskContact contact(contact_params(config), ab.reynolds);
   const ModalStructure suspension = suspension_modal_structure(config);
@@ -222,7 +189,7 @@ TEST(ShockRun, ZeroShockKeepsTheSteadyState) {
 // Fixed steps h, h/2, h/4 on a moderate shock: the nominal fly height and relative pitch at
 // the end converge with order about 2.
 TEST(ShockRun, TimeStepConvergenceOrderIsAboutTwo) {
-  Config config = small_case(40, 36);
+  Config config = testing::small_shock_case(40, 36);
   config.suspension.mode_cutoff_Hz = 12e3;
   config.disk.mode_cutoff_Hz = 10e3;
   config.shock.amplitude_G = -100.0;
@@ -271,7 +238,7 @@ namespace {
 // the steady Jacobian and load derivatives, M the time term's d(PH) derivatives. Integrated by
 // the trapezoidal rule with a fixed step and a sparse LU (no BDF2, no Newton).
 TEST(ShockRun, OneGShockMatchesTheLinearizedSystem) {
-  Config config = small_case(40, 36);
+  Config config = testing::small_shock_case(40, 36);
   config.suspension.mode_cutoff_Hz = 20e3;
   config.disk.mode_cutoff_Hz = 30e3;
   config.shock.amplitude_G = 1.0;

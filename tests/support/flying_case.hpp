@@ -57,6 +57,19 @@ inline FlyingRun fly(const Config& config) {
   return run;
 }
 
+// The same with the head-disk contact model of `config` ([contact]), as opshock fly runs it.
+inline FlyingRun fly_with_contact(const Config& config) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const AirBearingCase c(config);
+  const HeadDiskContact contact(contact_params(config), c.reynolds);
+  FlyingRun run;
+  run.solution = solve_flying_attitude(c.reynolds, suspension_statics(config),
+                                       generic_start(c.reynolds), steady_options(config),
+                                       &contact);
+  run.seconds = seconds_since(t0);
+  return run;
+}
+
 // Observed order p = log2(|f1 - f2| / |f2 - f3|) of values on grids refined by 2 each time.
 inline double observed_order(double f1, double f2, double f3) {
   return std::log2(std::abs(f1 - f2) / std::abs(f2 - f3));
