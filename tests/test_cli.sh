@@ -187,7 +187,8 @@ case $case_name in
     sed 's/,[^,]*$//' two/sweep.csv > two.csv
     cmp -s one.csv two.csv || { diff one.csv two.csv >&2; fail "sweep.csv differs between --jobs 1 and 2"; }
     if command -v gnuplot > /dev/null 2>&1; then
-      for png in fly_height_vs_G air_bearing_force_vs_G contact_force_vs_G; do
+      for png in max_fly_height_vs_G min_fly_height_vs_G max_air_bearing_force_vs_G \
+                 min_air_bearing_force_vs_G contact_force_vs_G; do
         [ -s one/$png.png ] || fail "no $png.png"
       done
     fi

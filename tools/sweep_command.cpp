@@ -296,8 +296,10 @@ void write_sweep_csv(const fs::path& file, std::vector<LevelResult> results) {
   write_text_file_atomically(file, text);
 }
 
-// Plots over the shock level like the study's figures 18 and 27 (nominal fly height), 19 and
-// 28 (air-bearing force), 20 (contact and impact force), here over the whole swept range.
+// Plots over the shock level like the study's figures 18 (nominal fly height), 19 and 27
+// (air-bearing force), 20 and 28 (contact and impact force), here over the whole swept range.
+// Maxima and minima are apart: once the bearing breaks, the maxima (a slider micrometres
+// off the disk, the squeeze film of its slap) dwarf the minima (the tension before the break).
 void plot_sweep(const fs::path& dir, bool quiet) {
   using plot::Curve;
   using plot::LinePlot;
@@ -307,15 +309,18 @@ void plot_sweep(const fs::path& dir, bool quiet) {
     return Curve{"shock_G", column, title, 1.0, factor};
   };
   const std::vector<LinePlot> plots{
-      {csv, dir / "fly_height_vs_G.png", "Nominal and minimum fly height over the shock level",
-       x, "fly height (nm)",
-       {curve("max_nominal_fly_height_nm", "max nominal", 1.0),
-        curve("min_nominal_fly_height_nm", "min nominal", 1.0),
+      {csv, dir / "max_fly_height_vs_G.png", "Maximum nominal fly height over the shock level",
+       x, "fly height (nm)", {curve("max_nominal_fly_height_nm", "max nominal", 1.0)}},
+      {csv, dir / "min_fly_height_vs_G.png", "Minimum fly height over the shock level", x,
+       "fly height (nm)",
+       {curve("min_nominal_fly_height_nm", "min nominal", 1.0),
         curve("min_fly_height_nm", "min (any point)", 1.0)}},
-      {csv, dir / "air_bearing_force_vs_G.png", "Air-bearing force extrema over the shock level",
-       x, "force (mN)",
-       {curve("max_air_bearing_force_N", "max", 1e3),
-        curve("min_air_bearing_force_N", "min", 1e3)}},
+      {csv, dir / "max_air_bearing_force_vs_G.png",
+       "Maximum air-bearing force over the shock level", x, "force (mN)",
+       {curve("max_air_bearing_force_N", "max", 1e3)}},
+      {csv, dir / "min_air_bearing_force_vs_G.png",
+       "Minimum air-bearing force over the shock level (< 0: tension)", x, "force (mN)",
+       {curve("min_air_bearing_force_N", "min", 1e3)}},
       {csv, dir / "contact_force_vs_G.png", "Maximum contact and impact force over the shock level",
        x, "force (mN)",
        {curve("max_contact_force_N", "asperity contact", 1e3),
