@@ -1,5 +1,7 @@
 #include "models/modal_import.hpp"
 
+#include "core/csv_fields.hpp"
+
 #include "core/number_format.hpp"
 
 #include <array>
@@ -29,24 +31,6 @@ std::string expected_header() {
   for (const std::string& name : suspension_modal_columns())
     text += (text.empty() ? "" : ",") + name;
   return text;
-}
-
-std::string trim(const std::string& text) {
-  const auto first = text.find_first_not_of(" \t");
-  if (first == std::string::npos) return {};
-  const auto last = text.find_last_not_of(" \t");
-  return text.substr(first, last - first + 1);
-}
-
-std::vector<std::string> split_fields(const std::string& line) {
-  std::vector<std::string> fields;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = line.find(',', start);
-    fields.push_back(trim(line.substr(start, comma - start)));
-    if (comma == std::string::npos) return fields;
-    start = comma + 1;
-  }
 }
 
 // Throws the error of one place in the file.
@@ -88,9 +72,9 @@ SuspensionModalData parse_suspension_modal_csv(std::istream& in, const std::stri
   for (int number = 1; std::getline(in, line); ++number) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 BOM
-    const std::string content = trim(line);
+    const std::string content = trim_blanks(line);
     if (content.empty() || content[0] == '#') continue;
-    const std::vector<std::string> fields = split_fields(content);
+    const std::vector<std::string> fields = split_csv_fields(content);
 
     if (!have_header) {
       for (std::size_t f = 0; f < fields.size(); ++f) {

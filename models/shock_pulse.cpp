@@ -1,5 +1,7 @@
 #include "models/shock_pulse.hpp"
 
+#include "core/csv_fields.hpp"
+
 #include "core/number_format.hpp"
 
 #include <algorithm>
@@ -16,26 +18,6 @@ namespace opshock {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-std::string trim(const std::string& text) {
-  const auto first = text.find_first_not_of(" \t");
-  if (first == std::string::npos) return {};
-  const auto last = text.find_last_not_of(" \t");
-  return text.substr(first, last - first + 1);
-}
-
-std::vector<std::string> split_fields(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string::size_type begin = 0;
-  while (true) {
-    const auto comma = line.find(',', begin);
-    fields.push_back(
-        trim(line.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin)));
-    if (comma == std::string::npos) break;
-    begin = comma + 1;
-  }
-  return fields;
-}
 
 // The whole field as a double (locale-independent; a leading '+' is allowed), or false.
 bool parse_number(const std::string& field, double& value) {
@@ -136,8 +118,8 @@ ShockPulse ShockPulse::from_csv(const std::filesystem::path& file) {
   while (std::getline(text, line)) {
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (trim(line).empty()) continue;
-    const std::vector<std::string> fields = split_fields(line);
+    if (trim_blanks(line).empty()) continue;
+    const std::vector<std::string> fields = split_csv_fields(line);
     const std::string row = "row " + std::to_string(line_number);
     if (names.empty()) {
       double ignored = 0.0;

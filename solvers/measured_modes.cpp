@@ -1,5 +1,7 @@
 #include "solvers/measured_modes.hpp"
 
+#include "core/csv_fields.hpp"
+
 #include "core/number_format.hpp"
 
 #include <algorithm>
@@ -20,25 +22,13 @@ const char* const kFamilies[] = {"bending", "torsion", "flexure bending", "flexu
 const char* const kOrdinalWords[] = {"first", "second",  "third",  "fourth", "fifth",
                                      "sixth", "seventh", "eighth", "ninth",  "tenth"};
 
-std::string trim(const std::string& text) {
-  const auto first = text.find_first_not_of(" \t");
-  if (first == std::string::npos) return {};
-  const auto last = text.find_last_not_of(" \t");
-  return text.substr(first, last - first + 1);
-}
-
+// The shared CSV fields, each also without one pair of surrounding double quotes.
 std::vector<std::string> split_fields(const std::string& line) {
-  std::vector<std::string> fields;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = line.find(',', start);
-    std::string field = trim(line.substr(start, comma - start));
+  std::vector<std::string> fields = split_csv_fields(line);
+  for (std::string& field : fields)
     if (field.size() >= 2 && field.front() == '"' && field.back() == '"')
-      field = trim(field.substr(1, field.size() - 2));
-    fields.push_back(field);
-    if (comma == std::string::npos) return fields;
-    start = comma + 1;
-  }
+      field = trim_blanks(field.substr(1, field.size() - 2));
+  return fields;
 }
 
 // "1st", "2nd", "23rd", "11th" -> the number; 0 if `word` is no such ordinal.
@@ -186,7 +176,7 @@ MeasuredModes parse_measured_modes_csv(std::istream& in, const std::string& sour
   for (int number = 1; std::getline(in, line); ++number) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 BOM
-    const std::string content = trim(line);
+    const std::string content = trim_blanks(line);
     if (content.empty() || content[0] == '#') continue;
     const std::vector<std::string> fields = split_fields(content);
 
