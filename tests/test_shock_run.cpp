@@ -103,7 +103,7 @@ TEST(Bdf2Integrator, ErrorControlScalesWithTheTolerance) {
   EXPECT_GT(e1 / e2, 3.0);
   EXPECT_LT(e1 / e2, 5.5);
   EXPECT_NEAR(double(steps2) / steps1, 2.0, 0.4);
-  // And it is far cheaper than fixed steps of the same accuracy: error ~ 1.6e-4 (h / 4 us)^2.
+  // Well below the fixed 4 us steps' error (1.6e-4, FixedStepOrderIsTwoOnAnOscillator).
   EXPECT_LT(e2, 1e-4);
 }
 
