@@ -15,13 +15,12 @@
 //   bench_coupling [--grid NXxNY] [--duration-s T] [--shock-g G1,G2,...]
 
 #include "core/config.hpp"
-#include "models/case_setup.hpp"
 #include "models/head_disk_contact.hpp"
 #include "models/shock_system.hpp"
-#include "solvers/modal_structures.hpp"
-#include "solvers/shock_partition.hpp"
-#include "solvers/shock_run.hpp"
-#include "solvers/solver_setup.hpp"
+#include "solvers/analysis/case_setup.hpp"
+#include "solvers/analysis/modal_structures.hpp"
+#include "solvers/analysis/shock_partition.hpp"
+#include "solvers/analysis/shock_run.hpp"
 #include "solvers/subsystem_view.hpp"
 
 #include <algorithm>

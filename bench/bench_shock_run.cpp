@@ -6,10 +6,9 @@
 // Run: bench_shock_run --benchmark_counters_tabular=true ; compare times within one run.
 
 #include "core/config.hpp"
-#include "models/case_setup.hpp"
-#include "solvers/shock_run.hpp"
-#include "solvers/solver_setup.hpp"
-#include "solvers/steady_flying.hpp"
+#include "solvers/analysis/case_setup.hpp"
+#include "solvers/analysis/shock_run.hpp"
+#include "solvers/analysis/steady_flying.hpp"
 
 #include <benchmark/benchmark.h>
 

@@ -14,11 +14,10 @@
 
 #include "core/config.hpp"
 #include "core/csc_matrix.hpp"
-#include "models/case_setup.hpp"
 #include "models/steady_air_bearing_system.hpp"
+#include "solvers/analysis/case_setup.hpp"
+#include "solvers/analysis/steady_flying.hpp"
 #include "solvers/linear_solver.hpp"
-#include "solvers/solver_setup.hpp"
-#include "solvers/steady_flying.hpp"
 
 #include <benchmark/benchmark.h>
 

@@ -5,7 +5,7 @@ include(GoogleTest)
 function(opshock_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE opshock_solvers opshock_models opshock_core
+  target_link_libraries(${name} PRIVATE opshock_analysis opshock_inverse
                         opshock_build_flags GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   set(labels fast)

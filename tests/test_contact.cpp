@@ -7,10 +7,10 @@
 // impact-speed memory; bad parameters.
 
 #include "core/jacobian_check.hpp"
-#include "models/case_setup.hpp"
 #include "models/head_disk_contact.hpp"
 #include "models/steady_air_bearing_system.hpp"
-#include "solvers/steady_flying.hpp"
+#include "solvers/analysis/case_setup.hpp"
+#include "solvers/analysis/steady_flying.hpp"
 
 #include <gtest/gtest.h>
 

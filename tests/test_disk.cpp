@@ -8,9 +8,9 @@
 
 #include "core/config.hpp"
 #include "models/annular_plate.hpp"
-#include "models/case_setup.hpp"
 #include "models/disk_plane.hpp"
-#include "solvers/disk_modes.hpp"
+#include "solvers/analysis/case_setup.hpp"
+#include "solvers/analysis/disk_modes.hpp"
 #include "support/annular_plate_exact.hpp"
 
 #include <gtest/gtest.h>

@@ -6,7 +6,7 @@
 #include "core/jacobian_check.hpp"
 #include "models/modal_structure.hpp"
 #include "models/shock_pulse.hpp"
-#include "solvers/modal_response.hpp"
+#include "solvers/analysis/modal_response.hpp"
 #include "solvers/newton_solver.hpp"
 
 #include <gtest/gtest.h>

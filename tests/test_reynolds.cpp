@@ -6,7 +6,7 @@
 #include "core/jacobian_check.hpp"
 #include "models/reynolds.hpp"
 #include "models/steady_air_bearing_system.hpp"
-#include "solvers/steady_flying.hpp"
+#include "solvers/analysis/steady_flying.hpp"
 #include "support/plane_slider.hpp"
 #include "support/plane_slider_fv.hpp"
 

@@ -5,9 +5,9 @@
 
 #include "core/amplitude_spectrum.hpp"
 #include "core/config.hpp"
-#include "models/case_setup.hpp"
 #include "models/shock_pulse.hpp"
-#include "solvers/modal_response.hpp"
+#include "solvers/analysis/case_setup.hpp"
+#include "solvers/analysis/modal_response.hpp"
 #include "support/sdof_half_sine.hpp"
 
 #include <gtest/gtest.h>

@@ -5,12 +5,11 @@
 
 #include "core/config.hpp"
 #include "core/jacobian_check.hpp"
-#include "models/case_setup.hpp"
 #include "models/shock_system.hpp"
+#include "solvers/analysis/case_setup.hpp"
+#include "solvers/analysis/modal_structures.hpp"
+#include "solvers/analysis/shock_run.hpp"
 #include "solvers/bdf2_integrator.hpp"
-#include "solvers/modal_structures.hpp"
-#include "solvers/shock_run.hpp"
-#include "solvers/solver_setup.hpp"
 #include "support/shock_case.hpp"
 
 #include <Eigen/Dense>

@@ -7,7 +7,7 @@
 // steps, within a few minutes.
 
 #include "core/config.hpp"
-#include "solvers/shock_run.hpp"
+#include "solvers/analysis/shock_run.hpp"
 
 #include <gtest/gtest.h>
 

@@ -6,13 +6,13 @@
 
 #include "core/config.hpp"
 #include "core/config_schema.hpp"
-#include "models/case_setup.hpp"
 #include "models/frame_beam.hpp"
 #include "models/modal_import.hpp"
 #include "models/suspension.hpp"
+#include "solvers/analysis/case_setup.hpp"
+#include "solvers/analysis/modal_response.hpp"
+#include "solvers/analysis/suspension_modes.hpp"
 #include "solvers/generalized_eigen.hpp"
-#include "solvers/modal_response.hpp"
-#include "solvers/suspension_modes.hpp"
 
 #include <gtest/gtest.h>
 

@@ -5,10 +5,10 @@
 // to noisy frequencies from several starting points; the choice of the parameters the data
 // determine; and the default suspension as the fit of the shipped reference modes.
 
-#include "solvers/measured_modes.hpp"
-#include "solvers/suspension_fit.hpp"
-#include "solvers/suspension_fit_objective.hpp"
-#include "solvers/suspension_modes.hpp"
+#include "solvers/analysis/suspension_modes.hpp"
+#include "solvers/inverse/measured_modes.hpp"
+#include "solvers/inverse/suspension_fit.hpp"
+#include "solvers/inverse/suspension_fit_objective.hpp"
 
 #include <gtest/gtest.h>
 

@@ -13,5 +13,5 @@ add_executable(opshock
   plot.cpp
 )
 target_compile_definitions(opshock PRIVATE OPSHOCK_VERSION="${PROJECT_VERSION}")
-target_link_libraries(opshock PRIVATE opshock_solvers opshock_models opshock_core
+target_link_libraries(opshock PRIVATE opshock_analysis opshock_inverse
                       opshock_build_flags CLI11::CLI11)

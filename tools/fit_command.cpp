@@ -8,9 +8,9 @@
 #include "core/config.hpp"
 #include "core/number_format.hpp"
 #include "core/output.hpp"
-#include "models/case_setup.hpp"
-#include "solvers/measured_modes.hpp"
-#include "solvers/suspension_fit.hpp"
+#include "solvers/analysis/case_setup.hpp"
+#include "solvers/inverse/measured_modes.hpp"
+#include "solvers/inverse/suspension_fit.hpp"
 #include "tools/cli_options.hpp"
 #include "tools/command.hpp"
 

@@ -5,9 +5,8 @@
 // Writes DIR/steady.json, DIR/pressure.csv, DIR/gap.csv and PNG maps, prints a table.
 
 #include "core/output.hpp"
-#include "models/case_setup.hpp"
-#include "solvers/solver_setup.hpp"
-#include "solvers/steady_flying.hpp"
+#include "solvers/analysis/case_setup.hpp"
+#include "solvers/analysis/steady_flying.hpp"
 #include "tools/cli_options.hpp"
 #include "tools/command.hpp"
 #include "tools/plot.hpp"

@@ -4,9 +4,9 @@
 // DIR/modes.json and prints both tables.
 
 #include "core/output.hpp"
-#include "models/case_setup.hpp"
-#include "solvers/disk_modes.hpp"
-#include "solvers/suspension_modes.hpp"
+#include "solvers/analysis/case_setup.hpp"
+#include "solvers/analysis/disk_modes.hpp"
+#include "solvers/analysis/suspension_modes.hpp"
 #include "tools/cli_options.hpp"
 #include "tools/command.hpp"
 

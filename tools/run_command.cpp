@@ -4,7 +4,7 @@
 
 #include "core/output.hpp"
 #include "models/shock_pulse.hpp"
-#include "solvers/shock_run.hpp"
+#include "solvers/analysis/shock_run.hpp"
 #include "tools/cli_options.hpp"
 #include "tools/command.hpp"
 #include "tools/plot.hpp"

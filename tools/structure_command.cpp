@@ -7,9 +7,9 @@
 
 #include "core/amplitude_spectrum.hpp"
 #include "core/output.hpp"
-#include "models/case_setup.hpp"
-#include "solvers/modal_response.hpp"
-#include "solvers/modal_structures.hpp"
+#include "solvers/analysis/case_setup.hpp"
+#include "solvers/analysis/modal_response.hpp"
+#include "solvers/analysis/modal_structures.hpp"
 #include "tools/cli_options.hpp"
 #include "tools/command.hpp"
 #include "tools/plot.hpp"

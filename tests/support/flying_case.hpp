@@ -4,9 +4,8 @@
 // of a quantity computed on three grids each refined twice over.
 
 #include "core/config.hpp"
-#include "models/case_setup.hpp"
-#include "solvers/solver_setup.hpp"
-#include "solvers/steady_flying.hpp"
+#include "solvers/analysis/case_setup.hpp"
+#include "solvers/analysis/steady_flying.hpp"
 
 #include <chrono>
 #include <cmath>

@@ -7,7 +7,7 @@
 
 #include "models/reynolds.hpp"
 #include "models/slider_geometry.hpp"
-#include "solvers/steady_flying.hpp"
+#include "solvers/analysis/steady_flying.hpp"
 
 #include <algorithm>
 #include <cmath>

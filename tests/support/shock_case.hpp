@@ -4,10 +4,10 @@
 // of it away from equilibrium where every block and coupling is active.
 
 #include "core/config.hpp"
-#include "models/case_setup.hpp"
 #include "models/shock_system.hpp"
-#include "solvers/modal_structures.hpp"
-#include "solvers/steady_flying.hpp"
+#include "solvers/analysis/case_setup.hpp"
+#include "solvers/analysis/modal_structures.hpp"
+#include "solvers/analysis/steady_flying.hpp"
 
 #include <Eigen/Core>
 

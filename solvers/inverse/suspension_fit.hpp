@@ -11,8 +11,8 @@
 // more fitted parameters than measured frequencies need regularization.
 
 #include "models/suspension.hpp"
-#include "solvers/measured_modes.hpp"
-#include "solvers/suspension_fit_objective.hpp"
+#include "solvers/inverse/measured_modes.hpp"
+#include "solvers/inverse/suspension_fit_objective.hpp"
 
 #include <map>
 #include <string>

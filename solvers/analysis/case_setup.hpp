@@ -10,6 +10,7 @@
 #include "models/slider_geometry.hpp"
 #include "models/steady_air_bearing_system.hpp"
 #include "models/suspension.hpp"
+#include "solvers/newton_solver.hpp"
 
 #include <string>
 
@@ -24,6 +25,9 @@ SuspensionStatics suspension_statics(const Config& config);
 // height, coefficient of restitution, impact stiffness); the smoothing widths, the impact-speed
 // floor and the quadrature are ContactParams' defaults.
 ContactParams contact_params(const Config& config);
+
+// The [solver] Newton keys.
+NewtonOptions newton_options(const Config& config);
 
 // The steady air-bearing model of a configuration: its slider, its grid (config grid.nx x
 // grid.ny cells, clustered and snapped to the ABS), air, disk motion and options.

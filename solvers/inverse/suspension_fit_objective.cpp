@@ -1,4 +1,4 @@
-#include "solvers/suspension_fit_objective.hpp"
+#include "solvers/inverse/suspension_fit_objective.hpp"
 
 #include "solvers/generalized_eigen.hpp"
 

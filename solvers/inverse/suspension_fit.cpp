@@ -1,4 +1,4 @@
-#include "solvers/suspension_fit.hpp"
+#include "solvers/inverse/suspension_fit.hpp"
 
 #include "core/number_format.hpp"
 

@@ -1,4 +1,4 @@
-#include "solvers/disk_modes.hpp"
+#include "solvers/analysis/disk_modes.hpp"
 
 #include "solvers/generalized_eigen.hpp"
 

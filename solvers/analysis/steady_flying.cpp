@@ -1,4 +1,4 @@
-#include "solvers/steady_flying.hpp"
+#include "solvers/analysis/steady_flying.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,9 +1,9 @@
-#include "solvers/modal_structures.hpp"
+#include "solvers/analysis/modal_structures.hpp"
 
-#include "models/case_setup.hpp"
 #include "models/disk_plane.hpp"
-#include "solvers/disk_modes.hpp"
-#include "solvers/suspension_modes.hpp"
+#include "solvers/analysis/case_setup.hpp"
+#include "solvers/analysis/disk_modes.hpp"
+#include "solvers/analysis/suspension_modes.hpp"
 
 #include <cmath>
 

@@ -30,7 +30,7 @@
 
 #include "core/modal_basis.hpp"
 #include "models/suspension.hpp"
-#include "solvers/measured_modes.hpp"
+#include "solvers/inverse/measured_modes.hpp"
 
 #include <Eigen/Core>
 

@@ -1,7 +1,7 @@
-#include "solvers/suspension_modes.hpp"
+#include "solvers/analysis/suspension_modes.hpp"
 
 #include "core/number_format.hpp"
-#include "models/case_setup.hpp"
+#include "solvers/analysis/case_setup.hpp"
 #include "solvers/generalized_eigen.hpp"
 
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "solvers/measured_modes.hpp"
+#include "solvers/inverse/measured_modes.hpp"
 
 #include "core/csv_fields.hpp"
 

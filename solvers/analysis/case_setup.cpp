@@ -1,4 +1,4 @@
-#include "models/case_setup.hpp"
+#include "solvers/analysis/case_setup.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -77,6 +77,16 @@ ContactParams contact_params(const Config& config) {
   p.coefficient_of_restitution = c.coefficient_of_restitution;
   p.impact_stiffness_Pa_per_m = c.impact_stiffness_Pa_per_m;
   return p;
+}
+
+NewtonOptions newton_options(const Config& config) {
+  NewtonOptions o;
+  o.max_iterations = config.solver.newton_max_iterations;
+  o.residual_tolerance = config.solver.newton_residual_tolerance;
+  o.step_tolerance = config.solver.newton_step_tolerance;
+  o.linear_solver = config.solver.linear_solver;
+  o.reuse_factorization = config.solver.reuse_factorization;
+  return o;
 }
 
 AirBearingCase::AirBearingCase(const Config& config)

@@ -1,12 +1,11 @@
-#include "solvers/shock_run.hpp"
+#include "solvers/analysis/shock_run.hpp"
 
 #include "core/scoped_timer.hpp"
-#include "models/case_setup.hpp"
 #include "models/head_disk_contact.hpp"
 #include "models/shock_system.hpp"
-#include "solvers/modal_structures.hpp"
-#include "solvers/shock_partition.hpp"
-#include "solvers/solver_setup.hpp"
+#include "solvers/analysis/case_setup.hpp"
+#include "solvers/analysis/modal_structures.hpp"
+#include "solvers/analysis/shock_partition.hpp"
 #include "solvers/step_solver.hpp"
 
 #include <algorithm>

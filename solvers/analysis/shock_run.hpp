@@ -8,8 +8,8 @@
 
 #include "core/config.hpp"
 #include "models/reynolds.hpp"
+#include "solvers/analysis/steady_flying.hpp"
 #include "solvers/bdf2_integrator.hpp"
-#include "solvers/steady_flying.hpp"
 
 #include <functional>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "solvers/shock_partition.hpp"
+#include "solvers/analysis/shock_partition.hpp"
 
 namespace opshock {
 

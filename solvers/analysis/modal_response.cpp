@@ -1,4 +1,4 @@
-#include "solvers/modal_response.hpp"
+#include "solvers/analysis/modal_response.hpp"
 
 #include "core/number_format.hpp"
 

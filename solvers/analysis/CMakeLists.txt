@@ -1,0 +1,17 @@
+# This application's drivers: the configuration's parameters (case_setup, the one place where a
+# Config becomes option and parameter structs), steady flying, the modes of the suspension and
+# the disk and their modal structures, the exact modal response, the shock run and the
+# partitioned scheme's split of its step system. Models and the generic solvers meet here.
+add_library(opshock_analysis
+  case_setup.cpp
+  steady_flying.cpp
+  suspension_modes.cpp
+  disk_modes.cpp
+  modal_response.cpp
+  modal_structures.cpp
+  shock_partition.cpp
+  shock_run.cpp
+)
+target_link_libraries(opshock_analysis
+  PUBLIC opshock_solvers opshock_models opshock_core
+  PRIVATE opshock_build_flags)

@@ -1,0 +1,10 @@
+# The inverse tool (opshock fit): measured modes, the fit objective with exact eigenvalue and
+# eigenvector sensitivities, and its Ipopt problem. The only target that links Ipopt.
+add_library(opshock_inverse
+  measured_modes.cpp
+  suspension_fit_objective.cpp
+  suspension_fit.cpp
+)
+target_link_libraries(opshock_inverse
+  PUBLIC opshock_solvers opshock_models opshock_core
+  PRIVATE opshock_build_flags PkgConfig::IPOPT)
