@@ -101,16 +101,16 @@ double evaluation_time_s(NonlinearSystem& system, const Eigen::VectorXd& x) {
 
 // The cost of an evaluation through each view next to the whole system's.
 void print_view_overhead(const Config& config) {
-  const AirBearingCase ab(config);
+  const AirBearingCase ab(air_bearing_params(config));
   const HeadDiskContact contact(contact_params(config), ab.reynolds);
   SteadyOptions so;
   so.newton = newton_options(config);
   const SteadySolution steady = solve_flying_attitude(
       ab.reynolds, suspension_statics(config),
-      attitude_from_nominal(ab.reynolds, 30e-9, 200e-6, 0.0), so, &contact);
-  const ModalStructure suspension = suspension_modal_structure(config);
+      generic_start_attitude(ab.reynolds), so, &contact);
+  const ModalStructure suspension = suspension_modal_structure(suspension_model_params(config));
   const ModalStructure disk =
-      disk_modal_structure(config, config.operating.rpm, config.disk.mode_cutoff_Hz);
+      disk_modal_structure(disk_structure_params(config));
   const ShockPulse pulse = shock_pulse(config);
   ShockSystem system(ab.reynolds, suspension, disk, pulse, steady.pressure, steady.attitude,
                      &contact);
@@ -156,7 +156,7 @@ struct RunFigures {
 RunFigures run(const Config& config) {
   RunFigures f;
   const auto start = std::chrono::steady_clock::now();
-  f.result = run_shock(config);
+  f.result = run_shock(shock_case(config), shock_run_options(config));
   f.wall_s = seconds_since(start);
   return f;
 }

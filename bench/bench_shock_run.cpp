@@ -20,7 +20,7 @@ void BM_ShockRunWindow(benchmark::State& state) {
   config.shock.duration_s = static_cast<double>(state.range(0)) * 1e-6;
   ShockRunResult result;
   for (auto _ : state) {
-    result = run_shock(config);
+    result = run_shock(shock_case(config), shock_run_options(config));
     benchmark::DoNotOptimize(result.history.data());
   }
   if (!result.completed) state.SkipWithError(result.message.c_str());
@@ -38,13 +38,13 @@ BENCHMARK(BM_ShockRunWindow)->Arg(100)->Arg(300)->Unit(benchmark::kMillisecond)-
 
 void BM_SteadyStart(benchmark::State& state) {
   const Config config = default_config();
-  const AirBearingCase ab(config);
+  const AirBearingCase ab(air_bearing_params(config));
   SteadyOptions o;
   o.newton = newton_options(config);
   for (auto _ : state) {
     const SteadySolution s = solve_flying_attitude(
         ab.reynolds, suspension_statics(config),
-        attitude_from_nominal(ab.reynolds, 30e-9, 200e-6, 0.0), o);
+        generic_start_attitude(ab.reynolds), o);
     benchmark::DoNotOptimize(s.nominal_fly_height_m);
   }
 }

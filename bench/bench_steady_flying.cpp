@@ -52,9 +52,9 @@ Fixture& fixture(int nx, int ny) {
     f->config.grid.nx = nx;
     f->config.grid.ny = ny;
     validate_config(f->config);
-    f->air_bearing = std::make_unique<AirBearingCase>(f->config);
+    f->air_bearing = std::make_unique<AirBearingCase>(air_bearing_params(f->config));
     f->options.newton = newton_options(f->config);
-    f->start = attitude_from_nominal(f->air_bearing->reynolds, 30e-9, 200e-6, 0.0);
+    f->start = generic_start_attitude(f->air_bearing->reynolds);
   }
   return *f;
 }

@@ -11,9 +11,10 @@
 
 namespace opshock {
 
+// Configuration keys ([operating]): the values come from case_setup (disk_motion).
 struct DiskMotion {
-  double rpm = 3600.0;
-  double radius_m = 10e-3;
+  double rpm = 0.0;
+  double radius_m = 0.0;
   double skew_rad = 0.0;
 
   double omega_rad_per_s() const { return rpm * 2.0 * M_PI / 60.0; }

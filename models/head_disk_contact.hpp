@@ -47,14 +47,16 @@
 
 namespace opshock {
 
+// The first seven fields are configuration keys (case_setup's contact_params gives their
+// values; value-initialized they are zero and invalid); the rest are the model's own.
 struct ContactParams {
-  double summit_height_std_m = 1.0e-9;           // sigma_s
-  double summit_density_per_m2 = 2.0e12;         // eta
-  double summit_radius_m = 20e-6;                // R
-  double composite_modulus_Pa = 95e9;            // E'
-  double glide_height_m = 3e-9;                  // h_g: no summit above it
-  double coefficient_of_restitution = 0.5;       // e in (0, 1]
-  double impact_stiffness_Pa_per_m = 1e17;       // k: impact pressure per metre of penetration
+  double summit_height_std_m = 0.0;              // sigma_s
+  double summit_density_per_m2 = 0.0;            // eta
+  double summit_radius_m = 0.0;                  // R
+  double composite_modulus_Pa = 0.0;             // E'
+  double glide_height_m = 0.0;                   // h_g: no summit above it
+  double coefficient_of_restitution = 0.0;       // e in (0, 1]
+  double impact_stiffness_Pa_per_m = 0.0;        // k: impact pressure per metre of penetration
   double impact_smoothing_m = 0.1e-9;            // w: half-width of the smooth onset at gap 0
   double damping_clip_width = 0.05;              // b: half-width of the clip of 1 + alpha rate
   double min_impact_speed_m_per_s = 1e-3;        // floor of the recorded impact speeds

@@ -25,16 +25,19 @@
 
 namespace opshock {
 
+// Configuration keys ([air]): the values come from case_setup (air_properties).
 struct AirProperties {
-  double viscosity_Pa_s = 1.806e-5;
-  double mean_free_path_m = 63.5e-9;
-  double ambient_pressure_Pa = 101325.0;
+  double viscosity_Pa_s = 0.0;
+  double mean_free_path_m = 0.0;
+  double ambient_pressure_Pa = 0.0;
   SlipModel slip_model = SlipModel::kFukuiKaneko;
 };
 
+// min_flow_gap_m and shear_moments are configuration keys (case_setup's reynolds_options);
+// the others are the model's own.
 struct ReynoldsOptions {
   // Smooth floor of the gap the flow sees: h_flow = (h + sqrt(h^2 + 4 h_min^2)) / 2.
-  double min_flow_gap_m = 0.1e-9;
+  double min_flow_gap_m = 0.0;
   // Reference gap h_ref of the non-dimensionalization (any positive value; results do not
   // depend on it beyond round-off).
   double reference_gap_m = 25e-9;
@@ -42,7 +45,7 @@ struct ReynoldsOptions {
   double min_pressure = 1e-3;
   // Include the moments of the air's shear stress on the ABS about the load point, a slider
   // thickness above it (DESIGN.md 2.1), in the pitch and roll moments.
-  bool shear_moments = true;
+  bool shear_moments = false;
 };
 
 // The relative attitude (slider minus disk plane) that sets the gap.
@@ -84,7 +87,7 @@ struct ReynoldsTimeTerm {
 class ReynoldsModel {
  public:
   ReynoldsModel(const SliderGeometry& slider, TensorGrid grid, const AirProperties& air,
-                const DiskMotion& disk, const ReynoldsOptions& options = {});
+                const DiskMotion& disk, const ReynoldsOptions& options);
 
   struct Offsets {
     int pressure;  // first cell pressure in the global vector; rows of the Reynolds equations

@@ -20,14 +20,16 @@
 namespace opshock {
 
 // The static loads the suspension puts on the slider.
+// Every field is a configuration key: the values come from case_setup (suspension_statics), a
+// value-initialized struct is all zeros.
 struct SuspensionStatics {
-  double gram_load_N = 1.5 * 9.80665e-3;
+  double gram_load_N = 0.0;
   double load_offset_x_m = 0.0;  // load point minus slider centre, x
   double load_offset_y_m = 0.0;
   double pitch_static_attitude_rad = 0.0;  // gimbal torque-free pitch (PSA)
   double roll_static_attitude_rad = 0.0;   // gimbal torque-free roll (RSA)
-  double pitch_stiffness_Nm_per_rad = 0.7e-6;
-  double roll_stiffness_Nm_per_rad = 0.7e-6;
+  double pitch_stiffness_Nm_per_rad = 0.0;
+  double roll_stiffness_Nm_per_rad = 0.0;
 };
 
 enum class AttitudeMode { kFixed, kFlying };

@@ -78,7 +78,7 @@ double reference_asperity_pressure(const ContactParams& p, double h) {
 constexpr double kQuadratureRelativeTolerance = 1e-9;
 
 TEST(Contact, AsperityPressureMatchesAnIndependentEvaluation) {
-  const ContactParams params;  // the configuration's defaults: sigma 1 nm, h_g 3 nm
+  const ContactParams params = contact_params(default_config());  // sigma 1 nm, h_g 3 nm
   const ContactLaw law(params);
   const double gaps_nm[] = {4.0, 3.0, 2.999, 2.9, 2.0, 1.0, 0.0, -1.0, -3.0, -7.9, -8.1, -12.0, -30.0};
   for (double g : gaps_nm) {
@@ -103,7 +103,7 @@ TEST(Contact, AsperityPressureMatchesAnIndependentEvaluation) {
 //   m4 = sigma^4 (3 - (b^3 + 3 b) r).
 // At h = -20 sigma the first omitted terms are ~ 1e-2 m5 / h^5 + 7e-3 m6 / h^6 ~ 2e-9.
 TEST(Contact, AsperityPressureFarBelowTheSummitsMatchesTheClosedForm) {
-  const ContactParams params;
+  const ContactParams params = contact_params(default_config());
   const ContactLaw law(params);
   const double sigma = params.summit_height_std_m;
   const double b = params.glide_height_m / sigma;
@@ -146,7 +146,7 @@ double central(const std::function<double(double)>& f, double x, double dx) {
 }
 
 TEST(Contact, AsperitySlopeMatchesFiniteDifferencesAndIsC1AtTheGlideHeight) {
-  const ContactParams params;
+  const ContactParams params = contact_params(default_config());
   const ContactLaw law(params);
   // Step 1e-5 of the length p varies over, min(sigma, h_g - h): truncation ~(1e-5)^2
   // relative, round-off eps / 1e-5 ~ 2e-11.
@@ -179,7 +179,7 @@ TEST(Contact, AsperitySlopeMatchesFiniteDifferencesAndIsC1AtTheGlideHeight) {
 }
 
 TEST(Contact, ImpactLawSlopesMatchFiniteDifferencesAndTheOnsetIsC1) {
-  const ContactParams params;
+  const ContactParams params = contact_params(default_config());
   const ContactLaw law(params);
   const double w = params.impact_smoothing_m;
   const double v0 = 0.05;  // recorded impact speed [m/s]
@@ -237,7 +237,7 @@ Attitude touching_attitude(const ReynoldsModel& r) {
 
 TEST(Contact, LoadsAreTheSumsOverTheFlowCellsWithTheSignsOfTheAirBearing) {
   const Config config = coarse_default();
-  const AirBearingCase c(config);
+  const AirBearingCase c(air_bearing_params(config));
   const HeadDiskContact contact(contact_params(config), c.reynolds);
   ASSERT_EQ(contact.cells(), c.reynolds.cells());
 
@@ -291,7 +291,7 @@ TEST(Contact, LoadsAreTheSumsOverTheFlowCellsWithTheSignsOfTheAirBearing) {
 
 TEST(Contact, LoadJacobiansMatchFiniteDifferences) {
   const Config config = coarse_default();
-  const AirBearingCase c(config);
+  const AirBearingCase c(air_bearing_params(config));
   const HeadDiskContact contact(contact_params(config), c.reynolds);
   const Attitude a = touching_attitude(c.reynolds);
   // Approaching and pitching: the damping acts (some cells near its clip).
@@ -351,7 +351,7 @@ TEST(Contact, LoadJacobiansMatchFiniteDifferences) {
 // contact's attitude derivatives dominate the force row.
 TEST(Contact, SteadyFlyingSystemWithContactJacobianMatchesFiniteDifferences) {
   const Config config = coarse_default();
-  const AirBearingCase c(config);
+  const AirBearingCase c(air_bearing_params(config));
   const HeadDiskContact contact(contact_params(config), c.reynolds);
   SteadyAirBearingSystem system(c.reynolds, AttitudeMode::kFlying, {}, suspension_statics(config),
                                 &contact);
@@ -376,7 +376,7 @@ TEST(Contact, SteadyFlyingSystemWithContactJacobianMatchesFiniteDifferences) {
 
 TEST(Contact, ImpactSpeedMemoryRecordsTheApproachSpeedAtTheStartOfAnImpact) {
   const Config config = coarse_default();
-  const AirBearingCase c(config);
+  const AirBearingCase c(air_bearing_params(config));
   const HeadDiskContact contact(contact_params(config), c.reynolds);
   const Attitude a = touching_attitude(c.reynolds);
   const Eigen::VectorXd gaps = c.reynolds.cell_gaps_m(a);
@@ -506,7 +506,7 @@ TEST(Contact, PointMassReboundsWithTheCoefficientOfRestitutionAtAnySpeed) {
   constexpr double kArea_m2 = 1e-10;
   constexpr double kRestitutionTolerance = 1e-9;
   for (double e : {0.9, 0.5, 0.2}) {
-    ContactParams params;
+    ContactParams params = contact_params(default_config());
     params.coefficient_of_restitution = e;
     const ContactLaw law(params);
     for (double v : {0.03, 0.1, 0.3}) {
@@ -527,7 +527,7 @@ TEST(Contact, PointMassReboundsWithTheCoefficientOfRestitutionAtAnySpeed) {
 
 TEST(Contact, BadParametersAreRejectedNamingTheField) {
   auto expect_rejected = [](const char* field, const std::function<void(ContactParams&)>& bad) {
-    ContactParams p;
+    ContactParams p = contact_params(default_config());
     bad(p);
     try {
       p.validate();
@@ -553,7 +553,7 @@ TEST(Contact, BadParametersAreRejectedNamingTheField) {
   expect_rejected("min_impact_speed_m_per_s",
                   [](ContactParams& p) { p.min_impact_speed_m_per_s = 0.0; });
   expect_rejected("quadrature_points", [](ContactParams& p) { p.quadrature_points = 2; });
-  EXPECT_NO_THROW(ContactParams{}.validate());
+  EXPECT_NO_THROW(contact_params(default_config()).validate());
 
   // A configuration's [contact] table reaches the model.
   Config config = default_config();
@@ -563,7 +563,7 @@ TEST(Contact, BadParametersAreRejectedNamingTheField) {
   EXPECT_EQ(p.coefficient_of_restitution, 0.7);
   EXPECT_EQ(p.glide_height_m, 5e-9);
   EXPECT_EQ(p.summit_density_per_m2, config.contact.summit_density_per_m2);
-  const AirBearingCase c(coarse_default());
+  const AirBearingCase c(air_bearing_params(coarse_default()));
   std::vector<double> wrong(3, 0.0);
   const HeadDiskContact contact(p, c.reynolds);
   EXPECT_THROW(contact.loads(Attitude{}, Attitude{}, wrong, nullptr, nullptr),

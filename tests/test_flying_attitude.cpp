@@ -31,7 +31,6 @@ namespace {
 
 using testing::default_case_on_grid;
 using testing::observed_order;
-using testing::steady_options;
 
 // Flying solves of the default case from the generic start, one per grid, shared by the
 // tests of this file (computed on first use).
@@ -163,7 +162,7 @@ constexpr double kRoundingMargin = 10.0;
 
 TEST(FlyingAttitude, NewtonConvergesQuadraticallyNearTheFlyingAttitude) {
   const Config config = default_config();
-  const AirBearingCase c(config);
+  const AirBearingCase c(air_bearing_params(config));
   const SuspensionStatics susp = suspension_statics(config);
   const SteadyOptions options = steady_options(config);
   const SteadySolution& s = default_flight().solution;
@@ -246,7 +245,7 @@ TEST(FlyingAttitude, GridConvergenceOfFlyHeightPitchAndLoad) {
   std::vector<double> load;
   for (const auto& g : grids) {
     const Config config = default_case_on_grid(g[0], g[1]);
-    const AirBearingCase c(config);
+    const AirBearingCase c(air_bearing_params(config));
     const SteadySolution s = solve_fixed_attitude(c.reynolds, at, steady_options(config));
     ASSERT_TRUE(s.converged) << s.message;
     load.push_back(s.loads.force_N);
@@ -307,7 +306,7 @@ TEST(FlyingAttitude, WidePlaneSliderApproachesTheOneDimensionalReference) {
 
 TEST(FlyingAttitude, StiffnessHasPhysicalSignsAndMatchesFiniteDifferences) {
   const Config config = default_case_on_grid(64, 56);
-  const AirBearingCase c(config);
+  const AirBearingCase c(air_bearing_params(config));
   const SteadySolution& s = flight_on(64, 56).solution;
   ASSERT_TRUE(s.converged) << s.message;
   const Eigen::Matrix3d& k = s.stiffness;

@@ -31,16 +31,16 @@ namespace {
 struct StepCase {
   explicit StepCase(const Config& c, double shock_G)
       : config(c),
-        air_bearing(config),
+        air_bearing(air_bearing_params(config)),
         contact(contact_params(config), air_bearing.reynolds),
-        suspension(suspension_modal_structure(config)),
-        disk(disk_modal_structure(config, config.operating.rpm, config.disk.mode_cutoff_Hz)),
+        suspension(suspension_modal_structure(suspension_model_params(config))),
+        disk(disk_modal_structure(disk_structure_params(config))),
         pulse(ShockShape::kHalfSine, shock_G, config.shock.width_s) {
     SteadyOptions so;
     so.newton = newton_options(config);
     steady = solve_flying_attitude(
         air_bearing.reynolds, suspension_statics(config),
-        attitude_from_nominal(air_bearing.reynolds, 30e-9, 200e-6, 0.0), so, &contact);
+        generic_start_attitude(air_bearing.reynolds), so, &contact);
     system = std::make_unique<ShockSystem>(air_bearing.reynolds, suspension, disk, pulse,
                                            steady.pressure, steady.attitude, &contact);
   }
@@ -207,15 +207,15 @@ TEST(PartitionedShockRun, ModerateShockAgreesWithTheMonolithicRun) {
   config.shock.amplitude_G = -100.0;
   config.shock.width_s = 0.2e-3;
   config.shock.duration_s = 0.25e-3;
-  const ShockRunResult mono = run_shock(config);
+  const ShockRunResult mono = run_shock(shock_case(config), shock_run_options(config));
   ASSERT_TRUE(mono.completed) << mono.message;
   Config tight = config;
   tight.solver.time_atol_m /= 100.0;
   tight.solver.time_rtol /= 100.0;
-  const ShockRunResult reference = run_shock(tight);
+  const ShockRunResult reference = run_shock(shock_case(tight), shock_run_options(tight));
   ASSERT_TRUE(reference.completed) << reference.message;
   config.solver.coupling = CouplingScheme::kPartitioned;
-  const ShockRunResult part = run_shock(config);
+  const ShockRunResult part = run_shock(shock_case(config), shock_run_options(config));
   ASSERT_TRUE(part.completed) << part.message;
   EXPECT_EQ(part.summary.coupling, CouplingScheme::kPartitioned);
   EXPECT_EQ(mono.summary.partition_iterations, 0);

@@ -6,6 +6,7 @@
 #include "core/jacobian_check.hpp"
 #include "models/reynolds.hpp"
 #include "models/steady_air_bearing_system.hpp"
+#include "solvers/analysis/case_setup.hpp"
 #include "solvers/analysis/steady_flying.hpp"
 #include "support/plane_slider.hpp"
 #include "support/plane_slider_fv.hpp"
@@ -164,12 +165,12 @@ class JacobianBySlip : public ::testing::TestWithParam<SlipModel> {};
 
 TEST_P(JacobianBySlip, FlyingSystemJacobianMatchesFiniteDifferences) {
   const SliderGeometry g = small_abs();
-  AirProperties air;
+  AirProperties air = air_properties(default_config());
   air.slip_model = GetParam();
-  DiskMotion disk;
+  DiskMotion disk = disk_motion(default_config());
   disk.skew_rad = 10.0 * M_PI / 180.0;
-  ReynoldsModel model(g, make_abs_grid(g, 16, 12), air, disk);
-  SuspensionStatics susp;
+  ReynoldsModel model(g, make_abs_grid(g, 16, 12), air, disk, reynolds_options(default_config()));
+  SuspensionStatics susp = suspension_statics(default_config());
   susp.load_offset_x_m = 10e-6;
   SteadyAirBearingSystem system(model, AttitudeMode::kFlying, {}, susp);
   // Non-trivial states: a pressure field with structure, and the slider flying at 12 nm or
@@ -236,7 +237,8 @@ class ReynoldsWithTimeTerm final : public NonlinearSystem {
 
 TEST(Reynolds, TimeTermJacobianMatchesFiniteDifferences) {
   const SliderGeometry g = small_abs();
-  ReynoldsModel model(g, make_abs_grid(g, 12, 10), AirProperties{}, DiskMotion{});
+  ReynoldsModel model(g, make_abs_grid(g, 12, 10), air_properties(default_config()),
+                      disk_motion(default_config()), reynolds_options(default_config()));
   // c0 of a BDF2 step of 1 us: 1.5 / dt.
   ReynoldsWithTimeTerm system(model, 1.5e6);
   Eigen::VectorXd x(system.size());
@@ -258,7 +260,8 @@ TEST(Reynolds, TimeTermJacobianMatchesFiniteDifferences) {
 
 TEST(Reynolds, StiffnessFromTheJacobianMatchesFiniteDifferencesOfFixedAttitudeSolves) {
   const SliderGeometry g = small_abs();
-  ReynoldsModel model(g, make_abs_grid(g, 40, 32), AirProperties{}, DiskMotion{});
+  ReynoldsModel model(g, make_abs_grid(g, 40, 32), air_properties(default_config()),
+                      disk_motion(default_config()), reynolds_options(default_config()));
   const SteadySolution s = solve_fixed_attitude(model, attitude_from_nominal(model, 12e-9, 150e-6, 2e-6));
   ASSERT_TRUE(s.converged) << s.message;
   // Central differences in (nominal fly height, pitch, roll).

@@ -134,16 +134,18 @@ TEST(ShockSystem, StepJacobianMatchesFiniteDifferences) {
 
 TEST(ShockSystem, RestStateIsAnExactSolutionWithoutShock) {
   const Config config = testing::small_shock_case(32, 28);
-  const AirBearingCase ab(config);
+  const AirBearingCase ab(air_bearing_params(config));
   const HeadDiskContact contact(contact_params(config), ab.reynolds);
-  const ModalStructure suspension = suspension_modal_structure(config);
-  const ModalStructure disk = disk_modal_structure(config, config.operating.rpm, 60e3);
+  const ModalStructure suspension = suspension_modal_structure(suspension_model_params(config));
+  DiskStructureParams disk_params = disk_structure_params(config);
+  disk_params.cutoff_Hz = 60e3;
+  const ModalStructure disk = disk_modal_structure(disk_params);
   const ShockPulse pulse(ShockShape::kHalfSine, 0.0, 0.5e-3);
   SteadyOptions so;
   so.newton = newton_options(config);
   const SteadySolution steady =
       solve_flying_attitude(ab.reynolds, suspension_statics(config),
-                            attitude_from_nominal(ab.reynolds, 30e-9, 200e-6, 0.0), so);
+                            generic_start_attitude(ab.reynolds), so);
   ASSERT_TRUE(steady.converged) << steady.message;
   ShockSystem system(ab.reynolds, suspension, disk, pulse, steady.pressure, steady.attitude,
                      &contact);
@@ -170,7 +172,7 @@ TEST(ShockRun, ZeroShockKeepsTheSteadyState) {
   Config config = default_config();
   config.shock.amplitude_G = 0.0;
   config.shock.duration_s = 1e-3;
-  const ShockRunResult r = run_shock(config);
+  const ShockRunResult r = run_shock(shock_case(config), shock_run_options(config));
   ASSERT_TRUE(r.completed) << r.message;
   double fh_drift = 0.0, pitch_drift = 0.0;
   for (const ShockHistoryRow& row : r.history) {
@@ -196,14 +198,14 @@ TEST(ShockRun, TimeStepConvergenceOrderIsAboutTwo) {
   config.shock.duration_s = 0.25e-3;
   std::vector<double> fh, pitch;
   for (double h : {2e-6, 1e-6, 0.5e-6}) {
-    ShockRunControls controls;
+    ShockRunOptions options = shock_run_options(config);
     Bdf2Options o;
     o.fixed_step = true;
     o.initial_step_s = h;
     o.max_step_s = h;
     o.min_step_s = h / 64;
-    controls.integrator = o;
-    const ShockRunResult r = run_shock(config, controls);
+    options.integrator = o;
+    const ShockRunResult r = run_shock(shock_case(config), options);
     ASSERT_TRUE(r.completed) << r.message;
     fh.push_back(r.history.back().nominal_fly_height_m);
     pitch.push_back(r.history.back().relative.pitch_rad);
@@ -244,10 +246,10 @@ TEST(ShockRun, OneGShockMatchesTheLinearizedSystem) {
   config.shock.duration_s = 1.5e-3;
   config.solver.time_atol_m = 1e-14;
   config.solver.time_rtol = 1e-6;
-  const ShockRunResult run = run_shock(config);
+  const ShockRunResult run = run_shock(shock_case(config), shock_run_options(config));
   ASSERT_TRUE(run.completed) << run.message;
 
-  const AirBearingCase ab(config);
+  const AirBearingCase ab(air_bearing_params(config));
   const ReynoldsModel& reynolds = ab.reynolds;
   const int n = reynolds.cells();
   const Attitude a0 = run.steady.attitude;
@@ -265,8 +267,10 @@ TEST(ShockRun, OneGShockMatchesTheLinearizedSystem) {
   AirBearingLoadJacobian dl;
   reynolds.loads(x0, at, &dl);
 
-  const ModalStructure sus = suspension_modal_structure(config);
-  const ModalStructure disk = disk_modal_structure(config, config.operating.rpm, 30e3);
+  const ModalStructure sus = suspension_modal_structure(suspension_model_params(config));
+  DiskStructureParams disk_params = disk_structure_params(config);
+  disk_params.cutoff_Hz = 30e3;
+  const ModalStructure disk = disk_modal_structure(disk_params);
   const int ns = sus.modes(), nd = disk.modes(), m = ns + nd;
   Eigen::MatrixXd phi(3, m);
   const std::string slider_points[3] = {"slider_z", "slider_pitch", "slider_roll"};

@@ -7,6 +7,7 @@
 // steps, within a few minutes.
 
 #include "core/config.hpp"
+#include "solvers/analysis/case_setup.hpp"
 #include "solvers/analysis/shock_run.hpp"
 
 #include <gtest/gtest.h>
@@ -24,7 +25,7 @@ ShockRunResult run_default(double shock_G, int nx = 0, int ny = 0) {
     config.grid.nx = nx;
     config.grid.ny = ny;
   }
-  const ShockRunResult r = run_shock(config);
+  const ShockRunResult r = run_shock(shock_case(config), shock_run_options(config));
   const ShockRunSummary& s = r.summary;
   std::printf("%+.0f G: nominal FH %.3f .. %.3f nm (steady %.3f), min FH %.3f nm, air-bearing "
               "force %.3f .. %.3f mN, contact %.3f mN, impact %.3f mN, broke %s, first impact "

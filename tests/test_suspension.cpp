@@ -286,10 +286,13 @@ constexpr ReferenceMode kReferenceModes[] = {
     {3000.0, "flexure torsion"},
 };
 constexpr double kReferenceTolerance = 0.10;  // DESIGN.md 2.3: within 10 %
+// The built-in model's modes up to 20 kHz (the reference modes and the flexure modes above
+// them), 2 % damping.
+constexpr SuspensionModeOptions kReferenceBand{0.02, 20000.0};
 
 TEST(Suspension, DefaultReproducesTheReferenceModes) {
-  const Suspension suspension{SuspensionParams{}};
-  const SuspensionModes modes = compute_suspension_modes(suspension, SuspensionModeOptions{});
+  const Suspension suspension{suspension_params(default_config())};
+  const SuspensionModes modes = compute_suspension_modes(suspension, kReferenceBand);
   std::printf("built-in suspension, %d DOFs: mode, Hz, character, participation (kg^1/2), "
               "strain energy > 10 %%\n",
               suspension.dofs());
@@ -313,19 +316,19 @@ TEST(Suspension, DefaultReproducesTheReferenceModes) {
 
 TEST(Suspension, DefaultIsMeshConverged) {
   // Doubling every section's elements moves the reference modes by well under 0.1 %.
-  SuspensionParams fine;
+  SuspensionParams fine = suspension_params(default_config());
   fine.hinge_elements *= 2;
   fine.load_beam_elements *= 2;
   fine.flexure_elements *= 2;
   const SuspensionModes coarse_modes =
-      compute_suspension_modes(Suspension{SuspensionParams{}}, SuspensionModeOptions{});
-  const SuspensionModes fine_modes = compute_suspension_modes(Suspension{fine}, SuspensionModeOptions{});
+      compute_suspension_modes(Suspension{suspension_params(default_config())}, kReferenceBand);
+  const SuspensionModes fine_modes = compute_suspension_modes(Suspension{fine}, kReferenceBand);
   for (int i = 0; i < 4; ++i)
     EXPECT_NEAR(fine_modes.modes[i].frequency_Hz / coarse_modes.modes[i].frequency_Hz, 1.0, 1e-3);
 }
 
 TEST(Suspension, DofsOfTheSliderAndTheBaseInfluence) {
-  const Suspension suspension{SuspensionParams{}};
+  const Suspension suspension{suspension_params(default_config())};
   const SuspensionDofs& d = suspension.dof_indices();
   for (const int i : {d.slider_z, d.slider_pitch, d.slider_roll, d.dimple_z}) {
     EXPECT_GE(i, 0);
@@ -353,7 +356,7 @@ TEST(Suspension, DofsOfTheSliderAndTheBaseInfluence) {
 
 TEST(Suspension, ParticipationIsCompleteOverAllModes) {
   // sum_i Gamma_i^2 = r' M r for the full modal basis (mass-normalized shapes).
-  const Suspension suspension{SuspensionParams{}};
+  const Suspension suspension{suspension_params(default_config())};
   SuspensionModeOptions all;
   all.cutoff_Hz = 1e12;
   const SuspensionModes modes = compute_suspension_modes(suspension, all);
@@ -367,8 +370,8 @@ TEST(Suspension, SliderShockResponseIsDominatedByTheStudysModes) {
   // per unit shock acceleration (the study's 200 G response, figure 7, is these ringing):
   // z from the first bending mode; pitch from first bending and the 2000 Hz second bending;
   // roll from the torsion mode, with the flexure torsion mode above it.
-  const Suspension suspension{SuspensionParams{}};
-  const SuspensionModes modes = compute_suspension_modes(suspension, SuspensionModeOptions{});
+  const Suspension suspension{suspension_params(default_config())};
+  const SuspensionModes modes = compute_suspension_modes(suspension, kReferenceBand);
   const SuspensionDofs& d = suspension.dof_indices();
   const auto contribution = [&](int mode, int dof) {
     const double w = modes.basis.omega_rad_per_s[mode];
@@ -394,23 +397,23 @@ TEST(Suspension, SliderShockResponseIsDominatedByTheStudysModes) {
 }
 
 TEST(Suspension, ParametersByName) {
-  SuspensionParams p;
+  SuspensionParams p = suspension_params(default_config());
   const std::vector<std::string>& names = SuspensionParams::parameter_names();
   ASSERT_EQ(names.size(), 9u);
   EXPECT_EQ(names.front(), "hinge_stiffness_Nm_per_rad");
   for (const std::string& name : names) {
     p.set(name, 2.0 * p.get(name));
   }
-  EXPECT_EQ(p.hinge_stiffness_Nm_per_rad, 2.0 * SuspensionParams{}.hinge_stiffness_Nm_per_rad);
+  EXPECT_EQ(p.hinge_stiffness_Nm_per_rad, 2.0 * suspension_params(default_config()).hinge_stiffness_Nm_per_rad);
   EXPECT_EQ(p.gimbal_roll_stiffness_Nm_per_rad,
-            2.0 * SuspensionParams{}.gimbal_roll_stiffness_Nm_per_rad);
+            2.0 * suspension_params(default_config()).gimbal_roll_stiffness_Nm_per_rad);
   try {
     p.get("hinge_stiffnes");
     ADD_FAILURE() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& error) {
     EXPECT_NE(std::string(error.what()).find("hinge_stiffnes\""), std::string::npos);
   }
-  SuspensionParams bad;
+  SuspensionParams bad = suspension_params(default_config());
   bad.flexure_torsion_stiffness_Nm2 = -1.0;
   try {
     Suspension{bad};
@@ -422,7 +425,7 @@ TEST(Suspension, ParametersByName) {
 
 // dK/dp is exact: K is linear in each parameter, so a central difference agrees to round-off.
 TEST(Suspension, StiffnessDerivativesMatchFiniteDifferences) {
-  const SuspensionParams base;
+  const SuspensionParams base = suspension_params(default_config());
   const Suspension suspension{base};
   constexpr double kStep = 1e-3;  // relative; a linear K has no truncation error
   for (const std::string& name : SuspensionParams::parameter_names()) {
@@ -446,7 +449,7 @@ TEST(Suspension, StiffnessDerivativesMatchFiniteDifferences) {
 // scaled form d ln(lambda) / d ln(p) (the mode's strain-energy share of p) with a central
 // difference of the eigenvalue.
 TEST(Suspension, EigenvalueSensitivitiesMatchFiniteDifferences) {
-  const SuspensionParams base;
+  const SuspensionParams base = suspension_params(default_config());
   const Suspension suspension{base};
   const ModalBasis modes = solve_generalized_eigen(suspension.stiffness(), suspension.mass());
   constexpr int kModes = 6;
@@ -485,7 +488,7 @@ TEST(Suspension, EigenvalueSensitivitiesMatchFiniteDifferences) {
 }
 
 TEST(SuspensionModes, CutoffAndDampingFromTheOptions) {
-  const Suspension suspension{SuspensionParams{}};
+  const Suspension suspension{suspension_params(default_config())};
   SuspensionModeOptions options;
   options.cutoff_Hz = 2500.0;
   options.damping_ratio = 0.05;
@@ -542,9 +545,9 @@ const char* const kHeader =
   EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
 
 TEST_F(ModalCsv, BuiltInModesRoundTrip) {
-  const Suspension suspension{SuspensionParams{}};
+  const Suspension suspension{suspension_params(default_config())};
   const SuspensionModalData data =
-      suspension_modal_data(suspension, compute_suspension_modes(suspension, SuspensionModeOptions{}));
+      suspension_modal_data(suspension, compute_suspension_modes(suspension, kReferenceBand));
   ASSERT_FALSE(data.modes.empty());
   const fs::path path = write("built_in.csv", suspension_modal_csv(data));
   const SuspensionModalData reread = read_suspension_modal_csv(path);
@@ -632,13 +635,12 @@ TEST_F(ModalCsv, MissingFileIsNamed) {
 // ---------------------------------------------------------------------------------------------
 // Configuration.
 
-TEST(SuspensionConfig, DefaultKeysAreTheModelsDefaults) {
+TEST(SuspensionConfig, EveryStiffnessParameterIsAKey) {
   const Config config = default_config();
   EXPECT_TRUE(config.suspension.modal_file.empty());
   const SuspensionParams from_config = suspension_params(config);
-  const SuspensionParams defaults;
+  EXPECT_NO_THROW(from_config.validate());
   for (const std::string& name : SuspensionParams::parameter_names()) {
-    EXPECT_EQ(from_config.get(name), defaults.get(name)) << name;
     const std::string key = suspension_parameter_key(name);
     EXPECT_NE(find_config_key("suspension", key.substr(key.find('.') + 1)), nullptr) << key;
   }
@@ -654,7 +656,7 @@ TEST(SuspensionConfig, DefaultKeysAreTheModelsDefaults) {
 }
 
 TEST_F(ModalCsv, ConfigTakesTheImportedFileOrTheBuiltInModel) {
-  const SuspensionModalData built_in = suspension_modal_data(default_config());
+  const SuspensionModalData built_in = suspension_modal_data(suspension_model_params(default_config()));
   EXPECT_EQ(built_in.source, "built-in suspension model");
   ASSERT_GE(built_in.modes.size(), 4u);
   EXPECT_EQ(built_in.modes[0].damping_ratio, default_config().suspension.modal_damping_ratio);
@@ -663,7 +665,7 @@ TEST_F(ModalCsv, ConfigTakesTheImportedFileOrTheBuiltInModel) {
                                             "510,0.01,1,2,3,4,5\n" + "25000,0.02,1,2,3,4,5\n");
   const Config config = load_config(std::nullopt, {"suspension.modal_file=\"" + path.string() +
                                                    "\"", "suspension.mode_cutoff_Hz=20000"});
-  const SuspensionModalData imported = suspension_modal_data(config);
+  const SuspensionModalData imported = suspension_modal_data(suspension_model_params(config));
   ASSERT_EQ(imported.modes.size(), 2u);  // 25 kHz is above the 20 kHz cut-off
   EXPECT_EQ(imported.modes[0].damping_ratio, 0.03);
   EXPECT_EQ(imported.modes[1].frequency_Hz, 510.0);

@@ -5,6 +5,7 @@
 // to noisy frequencies from several starting points; the choice of the parameters the data
 // determine; and the default suspension as the fit of the shipped reference modes.
 
+#include "solvers/analysis/case_setup.hpp"
 #include "solvers/analysis/suspension_modes.hpp"
 #include "solvers/inverse/measured_modes.hpp"
 #include "solvers/inverse/suspension_fit.hpp"
@@ -50,8 +51,7 @@ enum class Labels { kFrequenciesOnly, kCharacters, kShapes };
 // characters or its shape values at kShapePoints.
 MeasuredModes synthetic_modes(const SuspensionParams& truth, int count, Labels labels) {
   const Suspension suspension(truth);
-  SuspensionModeOptions options;
-  options.cutoff_Hz = 1e9;
+  const SuspensionModeOptions options{0.02, 1e9};  // every mode
   const SuspensionModes modes = compute_suspension_modes(suspension, options);
   MeasuredModes data;
   data.source = "synthetic";
@@ -73,7 +73,7 @@ MeasuredModes synthetic_modes(const SuspensionParams& truth, int count, Labels l
 }
 
 SuspensionParams perturbed(const std::vector<std::pair<std::string, double>>& factors) {
-  SuspensionParams p;
+  SuspensionParams p = suspension_params(default_config());
   for (const auto& [name, factor] : factors) p.set(name, p.get(name) * factor);
   return p;
 }
@@ -213,7 +213,7 @@ TEST(SuspensionFitObjective, GradientMatchesFiniteDifferences) {
     }
     if (i == 6) m.shape.clear();
   }
-  const SuspensionFitObjective objective(SuspensionParams{}, data, names_of(factors), 0.3);
+  const SuspensionFitObjective objective(suspension_params(default_config()), data, names_of(factors), 0.3);
   Eigen::VectorXd x = objective.start_point();
   x += Eigen::VectorXd::LinSpaced(x.size(), 0.05, -0.08);
   const FitEvaluation e = objective.evaluate(x);
@@ -248,7 +248,7 @@ TEST(SuspensionFitObjective, GradientMatchesFiniteDifferences) {
   MeasuredModes one = data;
   one.modes.erase(one.modes.begin(), one.modes.begin() + 3);
   one.modes.resize(1);
-  const SuspensionFitObjective mac_only(SuspensionParams{}, one, names_of(factors), 0.0);
+  const SuspensionFitObjective mac_only(suspension_params(default_config()), one, names_of(factors), 0.0);
   const FitEvaluation m = mac_only.evaluate(x);
   for (int k = 0; k < x.size(); ++k) {
     Eigen::VectorXd plus = x, minus = x;
@@ -289,7 +289,7 @@ TEST(SuspensionFit, RecoversPerturbedParametersFromTheirModes) {
       SuspensionFitOptions options;
       options.parameters = names_of(factors);
       const SuspensionFitSummary fit =
-          fit_suspension(SuspensionParams{}, synthetic_modes(truth, 8, labels), options);
+          fit_suspension(suspension_params(default_config()), synthetic_modes(truth, 8, labels), options);
       const double error = worst_relative_error(fit, truth);
       print_fit(labels == Labels::kShapes ? "recovery (frequencies + shapes)"
                                           : "recovery (frequencies + characters)",
@@ -325,11 +325,11 @@ TEST(SuspensionFit, FollowsModesThatChangeOrder) {
     SuspensionFitOptions options;
     options.parameters = names_of(factors);
     const MeasuredModes data = synthetic_modes(truth, 4, labels);
-    const SuspensionFitObjective start(SuspensionParams{}, data, options.parameters, 0.0);
+    const SuspensionFitObjective start(suspension_params(default_config()), data, options.parameters, 0.0);
     const FitEvaluation at_start = start.evaluate(start.start_point());
     EXPECT_EQ(at_start.pairs[0].model_mode, 1);  // measured lowest = the start's torsion
     EXPECT_EQ(at_start.pairs[1].model_mode, 0);
-    const SuspensionFitSummary fit = fit_suspension(SuspensionParams{}, data, options);
+    const SuspensionFitSummary fit = fit_suspension(suspension_params(default_config()), data, options);
     print_fit("mode crossing", fit);
     EXPECT_TRUE(fit.converged) << fit.status;
     EXPECT_LT(worst_relative_error(fit, truth), kRecoveryTolerance);
@@ -367,7 +367,7 @@ TEST(SuspensionFit, NoisyFrequenciesFitWithinTheNoiseFromAnyStart) {
 
   SuspensionFitOptions options;
   options.parameters = names_of(factors);
-  const SuspensionParams reference;
+  const SuspensionParams reference = suspension_params(default_config());
   for (const std::string& name : options.parameters)
     options.bounds[name] = {reference.get(name) / 3.0, reference.get(name) * 3.0};
   const std::vector<double> start_factors = {1.0, 0.4, 2.5, 0.6};
@@ -409,9 +409,9 @@ TEST(SuspensionFit, NoisyFrequenciesFitWithinTheNoiseFromAnyStart) {
 // Which parameters.
 
 TEST(SuspensionFit, ChoosesTheParametersTheDataDetermine) {
-  const MeasuredModes reference = synthetic_modes(SuspensionParams{}, 4, Labels::kCharacters);
+  const MeasuredModes reference = synthetic_modes(suspension_params(default_config()), 4, Labels::kCharacters);
   const ParameterSelection selection =
-      select_determinable_parameters(SuspensionParams{}, reference, SuspensionFitOptions{}.rank_tolerance);
+      select_determinable_parameters(suspension_params(default_config()), reference, SuspensionFitOptions{}.rank_tolerance);
   EXPECT_EQ(selection.rank, 4);
   EXPECT_EQ(selection.kept,
             (std::vector<std::string>{"hinge_stiffness_Nm_per_rad",
@@ -433,44 +433,44 @@ TEST(SuspensionFit, ChoosesTheParametersTheDataDetermine) {
 
   // Eight modes determine more; the dimple still not.
   const ParameterSelection eight = select_determinable_parameters(
-      SuspensionParams{}, synthetic_modes(SuspensionParams{}, 8, Labels::kCharacters), 1e-3);
+      suspension_params(default_config()), synthetic_modes(suspension_params(default_config()), 8, Labels::kCharacters), 1e-3);
   EXPECT_GT(eight.rank, 4);
   EXPECT_EQ(std::count(eight.kept.begin(), eight.kept.end(), "dimple_stiffness_N_per_m"), 0);
 }
 
 TEST(SuspensionFit, MoreParametersThanDataNeedRegularization) {
-  const MeasuredModes reference = synthetic_modes(SuspensionParams{}, 4, Labels::kCharacters);
+  const MeasuredModes reference = synthetic_modes(suspension_params(default_config()), 4, Labels::kCharacters);
   SuspensionFitOptions options;
   options.parameters = {"hinge_stiffness_Nm_per_rad", "hinge_torsion_stiffness_Nm_per_rad",
                         "load_beam_bending_stiffness_Nm2", "flexure_torsion_stiffness_Nm2",
                         "gimbal_roll_stiffness_Nm_per_rad"};
   try {
-    fit_suspension(SuspensionParams{}, reference, options);
+    fit_suspension(suspension_params(default_config()), reference, options);
     ADD_FAILURE() << "no error";
   } catch (const std::invalid_argument& error) {
     EXPECT_MESSAGE(error.what(), "5 parameters to fit but synthetic gives only 4 measured frequencies");
   }
   options.regularization = 1e-4;
-  const SuspensionFitSummary fit = fit_suspension(SuspensionParams{}, reference, options);
+  const SuspensionFitSummary fit = fit_suspension(suspension_params(default_config()), reference, options);
   EXPECT_TRUE(fit.converged) << fit.status;
   // The data are the start's own modes: the regularized fit stays at the start.
   for (const FittedParameter& p : fit.parameters) EXPECT_NEAR(p.fitted / p.initial, 1.0, 1e-6);
 
   options.parameters = {"no_such_stiffness"};
-  EXPECT_THROW(fit_suspension(SuspensionParams{}, reference, options), std::invalid_argument);
+  EXPECT_THROW(fit_suspension(suspension_params(default_config()), reference, options), std::invalid_argument);
   options.parameters = {"hinge_stiffness_Nm_per_rad"};
   options.bounds["hinge_stiffness_Nm_per_rad"] = {2e-3, 3e-3};
-  EXPECT_THROW(fit_suspension(SuspensionParams{}, reference, options), std::invalid_argument);
+  EXPECT_THROW(fit_suspension(suspension_params(default_config()), reference, options), std::invalid_argument);
 }
 
 TEST(SuspensionFit, ReportsActiveBounds) {
   // A target 300 Hz -> 600 Hz needs the hinge ~4x stiffer; bounds allow 1.5x.
-  MeasuredModes data = synthetic_modes(SuspensionParams{}, 1, Labels::kCharacters);
+  MeasuredModes data = synthetic_modes(suspension_params(default_config()), 1, Labels::kCharacters);
   data.modes[0].frequency_Hz = 600.0;
   SuspensionFitOptions options;
   options.parameters = {"hinge_stiffness_Nm_per_rad"};
   options.bound_factor = 1.5;
-  const SuspensionFitSummary fit = fit_suspension(SuspensionParams{}, data, options);
+  const SuspensionFitSummary fit = fit_suspension(suspension_params(default_config()), data, options);
   ASSERT_EQ(fit.parameters.size(), 1u);
   EXPECT_EQ(fit.parameters[0].at_bound, BoundState::kUpper);
   EXPECT_NEAR(fit.parameters[0].fitted / (1.5 * fit.parameters[0].initial), 1.0, 1e-6);
@@ -489,7 +489,7 @@ TEST(SuspensionFit, DefaultsAreTheFitOfTheShippedReferenceModes) {
   const MeasuredModes data =
       read_measured_modes_csv(std::string(OPSHOCK_EXAMPLES_DIR) + "/suspension_modes_1inch.csv");
   ASSERT_EQ(data.modes.size(), 4u);
-  const SuspensionParams defaults;
+  const SuspensionParams defaults = suspension_params(default_config());
   const SuspensionFitSummary fit = fit_suspension(defaults, data, SuspensionFitOptions{});
   print_fit("the shipped 1-inch reference modes", fit);
   EXPECT_TRUE(fit.converged) << fit.status;

@@ -23,6 +23,7 @@ namespace {
 struct FlyOptions {
   RunOptions run;
   std::vector<double> fixed;  // nominal fly height (nm), pitch (urad), roll (urad)
+  // kGenericStartFlyHeight_m and kGenericStartPitch_rad in the option's units.
   std::vector<double> start{30.0, 200.0, 0.0};
 };
 
@@ -173,7 +174,7 @@ int run_fly(const FlyOptions& o) {
   if (!o.fixed.empty() && o.fixed.size() != 3)
     throw std::invalid_argument("--fixed takes FH_NM,PITCH_URAD,ROLL_URAD (three numbers)");
   const std::filesystem::path dir = prepare_output_directory(o.run, config);
-  const AirBearingCase c(config);
+  const AirBearingCase c(air_bearing_params(config));
   const HeadDiskContact contact(contact_params(config), c.reynolds);
   SteadyOptions so;
   so.newton = newton_options(config);

@@ -71,7 +71,7 @@ int run_modes(const RunOptions& o) {
                   m.character.c_str());
     }
   } else {
-    const SuspensionModalData data = suspension_modal_data(config);
+    const SuspensionModalData data = suspension_modal_data(suspension_model_params(config));
     j["suspension_source"] = data.source;
     std::printf("\nsuspension modes (imported from %s)\n   #   frequency (Hz)  damping\n",
                 data.source.c_str());

@@ -4,6 +4,7 @@
 
 #include "core/output.hpp"
 #include "models/shock_pulse.hpp"
+#include "solvers/analysis/case_setup.hpp"
 #include "solvers/analysis/shock_run.hpp"
 #include "tools/cli_options.hpp"
 #include "tools/command.hpp"
@@ -183,7 +184,7 @@ int run_run(const RunCommandOptions& o) {
                    p.time_s * 1e3, p.end_time_s * 1e3, p.step_s, 100.0 * done, eta);
       if (done >= 1.0) std::fprintf(stderr, "\n");
     };
-  const ShockRunResult r = run_shock(config, callbacks);
+  const ShockRunResult r = run_shock(shock_case(config), shock_run_options(config), callbacks);
   if (!o.run.quiet && !r.completed) std::fprintf(stderr, "\n");
   write_history(dir / "history.csv", r.history);
   write_json(dir / "summary.json", summary_json(r));

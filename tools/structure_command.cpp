@@ -118,12 +118,15 @@ int run_structure(const StructureOptions& o) {
   const double cutoff_Hz = 0.25 / o.output_step_s;  // half the Nyquist frequency
   Eigen::VectorXd t, a;
   // Columns: od_z, plane_z, plane_pitch, plane_roll (disk); slider_z, _pitch, _roll (suspension).
-  const Eigen::MatrixXd spinning = respond(
-      disk_modal_structure(config, config.operating.rpm, cutoff_Hz), pulse, ro, &t, &a);
-  const Eigen::MatrixXd rest =
-      respond(disk_modal_structure(config, 0.0, cutoff_Hz), pulse, ro, nullptr, nullptr);
+  DiskStructureParams disk = disk_structure_params(config);
+  disk.cutoff_Hz = cutoff_Hz;
+  const Eigen::MatrixXd spinning = respond(disk_modal_structure(disk), pulse, ro, &t, &a);
+  disk.rpm = 0.0;
+  const Eigen::MatrixXd rest = respond(disk_modal_structure(disk), pulse, ro, nullptr, nullptr);
   const Eigen::MatrixXd slider =
-      respond(suspension_modal_structure(config), pulse, ro, nullptr, nullptr).leftCols(3);
+      respond(suspension_modal_structure(suspension_model_params(config)), pulse, ro, nullptr,
+              nullptr)
+          .leftCols(3);
 
   {
     CsvWriter od(dir / "disk_od.csv", {"time_s", "shock_acceleration_G", "od_spinning_m", "od_rest_m"});

@@ -3,6 +3,7 @@
 # the disk and their modal structures, the exact modal response, the shock run and the
 # partitioned scheme's split of its step system. Models and the generic solvers meet here.
 add_library(opshock_analysis
+  air_bearing_case.cpp
   case_setup.cpp
   steady_flying.cpp
   suspension_modes.cpp

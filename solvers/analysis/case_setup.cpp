@@ -79,6 +79,17 @@ ContactParams contact_params(const Config& config) {
   return p;
 }
 
+AirBearingParams air_bearing_params(const Config& config) {
+  AirBearingParams p;
+  p.slider = slider_geometry_params(config);
+  p.cells_x = config.grid.nx;
+  p.cells_y = config.grid.ny;
+  p.air = air_properties(config);
+  p.disk_motion = disk_motion(config);
+  p.reynolds = reynolds_options(config);
+  return p;
+}
+
 NewtonOptions newton_options(const Config& config) {
   NewtonOptions o;
   o.max_iterations = config.solver.newton_max_iterations;
@@ -88,11 +99,6 @@ NewtonOptions newton_options(const Config& config) {
   o.reuse_factorization = config.solver.reuse_factorization;
   return o;
 }
-
-AirBearingCase::AirBearingCase(const Config& config)
-    : slider(slider_geometry_params(config)),
-      reynolds(slider, make_abs_grid(slider, config.grid.nx, config.grid.ny), air_properties(config),
-               disk_motion(config), reynolds_options(config)) {}
 
 AnnularPlateParams annular_plate_params(const Config& config) {
   const DiskConfig& d = config.disk;
@@ -160,6 +166,74 @@ std::string suspension_parameter_key(const std::string& parameter_name) {
     if (parameter_name == k.parameter) return std::string("suspension.") + k.key;
   throw std::invalid_argument("suspension_parameter_key: \"" + parameter_name +
                               "\" is not a stiffness parameter of the built-in suspension");
+}
+
+SuspensionModeOptions suspension_mode_options(const Config& config) {
+  SuspensionModeOptions options;
+  options.damping_ratio = config.suspension.modal_damping_ratio;
+  options.cutoff_Hz = config.suspension.mode_cutoff_Hz;
+  return options;
+}
+
+SuspensionModelParams suspension_model_params(const Config& config) {
+  SuspensionModelParams p;
+  p.modal_file = config.suspension.modal_file;
+  p.built_in = suspension_params(config);
+  p.modes = suspension_mode_options(config);
+  return p;
+}
+
+DiskStructureParams disk_structure_params(const Config& config) {
+  DiskStructureParams p;
+  p.plate = annular_plate_params(config);
+  p.rpm = config.operating.rpm;
+  p.cutoff_Hz = config.disk.mode_cutoff_Hz;
+  p.damping_ratio = config.disk.modal_damping_ratio;
+  p.slider_radius_m = config.operating.radius_m;
+  p.skew_rad = config.operating.skew_deg * M_PI / 180.0;
+  return p;
+}
+
+ShockCase shock_case(const Config& config) {
+  return {air_bearing_params(config),         suspension_statics(config),
+          contact_params(config),             suspension_model_params(config),
+          disk_structure_params(config),      shock_pulse(config)};
+}
+
+SteadyOptions steady_options(const Config& config) {
+  SteadyOptions o;
+  o.newton = newton_options(config);
+  return o;
+}
+
+PartitionedOptions partitioned_options(const Config& config) {
+  PartitionedOptions o;
+  o.tolerance_m = config.solver.partition_tolerance_m;
+  o.max_iterations = config.solver.partition_max_iterations;
+  return o;
+}
+
+Bdf2Options bdf2_options(const Config& config) {
+  Bdf2Options o;
+  o.rtol = config.solver.time_rtol;
+  o.initial_step_s = config.solver.initial_step_s;
+  o.max_step_s = config.solver.max_step_s;
+  o.min_step_s = config.solver.min_step_s;
+  return o;
+}
+
+ShockRunOptions shock_run_options(const Config& config) {
+  ShockRunOptions o;
+  o.steady = steady_options(config);
+  o.step_newton = newton_options(config);
+  o.step_newton.reuse_across_solves = config.solver.reuse_factorization;
+  o.step_newton.residual_tolerance = config.solver.time_step_residual_tolerance;
+  o.coupling = config.solver.coupling;
+  o.partitioned = partitioned_options(config);
+  o.integrator = bdf2_options(config);
+  o.displacement_tolerance_m = config.solver.time_atol_m;
+  o.duration_s = config.shock.duration_s;
+  return o;
 }
 
 }  // namespace opshock

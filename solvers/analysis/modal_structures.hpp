@@ -1,17 +1,26 @@
 #pragma once
-// The configuration's structures as modal structures ready for the coupled system: the
-// suspension (built-in model or imported modes, cut off at suspension.mode_cutoff_Hz, with
-// their damping) with points slider_z, slider_pitch, slider_roll, dimple_z; and the disk's
-// axisymmetric modes (spinning at operating.rpm, cut off at disk_cutoff_Hz, damping
-// disk.modal_damping_ratio) with points od_z (outer diameter) and the disk plane under the
-// slider, plane_z, plane_pitch, plane_roll, resolved through operating.skew_deg.
+// The case's structures as modal structures ready for the coupled system: the suspension
+// (built-in model or imported modes, cut off, with their damping) with points slider_z,
+// slider_pitch, slider_roll, dimple_z; and the disk's axisymmetric modes (spinning, cut off,
+// damped) with points od_z (outer diameter) and the disk plane under the slider, plane_z,
+// plane_pitch, plane_roll, resolved through the skew angle.
 
-#include "core/config.hpp"
+#include "models/annular_plate.hpp"
 #include "models/modal_structure.hpp"
+#include "solvers/analysis/suspension_modes.hpp"
 
 namespace opshock {
 
-ModalStructure suspension_modal_structure(const Config& config);
-ModalStructure disk_modal_structure(const Config& config, double rpm, double disk_cutoff_Hz);
+struct DiskStructureParams {
+  AnnularPlateParams plate;
+  double rpm = 0.0;              // disk speed (rev/min), >= 0
+  double cutoff_Hz = 0.0;        // highest axisymmetric mode kept (spinning frequency)
+  double damping_ratio = 0.0;    // of every kept mode
+  double slider_radius_m = 0.0;  // where the disk plane is taken
+  double skew_rad = 0.0;         // disk tangential direction -> slider x-axis
+};
+
+ModalStructure suspension_modal_structure(const SuspensionModelParams& params);
+ModalStructure disk_modal_structure(const DiskStructureParams& params);
 
 }  // namespace opshock

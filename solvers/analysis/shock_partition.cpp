@@ -17,11 +17,4 @@ Partition air_bearing_structure_partition(const ShockSystem& system) {
   return p;
 }
 
-PartitionedOptions partitioned_options(const Config& config) {
-  PartitionedOptions o;
-  o.tolerance_m = config.solver.partition_tolerance_m;
-  o.max_iterations = config.solver.partition_max_iterations;
-  return o;
-}
-
 }  // namespace opshock

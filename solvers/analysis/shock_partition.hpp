@@ -6,15 +6,11 @@
 // slider and disk-plane attitudes s, d, and w, r (modal and kinematic rows) under the given
 // loads. The interface is r, its angles weighted by the slider's half length.
 
-#include "core/config.hpp"
 #include "models/shock_system.hpp"
 #include "solvers/partitioned_step_solver.hpp"
 
 namespace opshock {
 
 Partition air_bearing_structure_partition(const ShockSystem& system);
-
-// solver.partition_tolerance_m and solver.partition_max_iterations.
-PartitionedOptions partitioned_options(const Config& config);
 
 }  // namespace opshock

@@ -3,7 +3,6 @@
 #include "core/scoped_timer.hpp"
 #include "models/head_disk_contact.hpp"
 #include "models/shock_system.hpp"
-#include "solvers/analysis/case_setup.hpp"
 #include "solvers/analysis/modal_structures.hpp"
 #include "solvers/analysis/shock_partition.hpp"
 #include "solvers/step_solver.hpp"
@@ -34,15 +33,6 @@ ShockHistoryRow history_row(const ShockSystem& system, const ShockPulse& pulse, 
   row.contact_force_N = o.contact.asperity_force_N;
   row.impact_force_N = o.contact.impact_force_N;
   return row;
-}
-
-Bdf2Options bdf2_options(const Config& config) {
-  Bdf2Options o;
-  o.rtol = config.solver.time_rtol;
-  o.initial_step_s = config.solver.initial_step_s;
-  o.max_step_s = config.solver.max_step_s;
-  o.min_step_s = config.solver.min_step_s;
-  return o;
 }
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -79,59 +69,53 @@ ShockRunSummary summarize_history(const std::vector<ShockHistoryRow>& history,
   return s;
 }
 
-ShockRunResult run_shock(const Config& config, const ShockRunControls& controls) {
+ShockRunResult run_shock(const ShockCase& shock_case, const ShockRunOptions& options,
+                         const ShockRunControls& controls) {
   const auto start = std::chrono::steady_clock::now();
   ShockRunResult result;
 
-  const AirBearingCase air_bearing(config);
+  const AirBearingCase air_bearing(shock_case.air_bearing);
   const ReynoldsModel& reynolds = air_bearing.reynolds;
-  const HeadDiskContact contact(contact_params(config), reynolds);
-  const SuspensionStatics statics = suspension_statics(config);
+  const HeadDiskContact contact(shock_case.contact, reynolds);
 
-  // The initial state: the steady flying attitude from a generic start.
-  SteadyOptions steady_options;
-  steady_options.newton = newton_options(config);
-  const Attitude generic = attitude_from_nominal(reynolds, 30e-9, 200e-6, 0.0);
-  result.steady = solve_flying_attitude(reynolds, statics, generic, steady_options, &contact);
+  // The initial state: the steady flying attitude from the generic start.
+  result.steady = solve_flying_attitude(reynolds, shock_case.statics,
+                                        generic_start_attitude(reynolds), options.steady,
+                                        &contact);
   if (!result.steady.converged) {
     result.message = "the steady flying attitude did not converge: " + result.steady.message;
     return result;
   }
 
-  const ModalStructure suspension = suspension_modal_structure(config);
-  const ModalStructure disk =
-      disk_modal_structure(config, config.operating.rpm, config.disk.mode_cutoff_Hz);
-  const ShockPulse pulse = shock_pulse(config);
+  const ModalStructure suspension = suspension_modal_structure(shock_case.suspension);
+  const ModalStructure disk = disk_modal_structure(shock_case.disk);
+  const ShockPulse& pulse = shock_case.pulse;
   ShockSystem system(reynolds, suspension, disk, pulse, result.steady.pressure,
                      result.steady.attitude, &contact);
-  system.set_error_tolerance(config.solver.time_atol_m);
+  system.set_error_tolerance(options.displacement_tolerance_m);
 
-  NewtonOptions newton_opts = newton_options(config);
-  newton_opts.reuse_across_solves = config.solver.reuse_factorization;
-  newton_opts.residual_tolerance = config.solver.time_step_residual_tolerance;
   // The step solver: one Newton solve of the whole system, or the partitioned iteration of
   // the air bearing and the structures (each a view of the same system, with the same Newton
   // options).
   std::unique_ptr<NewtonSolver> newton;
   std::unique_ptr<StepSolver> step_solver;
-  if (config.solver.coupling == CouplingScheme::kMonolithic) {
-    newton = std::make_unique<NewtonSolver>(newton_opts);
+  if (options.coupling == CouplingScheme::kMonolithic) {
+    newton = std::make_unique<NewtonSolver>(options.step_newton);
     newton->bind(system);
     result.jacobian_nonzeros = newton->jacobian().nnz();
     step_solver = std::make_unique<MonolithicStepSolver>(*newton);
   } else {
     step_solver = std::make_unique<PartitionedStepSolver>(
-        system, air_bearing_structure_partition(system), newton_opts,
-        partitioned_options(config));
+        system, air_bearing_structure_partition(system), options.step_newton,
+        options.partitioned);
     result.jacobian_nonzeros = build_jacobian_pattern(system).nnz();
   }
   result.unknowns = system.size();
 
   Eigen::VectorXd x = system.initial_state();
   result.history.push_back(history_row(system, pulse, 0.0, x));
-  const double t_end = config.shock.duration_s;
-  Bdf2Integrator integrator(system, *step_solver,
-                            controls.integrator.value_or(bdf2_options(config)));
+  const double t_end = options.duration_s;
+  Bdf2Integrator integrator(system, *step_solver, options.integrator);
   const Bdf2Summary integration = integrator.integrate(
       0.0, t_end, x, pulse.breakpoints_s(),
       [&](const Bdf2StepInfo& info, const Eigen::VectorXd& state) {
@@ -147,7 +131,7 @@ ShockRunResult run_shock(const Config& config, const ShockRunControls& controls)
   result.summary.shock_G = pulse.amplitude_G();
   result.summary.steady_pitch_rad = result.steady.attitude.pitch_rad;
   result.summary.integration = integration;
-  result.summary.coupling = config.solver.coupling;
+  result.summary.coupling = options.coupling;
   result.summary.partition_iterations = integration.partition_iterations;
   result.summary.steady_newton_iterations = result.steady.newton_iterations;
   result.summary.wall_time_s = seconds_since(start);

@@ -3,21 +3,47 @@
 // (with the structures at rest under the preload) as initial state, then the whole coupled
 // problem (models/shock_system.hpp) by variable-step BDF2, one monolithic Newton solve per
 // step (or, with solver.coupling = "partitioned", the reference study's partitioned iteration,
-// solvers/shock_partition.hpp), from the pulse's start to shock.duration_s; the pulse's start,
+// solvers/analysis/shock_partition.hpp), from the pulse's start to the run's end; the pulse's start,
 // kinks and end are step boundaries. Every accepted step is one history row.
 
-#include "core/config.hpp"
+#include "core/config_enums.hpp"
+#include "models/head_disk_contact.hpp"
 #include "models/reynolds.hpp"
+#include "models/shock_pulse.hpp"
+#include "models/steady_air_bearing_system.hpp"
+#include "solvers/analysis/air_bearing_case.hpp"
+#include "solvers/analysis/modal_structures.hpp"
 #include "solvers/analysis/steady_flying.hpp"
 #include "solvers/bdf2_integrator.hpp"
+#include "solvers/partitioned_step_solver.hpp"
 
 #include <functional>
 #include <limits>
-#include <optional>
 #include <string>
 #include <vector>
 
 namespace opshock {
+
+// The drive and the shock of a run: what its models are built from (case_setup.hpp makes it
+// from a configuration).
+struct ShockCase {
+  AirBearingParams air_bearing;
+  SuspensionStatics statics;
+  ContactParams contact;
+  SuspensionModelParams suspension;
+  DiskStructureParams disk;
+  ShockPulse pulse;
+};
+
+struct ShockRunOptions {
+  SteadyOptions steady;           // the initial state's flying solve
+  NewtonOptions step_newton;      // each time step's Newton solve (or the partitions')
+  CouplingScheme coupling = CouplingScheme::kMonolithic;
+  PartitionedOptions partitioned;  // with CouplingScheme::kPartitioned
+  Bdf2Options integrator;
+  double displacement_tolerance_m = 0.0;  // the step control's absolute tolerance, > 0
+  double duration_s = 0.0;                // the run ends there, from the pulse's start
+};
 
 // One accepted step (the initial state is row 0): SI units.
 struct ShockHistoryRow {
@@ -79,13 +105,12 @@ struct ShockRunProgress {
 
 struct ShockRunControls {
   std::function<void(const ShockRunProgress&)> progress;  // after each accepted step
-  // Replaces the step control of the [solver] keys (e.g. fixed steps for order studies).
-  std::optional<Bdf2Options> integrator;
 };
 
-// Runs the configured shock (config.shock.*) on the configured drive. Throws
-// std::invalid_argument for a configuration the models reject.
-ShockRunResult run_shock(const Config& config, const ShockRunControls& controls = {});
+// Runs the shock of `shock_case` with `options`. Throws std::invalid_argument for parameters
+// the models reject.
+ShockRunResult run_shock(const ShockCase& shock_case, const ShockRunOptions& options,
+                         const ShockRunControls& controls = {});
 
 // The summary's extrema and events over a history.
 ShockRunSummary summarize_history(const std::vector<ShockHistoryRow>& history,

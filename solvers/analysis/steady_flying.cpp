@@ -160,4 +160,8 @@ SteadySolution solve_flying_attitude(const ReynoldsModel& reynolds,
   return s;
 }
 
+Attitude generic_start_attitude(const ReynoldsModel& reynolds) {
+  return attitude_from_nominal(reynolds, kGenericStartFlyHeight_m, kGenericStartPitch_rad, 0.0);
+}
+
 }  // namespace opshock

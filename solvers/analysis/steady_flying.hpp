@@ -63,6 +63,14 @@ SteadySolution solve_flying_attitude(const ReynoldsModel& reynolds,
                                      const Attitude& start, const SteadyOptions& options = {},
                                      const HeadDiskContact* contact = nullptr);
 
+// The start of a flying solve when nothing better is known (the shock run's initial state, the
+// default of opshock fly's --start): 30 nm at the nominal point, pitched 200 urad, no roll.
+// Above the fly height of any slider opshock is meant for, so the first Newton steps move the
+// slider toward the disk, into the bearing's stiff range, rather than into contact.
+inline constexpr double kGenericStartFlyHeight_m = 30e-9;
+inline constexpr double kGenericStartPitch_rad = 200e-6;
+Attitude generic_start_attitude(const ReynoldsModel& reynolds);
+
 // Attitude from the nominal fly height [m], pitch and roll: the z of the centre that puts
 // the nominal point at that gap.
 Attitude attitude_from_nominal(const ReynoldsModel& reynolds, double nominal_fly_height_m,

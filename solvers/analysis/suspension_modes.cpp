@@ -1,7 +1,6 @@
 #include "solvers/analysis/suspension_modes.hpp"
 
 #include "core/number_format.hpp"
-#include "solvers/analysis/case_setup.hpp"
 #include "solvers/generalized_eigen.hpp"
 
 #include <cmath>
@@ -16,13 +15,6 @@ void SuspensionModeOptions::validate() const {
   if (!(std::isfinite(cutoff_Hz) && cutoff_Hz > 0.0))
     throw std::invalid_argument("SuspensionModeOptions: cutoff_Hz = " +
                                 format_shortest(cutoff_Hz) + " must be finite and > 0");
-}
-
-SuspensionModeOptions suspension_mode_options(const Config& config) {
-  SuspensionModeOptions options;
-  options.damping_ratio = config.suspension.modal_damping_ratio;
-  options.cutoff_Hz = config.suspension.mode_cutoff_Hz;
-  return options;
 }
 
 SuspensionModes compute_suspension_modes(const Suspension& suspension,
@@ -59,13 +51,14 @@ SuspensionModalData suspension_modal_data(const Suspension& suspension,
   return data;
 }
 
-SuspensionModalData suspension_modal_data(const Config& config) {
-  const SuspensionModeOptions options = suspension_mode_options(config);
-  if (config.suspension.modal_file.empty()) {
-    const Suspension suspension(suspension_params(config));
+SuspensionModalData suspension_modal_data(const SuspensionModelParams& params) {
+  const SuspensionModeOptions& options = params.modes;
+  if (params.modal_file.empty()) {
+    const Suspension suspension(params.built_in);
     return suspension_modal_data(suspension, compute_suspension_modes(suspension, options));
   }
-  SuspensionModalData data = read_suspension_modal_csv(config.suspension.modal_file);
+  options.validate();
+  SuspensionModalData data = read_suspension_modal_csv(params.modal_file);
   std::size_t kept = 0;
   while (kept < data.modes.size() && data.modes[kept].frequency_Hz <= options.cutoff_Hz) ++kept;
   data.modes.resize(kept);

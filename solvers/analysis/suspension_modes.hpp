@@ -4,7 +4,6 @@
 // mode labelled with its character; and the modal data the shock run takes, from the built-in
 // model or from an imported file (models/modal_import.hpp), through one path.
 
-#include "core/config.hpp"
 #include "core/modal_basis.hpp"
 #include "models/modal_import.hpp"
 #include "models/suspension.hpp"
@@ -22,15 +21,14 @@ struct SuspensionMode {
   std::string character;  // "first bending", "first torsion", "flexure torsion", ...
 };
 
+// The configuration's values come from case_setup (suspension_mode_options); a
+// value-initialized struct is invalid (a zero cut-off).
 struct SuspensionModeOptions {
-  double damping_ratio = 0.02;  // of every mode, in [0, 1)
-  double cutoff_Hz = 20000.0;   // modes above it are dropped, > 0
+  double damping_ratio = 0.0;  // of every mode, in [0, 1)
+  double cutoff_Hz = 0.0;      // modes above it are dropped, > 0
   // Throws std::invalid_argument naming the bad field and value.
   void validate() const;
 };
-
-// From suspension.modal_damping_ratio and suspension.mode_cutoff_Hz.
-SuspensionModeOptions suspension_mode_options(const Config& config);
 
 struct SuspensionModes {
   ModalBasis basis;                   // the kept modes, shapes over the model's DOFs
@@ -48,10 +46,17 @@ SuspensionModes compute_suspension_modes(const Suspension& suspension,
 SuspensionModalData suspension_modal_data(const Suspension& suspension,
                                           const SuspensionModes& modes);
 
-// The configuration's suspension modes for the shock run: read from suspension.modal_file when
-// it is set (std::invalid_argument for a bad file), else computed from the built-in model
-// (suspension_params); modes above suspension.mode_cutoff_Hz are dropped either way. The
-// built-in model's modes get suspension.modal_damping_ratio, imported ones keep the file's.
-SuspensionModalData suspension_modal_data(const Config& config);
+// Where the shock run's suspension modes come from.
+struct SuspensionModelParams {
+  std::string modal_file;    // imported modes (models/modal_import.hpp); empty: the built-in model
+  SuspensionParams built_in;  // the built-in model, used when modal_file is empty
+  SuspensionModeOptions modes;
+};
+
+// The suspension modes for the shock run: read from params.modal_file when it is set
+// (std::invalid_argument for a bad file), else computed from the built-in model; modes above
+// params.modes.cutoff_Hz are dropped either way. The built-in model's modes get
+// params.modes.damping_ratio, imported ones keep the file's.
+SuspensionModalData suspension_modal_data(const SuspensionModelParams& params);
 
 }  // namespace opshock

@@ -24,18 +24,6 @@ inline Config default_case_on_grid(int nx, int ny) {
   return c;
 }
 
-// The steady solve options a run of `config` uses (its [solver] keys).
-inline SteadyOptions steady_options(const Config& config) {
-  SteadyOptions o;
-  o.newton = newton_options(config);
-  return o;
-}
-
-// The generic start of the issue: 30 nm at the nominal point, 200 urad pitch, no roll.
-inline Attitude generic_start(const ReynoldsModel& reynolds) {
-  return attitude_from_nominal(reynolds, 30e-9, 200e-6, 0.0);
-}
-
 // Wall-clock seconds since `start`.
 inline double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -48,10 +36,10 @@ struct FlyingRun {
 };
 inline FlyingRun fly(const Config& config) {
   const auto t0 = std::chrono::steady_clock::now();
-  const AirBearingCase c(config);
+  const AirBearingCase c(air_bearing_params(config));
   FlyingRun run;
   run.solution = solve_flying_attitude(c.reynolds, suspension_statics(config),
-                                       generic_start(c.reynolds), steady_options(config));
+                                       generic_start_attitude(c.reynolds), steady_options(config));
   run.seconds = seconds_since(t0);
   return run;
 }
@@ -59,11 +47,11 @@ inline FlyingRun fly(const Config& config) {
 // The same with the head-disk contact model of `config` ([contact]), as opshock fly runs it.
 inline FlyingRun fly_with_contact(const Config& config) {
   const auto t0 = std::chrono::steady_clock::now();
-  const AirBearingCase c(config);
+  const AirBearingCase c(air_bearing_params(config));
   const HeadDiskContact contact(contact_params(config), c.reynolds);
   FlyingRun run;
   run.solution = solve_flying_attitude(c.reynolds, suspension_statics(config),
-                                       generic_start(c.reynolds), steady_options(config),
+                                       generic_start_attitude(c.reynolds), steady_options(config),
                                        &contact);
   run.seconds = seconds_since(t0);
   return run;

@@ -7,6 +7,7 @@
 
 #include "models/reynolds.hpp"
 #include "models/slider_geometry.hpp"
+#include "solvers/analysis/case_setup.hpp"
 #include "solvers/analysis/steady_flying.hpp"
 
 #include <algorithm>
@@ -40,7 +41,7 @@ inline SliderGeometry flat_slider(double width_m) {
 inline DiskMotion motion_for_bearing_number(double lambda, const AirProperties& air) {
   const double u = lambda * air.ambient_pressure_Pa * kPlaneHref * kPlaneHref /
                    (6.0 * air.viscosity_Pa_s * kPlaneLength);
-  DiskMotion d;
+  DiskMotion d = disk_motion(default_config());
   d.radius_m = kPlaneRadius;
   d.rpm = u / kPlaneRadius * 60.0 / (2.0 * M_PI);
   return d;
@@ -61,7 +62,7 @@ inline double plane_face(int k, int nx) {
 
 // Inverse Knudsen number per unit P H at the reference gap, D0 = sqrt(pi) h_ref / (2 lambda).
 inline double plane_inverse_knudsen_per_PH() {
-  return std::sqrt(M_PI) * kPlaneHref / (2.0 * AirProperties{}.mean_free_path_m);
+  return std::sqrt(M_PI) * kPlaneHref / (2.0 * air_properties(default_config()).mean_free_path_m);
 }
 
 // Cell pressures of the centre row and the cell centres X = x / L, from a fixed-attitude
@@ -76,9 +77,9 @@ struct CentreRow {
 
 inline CentreRow solve_plane_centre_row(double lambda, SlipModel slip, int nx, const Grid1D& y,
                                         double residual_tolerance = 1e-12) {
-  AirProperties air;
+  AirProperties air = air_properties(default_config());
   air.slip_model = slip;
-  ReynoldsOptions options;
+  ReynoldsOptions options = reynolds_options(default_config());
   options.reference_gap_m = kPlaneHref;
   std::vector<double> faces;
   for (int i = 0; i <= nx; ++i) faces.push_back(kPlaneLength * plane_face(i, nx));

@@ -30,10 +30,10 @@ inline Config small_shock_case(int nx, int ny) {
 // height, 150 urad pitch, 2 urad roll) with ambient pressures, inside a 300 G pulse.
 struct ReferenceStepCase {
   explicit ReferenceStepCase(const Config& config)
-      : air_bearing(config),
+      : air_bearing(air_bearing_params(config)),
         contact(contact_params(config), air_bearing.reynolds),
-        suspension(suspension_modal_structure(config)),
-        disk(disk_modal_structure(config, config.operating.rpm, config.disk.mode_cutoff_Hz)),
+        suspension(suspension_modal_structure(suspension_model_params(config))),
+        disk(disk_modal_structure(disk_structure_params(config))),
         pulse(ShockShape::kHalfSine, 300.0, 0.5e-3),
         system(air_bearing.reynolds, suspension, disk, pulse,
                Eigen::VectorXd::Ones(air_bearing.reynolds.cells()),
