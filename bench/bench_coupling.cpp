@@ -115,12 +115,18 @@ void print_view_overhead(const Config& config) {
   ShockSystem system(ab.reynolds, suspension, disk, pulse, steady.pressure, steady.attitude,
                      &contact);
   const Eigen::VectorXd x = system.initial_state();
-  system.set_time_level(1e-4, 1e6, -1e6 * system.storage(x));
+  TransientStep step(system);
+  TimeLevel level;  // a BDF time level whose history is that of the state at rest
+  level.time_s = 1e-4;
+  level.c0_per_s = 1e6;
+  level.history_per_s = -1e6 * system.storage(x);
+  level.memory = system.initial_memory();
+  step.set_level(std::move(level));
   const Partition p = air_bearing_structure_partition(system);
-  SubsystemView air(system, p.first), structure(system, p.second);
+  SubsystemView air(step, p.first), structure(step, p.second);
   air.set_frozen_state(x);
   structure.set_frozen_state(x);
-  const double t_full = evaluation_time_s(system, x);
+  const double t_full = evaluation_time_s(step, x);
   const double t_air = evaluation_time_s(air, air.gather(x));
   const double t_structure = evaluation_time_s(structure, structure.gather(x));
   std::printf("One residual + Jacobian evaluation on %d x %d cells (%d unknowns): whole system "

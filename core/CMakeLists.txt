@@ -2,6 +2,7 @@ add_library(opshock_core
   csc_matrix.cpp
   sparsity_pattern.cpp
   nonlinear_system.cpp
+  transient_system.cpp
   jacobian_check.cpp
   polygon.cpp
   number_format.cpp

@@ -1,5 +1,7 @@
 #include "models/head_disk_contact.hpp"
 
+#include "core/option_check.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -16,12 +18,8 @@ namespace {
 // (exp(-8^2 / 2) = 1.3e-14 of the peak).
 constexpr double kSummitSpanStd = 8.0;
 
-void require(bool ok, const char* field, double value, const char* what) {
-  if (ok) return;
-  std::ostringstream os;
-  os.precision(17);
-  os << "ContactParams." << field << " must be " << what << ", got " << value;
-  throw std::invalid_argument(os.str());
+void require(bool ok, const char* field, double value, const char* rule) {
+  require_option(ok, "ContactParams", field, value, rule);
 }
 
 // C1 clip of q at >= 0 with half-width b (header).

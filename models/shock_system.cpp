@@ -1,5 +1,7 @@
 #include "models/shock_system.hpp"
 
+#include "core/state_layout.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -9,18 +11,19 @@ namespace opshock {
 namespace {
 
 ShockSystemLayout make_layout(int cells, int ns, int nd) {
+  StateLayout blocks;
   ShockSystemLayout l;
-  l.pressure = 0;
-  l.suspension_q = cells;
-  l.suspension_v = l.suspension_q + ns;
-  l.disk_q = l.suspension_v + ns;
-  l.disk_v = l.disk_q + nd;
-  l.slider = l.disk_v + nd;
-  l.plane = l.slider + 3;
-  l.rate = l.plane + 3;
-  l.relative = l.rate + 3;
-  l.loads = l.relative + 3;
-  l.size = l.loads + 3;
+  l.pressure = blocks.add("pressure", cells);
+  l.suspension_q = blocks.add("suspension_q", ns);
+  l.suspension_v = blocks.add("suspension_v", ns);
+  l.disk_q = blocks.add("disk_q", nd);
+  l.disk_v = blocks.add("disk_v", nd);
+  l.slider = blocks.add("slider", 3);
+  l.plane = blocks.add("plane", 3);
+  l.rate = blocks.add("rate", 3);
+  l.relative = blocks.add("relative", 3);
+  l.loads = blocks.add("loads", 3);
+  l.size = blocks.total_size();
   return l;
 }
 
@@ -34,41 +37,6 @@ Eigen::Matrix<double, 3, Eigen::Dynamic> point_rows(const ModalStructure& s,
   Eigen::Matrix<double, 3, Eigen::Dynamic> m(3, s.modes());
   for (int k = 0; k < 3; ++k) m.row(k) = s.point_values().row(points[static_cast<std::size_t>(k)]);
   return m;
-}
-
-// The constant coupling entries (rows of s, d, w, r and the modal rows' load columns), then
-// the load rows' entries, in the order evaluate() writes them.
-JacobianEntries coupling_entries(const ShockSystemLayout& l, int cells, int ns, int nd) {
-  JacobianEntries e;
-  for (int i = 0; i < ns; ++i)
-    for (int k = 0; k < 3; ++k) e.emplace_back(l.suspension_v + i, l.loads + k);
-  for (int i = 0; i < nd; ++i)
-    for (int k = 0; k < 3; ++k) e.emplace_back(l.disk_v + i, l.loads + k);
-  for (int k = 0; k < 3; ++k) {
-    e.emplace_back(l.slider + k, l.slider + k);
-    for (int i = 0; i < ns; ++i) e.emplace_back(l.slider + k, l.suspension_q + i);
-  }
-  for (int k = 0; k < 3; ++k) {
-    e.emplace_back(l.plane + k, l.plane + k);
-    for (int i = 0; i < nd; ++i) e.emplace_back(l.plane + k, l.disk_q + i);
-  }
-  for (int k = 0; k < 3; ++k) {
-    e.emplace_back(l.rate + k, l.rate + k);
-    for (int i = 0; i < ns; ++i) e.emplace_back(l.rate + k, l.suspension_v + i);
-    for (int i = 0; i < nd; ++i) e.emplace_back(l.rate + k, l.disk_v + i);
-  }
-  for (int k = 0; k < 3; ++k) {
-    e.emplace_back(l.relative + k, l.relative + k);
-    e.emplace_back(l.relative + k, l.slider + k);
-    e.emplace_back(l.relative + k, l.plane + k);
-  }
-  for (int k = 0; k < 3; ++k) {
-    for (int c = 0; c < cells; ++c) e.emplace_back(l.loads + k, l.pressure + c);
-    for (int j = 0; j < 3; ++j) e.emplace_back(l.loads + k, l.relative + j);
-    for (int j = 0; j < 3; ++j) e.emplace_back(l.loads + k, l.rate + j);
-    e.emplace_back(l.loads + k, l.loads + k);
-  }
-  return e;
 }
 
 }  // namespace
@@ -89,30 +57,69 @@ ShockSystem::ShockSystem(const ReynoldsModel& reynolds, const ModalStructure& su
       disk_points_(disk.points()),
       slider_point_(point_indices(suspension, "slider_z", "slider_pitch", "slider_roll")),
       plane_point_(point_indices(disk, "plane_z", "plane_pitch", "plane_roll")),
+      phi_slider_(point_rows(suspension, slider_point_)),
+      phi_plane_(point_rows(disk, plane_point_)),
       reynolds_block_(reynolds.jacobian_entries({layout_.pressure, layout_.relative})),
       suspension_block_(
           suspension.jacobian_entries({layout_.suspension_q, layout_.suspension_v})),
       disk_block_(disk.jacobian_entries({layout_.disk_q, layout_.disk_v})),
-      coupling_block_(
-          coupling_entries(layout_, reynolds.cells(), suspension.modes(), disk.modes())) {
+      coupling_block_(coupling_entries()) {
   if (contact_ && contact_->cells() != reynolds.cells())
     throw std::invalid_argument("ShockSystem: the contact model has another cell count");
-  phi_slider_ = point_rows(suspension, slider_point_);
-  phi_plane_ = point_rows(disk, plane_point_);
   if (p0_.size() != reynolds.cells())
     throw std::invalid_argument("ShockSystem: one steady pressure per cell expected");
-  history_reynolds_ = Eigen::VectorXd::Zero(reynolds.cells());
-  history_suspension_ = Eigen::VectorXd::Zero(2 * suspension.modes());
-  history_disk_ = Eigen::VectorXd::Zero(2 * disk.modes());
-  impact_speed_m_per_s_.assign(static_cast<std::size_t>(reynolds.cells()), 0.0);
   // The steady loads (f = 0 at rest).
   static_loads_.setZero();
   Eigen::VectorXd x = initial_state();
   HeadDiskContact::Loads contact_at_rest;
-  contact_loads(x, contact_at_rest, nullptr, nullptr);
+  contact_loads(x, initial_memory(), contact_at_rest, nullptr, nullptr);
   const AirBearingLoads air = reynolds_.loads(x, {layout_.pressure, layout_.relative});
   static_loads_ = Eigen::Vector3d(air.force_N, air.pitch_moment_Nm, air.roll_moment_Nm) +
                   contact_at_rest.asperity + contact_at_rest.impact;
+}
+
+template <class Visit>
+void ShockSystem::visit_coupling(const LoadDerivatives* d, Visit&& visit) const {
+  const ShockSystemLayout& l = layout_;
+  const int cells = reynolds_.cells(), ns = suspension_.modes(), nd = disk_.modes();
+  for (int i = 0; i < ns; ++i)
+    for (int k = 0; k < 3; ++k) visit(l.suspension_v + i, l.loads + k, -phi_slider_(k, i));
+  for (int i = 0; i < nd; ++i)
+    for (int k = 0; k < 3; ++k) visit(l.disk_v + i, l.loads + k, phi_plane_(k, i));
+  for (int k = 0; k < 3; ++k) {
+    visit(l.slider + k, l.slider + k, 1.0);
+    for (int i = 0; i < ns; ++i) visit(l.slider + k, l.suspension_q + i, -phi_slider_(k, i));
+  }
+  for (int k = 0; k < 3; ++k) {
+    visit(l.plane + k, l.plane + k, 1.0);
+    for (int i = 0; i < nd; ++i) visit(l.plane + k, l.disk_q + i, -phi_plane_(k, i));
+  }
+  for (int k = 0; k < 3; ++k) {
+    visit(l.rate + k, l.rate + k, 1.0);
+    for (int i = 0; i < ns; ++i) visit(l.rate + k, l.suspension_v + i, -phi_slider_(k, i));
+    for (int i = 0; i < nd; ++i) visit(l.rate + k, l.disk_v + i, phi_plane_(k, i));
+  }
+  for (int k = 0; k < 3; ++k) {
+    visit(l.relative + k, l.relative + k, 1.0);
+    visit(l.relative + k, l.slider + k, -1.0);
+    visit(l.relative + k, l.plane + k, 1.0);
+  }
+  for (int k = 0; k < 3; ++k) {
+    for (int c = 0; c < cells; ++c)
+      visit(l.loads + k, l.pressure + c, d ? -d->air.d_pressure(k, c) : 0.0);
+    for (int j = 0; j < 3; ++j)
+      visit(l.loads + k, l.relative + j,
+            d ? -(d->air.d_attitude(k, j) + d->contact_attitude(k, j)) : 0.0);
+    for (int j = 0; j < 3; ++j)
+      visit(l.loads + k, l.rate + j, d ? -d->contact_rate(k, j) : 0.0);
+    visit(l.loads + k, l.loads + k, 1.0);
+  }
+}
+
+JacobianEntries ShockSystem::coupling_entries() const {
+  JacobianEntries e;
+  visit_coupling(nullptr, [&](int row, int col, double) { e.emplace_back(row, col); });
+  return e;
 }
 
 void ShockSystem::declare_pattern(SparsityPatternBuilder& pattern) const {
@@ -133,8 +140,9 @@ Attitude ShockSystem::attitude_at(const Eigen::VectorXd& x, int offset) const {
   return {x[offset], x[offset + 1], x[offset + 2]};
 }
 
-void ShockSystem::contact_loads(const Eigen::VectorXd& x, HeadDiskContact::Loads& loads,
-                                Eigen::Matrix3d* d_attitude, Eigen::Matrix3d* d_rate) const {
+void ShockSystem::contact_loads(const Eigen::VectorXd& x, const std::vector<double>& memory,
+                                HeadDiskContact::Loads& loads, Eigen::Matrix3d* d_attitude,
+                                Eigen::Matrix3d* d_rate) const {
   if (!contact_) {
     loads = HeadDiskContact::Loads{};
     if (d_attitude) d_attitude->setZero();
@@ -142,20 +150,24 @@ void ShockSystem::contact_loads(const Eigen::VectorXd& x, HeadDiskContact::Loads
     return;
   }
   loads = contact_->loads(attitude_at(x, layout_.relative), attitude_at(x, layout_.rate),
-                          impact_speed_m_per_s_, d_attitude, d_rate);
+                          memory, d_attitude, d_rate);
 }
 
-void ShockSystem::evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& residual,
-                           CscMatrix* jacobian) const {
+void ShockSystem::evaluate(const TimeLevel& level, const Eigen::VectorXd& x,
+                           Eigen::VectorXd& residual, CscMatrix* jacobian) const {
   const ShockSystemLayout& l = layout_;
   const int n = reynolds_.cells(), ns = suspension_.modes(), nd = disk_.modes();
-  const double a = pulse_.acceleration_m_per_s2(time_s_);
+  const double a = pulse_.acceleration_m_per_s2(level.time_s);
+  const bool transient = level.c0_per_s != 0.0;
+  const Eigen::VectorXd history_reynolds = level.history_per_s.head(n);
+  const Eigen::VectorXd history_suspension = level.history_per_s.segment(n, 2 * ns);
+  const Eigen::VectorXd history_disk = level.history_per_s.tail(2 * nd);
   if (jacobian) jacobian->set_zero();
 
   // Reynolds rows.
   std::vector<double> values;
-  const ReynoldsTimeTerm reynolds_time{c0_per_s_, &history_reynolds_};
-  reynolds_.evaluate(x, {l.pressure, l.relative}, transient_ ? &reynolds_time : nullptr,
+  const ReynoldsTimeTerm reynolds_time{level.c0_per_s, &history_reynolds};
+  reynolds_.evaluate(x, {l.pressure, l.relative}, transient ? &reynolds_time : nullptr,
                      residual, jacobian ? &values : nullptr);
   if (jacobian) reynolds_block_.scatter_add(values, *jacobian);
 
@@ -167,13 +179,13 @@ void ShockSystem::evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& residual,
     suspension_loads[slider_point_[static_cast<std::size_t>(k)]] = f[k];
     disk_loads[plane_point_[static_cast<std::size_t>(k)]] = -f[k];
   }
-  const ModalTimeTerm suspension_time{c0_per_s_, &history_suspension_};
-  const ModalTimeTerm disk_time{c0_per_s_, &history_disk_};
+  const ModalTimeTerm suspension_time{level.c0_per_s, &history_suspension};
+  const ModalTimeTerm disk_time{level.c0_per_s, &history_disk};
   suspension_.evaluate(x, {l.suspension_q, l.suspension_v},
-                       transient_ ? &suspension_time : nullptr, a, suspension_loads, residual,
+                       transient ? &suspension_time : nullptr, a, suspension_loads, residual,
                        jacobian ? &values : nullptr);
   if (jacobian) suspension_block_.scatter_add(values, *jacobian);
-  disk_.evaluate(x, {l.disk_q, l.disk_v}, transient_ ? &disk_time : nullptr, a, disk_loads,
+  disk_.evaluate(x, {l.disk_q, l.disk_v}, transient ? &disk_time : nullptr, a, disk_loads,
                  residual, jacobian ? &values : nullptr);
   if (jacobian) disk_block_.scatter_add(values, *jacobian);
 
@@ -193,41 +205,16 @@ void ShockSystem::evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& residual,
       reynolds_.loads(x, {l.pressure, l.relative}, jacobian ? &dl : nullptr);
   HeadDiskContact::Loads contact;
   Eigen::Matrix3d dc_attitude, dc_rate;
-  contact_loads(x, contact, jacobian ? &dc_attitude : nullptr, jacobian ? &dc_rate : nullptr);
+  contact_loads(x, level.memory, contact, jacobian ? &dc_attitude : nullptr,
+                jacobian ? &dc_rate : nullptr);
   const Eigen::Vector3d l_air(air.force_N, air.pitch_moment_Nm, air.roll_moment_Nm);
   residual.segment<3>(l.loads) = f - (l_air + contact.asperity + contact.impact - static_loads_);
 
   if (!jacobian) return;
   values.clear();
   values.reserve(static_cast<std::size_t>(coupling_block_.size()));
-  for (int i = 0; i < ns; ++i)
-    for (int k = 0; k < 3; ++k) values.push_back(-phi_slider_(k, i));
-  for (int i = 0; i < nd; ++i)
-    for (int k = 0; k < 3; ++k) values.push_back(phi_plane_(k, i));
-  for (int k = 0; k < 3; ++k) {
-    values.push_back(1.0);
-    for (int i = 0; i < ns; ++i) values.push_back(-phi_slider_(k, i));
-  }
-  for (int k = 0; k < 3; ++k) {
-    values.push_back(1.0);
-    for (int i = 0; i < nd; ++i) values.push_back(-phi_plane_(k, i));
-  }
-  for (int k = 0; k < 3; ++k) {
-    values.push_back(1.0);
-    for (int i = 0; i < ns; ++i) values.push_back(-phi_slider_(k, i));
-    for (int i = 0; i < nd; ++i) values.push_back(phi_plane_(k, i));
-  }
-  for (int k = 0; k < 3; ++k) {
-    values.push_back(1.0);
-    values.push_back(-1.0);
-    values.push_back(1.0);
-  }
-  for (int k = 0; k < 3; ++k) {
-    for (int c = 0; c < n; ++c) values.push_back(-dl.d_pressure(k, c));
-    for (int j = 0; j < 3; ++j) values.push_back(-(dl.d_attitude(k, j) + dc_attitude(k, j)));
-    for (int j = 0; j < 3; ++j) values.push_back(-dc_rate(k, j));
-    values.push_back(1.0);
-  }
+  const LoadDerivatives derivatives{dl, dc_attitude, dc_rate};
+  visit_coupling(&derivatives, [&](int, int, double value) { values.push_back(value); });
   coupling_block_.scatter_add(values, *jacobian);
 }
 
@@ -296,19 +283,6 @@ Eigen::VectorXd ShockSystem::storage(const Eigen::VectorXd& x) const {
   return s;
 }
 
-void ShockSystem::set_time_level(double time_s, double c0_per_s,
-                                 const Eigen::VectorXd& history_per_s) {
-  if (history_per_s.size() != storage_size())
-    throw std::invalid_argument("ShockSystem::set_time_level: history has the wrong size");
-  const int n = reynolds_.cells(), ns = suspension_.modes(), nd = disk_.modes();
-  time_s_ = time_s;
-  c0_per_s_ = c0_per_s;
-  transient_ = c0_per_s != 0.0;
-  history_reynolds_ = history_per_s.head(n);
-  history_suspension_ = history_per_s.segment(n, 2 * ns);
-  history_disk_ = history_per_s.tail(2 * nd);
-}
-
 void ShockSystem::set_error_tolerance(double displacement_tolerance_m) {
   if (!(displacement_tolerance_m > 0.0) || !std::isfinite(displacement_tolerance_m))
     throw std::invalid_argument("ShockSystem: the displacement tolerance must be positive");
@@ -326,11 +300,18 @@ Eigen::VectorXd ShockSystem::error_tolerance() const {
   return t;
 }
 
-void ShockSystem::accept_step(double time_s, const Eigen::VectorXd& x) {
-  (void)time_s;
+std::vector<double> ShockSystem::initial_memory() const {
+  if (!contact_) return {};
+  return std::vector<double>(static_cast<std::size_t>(reynolds_.cells()), 0.0);
+}
+
+std::vector<double> ShockSystem::accepted_memory(const TimeLevel& level,
+                                                 const Eigen::VectorXd& x) const {
+  std::vector<double> memory = level.memory;
   if (contact_)
     contact_->update_impact_speeds(attitude_at(x, layout_.relative), attitude_at(x, layout_.rate),
-                                   impact_speed_m_per_s_);
+                                   memory);
+  return memory;
 }
 
 Eigen::VectorXd ShockSystem::initial_state() const {
@@ -342,14 +323,15 @@ Eigen::VectorXd ShockSystem::initial_state() const {
   return x;
 }
 
-ShockSystemOutputs ShockSystem::outputs(const Eigen::VectorXd& x) const {
+ShockSystemOutputs ShockSystem::outputs(const std::vector<double>& memory,
+                                        const Eigen::VectorXd& x) const {
   ShockSystemOutputs o;
   o.slider = attitude_at(x, layout_.slider);
   o.plane = attitude_at(x, layout_.plane);
   o.relative = attitude_at(x, layout_.relative);
   o.relative_rate = attitude_at(x, layout_.rate);
   o.air = reynolds_.loads(x, {layout_.pressure, layout_.relative});
-  contact_loads(x, o.contact, nullptr, nullptr);
+  contact_loads(x, memory, o.contact, nullptr, nullptr);
   const Eigen::Vector2d np = reynolds_.slider().params().nominal_point_m;
   o.nominal_fly_height_m = reynolds_.gap_at_m(np.x(), np.y(), o.relative);
   o.min_gap = reynolds_.min_gap(o.relative);

@@ -69,42 +69,58 @@ class ShockSystem final : public TransientSystem {
 
   const ShockSystemLayout& layout() const { return layout_; }
 
-  // NonlinearSystem
   int size() const override { return layout_.size; }
   void declare_pattern(SparsityPatternBuilder& pattern) const override;
   void bind_jacobian(const CscMatrix& jacobian) override;
-  void evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& residual,
+  // The step to `level` (its time, BDF coefficients and the contact's impact speeds).
+  void evaluate(const TimeLevel& level, const Eigen::VectorXd& x, Eigen::VectorXd& residual,
                 CscMatrix* jacobian) const override;
   Eigen::VectorXd residual_scale() const override;
   Eigen::VectorXd unknown_scale() const override;
   int dense_border_size() const override { return 6; }
   bool project(Eigen::VectorXd& x) const override;
 
-  // TransientSystem
   int storage_size() const override;
   Eigen::VectorXd storage(const Eigen::VectorXd& x) const override;
-  void set_time_level(double time_s, double c0_per_s,
-                      const Eigen::VectorXd& history_per_s) override;
   // Displacements and angles (slider, plane, relative) at `displacement_tolerance_m` (angles
   // through the slider's half length); pressures, modal coordinates, rates and loads are not
   // controlled. Set by set_error_tolerance (default 1e-11 m).
   Eigen::VectorXd error_tolerance() const override;
-  void accept_step(double time_s, const Eigen::VectorXd& x) override;
+  // The memory: the contact's impact speed per cell (HeadDiskContact::update_impact_speeds),
+  // none without a contact model.
+  std::vector<double> initial_memory() const override;
+  std::vector<double> accepted_memory(const TimeLevel& level,
+                                      const Eigen::VectorXd& x) const override;
 
   void set_error_tolerance(double displacement_tolerance_m);
 
   // The state at rest: the steady pressures, structures at rest, s = r = s0, d = 0, f = 0.
   Eigen::VectorXd initial_state() const;
 
-  ShockSystemOutputs outputs(const Eigen::VectorXd& x) const;
-  double time_s() const { return time_s_; }
+  // The outputs at state x with the contact's memory `memory` (e.g. a TimeLevel's).
+  ShockSystemOutputs outputs(const std::vector<double>& memory, const Eigen::VectorXd& x) const;
   const ReynoldsModel& reynolds() const { return reynolds_; }
   const Eigen::Vector3d& static_loads() const { return static_loads_; }
 
  private:
+  // The derivatives of the load rows' right-hand side (L_air + L_contact) at a state.
+  struct LoadDerivatives {
+    const AirBearingLoadJacobian& air;
+    const Eigen::Matrix3d& contact_attitude;
+    const Eigen::Matrix3d& contact_rate;
+  };
+
   Attitude attitude_at(const Eigen::VectorXd& x, int offset) const;
-  void contact_loads(const Eigen::VectorXd& x, HeadDiskContact::Loads& loads,
-                     Eigen::Matrix3d* d_attitude, Eigen::Matrix3d* d_rate) const;
+  void contact_loads(const Eigen::VectorXd& x, const std::vector<double>& memory,
+                     HeadDiskContact::Loads& loads, Eigen::Matrix3d* d_attitude,
+                     Eigen::Matrix3d* d_rate) const;
+  // The coupling block, entry by entry with its value, in one walk: the constant rows of s,
+  // d, w, r and the modal rows' load columns, then the load rows (with `d`; null: the pattern
+  // only, values 0). The block's entries and the values evaluate() writes both come from it,
+  // so they cannot fall out of order.
+  template <class Visit>
+  void visit_coupling(const LoadDerivatives* d, Visit&& visit) const;
+  JacobianEntries coupling_entries() const;
 
   const ReynoldsModel& reynolds_;
   const ModalStructure& suspension_;
@@ -115,18 +131,11 @@ class ShockSystem final : public TransientSystem {
   Attitude s0_;
   Eigen::Vector3d static_loads_;
   ShockSystemLayout layout_;
+  int suspension_points_ = 0, disk_points_ = 0;
+  std::vector<int> slider_point_, plane_point_;          // point indices of z, pitch, roll
   Eigen::Matrix<double, 3, Eigen::Dynamic> phi_slider_;  // suspension modes at the slider
   Eigen::Matrix<double, 3, Eigen::Dynamic> phi_plane_;   // disk modes at the disk plane
-  int suspension_points_ = 0, disk_points_ = 0;
-  std::vector<int> slider_point_, plane_point_;  // point indices of z, pitch, roll
   double displacement_tolerance_m_ = 1e-11;
-
-  // The time level.
-  double time_s_ = 0.0;
-  double c0_per_s_ = 0.0;
-  Eigen::VectorXd history_reynolds_, history_suspension_, history_disk_;
-  bool transient_ = false;
-  std::vector<double> impact_speed_m_per_s_;  // the contact model's memory, per cell
 
   JacobianBlock reynolds_block_, suspension_block_, disk_block_, coupling_block_;
 };

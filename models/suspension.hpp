@@ -47,15 +47,17 @@ struct SuspensionParams {
   // a flat 1.2 mm x 50 um steel strip, the flexure's EI an effective value. All are effective
   // stiffnesses: a 500 Hz torsion needs a root torsional stiffness about 200 times below a flat
   // hinge's (the reference suspension's torsion likely includes its arm).
-  double hinge_stiffness_Nm_per_rad = 1.02e-3;          // hinge bending, EI_y / hinge_length
-  double hinge_torsion_stiffness_Nm_per_rad = 5.39e-6;  // hinge torsion, GJ / hinge_length
-  double load_beam_bending_stiffness_Nm2 = 3.83e-6;     // EI_y of the load beam
-  double load_beam_torsion_stiffness_Nm2 = 3.75e-6;     // GJ of the load beam
-  double flexure_bending_stiffness_Nm2 = 3.0e-7;        // EI_y of the flexure tongue
-  double flexure_torsion_stiffness_Nm2 = 1.77e-8;       // GJ of the flexure tongue
-  double dimple_stiffness_N_per_m = 5e5;                // flexure -> slider, vertical
-  double gimbal_pitch_stiffness_Nm_per_rad = 4.0e-5;    // flexure -> slider, about y
-  double gimbal_roll_stiffness_Nm_per_rad = 4.0e-5;     // flexure -> slider, about x
+  // The values are the key registry's (core/config_schema.cpp; case_setup's suspension_params):
+  // value-initialized they are zero and invalid.
+  double hinge_stiffness_Nm_per_rad = 0.0;          // hinge bending, EI_y / hinge_length
+  double hinge_torsion_stiffness_Nm_per_rad = 0.0;  // hinge torsion, GJ / hinge_length
+  double load_beam_bending_stiffness_Nm2 = 0.0;     // EI_y of the load beam
+  double load_beam_torsion_stiffness_Nm2 = 0.0;     // GJ of the load beam
+  double flexure_bending_stiffness_Nm2 = 0.0;       // EI_y of the flexure tongue
+  double flexure_torsion_stiffness_Nm2 = 0.0;       // GJ of the flexure tongue
+  double dimple_stiffness_N_per_m = 0.0;            // flexure -> slider, vertical
+  double gimbal_pitch_stiffness_Nm_per_rad = 0.0;   // flexure -> slider, about y
+  double gimbal_roll_stiffness_Nm_per_rad = 0.0;    // flexure -> slider, about x
 
   // Geometry and material of the sections (stainless steel): masses and polar inertias follow
   // from density, width and thickness.
@@ -76,11 +78,11 @@ struct SuspensionParams {
   double root_imbalance_mass_kg = 1.0e-7;
   double root_imbalance_offset_y_m = 0.5e-3;  // from the suspension's axis, toward +y
 
-  // The slider, a rigid AlTiC block (the femto slider of DESIGN.md 6).
-  double slider_length_m = 0.85e-3;
-  double slider_width_m = 0.70e-3;
-  double slider_thickness_m = 0.23e-3;
-  double slider_density_kg_per_m3 = 4250.0;
+  // The slider, a rigid block: the [slider] keys (case_setup's suspension_params).
+  double slider_length_m = 0.0;
+  double slider_width_m = 0.0;
+  double slider_thickness_m = 0.0;
+  double slider_density_kg_per_m3 = 0.0;
 
   // Mesh: beam elements per section.
   int hinge_elements = 1;

@@ -1,5 +1,7 @@
 #include "solvers/bdf2_integrator.hpp"
 
+#include "core/option_check.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -11,10 +13,7 @@ namespace opshock {
 namespace {
 
 void require(bool ok, const char* field, double value, const char* rule) {
-  if (ok) return;
-  std::ostringstream s;
-  s << "Bdf2Options::" << field << " = " << value << ": " << rule;
-  throw std::invalid_argument(s.str());
+  require_option(ok, "Bdf2Options", field, value, rule);
 }
 
 // Lagrange weights of the quadratic through t[0..2] evaluated at t_eval.
@@ -29,40 +28,102 @@ Eigen::Vector3d quadratic_weights(const double t[3], double t_eval) {
   return w;
 }
 
-// The accepted past: states, storages and times, newest first.
+// The accepted past: states, storages and times, newest first (three for the quadratic
+// predictor), and the system's memory after the newest.
 struct Past {
   std::vector<Eigen::VectorXd> x;
   std::vector<Eigen::VectorXd> s;
   std::vector<double> t;
-  void push(double time, const Eigen::VectorXd& state, Eigen::VectorXd storage) {
+  std::vector<double> memory;
+  void push(double time, const Eigen::VectorXd& state, Eigen::VectorXd storage,
+            std::vector<double> new_memory) {
     x.insert(x.begin(), state);
     s.insert(s.begin(), std::move(storage));
     t.insert(t.begin(), time);
+    memory = std::move(new_memory);
     if (x.size() > 3) {
       x.pop_back();
       s.pop_back();
       t.pop_back();
     }
   }
+  std::size_t size() const { return x.size(); }
 };
+
+// The step boundaries after t0: the breakpoints inside (t0, t_end) and t_end, ascending.
+std::vector<double> step_stops(double t0, double t_end, const std::vector<double>& breakpoints) {
+  std::vector<double> stops;
+  for (double b : breakpoints)
+    if (b > t0 && b < t_end) stops.push_back(b);
+  stops.push_back(t_end);
+  std::sort(stops.begin(), stops.end());
+  return stops;
+}
+
+// Relative shortfall under which a planned step counts as reaching the stop.
+constexpr double kLandingSlack = 1e-12;
+
+// The step taken toward a stop `remaining` ahead with planned step h: the whole rest when h
+// reaches it, half of it when h would leave less than half a step before it, else h.
+double step_toward_stop(double h, double remaining) {
+  if (h >= remaining * (1.0 - kLandingSlack)) return remaining;
+  if (h > 0.5 * remaining) return 0.5 * remaining;
+  return h;
+}
+
+// The predictor at t_new: the quadratic through the last three accepted states, the line
+// through two, or the one state.
+Eigen::VectorXd predict(const Past& past, double t_new) {
+  if (past.size() >= 3) {
+    const double times[3] = {past.t[0], past.t[1], past.t[2]};
+    const Eigen::Vector3d w = quadratic_weights(times, t_new);
+    return w[0] * past.x[0] + w[1] * past.x[1] + w[2] * past.x[2];
+  }
+  if (past.size() == 2) {
+    const double f = (t_new - past.t[0]) / (past.t[0] - past.t[1]);
+    return past.x[0] + f * (past.x[0] - past.x[1]);
+  }
+  return past.x[0];
+}
+
+// Milne's estimate of a BDF2 step's local error (three accepted states needed): the largest
+// |e_i| / (atol_i + rtol |x_i|) over the controlled unknowns, e = E / (E + P) (x_new - x_pred).
+double local_error_norm(const Past& past, double step, const Bdf2Coefficients& c,
+                        const Eigen::VectorXd& x_new, const Eigen::VectorXd& x_pred,
+                        const Eigen::VectorXd& tolerance, double rtol) {
+  const double h1 = past.t[0] - past.t[1], h2 = past.t[1] - past.t[2];
+  // Error constants per unit x''': the corrector's E (applied to t^3/6 with exact past
+  // values) and the predictor's P = h (h + h1) (h + h1 + h2) / 6.
+  const double y_n = -std::pow(step, 3) / 6.0, y_nm1 = -std::pow(step + h1, 3) / 6.0;
+  const double e_corr = -(c.c1 * y_n + c.c2 * y_nm1) / c.c0;
+  const double p_pred = step * (step + h1) * (step + h1 + h2) / 6.0;
+  const double factor = e_corr / (e_corr + p_pred);
+  double norm = 0.0;
+  for (Eigen::Index i = 0; i < x_new.size(); ++i) {
+    if (tolerance[i] <= 0.0) continue;
+    const double e = factor * std::abs(x_new[i] - x_pred[i]);
+    norm = std::max(norm, e / (tolerance[i] + rtol * std::abs(x_new[i])));
+  }
+  return norm;
+}
 
 }  // namespace
 
 void Bdf2Options::validate() const {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
-  require(positive(rtol) && rtol < 1.0, "rtol", rtol, "must be in (0, 1)");
-  require(positive(min_step_s), "min_step_s", min_step_s, "must be positive and finite");
+  require(positive(rtol) && rtol < 1.0, "rtol", rtol, "in (0, 1)");
+  require(positive(min_step_s), "min_step_s", min_step_s, "positive and finite");
   require(positive(initial_step_s) && initial_step_s >= min_step_s, "initial_step_s",
-          initial_step_s, "must be >= min_step_s");
+          initial_step_s, ">= min_step_s");
   require(positive(max_step_s) && max_step_s >= initial_step_s, "max_step_s", max_step_s,
-          "must be >= initial_step_s");
-  require(positive(safety) && safety <= 1.0, "safety", safety, "must be in (0, 1]");
+          ">= initial_step_s");
+  require(positive(safety) && safety <= 1.0, "safety", safety, "in (0, 1]");
   require(max_growth > 1.0 && max_growth <= 1.0 + std::sqrt(2.0), "max_growth", max_growth,
-          "must be in (1, 1 + sqrt(2)] (BDF2 zero stability)");
+          "in (1, 1 + sqrt(2)] (BDF2 zero stability)");
   require(positive(min_shrink) && min_shrink < 1.0, "min_shrink", min_shrink,
-          "must be in (0, 1)");
+          "in (0, 1)");
   require(positive(newton_failure_shrink) && newton_failure_shrink < 1.0,
-          "newton_failure_shrink", newton_failure_shrink, "must be in (0, 1)");
+          "newton_failure_shrink", newton_failure_shrink, "in (0, 1)");
 }
 
 Bdf2Coefficients bdf2_coefficients(double h, double w) {
@@ -70,77 +131,77 @@ Bdf2Coefficients bdf2_coefficients(double h, double w) {
   return {(1.0 + 2.0 * w) / ((1.0 + w) * h), -(1.0 + w) / h, w * w / ((1.0 + w) * h)};
 }
 
-Bdf2Integrator::Bdf2Integrator(TransientSystem& system, NewtonSolver& newton,
+Bdf2Integrator::Bdf2Integrator(TransientStep& step, NewtonSolver& newton,
                                const Bdf2Options& options)
-    : system_(system),
+    : step_(step),
       owned_step_solver_(std::make_unique<MonolithicStepSolver>(newton)),
       step_solver_(*owned_step_solver_),
       options_(options) {
   options_.validate();
 }
 
-Bdf2Integrator::Bdf2Integrator(TransientSystem& system, StepSolver& step_solver,
+Bdf2Integrator::Bdf2Integrator(TransientStep& step, StepSolver& step_solver,
                                const Bdf2Options& options)
-    : system_(system), step_solver_(step_solver), options_(options) {
+    : step_(step), step_solver_(step_solver), options_(options) {
   options_.validate();
+}
+
+double Bdf2Integrator::next_step_size(double step, double error_norm,
+                                      std::size_t past_states) const {
+  double h;
+  if (options_.fixed_step || past_states < 3) {
+    h = options_.fixed_step ? options_.initial_step_s : step;
+  } else {
+    const double grow = error_norm > 0.0 ? options_.safety * std::cbrt(1.0 / error_norm)
+                                         : options_.max_growth;
+    h = step * std::clamp(grow, options_.min_shrink, options_.max_growth);
+  }
+  return std::min(h, options_.max_step_s);
+}
+
+double Bdf2Integrator::error_shrink(double error_norm) const {
+  return std::isfinite(error_norm)
+             ? std::max(options_.min_shrink, options_.safety * std::cbrt(1.0 / error_norm))
+             : options_.min_shrink;
 }
 
 Bdf2Summary Bdf2Integrator::integrate(double t0, double t_end, Eigen::VectorXd& x,
                                       const std::vector<double>& breakpoints,
                                       const Observer& on_accept) {
   if (!(t_end > t0)) throw std::invalid_argument("Bdf2Integrator: t_end must exceed t0");
-  std::vector<double> stops;
-  for (double b : breakpoints)
-    if (b > t0 && b < t_end) stops.push_back(b);
-  stops.push_back(t_end);
-  std::sort(stops.begin(), stops.end());
-
-  const Eigen::VectorXd tolerance = system_.error_tolerance();
+  const std::vector<double> stops = step_stops(t0, t_end, breakpoints);
+  const TransientSystem& system = step_.system();
+  const Eigen::VectorXd tolerance = system.error_tolerance();
   Bdf2Summary summary;
   Past past;
-  past.push(t0, x, system_.storage(x));
+  past.push(t0, x, system.storage(x), system.initial_memory());
   double t = t0;
   double h = options_.initial_step_s;
   double h_previous = 0.0;
   std::size_t next_stop = 0;
   int rejected_here = 0;
-  Eigen::VectorXd history(system_.storage_size());
 
   while (next_stop < stops.size()) {
-    const double stop = stops[next_stop];
-    const double remaining = stop - t;
-    // Land on the stop: take it whole if this step reaches it, in two halves if a step would
-    // leave less than half a step before it.
-    double step = h;
-    if (step >= remaining * (1.0 - 1e-12)) {
-      step = remaining;
-    } else if (step > 0.5 * remaining) {
-      step = 0.5 * remaining;
-    }
+    const double remaining = stops[next_stop] - t;
+    const double step = step_toward_stop(h, remaining);
     const bool lands = step == remaining;
-    const double t_new = lands ? stop : t + step;
+    const double t_new = lands ? stops[next_stop] : t + step;
 
+    // The time level: BDF2 (backward Euler on the first step) over the accepted past.
     const int accepted = summary.steps;
-    const double ratio = accepted == 0 ? 0.0 : step / h_previous;
-    const Bdf2Coefficients c = bdf2_coefficients(step, ratio);
-    history = c.c1 * past.s[0];
-    if (accepted > 0) history += c.c2 * past.s[1];
-    system_.set_time_level(t_new, c.c0, history);
+    const Bdf2Coefficients c = bdf2_coefficients(step, accepted == 0 ? 0.0 : step / h_previous);
+    TimeLevel level;
+    level.time_s = t_new;
+    level.c0_per_s = c.c0;
+    level.history_per_s = c.c1 * past.s[0];
+    if (accepted > 0) level.history_per_s += c.c2 * past.s[1];
+    level.memory = past.memory;
+    step_.set_level(std::move(level));
 
-    // Predictor: extrapolation through the accepted past.
-    Eigen::VectorXd x_pred;
-    if (past.x.size() >= 3) {
-      const double times[3] = {past.t[0], past.t[1], past.t[2]};
-      const Eigen::Vector3d w = quadratic_weights(times, t_new);
-      x_pred = w[0] * past.x[0] + w[1] * past.x[1] + w[2] * past.x[2];
-    } else if (past.x.size() == 2) {
-      const double f = (t_new - past.t[0]) / (past.t[0] - past.t[1]);
-      x_pred = past.x[0] + f * (past.x[0] - past.x[1]);
-    } else {
-      x_pred = past.x[0];
-    }
+    // Solve from the predictor.
+    const Eigen::VectorXd x_pred = predict(past, t_new);
     Eigen::VectorXd x_new = x_pred;
-    system_.project(x_new);
+    system.project(x_new);
     const StepSolveSummary solved = step_solver_.solve(x_new);
     const NewtonSummary& newton = solved.newton;
     summary.newton_iterations += newton.iterations;
@@ -148,62 +209,40 @@ Bdf2Summary Bdf2Integrator::integrate(double t0, double t_end, Eigen::VectorXd& 
     summary.linear_solves += newton.linear_solves;
     summary.partition_iterations += solved.partition_iterations;
 
-    const auto shrink_or_fail = [&](double factor, const std::string& why) {
+    // A rejected step is retried at step * factor, unless that is below the smallest step.
+    const auto retry = [&](double factor, const std::string& why) {
       h = step * factor;
       ++rejected_here;
-      if (h < options_.min_step_s) {
-        std::ostringstream s;
-        s << "step rejected at t = " << t << " s (" << why << ") and the next step " << h
-          << " s would be below solver.min_step_s = " << options_.min_step_s << " s";
-        summary.message = s.str();
-        return false;
-      }
-      return true;
+      if (h >= options_.min_step_s) return true;
+      std::ostringstream s;
+      s << "step rejected at t = " << t << " s (" << why << ") and the next step " << h
+        << " s would be below Bdf2Options.min_step_s = " << options_.min_step_s << " s";
+      summary.message = s.str();
+      return false;
     };
-
     if (!newton.converged()) {
       ++summary.rejected_newton;
       summary.last_newton_failure = newton.message;
-      if (!shrink_or_fail(options_.newton_failure_shrink, "Newton: " + newton.message)) break;
+      if (!retry(options_.newton_failure_shrink, "Newton: " + newton.message)) break;
       continue;
     }
-
-    // Error estimate (needs three accepted states for the quadratic predictor).
     double error_norm = std::numeric_limits<double>::quiet_NaN();
-    if (!options_.fixed_step && past.x.size() >= 3) {
-      const double h1 = past.t[0] - past.t[1], h2 = past.t[1] - past.t[2];
-      // Error constants per unit x''': the corrector's E (applied to t^3/6 with exact past
-      // values) and the predictor's P = h (h + h1) (h + h1 + h2) / 6.
-      const double y_n = -std::pow(step, 3) / 6.0, y_nm1 = -std::pow(step + h1, 3) / 6.0;
-      const double e_corr = -(c.c1 * y_n + c.c2 * y_nm1) / c.c0;
-      const double p_pred = step * (step + h1) * (step + h1 + h2) / 6.0;
-      const double factor = e_corr / (e_corr + p_pred);
-      error_norm = 0.0;
-      for (Eigen::Index i = 0; i < x_new.size(); ++i) {
-        if (tolerance[i] <= 0.0) continue;
-        const double e = factor * std::abs(x_new[i] - x_pred[i]);
-        error_norm = std::max(error_norm,
-                              e / (tolerance[i] + options_.rtol * std::abs(x_new[i])));
-      }
+    if (!options_.fixed_step && past.size() >= 3) {
+      error_norm = local_error_norm(past, step, c, x_new, x_pred, tolerance, options_.rtol);
       if (!(error_norm <= 1.0)) {
         ++summary.rejected_error;
-        const double f = std::isfinite(error_norm)
-                             ? std::max(options_.min_shrink,
-                                        options_.safety * std::cbrt(1.0 / error_norm))
-                             : options_.min_shrink;
-        if (!shrink_or_fail(f, "local error")) break;
+        if (!retry(error_shrink(error_norm), "local error")) break;
         continue;
       }
     }
 
-    // Accept.
+    // Accept: the state, its storage and the system's memory after the step join the past.
     x = x_new;
-    past.push(t_new, x_new, system_.storage(x_new));
+    past.push(t_new, x_new, system.storage(x_new), system.accepted_memory(step_.level(), x_new));
     h_previous = step;
     t = t_new;
     ++summary.steps;
     if (lands) ++next_stop;
-    system_.accept_step(t, x);
     if (on_accept) {
       Bdf2StepInfo info;
       info.time_s = t;
@@ -213,25 +252,27 @@ Bdf2Summary Bdf2Integrator::integrate(double t0, double t_end, Eigen::VectorXd& 
       info.newton_iterations = newton.iterations;
       info.partition_iterations = solved.partition_iterations;
       info.rejected_before = rejected_here;
+      info.memory = &past.memory;
       on_accept(info, x);
     }
     rejected_here = 0;
-
-    // Next step size.
-    if (options_.fixed_step || past.x.size() < 3) {
-      h = options_.fixed_step ? options_.initial_step_s : step;
-    } else {
-      const double grow = error_norm > 0.0
-                              ? options_.safety * std::cbrt(1.0 / error_norm)
-                              : options_.max_growth;
-      h = step * std::clamp(grow, options_.min_shrink, options_.max_growth);
-    }
-    h = std::min(h, options_.max_step_s);
+    h = next_step_size(step, error_norm, past.size());
   }
   summary.final_time_s = t;
   summary.completed = next_stop == stops.size();
   if (summary.completed) summary.message = "reached the final time";
   return summary;
+}
+
+std::string Bdf2Summary::report() const {
+  std::ostringstream s;
+  s << (completed ? "completed" : "stopped") << " at t = " << final_time_s << " s: " << steps
+    << " steps, " << rejected_error << " rejected by the error test and " << rejected_newton
+    << " by Newton; " << newton_iterations << " Newton iterations, " << factorizations
+    << " factorizations, " << linear_solves << " linear solves";
+  if (partition_iterations > 0) s << ", " << partition_iterations << " partition iterations";
+  if (!completed) s << " (" << message << ")";
+  return s.str();
 }
 
 }  // namespace opshock

@@ -51,6 +51,9 @@ struct Bdf2StepInfo {
   int newton_iterations = 0;
   int partition_iterations = 0;  // 0 for a monolithic step
   int rejected_before = 0;   // attempts of this step that were rejected (error or Newton)
+  // The system's memory after the step (TransientSystem::accepted_memory); valid during the
+  // observer's call.
+  const std::vector<double>* memory = nullptr;
 };
 
 struct Bdf2Summary {
@@ -66,25 +69,33 @@ struct Bdf2Summary {
   int partition_iterations = 0;  // every attempt's; 0 for monolithic steps
   std::string last_newton_failure;  // the message of the last failed Newton solve, if any
   int rejected() const { return rejected_error + rejected_newton; }
+  std::string report() const;  // one line: outcome, steps, rejections, iterations, solves
 };
 
 class Bdf2Integrator {
  public:
   using Observer = std::function<void(const Bdf2StepInfo&, const Eigen::VectorXd& x)>;
 
-  // The system must already be bound to `newton` (NewtonSolver::bind): monolithic steps.
-  Bdf2Integrator(TransientSystem& system, NewtonSolver& newton, const Bdf2Options& options);
-  // Steps solved by `step_solver`, which solves `system` and must outlive the integrator.
-  Bdf2Integrator(TransientSystem& system, StepSolver& step_solver, const Bdf2Options& options);
+  // `step` must already be bound to `newton` (NewtonSolver::bind): monolithic steps.
+  Bdf2Integrator(TransientStep& step, NewtonSolver& newton, const Bdf2Options& options);
+  // Steps solved by `step_solver`, which solves `step` and must outlive the integrator.
+  Bdf2Integrator(TransientStep& step, StepSolver& step_solver, const Bdf2Options& options);
 
   // Integrates from (t0, x) to t_end; x is updated to the state at the last accepted step.
-  // x must be a consistent initial state (the algebraic rows satisfied). `on_accept` is called
-  // after each accepted step.
+  // x must be a consistent initial state (the algebraic rows satisfied); the system's memory
+  // starts as its initial_memory(). Before each solve the integrator sets `step`'s time level;
+  // `on_accept` is called after each accepted step.
   Bdf2Summary integrate(double t0_s, double t_end_s, Eigen::VectorXd& x,
                         const std::vector<double>& breakpoints_s, const Observer& on_accept);
 
  private:
-  TransientSystem& system_;
+  // The step after an accepted one: error_norm^(-1/3) with safety, within the growth limits
+  // and max_step_s (the same step while fewer than three states give no estimate).
+  double next_step_size(double step, double error_norm, std::size_t past_states) const;
+  // The factor of a step rejected by the error test.
+  double error_shrink(double error_norm) const;
+
+  TransientStep& step_;
   std::unique_ptr<StepSolver> owned_step_solver_;  // the monolithic adapter, if constructed so
   StepSolver& step_solver_;
   Bdf2Options options_;

@@ -64,17 +64,18 @@ TEST(SubsystemView, JacobiansMatchFiniteDifferencesAndTheFullBlocks) {
   ShockSystem& system = c.system;
   // A state away from equilibrium (as the step system's own check): every block perturbed,
   // the trailing edge penetrating, approaching the disk, inside the pulse, a BDF time level.
-  const Eigen::VectorXd x = testing::perturbed_step_state(system, 11);
-  ASSERT_GT(system.outputs(x).contact.cells_penetrating, 0);
+  TransientStep& step = c.step;
+  const Eigen::VectorXd x = testing::perturbed_step_state(step, system, 11);
+  ASSERT_GT(system.outputs(step.level().memory, x).contact.cells_penetrating, 0);
 
   const Partition partition = air_bearing_structure_partition(system);
-  CscMatrix full = build_jacobian_pattern(system);
+  CscMatrix full = build_jacobian_pattern(step);
   Eigen::VectorXd r_full(system.size());
-  system.evaluate(x, r_full, &full);
+  step.evaluate(x, r_full, &full);
   const Eigen::MatrixXd full_dense = full.to_dense();
 
   for (const std::vector<int>* block : {&partition.first, &partition.second}) {
-    SubsystemView view(system, *block);
+    SubsystemView view(step, *block);
     view.set_frozen_state(x);
     const Eigen::VectorXd xv = view.gather(x);
     JacobianCheckOptions options;
@@ -115,21 +116,22 @@ TEST(PartitionedStepSolver, ConvergesToTheMonolithicStep) {
   const double half_length_m = 0.5 * sc.air_bearing.reynolds.slider().params().length_m;
   const int cells = sc.air_bearing.reynolds.cells();
 
+  TransientStep step(system);
   NewtonSolver monolithic(newton_options);
-  monolithic.bind(system);
+  monolithic.bind(step);
   Eigen::VectorXd moving = system.initial_state();
   Bdf2Options bdf2;
   bdf2.initial_step_s = 1e-7;
   const double t0 = 0.2e-3;
-  const Bdf2Summary run = Bdf2Integrator(system, monolithic, bdf2)
+  const Bdf2Summary run = Bdf2Integrator(step, monolithic, bdf2)
                               .integrate(0.0, t0, moving, sc.pulse.breakpoints_s(), nullptr);
   ASSERT_TRUE(run.completed) << run.message;
 
-  PartitionedStepSolver solver(system, air_bearing_structure_partition(system), newton_options,
+  PartitionedStepSolver solver(step, air_bearing_structure_partition(system), newton_options,
                                partitioned);
   for (double h : {0.3e-6, 0.4e-6}) {
     const double c0 = 1.0 / h;
-    system.set_time_level(t0 + h, c0, -c0 * system.storage(moving));
+    step.set_level(testing::step_level(system, t0 + h, c0, -c0 * system.storage(moving)));
     Eigen::VectorXd x_mono = moving, x_part = moving;
     const NewtonSummary m = monolithic.solve(x_mono);
     ASSERT_TRUE(m.converged()) << m.report();
@@ -173,7 +175,7 @@ TEST(PartitionedStepSolver, ConvergesToTheMonolithicStep) {
   // A step the monolithic run takes at this point (its error control's choice) is beyond the
   // iteration's contraction: printed, as the finding that limits the partitioned run's steps.
   const double h = 2e-6;
-  system.set_time_level(t0 + h, 1.0 / h, -system.storage(moving) / h);
+  step.set_level(testing::step_level(system, t0 + h, 1.0 / h, -system.storage(moving) / h));
   Eigen::VectorXd x_part = moving;
   const StepSolveSummary p = solver.solve(x_part);
   std::printf("h = %.1e s: partitioned %s after %d iterations; interface changes (m):", h,

@@ -35,22 +35,21 @@ class Oscillator final : public TransientSystem {
     for (int i = 0; i < 2; ++i)
       for (int j = 0; j < 2; ++j) p.add(i, j);
   }
-  void evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& r, CscMatrix* j) const override {
-    r[0] = c0_ * x[0] + h_[0] - x[1];
-    r[1] = c0_ * x[1] + h_[1] + 2 * z_ * w_ * x[1] + w_ * w_ * x[0];
+  void evaluate(const TimeLevel& level, const Eigen::VectorXd& x, Eigen::VectorXd& r,
+                CscMatrix* j) const override {
+    const double c0 = level.c0_per_s;
+    const Eigen::VectorXd& h = level.history_per_s;
+    r[0] = c0 * x[0] + h[0] - x[1];
+    r[1] = c0 * x[1] + h[1] + 2 * z_ * w_ * x[1] + w_ * w_ * x[0];
     if (!j) return;
     j->set_zero();
-    j->values[static_cast<std::size_t>(j->required_slot(0, 0))] = c0_;
+    j->values[static_cast<std::size_t>(j->required_slot(0, 0))] = c0;
     j->values[static_cast<std::size_t>(j->required_slot(0, 1))] = -1.0;
     j->values[static_cast<std::size_t>(j->required_slot(1, 0))] = w_ * w_;
-    j->values[static_cast<std::size_t>(j->required_slot(1, 1))] = c0_ + 2 * z_ * w_;
+    j->values[static_cast<std::size_t>(j->required_slot(1, 1))] = c0 + 2 * z_ * w_;
   }
   int storage_size() const override { return 2; }
   Eigen::VectorXd storage(const Eigen::VectorXd& x) const override { return x; }
-  void set_time_level(double, double c0, const Eigen::VectorXd& h) override {
-    c0_ = c0;
-    h_ = h;
-  }
   Eigen::VectorXd error_tolerance() const override { return Eigen::Vector2d(atol_, 0.0); }
   double exact(double t) const {
     const double wd = w_ * std::sqrt(1 - z_ * z_);
@@ -58,21 +57,21 @@ class Oscillator final : public TransientSystem {
   }
 
  private:
-  double w_, z_, atol_, c0_ = 0.0;
-  Eigen::VectorXd h_ = Eigen::VectorXd::Zero(2);
+  double w_, z_, atol_;
 };
 
 double oscillator_error(double step, bool fixed, int* steps = nullptr, double atol = 1e-8) {
   Oscillator osc(2 * M_PI * 1000.0, 0.05, atol);
+  TransientStep osc_step(osc);
   NewtonSolver newton;
-  newton.bind(osc);
+  newton.bind(osc_step);
   Bdf2Options o;
   o.fixed_step = fixed;
   o.initial_step_s = step;
   o.max_step_s = fixed ? step : 1e-4;
   o.min_step_s = 1e-12;
   o.rtol = 1e-12;
-  Bdf2Integrator integrator(osc, newton, o);
+  Bdf2Integrator integrator(osc_step, newton, o);
   Eigen::VectorXd x = Eigen::Vector2d(1.0, 0.0);
   const Bdf2Summary s = integrator.integrate(0.0, 2e-3, x, {}, nullptr);
   EXPECT_TRUE(s.completed) << s.message;
@@ -121,13 +120,13 @@ TEST(ShockSystem, StepJacobianMatchesFiniteDifferences) {
   ShockSystem& system = c.system;
   ASSERT_GT(c.suspension.modes(), 5);
   ASSERT_GT(c.disk.modes(), 1);
-  const Eigen::VectorXd x = testing::perturbed_step_state(system, 7);
-  const ShockSystemOutputs o = system.outputs(x);
+  const Eigen::VectorXd x = testing::perturbed_step_state(c.step, system, 7);
+  const ShockSystemOutputs o = system.outputs(c.step.level().memory, x);
   ASSERT_GT(o.contact.cells_in_asperity_contact, 0);
   ASSERT_GT(o.contact.cells_penetrating, 0);
   JacobianCheckOptions options;
   options.relative_tolerance = 2e-5;
-  const JacobianCheckResult r = check_jacobian(system, x, options);
+  const JacobianCheckResult r = check_jacobian(c.step, x, options);
   std::printf("step Jacobian FD check: %s\n", r.report().c_str());
   EXPECT_TRUE(r.passed()) << r.report();
 }
@@ -156,9 +155,10 @@ TEST(ShockSystem, RestStateIsAnExactSolutionWithoutShock) {
   EXPECT_NEAR(system.static_loads()[0], st.gram_load_N, 1e-6 * st.gram_load_N);
   // A BDF time level whose history is that of a state at rest: dS/dt = c0 (S - S_rest).
   const double c0 = 1.0 / 1e-6;
-  system.set_time_level(1e-4, c0, -c0 * system.storage(x));
+  TransientStep step(system);
+  step.set_level(testing::step_level(system, 1e-4, c0, -c0 * system.storage(x)));
   Eigen::VectorXd r(system.size());
-  system.evaluate(x, r, nullptr);
+  step.evaluate(x, r, nullptr);
   const Eigen::VectorXd scaled = r.cwiseQuotient(system.residual_scale()).cwiseAbs();
   Eigen::Index worst = 0;
   const double norm = scaled.maxCoeff(&worst);

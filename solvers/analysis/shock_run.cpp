@@ -17,8 +17,8 @@ namespace opshock {
 namespace {
 
 ShockHistoryRow history_row(const ShockSystem& system, const ShockPulse& pulse, double t,
-                            const Eigen::VectorXd& x) {
-  const ShockSystemOutputs o = system.outputs(x);
+                            const std::vector<double>& memory, const Eigen::VectorXd& x) {
+  const ShockSystemOutputs o = system.outputs(memory, x);
   ShockHistoryRow row;
   row.time_s = t;
   row.shock_m_per_s2 = pulse.acceleration_m_per_s2(t);
@@ -93,6 +93,7 @@ ShockRunResult run_shock(const ShockCase& shock_case, const ShockRunOptions& opt
   ShockSystem system(reynolds, suspension, disk, pulse, result.steady.pressure,
                      result.steady.attitude, &contact);
   system.set_error_tolerance(options.displacement_tolerance_m);
+  TransientStep step(system);  // the system at the integrator's time level
 
   // The step solver: one Newton solve of the whole system, or the partitioned iteration of
   // the air bearing and the structures (each a view of the same system, with the same Newton
@@ -101,25 +102,25 @@ ShockRunResult run_shock(const ShockCase& shock_case, const ShockRunOptions& opt
   std::unique_ptr<StepSolver> step_solver;
   if (options.coupling == CouplingScheme::kMonolithic) {
     newton = std::make_unique<NewtonSolver>(options.step_newton);
-    newton->bind(system);
+    newton->bind(step);
     result.jacobian_nonzeros = newton->jacobian().nnz();
     step_solver = std::make_unique<MonolithicStepSolver>(*newton);
   } else {
     step_solver = std::make_unique<PartitionedStepSolver>(
-        system, air_bearing_structure_partition(system), options.step_newton,
+        step, air_bearing_structure_partition(system), options.step_newton,
         options.partitioned);
-    result.jacobian_nonzeros = build_jacobian_pattern(system).nnz();
+    result.jacobian_nonzeros = build_jacobian_pattern(step).nnz();
   }
   result.unknowns = system.size();
 
   Eigen::VectorXd x = system.initial_state();
-  result.history.push_back(history_row(system, pulse, 0.0, x));
+  result.history.push_back(history_row(system, pulse, 0.0, system.initial_memory(), x));
   const double t_end = options.duration_s;
-  Bdf2Integrator integrator(system, *step_solver, options.integrator);
+  Bdf2Integrator integrator(step, *step_solver, options.integrator);
   const Bdf2Summary integration = integrator.integrate(
       0.0, t_end, x, pulse.breakpoints_s(),
       [&](const Bdf2StepInfo& info, const Eigen::VectorXd& state) {
-        ShockHistoryRow row = history_row(system, pulse, info.time_s, state);
+        ShockHistoryRow row = history_row(system, pulse, info.time_s, *info.memory, state);
         row.step_s = info.step_s;
         row.newton_iterations = info.newton_iterations;
         result.history.push_back(row);

@@ -43,13 +43,27 @@ struct ReferenceStepCase {
   ModalStructure suspension, disk;
   ShockPulse pulse;
   ShockSystem system;
+  TransientStep step{system};
 };
+
+// A time level of `system` at time t with BDF coefficient c0 and `history`, and the system's
+// initial memory.
+inline TimeLevel step_level(const TransientSystem& system, double t_s, double c0_per_s,
+                            Eigen::VectorXd history_per_s) {
+  TimeLevel level;
+  level.time_s = t_s;
+  level.c0_per_s = c0_per_s;
+  level.history_per_s = std::move(history_per_s);
+  level.memory = system.initial_memory();
+  return level;
+}
 
 // A state away from equilibrium: every unknown perturbed by 0.3 of its scale, pressures in
 // [1, 2], the trailing edge in asperity contact and partly penetrating, approaching the disk at
 // 3 mm/s and pitching, at 0.25 ms inside the pulse with a BDF time level (c0 = 1 / 2 us, a
-// random history). Sets the system's time level and returns the state.
-inline Eigen::VectorXd perturbed_step_state(ShockSystem& system, unsigned seed) {
+// random history). Sets the step's time level and returns the state.
+inline Eigen::VectorXd perturbed_step_state(TransientStep& step, const ShockSystem& system,
+                                            unsigned seed) {
   const ReynoldsModel& reynolds = system.reynolds();
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -61,8 +75,8 @@ inline Eigen::VectorXd perturbed_step_state(ShockSystem& system, unsigned seed) 
   x[l.relative] = attitude_from_nominal(reynolds, -0.5e-9, 150e-6, 2e-6).z_m;
   x[l.rate] = -3e-3;
   x[l.rate + 1] = 2.0;
-  system.set_time_level(0.25e-3, 1.0 / 2e-6,
-                        Eigen::VectorXd::Random(system.storage_size()) * 1e5);
+  step.set_level(step_level(system, 0.25e-3, 1.0 / 2e-6,
+                            Eigen::VectorXd::Random(system.storage_size()) * 1e5));
   return x;
 }
 
