@@ -266,10 +266,9 @@ HeadDiskContact::Loads HeadDiskContact::evaluate(const Attitude& a, CellRate&& r
   if (d_rate) d_rate->setZero();
   const double onset = std::max(law_.asperity_onset_gap_m(), law_.impact_onset_gap_m());
   for (std::size_t c = 0; c < geometric_gap_m_.size(); ++c) {
-    const double h =
-        geometric_gap_m_[c] + a.z_m - a.pitch_rad * arm_x_m_[c] + a.roll_rad * arm_y_m_[c];
+    const double h = gap_m(geometric_gap_m_[c], a, arm_x_m_[c], arm_y_m_[c]);
     if (h >= onset) continue;  // the flying state: nothing to do
-    const Eigen::Vector3d dh(1.0, -arm_x_m_[c], arm_y_m_[c]);  // dh / d(z, pitch, roll)
+    const Eigen::Vector3d dh = gap_attitude_gradient(arm_x_m_[c], arm_y_m_[c]);
     const double area = area_m2_[c];
     double dp_dh = 0.0, dp_dhdot = 0.0;
     if (h < law_.asperity_onset_gap_m()) {
@@ -324,13 +323,11 @@ void HeadDiskContact::update_impact_speeds(const Attitude& a, const Attitude& a_
   speeds.resize(geometric_gap_m_.size(), 0.0);
   const double floor = law_.params().min_impact_speed_m_per_s;
   for (std::size_t c = 0; c < geometric_gap_m_.size(); ++c) {
-    const double h =
-        geometric_gap_m_[c] + a.z_m - a.pitch_rad * arm_x_m_[c] + a.roll_rad * arm_y_m_[c];
+    const double h = gap_m(geometric_gap_m_[c], a, arm_x_m_[c], arm_y_m_[c]);
     if (h >= law_.impact_onset_gap_m()) {
       speeds[c] = 0.0;
     } else if (speeds[c] == 0.0) {
-      const double h_rate =
-          a_rate.z_m - a_rate.pitch_rad * arm_x_m_[c] + a_rate.roll_rad * arm_y_m_[c];
+      const double h_rate = gap_rate_m_per_s(a_rate, arm_x_m_[c], arm_y_m_[c]);
       speeds[c] = std::max(-h_rate, floor);
     }
   }

@@ -185,7 +185,7 @@ void ReynoldsModel::cell_coefficients(const Eigen::VectorXd& x, const Offsets& a
   out.resize(static_cast<std::size_t>(n));
   const double z = x[at.attitude], pitch = x[at.attitude + 1], roll = x[at.attitude + 2];
   for (int c = 0; c < n; ++c) {
-    const double h_m = geometric_gap_m_[c] + z - pitch * arm_x_m_[c] + roll * arm_y_m_[c];
+    const double h_m = gap_m(geometric_gap_m_[c], z, pitch, roll, arm_x_m_[c], arm_y_m_[c]);
     const FlowGap g = flow_gap(h_m, options_.min_flow_gap_m);
     CellCoefficients& k = out[static_cast<std::size_t>(c)];
     k.p = x[at.pressure + c];
@@ -369,7 +369,7 @@ AirBearingLoads ReynoldsModel::loads(const Eigen::VectorXd& x, const Offsets& at
     for (int i = 0; i < nx; ++i) {
       const int c = grid_.index(i, j);
       const double area = grid_.area(i, j);
-      const double h_raw = geometric_gap_m_[c] + z - pitch * arm_x_m_[c] + roll * arm_y_m_[c];
+      const double h_raw = gap_m(geometric_gap_m_[c], z, pitch, roll, arm_x_m_[c], arm_y_m_[c]);
       const FlowGap g = flow_gap(h_raw, options_.min_flow_gap_m);
       const double dh_da[3] = {g.dh, -g.dh * arm_x_m_[c], g.dh * arm_y_m_[c]};
       const double pc = p_at(c);
@@ -422,13 +422,12 @@ AirBearingLoads ReynoldsModel::loads(const Eigen::VectorXd& x, const Offsets& at
 Eigen::VectorXd ReynoldsModel::cell_gaps_m(const Attitude& a) const {
   Eigen::VectorXd g(cells());
   for (int c = 0; c < cells(); ++c)
-    g[c] = geometric_gap_m_[c] + a.z_m - a.pitch_rad * arm_x_m_[c] + a.roll_rad * arm_y_m_[c];
+    g[c] = gap_m(geometric_gap_m_[c], a, arm_x_m_[c], arm_y_m_[c]);
   return g;
 }
 
 double ReynoldsModel::gap_at_m(double x_m, double y_m, const Attitude& a) const {
-  return slider_.geometric_gap_m(x_m, y_m) + a.z_m - a.pitch_rad * (x_m - center_m_.x()) +
-         a.roll_rad * (y_m - center_m_.y());
+  return gap_m(slider_.geometric_gap_m(x_m, y_m), a, x_m - center_m_.x(), y_m - center_m_.y());
 }
 
 ReynoldsModel::MinGap ReynoldsModel::min_gap(const Attitude& a) const {

@@ -17,6 +17,7 @@
 #include "core/slip_model.hpp"
 #include "core/tensor_grid.hpp"
 #include "models/disk_velocity.hpp"
+#include "models/gap.hpp"
 #include "models/slider_geometry.hpp"
 
 #include <Eigen/Core>
@@ -46,13 +47,6 @@ struct ReynoldsOptions {
   // Include the moments of the air's shear stress on the ABS about the load point, a slider
   // thickness above it (DESIGN.md 2.1), in the pitch and roll moments.
   bool shear_moments = false;
-};
-
-// The relative attitude (slider minus disk plane) that sets the gap.
-struct Attitude {
-  double z_m = 0.0;
-  double pitch_rad = 0.0;
-  double roll_rad = 0.0;
 };
 
 // Air-bearing loads on the slider about its centre; signs of DESIGN.md 1: force along +z
