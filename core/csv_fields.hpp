@@ -1,8 +1,14 @@
 #pragma once
-// The field splitting every CSV reader of opshock shares (shock tables, imported and measured
-// modes): fields separated by commas, blanks and tabs around each field dropped.
+// What every CSV reader of opshock shares (shock tables, imported and measured modes): the
+// field splitting (fields separated by commas, blanks and tabs around each field dropped), the
+// error of one place in a file, and its numbers.
 
+#include "core/number_format.hpp"
+
+#include <cmath>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace opshock {
@@ -27,5 +33,27 @@ inline std::vector<std::string> split_csv_fields(const std::string& line) {
     start = comma + 1;
   }
 }
+
+// Throws the std::invalid_argument of one place in a file: "SOURCE: line 3, column \"x\": ...".
+class CsvErrorReporter {
+ public:
+  explicit CsvErrorReporter(std::string source) : source_(std::move(source)) {}
+  [[noreturn]] void fail(const std::string& message) const {
+    throw std::invalid_argument(source_ + ": " + message);
+  }
+  [[noreturn]] void fail_at(int line, const std::string& column, const std::string& message) const {
+    fail("line " + std::to_string(line) + ", column \"" + column + "\": " + message);
+  }
+  // The finite number of a field, or the error naming its line and column.
+  double finite_number(int line, const std::string& column, const std::string& text) const {
+    double value = 0.0;
+    if (!parse_number(text, value)) fail_at(line, column, "\"" + text + "\" is not a number");
+    if (!std::isfinite(value)) fail_at(line, column, "\"" + text + "\" is not a finite number");
+    return value;
+  }
+
+ private:
+  std::string source_;
+};
 
 }  // namespace opshock

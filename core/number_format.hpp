@@ -1,8 +1,9 @@
 #pragma once
-// Decimal text of doubles that reads back to exactly the same value, for every file opshock
-// writes (config TOML, CSV, messages).
+// Decimal text of doubles: written so that it reads back to exactly the same value, for every
+// file opshock writes (config TOML, CSV, messages), and read by the one parser of its readers.
 
 #include <string>
+#include <string_view>
 
 namespace opshock {
 
@@ -12,5 +13,10 @@ std::string format_shortest(double value);
 
 // format_shortest, made a TOML float: "3600" becomes "3600.0" (nan and inf are TOML floats).
 std::string format_toml_float(double value);
+
+// The whole of `text` as a double, locale-independent (std::from_chars, general format, an
+// optional leading '+'); false for empty text or anything else around the number. "inf" and
+// "nan" parse: callers that need a finite value check it.
+bool parse_number(std::string_view text, double& value);
 
 }  // namespace opshock

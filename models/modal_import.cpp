@@ -33,20 +33,7 @@ std::string expected_header() {
   return text;
 }
 
-// Throws the error of one place in the file.
-class Reporter {
- public:
-  explicit Reporter(std::string source) : source_(std::move(source)) {}
-  [[noreturn]] void fail(const std::string& message) const {
-    throw std::invalid_argument(source_ + ": " + message);
-  }
-  [[noreturn]] void fail_at(int line, const std::string& column, const std::string& message) const {
-    fail("line " + std::to_string(line) + ", column \"" + column + "\": " + message);
-  }
-
- private:
-  std::string source_;
-};
+using Reporter = CsvErrorReporter;
 
 }  // namespace
 
@@ -105,16 +92,7 @@ SuspensionModalData parse_suspension_modal_csv(std::istream& in, const std::stri
                   std::to_string(header_fields));
     SuspensionModeData mode;
     for (int c = 0; c < kColumns; ++c) {
-      const std::string& text = fields[position[c]];
-      double value = 0.0;
-      const char* first = text.data();
-      const char* last = first + text.size();
-      const auto [end, error] = std::from_chars(first, last, value, std::chars_format::general);
-      if (text.empty() || error != std::errc() || end != last)
-        report.fail_at(number, names[c], "\"" + text + "\" is not a number");
-      if (!std::isfinite(value))
-        report.fail_at(number, names[c], "\"" + text + "\" is not a finite number");
-      mode.*kFields[c] = value;
+      mode.*kFields[c] = report.finite_number(number, names[c], fields[position[c]]);
     }
     if (!(mode.frequency_Hz > 0.0))
       report.fail_at(number, "frequency_Hz", format_shortest(mode.frequency_Hz) + " must be > 0");

@@ -19,16 +19,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// The whole field as a double (locale-independent; a leading '+' is allowed), or false.
-bool parse_number(const std::string& field, double& value) {
-  const char* first = field.data();
-  const char* last = field.data() + field.size();
-  if (first != last && *first == '+') ++first;
-  if (first == last) return false;
-  const auto result = std::from_chars(first, last, value, std::chars_format::general);
-  return result.ec == std::errc() && result.ptr == last;
-}
-
 // Checks a table; `where(i, column)` names row i (0-based), column 0 (time) or 1
 // (acceleration) in messages, `prefix` the table.
 void validate_table(const std::vector<double>& time_s, const std::vector<double>& acceleration_G,

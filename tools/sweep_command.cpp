@@ -58,13 +58,9 @@ struct LevelsError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-double parse_number(const std::string& text, const std::string& what) {
+double parse_level(const std::string& text, const std::string& what) {
   double value = 0.0;
-  const char* first = text.data();
-  const char* last = text.data() + text.size();
-  if (first != last && *first == '+') ++first;  // from_chars takes no leading '+'
-  const auto [end, error] = std::from_chars(first, last, value);
-  if (text.empty() || error != std::errc() || end != last || !std::isfinite(value))
+  if (!parse_number(text, value) || !std::isfinite(value))
     throw LevelsError(what + " \"" + text + "\" is not a finite number");
   return value == 0.0 ? 0.0 : value;  // -0 is 0
 }
@@ -87,9 +83,9 @@ std::vector<double> parse_levels(const std::string& spec) {
   if (spec.find(':') != std::string::npos) {
     const std::vector<std::string> parts = split(spec, ':');
     if (parts.size() != 3) throw LevelsError("a range is START:STOP:STEP, got \"" + spec + "\"");
-    const double start = parse_number(parts[0], "START");
-    const double stop = parse_number(parts[1], "STOP");
-    const double step = parse_number(parts[2], "STEP");
+    const double start = parse_level(parts[0], "START");
+    const double stop = parse_level(parts[1], "STOP");
+    const double step = parse_level(parts[2], "STEP");
     if (step == 0.0) throw LevelsError("STEP is 0");
     const double steps = (stop - start) / step;
     if (steps < -1e-9)
@@ -104,7 +100,7 @@ std::vector<double> parse_levels(const std::string& spec) {
       levels.push_back(g == 0.0 ? 0.0 : g);
     }
   } else {
-    for (const std::string& part : split(spec, ',')) levels.push_back(parse_number(part, "level"));
+    for (const std::string& part : split(spec, ',')) levels.push_back(parse_level(part, "level"));
     if (levels.size() > kMaxLevels)
       throw LevelsError(std::to_string(levels.size()) + " levels, more than " +
                         std::to_string(kMaxLevels));

@@ -47,31 +47,7 @@ int numeric_ordinal(const std::string& word) {
   return n >= 1 && suffix == expected ? n : 0;
 }
 
-class Reporter {
- public:
-  explicit Reporter(std::string source) : source_(std::move(source)) {}
-  [[noreturn]] void fail(const std::string& message) const {
-    throw std::invalid_argument(source_ + ": " + message);
-  }
-  [[noreturn]] void fail_at(int line, const std::string& column, const std::string& message) const {
-    fail("line " + std::to_string(line) + ", column \"" + column + "\": " + message);
-  }
-
- private:
-  std::string source_;
-};
-
-double parse_number(const Reporter& report, int line, const std::string& column,
-                    const std::string& text) {
-  double value = 0.0;
-  const char* first = text.data();
-  const char* last = first + text.size();
-  const auto [end, error] = std::from_chars(first, last, value, std::chars_format::general);
-  if (text.empty() || error != std::errc() || end != last)
-    report.fail_at(line, column, "\"" + text + "\" is not a number");
-  if (!std::isfinite(value)) report.fail_at(line, column, "\"" + text + "\" is not a finite number");
-  return value;
-}
+using Reporter = CsvErrorReporter;
 
 std::string known_points() {
   std::string text;
@@ -216,7 +192,7 @@ MeasuredModes parse_measured_modes_csv(std::istream& in, const std::string& sour
                   std::to_string(header.size()));
     MeasuredMode mode;
     mode.line = number;
-    mode.frequency_Hz = parse_number(report, number, "frequency_Hz", fields[frequency_column]);
+    mode.frequency_Hz = report.finite_number(number, "frequency_Hz", fields[frequency_column]);
     if (!(mode.frequency_Hz > 0.0))
       report.fail_at(number, "frequency_Hz", format_shortest(mode.frequency_Hz) + " must be > 0");
     for (const MeasuredMode& other : data.modes)
@@ -225,7 +201,7 @@ MeasuredModes parse_measured_modes_csv(std::istream& in, const std::string& sour
                        format_shortest(mode.frequency_Hz) + " Hz duplicates line " +
                            std::to_string(other.line));
     if (weight_column >= 0) {
-      mode.weight = parse_number(report, number, "weight", fields[weight_column]);
+      mode.weight = report.finite_number(number, "weight", fields[weight_column]);
       if (!(mode.weight > 0.0))
         report.fail_at(number, "weight", format_shortest(mode.weight) + " must be > 0");
     }
@@ -248,7 +224,7 @@ MeasuredModes parse_measured_modes_csv(std::istream& in, const std::string& sour
       double norm = 0.0;
       for (std::size_t k = 0; k < shape_columns.size(); ++k) {
         mode.shape.push_back(
-            parse_number(report, number, data.shape_points[k], fields[shape_columns[k]]));
+            report.finite_number(number, data.shape_points[k], fields[shape_columns[k]]));
         norm = std::max(norm, std::abs(mode.shape.back()));
       }
       if (norm == 0.0)
