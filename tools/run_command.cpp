@@ -9,6 +9,7 @@
 #include "tools/cli_options.hpp"
 #include "tools/command.hpp"
 #include "tools/plot.hpp"
+#include "tools/summary_keys.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -66,40 +67,40 @@ nlohmann::json time_or_null(double t) { return std::isnan(t) ? nlohmann::json() 
 nlohmann::json summary_json(const ShockRunResult& r) {
   const ShockRunSummary& s = r.summary;
   nlohmann::json j;
-  j["completed"] = r.completed;
-  j["message"] = r.message;
-  j["shock_g"] = s.shock_G;
-  j["steady_nominal_fly_height_nm"] = s.steady_nominal_fly_height_m * 1e9;
-  j["steady_pitch_urad"] = s.steady_pitch_rad * 1e6;
-  j["max_nominal_fly_height_nm"] = s.max_nominal_fly_height_m * 1e9;
-  j["min_nominal_fly_height_nm"] = s.min_nominal_fly_height_m * 1e9;
-  j["min_fly_height_nm"] = s.min_fly_height_m * 1e9;
-  j["max_air_bearing_force_N"] = s.max_air_bearing_force_N;
-  j["min_air_bearing_force_N"] = s.min_air_bearing_force_N;
-  j["max_contact_force_N"] = s.max_contact_force_N;
-  j["max_impact_force_N"] = s.max_impact_force_N;
-  j["air_bearing_broke"] = s.air_bearing_broke;
-  j["air_bearing_broke_criterion"] =
+  j[summary_key::kCompleted] = r.completed;
+  j[summary_key::kMessage] = r.message;
+  j[summary_key::kShockG] = s.shock_G;
+  j[summary_key::kSteadyNominalFlyHeight_nm] = s.steady_nominal_fly_height_m * 1e9;
+  j[summary_key::kSteadyPitch_urad] = s.steady_pitch_rad * 1e6;
+  j[summary_key::kMaxNominalFlyHeight_nm] = s.max_nominal_fly_height_m * 1e9;
+  j[summary_key::kMinNominalFlyHeight_nm] = s.min_nominal_fly_height_m * 1e9;
+  j[summary_key::kMinFlyHeight_nm] = s.min_fly_height_m * 1e9;
+  j[summary_key::kMaxAirBearingForce_N] = s.max_air_bearing_force_N;
+  j[summary_key::kMinAirBearingForce_N] = s.min_air_bearing_force_N;
+  j[summary_key::kMaxContactForce_N] = s.max_contact_force_N;
+  j[summary_key::kMaxImpactForce_N] = s.max_impact_force_N;
+  j[summary_key::kAirBearingBroke] = s.air_bearing_broke;
+  j[summary_key::kAirBearingBrokeCriterion] =
       "the nominal fly height exceeded " + std::to_string(kLiftOffFlyHeightRatio).substr(0, 3) +
       " times its steady value";
-  j["break_time_s"] = time_or_null(s.break_time_s);
-  j["first_contact_time_s"] = time_or_null(s.first_contact_time_s);
-  j["first_impact_time_s"] = time_or_null(s.first_impact_time_s);
-  j["steps"] = s.integration.steps;
-  j["rejected_steps"] = s.integration.rejected();
-  j["rejected_steps_error"] = s.integration.rejected_error;
-  j["rejected_steps_newton"] = s.integration.rejected_newton;
-  j["last_newton_failure"] = s.integration.last_newton_failure;
-  j["newton_iterations"] = s.integration.newton_iterations;
-  j["factorizations"] = s.integration.factorizations;
-  j["linear_solves"] = s.integration.linear_solves;
-  j["coupling"] = to_string(s.coupling);
-  j["partition_iterations"] = s.partition_iterations;
-  j["steady_newton_iterations"] = s.steady_newton_iterations;
-  j["unknowns"] = r.unknowns;
-  j["jacobian_nonzeros"] = r.jacobian_nonzeros;
-  j["final_time_s"] = s.integration.final_time_s;
-  j["wall_time_s"] = s.wall_time_s;
+  j[summary_key::kBreakTime_s] = time_or_null(s.break_time_s);
+  j[summary_key::kFirstContactTime_s] = time_or_null(s.first_contact_time_s);
+  j[summary_key::kFirstImpactTime_s] = time_or_null(s.first_impact_time_s);
+  j[summary_key::kSteps] = s.integration.steps;
+  j[summary_key::kRejectedSteps] = s.integration.rejected();
+  j[summary_key::kRejectedStepsError] = s.integration.rejected_error;
+  j[summary_key::kRejectedStepsNewton] = s.integration.rejected_newton;
+  j[summary_key::kLastNewtonFailure] = s.integration.last_newton_failure;
+  j[summary_key::kNewtonIterations] = s.integration.newton_iterations;
+  j[summary_key::kFactorizations] = s.integration.factorizations;
+  j[summary_key::kLinearSolves] = s.integration.linear_solves;
+  j[summary_key::kCoupling] = to_string(s.coupling);
+  j[summary_key::kPartitionIterations] = s.partition_iterations;
+  j[summary_key::kSteadyNewtonIterations] = s.steady_newton_iterations;
+  j[summary_key::kUnknowns] = r.unknowns;
+  j[summary_key::kJacobianNonzeros] = r.jacobian_nonzeros;
+  j[summary_key::kFinalTime_s] = s.integration.final_time_s;
+  j[summary_key::kWallTime_s] = s.wall_time_s;
   return j;
 }
 
@@ -141,29 +142,7 @@ void plot_history(const std::filesystem::path& dir, bool quiet) {
   }
 }
 
-void print_summary(const ShockRunResult& r) {
-  const ShockRunSummary& s = r.summary;
-  const auto when = [](double t) {
-    return std::isnan(t) ? std::string("none") : std::to_string(t * 1e3).substr(0, 6) + " ms";
-  };
-  std::printf("opshock run: %+.1f G, %s (%d steps, %d rejected, %d Newton iterations, "
-              "%.1f s)\n",
-              s.shock_G, r.completed ? "completed" : "STOPPED", s.integration.steps,
-              s.integration.rejected(), s.integration.newton_iterations, s.wall_time_s);
-  std::printf("  steady nominal fly height   %10.3f nm, pitch %.2f urad\n",
-              s.steady_nominal_fly_height_m * 1e9, s.steady_pitch_rad * 1e6);
-  std::printf("  nominal fly height          %10.3f .. %.3f nm\n",
-              s.min_nominal_fly_height_m * 1e9, s.max_nominal_fly_height_m * 1e9);
-  std::printf("  minimum fly height          %10.3f nm\n", s.min_fly_height_m * 1e9);
-  std::printf("  air-bearing force           %10.4f .. %.4f mN\n",
-              s.min_air_bearing_force_N * 1e3, s.max_air_bearing_force_N * 1e3);
-  std::printf("  max contact / impact force  %10.4f / %.4f mN\n", s.max_contact_force_N * 1e3,
-              s.max_impact_force_N * 1e3);
-  std::printf("  air bearing broke           %10s%s\n", s.air_bearing_broke ? "yes" : "no",
-              s.air_bearing_broke ? (" at " + when(s.break_time_s)).c_str() : "");
-  std::printf("  first contact, impact       %10s, %s\n", when(s.first_contact_time_s).c_str(),
-              when(s.first_impact_time_s).c_str());
-}
+void print_summary(const ShockRunResult& r) { std::fputs(r.summary.report().c_str(), stdout); }
 
 int run_run(const RunCommandOptions& o) {
   Config config = config_from_options(o.run.config);

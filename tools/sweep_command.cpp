@@ -13,6 +13,7 @@
 #include "tools/cli_options.hpp"
 #include "tools/command.hpp"
 #include "tools/plot.hpp"
+#include "tools/summary_keys.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -178,20 +179,20 @@ const std::vector<std::string>& sweep_columns() {
   static const std::vector<std::string> columns{
       "shock_G",
       "status",
-      "max_nominal_fly_height_nm",
-      "min_nominal_fly_height_nm",
-      "min_fly_height_nm",
-      "max_air_bearing_force_N",
-      "min_air_bearing_force_N",
-      "max_contact_force_N",
-      "max_impact_force_N",
-      "air_bearing_broke",
-      "break_time_s",
-      "first_contact_time_s",
-      "first_impact_time_s",
-      "steps",
-      "rejected_steps",
-      "wall_time_s"};
+      summary_key::kMaxNominalFlyHeight_nm,
+      summary_key::kMinNominalFlyHeight_nm,
+      summary_key::kMinFlyHeight_nm,
+      summary_key::kMaxAirBearingForce_N,
+      summary_key::kMinAirBearingForce_N,
+      summary_key::kMaxContactForce_N,
+      summary_key::kMaxImpactForce_N,
+      summary_key::kAirBearingBroke,
+      summary_key::kBreakTime_s,
+      summary_key::kFirstContactTime_s,
+      summary_key::kFirstImpactTime_s,
+      summary_key::kSteps,
+      summary_key::kRejectedSteps,
+      summary_key::kWallTime_s};
   return columns;
 }
 
@@ -247,7 +248,7 @@ LevelResult collect(const Level& level) {
     }
   }
   const bool exited_ok = WIFEXITED(ws) && WEXITSTATUS(ws) == kExitSuccess;
-  const bool completed = r.summary.is_object() && r.summary.value("completed", false);
+  const bool completed = r.summary.is_object() && r.summary.value(summary_key::kCompleted, false);
   if (exited_ok && completed) {
     r.ok = true;
     r.status = "ok";
@@ -255,10 +256,10 @@ LevelResult collect(const Level& level) {
              WEXITSTATUS(ws) == kExitFailure) {
     // The message's first line says why; later lines carry timings, which would make the
     // CSV differ between identical sweeps.
-    const std::string message = r.summary.value("message", std::string("(no message)"));
+    const std::string message = r.summary.value(summary_key::kMessage, std::string("(no message)"));
     r.status = "stopped: " + message.substr(0, message.find('\n'));
     // Extrema up to the stop are results; with no step taken (no steady state) there are none.
-    if (r.summary.value("steps", 0) == 0) r.summary = nullptr;
+    if (r.summary.value(summary_key::kSteps, 0) == 0) r.summary = nullptr;
   } else {
     r.summary = nullptr;  // whatever it holds is not this run's result
     const std::string why = last_log_line(level.dir / "run.log");
@@ -306,21 +307,21 @@ void plot_sweep(const fs::path& dir, bool quiet) {
   };
   const std::vector<LinePlot> plots{
       {csv, dir / "max_fly_height_vs_G.png", "Maximum nominal fly height over the shock level",
-       x, "fly height (nm)", {curve("max_nominal_fly_height_nm", "max nominal", 1.0)}},
+       x, "fly height (nm)", {curve(summary_key::kMaxNominalFlyHeight_nm, "max nominal", 1.0)}},
       {csv, dir / "min_fly_height_vs_G.png", "Minimum fly height over the shock level", x,
        "fly height (nm)",
-       {curve("min_nominal_fly_height_nm", "min nominal", 1.0),
-        curve("min_fly_height_nm", "min (any point)", 1.0)}},
+       {curve(summary_key::kMinNominalFlyHeight_nm, "min nominal", 1.0),
+        curve(summary_key::kMinFlyHeight_nm, "min (any point)", 1.0)}},
       {csv, dir / "max_air_bearing_force_vs_G.png",
        "Maximum air-bearing force over the shock level", x, "force (mN)",
-       {curve("max_air_bearing_force_N", "max", 1e3)}},
+       {curve(summary_key::kMaxAirBearingForce_N, "max", 1e3)}},
       {csv, dir / "min_air_bearing_force_vs_G.png",
        "Minimum air-bearing force over the shock level (< 0: tension)", x, "force (mN)",
-       {curve("min_air_bearing_force_N", "min", 1e3)}},
+       {curve(summary_key::kMinAirBearingForce_N, "min", 1e3)}},
       {csv, dir / "contact_force_vs_G.png", "Maximum contact and impact force over the shock level",
        x, "force (mN)",
-       {curve("max_contact_force_N", "asperity contact", 1e3),
-        curve("max_impact_force_N", "impact", 1e3)}},
+       {curve(summary_key::kMaxContactForce_N, "asperity contact", 1e3),
+        curve(summary_key::kMaxImpactForce_N, "impact", 1e3)}},
   };
   try {
     for (const LinePlot& p : plots) plot::render(p);
@@ -350,14 +351,14 @@ void print_table(const std::vector<LevelResult>& results) {
       return std::string(text);
     };
     const std::string broke = !r.summary.is_object() ? "-"
-                              : r.summary.value("air_bearing_broke", false) ? "yes"
+                              : r.summary.value(summary_key::kAirBearingBroke, false) ? "yes"
                                                                             : "no";
     std::printf("%+8g  %9s %9s %9s  %9s %9s  %9s %9s  %5s  %s\n", r.g,
-                num("max_nominal_fly_height_nm", 1).c_str(),
-                num("min_nominal_fly_height_nm", 1).c_str(), num("min_fly_height_nm", 1).c_str(),
-                num("max_air_bearing_force_N", 1e3).c_str(),
-                num("min_air_bearing_force_N", 1e3).c_str(),
-                num("max_contact_force_N", 1e3).c_str(), num("max_impact_force_N", 1e3).c_str(),
+                num(summary_key::kMaxNominalFlyHeight_nm, 1).c_str(),
+                num(summary_key::kMinNominalFlyHeight_nm, 1).c_str(), num(summary_key::kMinFlyHeight_nm, 1).c_str(),
+                num(summary_key::kMaxAirBearingForce_N, 1e3).c_str(),
+                num(summary_key::kMinAirBearingForce_N, 1e3).c_str(),
+                num(summary_key::kMaxContactForce_N, 1e3).c_str(), num(summary_key::kMaxImpactForce_N, 1e3).c_str(),
                 broke.c_str(), r.status.c_str());
   }
 }

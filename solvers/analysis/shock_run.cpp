@@ -10,7 +10,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
+#include <string>
 
 namespace opshock {
 
@@ -40,6 +42,36 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }
 
 }  // namespace
+
+std::string ShockRunSummary::report() const {
+  const auto when = [](double t) {
+    return std::isnan(t) ? std::string("none") : std::to_string(t * 1e3).substr(0, 6) + " ms";
+  };
+  std::string text;
+  const auto add = [&text](const char* format, auto... values) {
+    char line[256];
+    std::snprintf(line, sizeof line, format, values...);
+    text += line;
+  };
+  add("opshock run: %+.1f G, %s (%d steps, %d rejected, %d Newton iterations, %.1f s)\n",
+      shock_G, integration.completed ? "completed" : "STOPPED", integration.steps,
+      integration.rejected(), integration.newton_iterations, wall_time_s);
+  add("  steady nominal fly height   %10.3f nm, pitch %.2f urad\n",
+      steady_nominal_fly_height_m * 1e9, steady_pitch_rad * 1e6);
+  add("  nominal fly height          %10.3f .. %.3f nm\n", min_nominal_fly_height_m * 1e9,
+      max_nominal_fly_height_m * 1e9);
+  add("  minimum fly height          %10.3f nm\n", min_fly_height_m * 1e9);
+  add("  air-bearing force           %10.4f .. %.4f mN\n", min_air_bearing_force_N * 1e3,
+      max_air_bearing_force_N * 1e3);
+  add("  max contact / impact force  %10.4f / %.4f mN\n", max_contact_force_N * 1e3,
+      max_impact_force_N * 1e3);
+  const std::string broke_at = air_bearing_broke ? " at " + when(break_time_s) : "";
+  add("  air bearing broke           %10s%s\n", air_bearing_broke ? "yes" : "no",
+      broke_at.c_str());
+  add("  first contact, impact       %10s, %s\n", when(first_contact_time_s).c_str(),
+      when(first_impact_time_s).c_str());
+  return text;
+}
 
 ShockRunSummary summarize_history(const std::vector<ShockHistoryRow>& history,
                                   double steady_fh) {

@@ -87,6 +87,9 @@ struct ShockRunSummary {
   int partition_iterations = 0;  // over every step attempt; 0 when monolithic
   int steady_newton_iterations = 0;
   double wall_time_s = 0.0;
+  // The summary as `opshock run` prints it: a line of run statistics, then the extrema and
+  // events, one per line (fly heights in nm, forces in mN, times in ms).
+  std::string report() const;
 };
 
 struct ShockRunResult {

@@ -21,6 +21,14 @@ Attitude attitude_from_nominal(const ReynoldsModel& reynolds, double nominal_fly
 
 namespace {
 
+// The load continuation's stages, as fractions of the way from the start's load to the gram
+// load: the first stage, the growth after a converged stage, the cut after a failed one, and
+// the smallest stage tried before the continuation gives up.
+constexpr double kFirstStageFraction = 0.25;
+constexpr double kStageGrowth = 2.0;
+constexpr double kStageCut = 0.5;
+constexpr double kSmallestStageFraction = 1e-3;
+
 void accumulate(SteadySolution& s, const NewtonSummary& summary) {
   s.newton_iterations += summary.iterations;
   s.factorizations += summary.factorizations;
@@ -130,9 +138,9 @@ SteadySolution solve_flying_attitude(const ReynoldsModel& reynolds,
     const double w = suspension.gram_load_N;
     Eigen::VectorXd stage_x = x;  // the last converged stage (or the start)
     double done = 0.0;            // fraction of the way from f0 to w reached
-    double step = 1.0 / 4.0;
+    double step = kFirstStageFraction;
     while (done < 1.0 && s.continuation_stages < options.max_continuation_stages &&
-           step >= 1e-3) {
+           step >= kSmallestStageFraction) {
       const double target = std::min(1.0, done + step);
       SuspensionStatics staged = suspension;
       staged.gram_load_N = target < 1.0 ? f0 + target * (w - f0) : w;  // the last stage: w itself
@@ -141,9 +149,9 @@ SteadySolution solve_flying_attitude(const ReynoldsModel& reynolds,
       if (coupled(staged, trial).converged()) {
         stage_x = trial;
         done = target;
-        step = std::min(2.0 * step, 1.0);
+        step = std::min(kStageGrowth * step, 1.0);
       } else {
-        step *= 0.5;
+        step *= kStageCut;
       }
     }
     at_target = done >= 1.0;

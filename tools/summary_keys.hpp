@@ -1,0 +1,40 @@
+#pragma once
+// The keys of a run's summary.json: written by `opshock run` (run_command.cpp) and read back by
+// `opshock sweep` (sweep_command.cpp) from each level's run, so both name them from here.
+
+namespace opshock::cli::summary_key {
+
+inline constexpr char kCompleted[] = "completed";
+inline constexpr char kMessage[] = "message";
+inline constexpr char kShockG[] = "shock_g";
+inline constexpr char kSteadyNominalFlyHeight_nm[] = "steady_nominal_fly_height_nm";
+inline constexpr char kSteadyPitch_urad[] = "steady_pitch_urad";
+inline constexpr char kMaxNominalFlyHeight_nm[] = "max_nominal_fly_height_nm";
+inline constexpr char kMinNominalFlyHeight_nm[] = "min_nominal_fly_height_nm";
+inline constexpr char kMinFlyHeight_nm[] = "min_fly_height_nm";
+inline constexpr char kMaxAirBearingForce_N[] = "max_air_bearing_force_N";
+inline constexpr char kMinAirBearingForce_N[] = "min_air_bearing_force_N";
+inline constexpr char kMaxContactForce_N[] = "max_contact_force_N";
+inline constexpr char kMaxImpactForce_N[] = "max_impact_force_N";
+inline constexpr char kAirBearingBroke[] = "air_bearing_broke";
+inline constexpr char kAirBearingBrokeCriterion[] = "air_bearing_broke_criterion";
+inline constexpr char kBreakTime_s[] = "break_time_s";
+inline constexpr char kFirstContactTime_s[] = "first_contact_time_s";
+inline constexpr char kFirstImpactTime_s[] = "first_impact_time_s";
+inline constexpr char kSteps[] = "steps";
+inline constexpr char kRejectedSteps[] = "rejected_steps";
+inline constexpr char kRejectedStepsError[] = "rejected_steps_error";
+inline constexpr char kRejectedStepsNewton[] = "rejected_steps_newton";
+inline constexpr char kLastNewtonFailure[] = "last_newton_failure";
+inline constexpr char kNewtonIterations[] = "newton_iterations";
+inline constexpr char kFactorizations[] = "factorizations";
+inline constexpr char kLinearSolves[] = "linear_solves";
+inline constexpr char kCoupling[] = "coupling";
+inline constexpr char kPartitionIterations[] = "partition_iterations";
+inline constexpr char kSteadyNewtonIterations[] = "steady_newton_iterations";
+inline constexpr char kUnknowns[] = "unknowns";
+inline constexpr char kJacobianNonzeros[] = "jacobian_nonzeros";
+inline constexpr char kFinalTime_s[] = "final_time_s";
+inline constexpr char kWallTime_s[] = "wall_time_s";
+
+}  // namespace opshock::cli::summary_key
