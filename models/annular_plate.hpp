@@ -36,7 +36,7 @@
 namespace opshock {
 
 // SI units. Value-initialized it is invalid; the default case's values come from the
-// configuration (annular_plate_params(default_config()) in models/case_setup.hpp).
+// configuration (annular_plate_params(default_config()) in solvers/analysis/case_setup.hpp).
 struct AnnularPlateParams {
   double clamp_radius_m = 0.0;
   double outer_radius_m = 0.0;

@@ -2,7 +2,7 @@
 // Suspension modal data seen from the slider: per mode its frequency, damping and the values of
 // its mass-normalized shape at the points the shock run couples to, imported from an external
 // FE program (config suspension.modal_file) or taken from the built-in model
-// (solvers/suspension_modes.hpp), so the shock run has one modal path for both.
+// (solvers/analysis/suspension_modes.hpp), so the shock run has one modal path for both.
 //
 // File format (CSV, UTF-8, comma-separated):
 //   # Lines starting with '#' are comments (provenance, units); blank lines are ignored.

@@ -16,6 +16,11 @@ function(opshock_add_test name)
                        DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# The layers of STYLE.md: no include runs upward (core <- models, core <- solvers, both <-
+# solvers/analysis, solvers/inverse).
+add_test(NAME layers COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(layers PROPERTIES LABELS fast)
+
 opshock_add_test(test_sparse_core SOURCES test_sparse_core.cpp)
 opshock_add_test(test_linear_solvers SOURCES test_linear_solvers.cpp)
 opshock_add_test(test_newton SOURCES test_newton.cpp)

@@ -44,12 +44,8 @@ struct StepCase {
     system = std::make_unique<ShockSystem>(air_bearing.reynolds, suspension, disk, pulse,
                                            steady.pressure, steady.attitude, &contact);
   }
-  // The step options of the shock run (solvers/shock_run.cpp).
-  NewtonOptions step_newton_options() const {
-    NewtonOptions o = newton_options(config);
-    o.residual_tolerance = config.solver.time_step_residual_tolerance;
-    return o;
-  }
+  // The step options of the shock run.
+  NewtonOptions step_newton_options() const { return shock_run_options(config).step_newton; }
   Config config;
   AirBearingCase air_bearing;
   HeadDiskContact contact;

@@ -1,5 +1,5 @@
 // The operational-shock run (models/shock_system.hpp, solvers/bdf2_integrator.hpp,
-// solvers/shock_run.hpp): the whole step Jacobian against finite differences, equilibrium
+// solvers/analysis/shock_run.hpp): the whole step Jacobian against finite differences, equilibrium
 // under zero shock, BDF2's measured order on an ODE with a known solution and on a moderate
 // shock, and the step control.
 

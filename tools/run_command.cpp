@@ -1,5 +1,5 @@
 // opshock run [CONFIG] [--shock-g G] [--set ...] [--out DIR]: the operational-shock run
-// (solvers/shock_run.hpp). Writes DIR/history.csv (one row per accepted step), DIR/summary.json
+// (solvers/analysis/shock_run.hpp). Writes DIR/history.csv (one row per accepted step), DIR/summary.json
 // and PNG plots of attitudes, fly heights and forces; a progress line on stderr.
 
 #include "core/output.hpp"
