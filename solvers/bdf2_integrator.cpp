@@ -167,7 +167,7 @@ double Bdf2Integrator::error_shrink(double error_norm) const {
 
 Bdf2Summary Bdf2Integrator::integrate(double t0, double t_end, Eigen::VectorXd& x,
                                       const std::vector<double>& breakpoints,
-                                      const Observer& on_accept) {
+                                      const Observer& on_accept, const StopRequest& stop) {
   if (!(t_end > t0)) throw std::invalid_argument("Bdf2Integrator: t_end must exceed t0");
   const std::vector<double> stops = step_stops(t0, t_end, breakpoints);
   const TransientSystem& system = step_.system();
@@ -257,6 +257,13 @@ Bdf2Summary Bdf2Integrator::integrate(double t0, double t_end, Eigen::VectorXd& 
     }
     rejected_here = 0;
     h = next_step_size(step, error_norm, past.size());
+    if (stop && next_stop < stops.size() && stop()) {
+      summary.stopped_on_request = true;
+      std::ostringstream s;
+      s << "stopped on request at t = " << t << " s";
+      summary.message = s.str();
+      break;
+    }
   }
   summary.final_time_s = t;
   summary.completed = next_stop == stops.size();

@@ -68,6 +68,7 @@ struct Bdf2Summary {
   int linear_solves = 0;
   int partition_iterations = 0;  // every attempt's; 0 for monolithic steps
   std::string last_newton_failure;  // the message of the last failed Newton solve, if any
+  bool stopped_on_request = false;  // ended by the StopRequest before the final time
   int rejected() const { return rejected_error + rejected_newton; }
   std::string report() const;  // one line: outcome, steps, rejections, iterations, solves
 };
@@ -75,6 +76,9 @@ struct Bdf2Summary {
 class Bdf2Integrator {
  public:
   using Observer = std::function<void(const Bdf2StepInfo&, const Eigen::VectorXd& x)>;
+  // Asked after each accepted step (e.g. whether the user interrupted the run): true ends the
+  // integration there, not completed, with Bdf2Summary::stopped_on_request set.
+  using StopRequest = std::function<bool()>;
 
   // `step` must already be bound to `newton` (NewtonSolver::bind): monolithic steps.
   Bdf2Integrator(TransientStep& step, NewtonSolver& newton, const Bdf2Options& options);
@@ -86,7 +90,8 @@ class Bdf2Integrator {
   // starts as its initial_memory(). Before each solve the integrator sets `step`'s time level;
   // `on_accept` is called after each accepted step.
   Bdf2Summary integrate(double t0_s, double t_end_s, Eigen::VectorXd& x,
-                        const std::vector<double>& breakpoints_s, const Observer& on_accept);
+                        const std::vector<double>& breakpoints_s, const Observer& on_accept,
+                        const StopRequest& stop = {});
 
  private:
   // The step after an accepted one: error_norm^(-1/3) with safety, within the growth limits

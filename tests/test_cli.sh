@@ -103,6 +103,42 @@ case $case_name in
     expect_status 2 "$opshock" run --shock-g 2e5 --out runbad --quiet
     expect_in err.txt "shock.amplitude_G"
     ;;
+  run-interrupt)
+    # A run stopped by SIGINT (at about 10 %), SIGTERM (about 50 %) or SIGKILL keeps what it
+    # computed: history.csv up to its last step, every row whole; after SIGINT/SIGTERM a
+    # summary with completed false and interrupted true, exit 128 + the signal's number.
+    columns=20
+    for plan in INT:60:130 TERM:300:143 KILL:150:137; do
+      sig=${plan%%:*}; rest=${plan#*:}; rows=${rest%%:*}; want=${rest#*:}
+      rm -rf "run$sig"
+      "$opshock" run --set grid.nx=40 --set grid.ny=36 --out "run$sig" --quiet \
+          > out.txt 2> err.txt &
+      pid=$!
+      tries=0
+      until [ -f "run$sig/history.csv" ] && [ "$(wc -l < "run$sig/history.csv")" -ge "$rows" ]; do
+        tries=$((tries + 1))
+        [ "$tries" -lt 600 ] || { kill -KILL "$pid"; fail "no $rows history rows after 60 s"; }
+        sleep 0.1
+      done
+      kill -"$sig" "$pid"
+      wait "$pid"
+      got=$?
+      [ "$got" -eq "$want" ] || { cat err.txt >&2; fail "SIG$sig: exit $got, expected $want"; }
+      n=$(wc -l < "run$sig/history.csv")
+      [ "$n" -ge "$rows" ] || fail "SIG$sig: history.csv lost rows ($n)"
+      [ "$n" -lt 700 ] || fail "SIG$sig: the run was not stopped early ($n rows)"
+      awk -F, -v c="$columns" 'NF != c { bad = 1 } END { exit bad }' "run$sig/history.csv" ||
+          fail "SIG$sig: a row of history.csv is not whole"
+      [ "$(tail -c 1 "run$sig/history.csv" | od -An -c | tr -d ' ')" = '\n' ] ||
+          fail "SIG$sig: history.csv does not end with a whole line"
+      if [ "$sig" != KILL ]; then
+        expect_in "run$sig/summary.json" '"completed": false'
+        expect_in "run$sig/summary.json" '"interrupted": true'
+        expect_in "run$sig/summary.json" "interrupted by SIG$sig"
+        expect_in err.txt "interrupted by SIG$sig"
+      fi
+    done
+    ;;
   fly-fixed)
     expect_status 0 "$opshock" fly --fixed 10,150,0 --set grid.nx=32 --set grid.ny=28 --out fixed --quiet
     expect_in fixed/steady.json '"mode": "fixed"'

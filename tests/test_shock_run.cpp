@@ -105,6 +105,37 @@ TEST(Bdf2Integrator, ErrorControlScalesWithTheTolerance) {
   EXPECT_LT(e2, 1e-4);
 }
 
+// A stop request ends the integration after the step it answers true, not completed, with
+// the state of that step.
+TEST(Bdf2Integrator, StopRequestEndsAfterTheCurrentStep) {
+  Oscillator osc(2 * M_PI * 1000.0, 0.05);
+  TransientStep osc_step(osc);
+  NewtonSolver newton;
+  newton.bind(osc_step);
+  Bdf2Options o;
+  o.fixed_step = true;
+  o.initial_step_s = 1e-6;
+  o.max_step_s = 1e-6;
+  Bdf2Integrator integrator(osc_step, newton, o);
+  Eigen::VectorXd x = Eigen::Vector2d(1.0, 0.0);
+  int accepted = 0;
+  double last_time_s = 0.0;
+  const Bdf2Summary s = integrator.integrate(
+      0.0, 2e-3, x, {},
+      [&](const Bdf2StepInfo& info, const Eigen::VectorXd&) {
+        ++accepted;
+        last_time_s = info.time_s;
+      },
+      [&] { return accepted == 5; });
+  EXPECT_FALSE(s.completed);
+  EXPECT_TRUE(s.stopped_on_request);
+  EXPECT_EQ(s.steps, 5);
+  EXPECT_EQ(accepted, 5);
+  EXPECT_DOUBLE_EQ(s.final_time_s, last_time_s);
+  EXPECT_NE(s.message.find("stopped on request"), std::string::npos) << s.message;
+  EXPECT_NE(s.report().find("stopped"), std::string::npos) << s.report();
+}
+
 TEST(Bdf2Integrator, CoefficientsAreExactForQuadratics) {
   const double h = 0.3, ratio = 1.7, h1 = h / ratio;
   const Bdf2Coefficients c = bdf2_coefficients(h, ratio);

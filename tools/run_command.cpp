@@ -1,6 +1,8 @@
 // opshock run [CONFIG] [--shock-g G] [--set ...] [--out DIR]: the operational-shock run
-// (solvers/analysis/shock_run.hpp). Writes DIR/history.csv (one row per accepted step), DIR/summary.json
-// and PNG plots of attitudes, fly heights and forces; a progress line on stderr.
+// (solvers/analysis/shock_run.hpp). Writes DIR/history.csv (one row per accepted step, as the
+// run goes), DIR/summary.json and PNG plots of attitudes, fly heights and forces; a progress
+// line on stderr. SIGINT or SIGTERM stops the run after its current step: the summary says
+// so (completed false, interrupted true) and the exit status is 128 + the signal's number.
 
 #include "core/output.hpp"
 #include "models/shock_pulse.hpp"
@@ -11,7 +13,10 @@
 #include "tools/plot.hpp"
 #include "tools/summary_keys.hpp"
 
+#include <signal.h>
+
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -51,15 +56,47 @@ const std::vector<std::string>& history_columns() {
   return columns;
 }
 
-void write_history(const std::filesystem::path& file, const std::vector<ShockHistoryRow>& rows) {
-  CsvWriter csv(file, history_columns());
-  for (const ShockHistoryRow& r : rows)
-    csv.write_row({r.time_s, r.shock_m_per_s2 / kStandardGravity_m_per_s2, r.slider.z_m,
-                   r.slider.pitch_rad, r.slider.roll_rad, r.plane.z_m, r.plane.pitch_rad,
-                   r.plane.roll_rad, r.relative.z_m, r.relative.pitch_rad, r.relative.roll_rad,
-                   r.nominal_fly_height_m, r.min_fly_height_m, r.air_bearing_force_N,
-                   r.positive_force_N, r.negative_force_N, r.contact_force_N, r.impact_force_N,
-                   r.step_s, static_cast<double>(r.newton_iterations)});
+std::vector<double> history_values(const ShockHistoryRow& r) {
+  return {r.time_s, r.shock_m_per_s2 / kStandardGravity_m_per_s2, r.slider.z_m,
+          r.slider.pitch_rad, r.slider.roll_rad, r.plane.z_m, r.plane.pitch_rad,
+          r.plane.roll_rad, r.relative.z_m, r.relative.pitch_rad, r.relative.roll_rad,
+          r.nominal_fly_height_m, r.min_fly_height_m, r.air_bearing_force_N,
+          r.positive_force_N, r.negative_force_N, r.contact_force_N, r.impact_force_N,
+          r.step_s, static_cast<double>(r.newton_iterations)};
+}
+
+// SIGINT and SIGTERM during a run: the handler records the signal (and restores the default
+// action, so a second one ends the process at once); the run stops after its current step.
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void record_stop_signal(int signal_number) { g_stop_signal = signal_number; }
+
+// Installs record_stop_signal for SIGINT and SIGTERM while it lives.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_signal = 0;
+    struct sigaction action {};
+    action.sa_handler = record_stop_signal;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESETHAND;
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+  static int received() { return g_stop_signal; }
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+const char* signal_name(int signal_number) {
+  return signal_number == SIGINT ? "SIGINT" : signal_number == SIGTERM ? "SIGTERM" : "a signal";
 }
 
 nlohmann::json time_or_null(double t) { return std::isnan(t) ? nlohmann::json() : nlohmann::json(t); }
@@ -69,6 +106,7 @@ nlohmann::json summary_json(const ShockRunResult& r) {
   nlohmann::json j;
   j[summary_key::kCompleted] = r.completed;
   j[summary_key::kMessage] = r.message;
+  j[summary_key::kInterrupted] = r.interrupted;
   j[summary_key::kShockG] = s.shock_G;
   j[summary_key::kSteadyNominalFlyHeight_nm] = s.steady_nominal_fly_height_m * 1e9;
   j[summary_key::kSteadyPitch_urad] = s.steady_pitch_rad * 1e6;
@@ -163,10 +201,26 @@ int run_run(const RunCommandOptions& o) {
                    p.time_s * 1e3, p.end_time_s * 1e3, p.step_s, 100.0 * done, eta);
       if (done >= 1.0) std::fprintf(stderr, "\n");
     };
-  const ShockRunResult r = run_shock(shock_case(config), shock_run_options(config), callbacks);
+  // history.csv is written row by row as the run goes (each row flushed): a run that is
+  // interrupted or killed leaves the rows up to its last step.
+  CsvWriter history(dir / "history.csv", history_columns());
+  callbacks.on_row = [&history](const ShockHistoryRow& row) {
+    history.write_row(history_values(row));
+  };
+  const StopSignals signals;
+  callbacks.stop = [] { return StopSignals::received() != 0; };
+  ShockRunResult r = run_shock(shock_case(config), shock_run_options(config), callbacks);
   if (!o.run.quiet && !r.completed) std::fprintf(stderr, "\n");
-  write_history(dir / "history.csv", r.history);
+  const int stop_signal = StopSignals::received();
+  if (r.interrupted)
+    r.message = std::string("interrupted by ") + signal_name(stop_signal) + ": " + r.message;
   write_json(dir / "summary.json", summary_json(r));
+  if (r.interrupted) {
+    print_summary(r);
+    std::cerr << "opshock run: " << r.message << "; the results up to there are in " << dir
+              << "\n";
+    return 128 + stop_signal;
+  }
   plot_history(dir, o.run.quiet);
   print_summary(r);
   if (!r.completed) {

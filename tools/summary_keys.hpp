@@ -6,6 +6,7 @@ namespace opshock::cli::summary_key {
 
 inline constexpr char kCompleted[] = "completed";
 inline constexpr char kMessage[] = "message";
+inline constexpr char kInterrupted[] = "interrupted";
 inline constexpr char kShockG[] = "shock_g";
 inline constexpr char kSteadyNominalFlyHeight_nm[] = "steady_nominal_fly_height_nm";
 inline constexpr char kSteadyPitch_urad[] = "steady_pitch_urad";

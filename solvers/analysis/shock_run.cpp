@@ -147,6 +147,7 @@ ShockRunResult run_shock(const ShockCase& shock_case, const ShockRunOptions& opt
 
   Eigen::VectorXd x = system.initial_state();
   result.history.push_back(history_row(system, pulse, 0.0, system.initial_memory(), x));
+  if (controls.on_row) controls.on_row(result.history.back());
   const double t_end = options.duration_s;
   Bdf2Integrator integrator(step, *step_solver, options.integrator);
   const Bdf2Summary integration = integrator.integrate(
@@ -156,9 +157,11 @@ ShockRunResult run_shock(const ShockCase& shock_case, const ShockRunOptions& opt
         row.step_s = info.step_s;
         row.newton_iterations = info.newton_iterations;
         result.history.push_back(row);
+        if (controls.on_row) controls.on_row(row);
         if (controls.progress)
           controls.progress({info.time_s, t_end, info.step_s, seconds_since(start)});
-      });
+      },
+      controls.stop);
 
   result.summary = summarize_history(result.history, result.steady.nominal_fly_height_m);
   result.summary.shock_G = pulse.amplitude_G();
@@ -169,6 +172,7 @@ ShockRunResult run_shock(const ShockCase& shock_case, const ShockRunOptions& opt
   result.summary.steady_newton_iterations = result.steady.newton_iterations;
   result.summary.wall_time_s = seconds_since(start);
   result.completed = integration.completed;
+  result.interrupted = integration.stopped_on_request;
   result.message = integration.message;
   return result;
 }

@@ -94,6 +94,7 @@ struct ShockRunSummary {
 
 struct ShockRunResult {
   bool completed = false;  // the steady state converged and the integration reached the end
+  bool interrupted = false;  // stopped by ShockRunControls::stop before the end
   std::string message;
   SteadySolution steady;
   std::vector<ShockHistoryRow> history;
@@ -108,6 +109,11 @@ struct ShockRunProgress {
 
 struct ShockRunControls {
   std::function<void(const ShockRunProgress&)> progress;  // after each accepted step
+  // Each history row as it is made (the initial state's, then each accepted step's), e.g. to
+  // write it at once.
+  std::function<void(const ShockHistoryRow&)> on_row;
+  // Asked after each accepted step; true stops the run there (ShockRunResult::interrupted).
+  std::function<bool()> stop;
 };
 
 // Runs the shock of `shock_case` with `options`. Throws std::invalid_argument for parameters
