@@ -139,6 +139,29 @@ case $case_name in
       fi
     done
     ;;
+  plot-failure)
+    # Plots are a view of the results: a failing gnuplot leaves the results, warnings (stderr
+    # and summary.json) and no PNG, exit 0; a run that computes nothing says why, with nulls.
+    mkdir -p fakebin
+    printf '#!/bin/sh\necho "gnuplot: broken on purpose" >&2\nexit 1\n' > fakebin/gnuplot
+    chmod +x fakebin/gnuplot
+    expect_status 0 env PATH="$PWD/fakebin:$PATH" "$opshock" run --set grid.nx=24 \
+        --set grid.ny=20 --set shock.duration_s=0.05e-3 --out broken
+    expect_in err.txt "opshock run: warning: fly_height.png: gnuplot failed"
+    expect_in broken/summary.json '"completed": true'
+    expect_in broken/summary.json 'broken on purpose'
+    [ -z "$(ls broken/*.png 2> /dev/null)" ] || fail "a failed plot left a PNG"
+    expect_status 0 env PATH="$PWD/fakebin:$PATH" "$opshock" structure --duration-s 5e-3 \
+        --out broken-structure --quiet
+    expect_in broken-structure/structure.json od_peak_difference_percent
+    expect_status 1 "$opshock" run --set solver.newton_max_iterations=1 --set grid.nx=24 \
+        --set grid.ny=20 --out nosteps
+    expect_in err.txt "the steady flying attitude did not converge"
+    grep -q gnuplot err.txt && fail "a plot message hides the cause"
+    expect_in nosteps/summary.json '"max_nominal_fly_height_nm": null'
+    expect_in nosteps/summary.json '"completed": false'
+    [ -z "$(ls nosteps/*.png 2> /dev/null)" ] || fail "a run with no steps left a PNG"
+    ;;
   fly-fixed)
     expect_status 0 "$opshock" fly --fixed 10,150,0 --set grid.nx=32 --set grid.ny=28 --out fixed --quiet
     expect_in fixed/steady.json '"mode": "fixed"'

@@ -125,12 +125,7 @@ void plot_fields(const std::filesystem::path& dir, const SteadySolution& s,
   recess.x_label = pressure.x_label;
   recess.y_label = "y (mm)";
   recess.value_label = "depth (um)";
-  try {
-    plot::render(pressure);
-    plot::render(recess);
-  } catch (const plot::PlotUnavailable& e) {
-    if (!quiet) std::cerr << "opshock fly: warning: " << e.what() << "\n";
-  }
+  plot::render_all({pressure, recess}, "fly", quiet);
 }
 
 void print_table(const SteadySolution& s, const ReynoldsModel& r, bool flying) {

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 namespace opshock::plot {
@@ -127,6 +128,43 @@ void render(const MapPlot& p) {
     throw;
   }
   std::filesystem::remove(data);
+}
+
+namespace {
+
+template <class Plot>
+std::vector<std::string> render_each(const std::vector<Plot>& plots, const std::string& command,
+                                     bool quiet) {
+  std::vector<std::string> warnings;
+  const auto warn = [&](const std::string& text) {
+    warnings.push_back(text);
+    if (!quiet) std::cerr << "opshock " << command << ": warning: " << text << "\n";
+  };
+  for (const Plot& p : plots) {
+    try {
+      render(p);
+    } catch (const PlotUnavailable& e) {
+      warn(std::string(e.what()) + " (no plot written)");
+      break;
+    } catch (const std::exception& e) {
+      std::error_code ignored;
+      std::filesystem::remove(p.png, ignored);  // no empty or partial PNG
+      warn(p.png.filename().string() + ": " + e.what());
+    }
+  }
+  return warnings;
+}
+
+}  // namespace
+
+std::vector<std::string> render_all(const std::vector<LinePlot>& plots, const std::string& command,
+                                    bool quiet) {
+  return render_each(plots, command, quiet);
+}
+
+std::vector<std::string> render_all(const std::vector<MapPlot>& plots, const std::string& command,
+                                    bool quiet) {
+  return render_each(plots, command, quiet);
 }
 
 }  // namespace opshock::plot

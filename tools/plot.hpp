@@ -58,4 +58,14 @@ MapPlot cell_map(std::vector<double> x_faces, std::vector<double> y_faces,
 void render(const LinePlot& plot);
 void render(const MapPlot& plot);
 
+// Plots are a view of results that are already written: renders each plot on its own, and a
+// plot that cannot be drawn (gnuplot missing or failing, a CSV it cannot read) leaves no PNG
+// and becomes a warning ("PNG: reason"; one warning when gnuplot is missing), printed to
+// stderr as "opshock COMMAND: warning: ..." unless `quiet`, while the other plots are still
+// drawn. Returns the warnings (e.g. for a summary's "warnings").
+std::vector<std::string> render_all(const std::vector<LinePlot>& plots, const std::string& command,
+                                    bool quiet);
+std::vector<std::string> render_all(const std::vector<MapPlot>& plots, const std::string& command,
+                                    bool quiet);
+
 }  // namespace opshock::plot

@@ -101,7 +101,7 @@ const char* signal_name(int signal_number) {
 
 nlohmann::json time_or_null(double t) { return std::isnan(t) ? nlohmann::json() : nlohmann::json(t); }
 
-nlohmann::json summary_json(const ShockRunResult& r) {
+nlohmann::json summary_json(const ShockRunResult& r, const std::vector<std::string>& warnings) {
   const ShockRunSummary& s = r.summary;
   nlohmann::json j;
   j[summary_key::kCompleted] = r.completed;
@@ -139,10 +139,21 @@ nlohmann::json summary_json(const ShockRunResult& r) {
   j[summary_key::kJacobianNonzeros] = r.jacobian_nonzeros;
   j[summary_key::kFinalTime_s] = s.integration.final_time_s;
   j[summary_key::kWallTime_s] = s.wall_time_s;
+  j[summary_key::kWarnings] = warnings;
+  if (r.history.empty()) {
+    // No state was computed (the steady solve failed): no extrema, not zeros.
+    for (const char* key :
+         {summary_key::kSteadyNominalFlyHeight_nm, summary_key::kSteadyPitch_urad,
+          summary_key::kMaxNominalFlyHeight_nm, summary_key::kMinNominalFlyHeight_nm,
+          summary_key::kMinFlyHeight_nm, summary_key::kMaxAirBearingForce_N,
+          summary_key::kMinAirBearingForce_N, summary_key::kMaxContactForce_N,
+          summary_key::kMaxImpactForce_N, summary_key::kAirBearingBroke})
+      j[key] = nullptr;
+  }
   return j;
 }
 
-void plot_history(const std::filesystem::path& dir, bool quiet) {
+std::vector<std::string> plot_history(const std::filesystem::path& dir, bool quiet) {
   using plot::Curve;
   using plot::LinePlot;
   const std::filesystem::path csv = dir / "history.csv";
@@ -173,11 +184,7 @@ void plot_history(const std::filesystem::path& dir, bool quiet) {
       {csv, dir / "shock.png", "Shock pulse", t, "acceleration (G)",
        {Curve{"time_s", "shock_acceleration_G", "shock", 1e3, 1.0}}},
   };
-  try {
-    for (const LinePlot& p : plots) plot::render(p);
-  } catch (const plot::PlotUnavailable& e) {
-    if (!quiet) std::cerr << "opshock run: warning: " << e.what() << "\n";
-  }
+  return plot::render_all(plots, "run", quiet);
 }
 
 void print_summary(const ShockRunResult& r) { std::fputs(r.summary.report().c_str(), stdout); }
@@ -214,14 +221,20 @@ int run_run(const RunCommandOptions& o) {
   const int stop_signal = StopSignals::received();
   if (r.interrupted)
     r.message = std::string("interrupted by ") + signal_name(stop_signal) + ": " + r.message;
-  write_json(dir / "summary.json", summary_json(r));
   if (r.interrupted) {
+    write_json(dir / "summary.json", summary_json(r, {}));
     print_summary(r);
     std::cerr << "opshock run: " << r.message << "; the results up to there are in " << dir
               << "\n";
     return 128 + stop_signal;
   }
-  plot_history(dir, o.run.quiet);
+  // The summary first (the results), then the plots (a view of them), then the summary again
+  // with the plots' warnings.
+  write_json(dir / "summary.json", summary_json(r, {}));
+  const std::vector<std::string> warnings =
+      r.history.size() > 1 ? plot_history(dir, o.run.quiet)
+                           : std::vector<std::string>{"no time steps: no plot written"};
+  if (!warnings.empty()) write_json(dir / "summary.json", summary_json(r, warnings));
   print_summary(r);
   if (!r.completed) {
     std::cerr << "opshock run: the run stopped: " << r.message << "\n";

@@ -96,11 +96,7 @@ void plot_all(const std::filesystem::path& dir, bool quiet) {
         {"frequency_Hz", "od_rest_m_amplitude", "at rest", 1.0, 1e6}},
        kDiskSpectrumMax_Hz, true},
   };
-  try {
-    for (const LinePlot& p : plots) plot::render(p);
-  } catch (const plot::PlotUnavailable& e) {
-    if (!quiet) std::cerr << "opshock structure: warning: " << e.what() << "\n";
-  }
+  plot::render_all(plots, "structure", quiet);
 }
 
 int run_structure(const StructureOptions& o) {
@@ -142,8 +138,6 @@ int run_structure(const StructureOptions& o) {
   od << spinning.col(0), rest.col(0);
   write_spectra(dir / "disk_spectrum.csv", od, {"od_spinning_m", "od_rest_m"}, o.output_step_s);
   write_spectra(dir / "slider_spectrum.csv", slider, {"z_m", "pitch_rad", "roll_rad"}, o.output_step_s);
-  plot_all(dir, o.run.quiet);
-
   auto peak = [](const Eigen::VectorXd& v) { return v.cwiseAbs().maxCoeff(); };
   const double od_s = peak(spinning.col(0)), od_r = peak(rest.col(0));
   nlohmann::json j{{"shock", pulse.describe()},
@@ -157,6 +151,7 @@ int run_structure(const StructureOptions& o) {
                    {"slider_peak_pitch_rad", peak(slider.col(1))},
                    {"slider_peak_roll_rad", peak(slider.col(2))}};
   write_json(dir / "structure.json", j);
+  plot_all(dir, o.run.quiet);  // a view of the results written above
   std::printf("opshock structure: %s, %.1f ms\n", pulse.describe().c_str(), o.duration_s * 1e3);
   std::printf("  disk outer diameter peak  %.4f um spinning, %.4f um at rest (%+.2f %%)\n",
               od_s * 1e6, od_r * 1e6, 100.0 * (od_s - od_r) / od_r);

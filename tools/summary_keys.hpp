@@ -37,5 +37,6 @@ inline constexpr char kUnknowns[] = "unknowns";
 inline constexpr char kJacobianNonzeros[] = "jacobian_nonzeros";
 inline constexpr char kFinalTime_s[] = "final_time_s";
 inline constexpr char kWallTime_s[] = "wall_time_s";
+inline constexpr char kWarnings[] = "warnings";
 
 }  // namespace opshock::cli::summary_key

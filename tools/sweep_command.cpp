@@ -323,11 +323,7 @@ void plot_sweep(const fs::path& dir, bool quiet) {
        {curve(summary_key::kMaxContactForce_N, "asperity contact", 1e3),
         curve(summary_key::kMaxImpactForce_N, "impact", 1e3)}},
   };
-  try {
-    for (const LinePlot& p : plots) plot::render(p);
-  } catch (const plot::PlotUnavailable& e) {
-    if (!quiet) std::cerr << "opshock sweep: warning: " << e.what() << "\n";
-  }
+  plot::render_all(plots, "sweep", quiet);
 }
 
 std::string duration_text(double s) {
