@@ -81,7 +81,8 @@ class CrossChecks {
     time_steps();
     const SliderConfig& slider = config_.slider;
     for (std::string& problem :
-         find_layer_problems(slider.layers, slider.length_m, slider.width_m, sources_)) {
+         find_layer_problems(slider.layers, slider.length_m, slider.width_m, slider.thickness_m,
+                             sources_)) {
       problems_.push_back(std::move(problem));
     }
     return std::move(problems_);
@@ -212,7 +213,7 @@ const std::string& ValueSources::of_element(const std::string& key, std::size_t 
 }
 
 std::vector<std::string> find_layer_problems(const std::vector<SurfaceLayer>& layers,
-                                             double length_m, double width_m,
+                                             double length_m, double width_m, double thickness_m,
                                              const ValueSources& sources) {
   const std::string key = "slider.layers";
   std::vector<std::string> problems;
@@ -228,6 +229,10 @@ std::vector<std::string> find_layer_problems(const std::vector<SurfaceLayer>& la
     if (!depth_range.contains(layer.depth_m)) {
       problems.push_back(where + ": depth_m = " + format_shortest(layer.depth_m) +
                          " is out of range; allowed: a finite number " + depth_range.describe());
+    } else if (!(layer.depth_m < thickness_m)) {
+      problems.push_back(where + ": depth_m = " + format_shortest(layer.depth_m) +
+                         " must be less than slider.thickness_m = " +
+                         format_shortest(thickness_m) + " (a recess through the slider)");
     }
     if (layer.polygons.empty()) {
       problems.push_back(where + ": no polygons; a layer needs at least one");

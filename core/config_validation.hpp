@@ -34,11 +34,12 @@ std::string find_value_problem(const KeySpec& spec, const ConfigValue& value,
 // valid. Checks between keys run only once every key is valid on its own.
 std::vector<std::string> find_config_problems(const Config& config, const ValueSources& sources);
 
-// The problems of surface layers on a slider of length_m x width_m, each prefixed with the
-// source of its layer (sources.of_element("slider.layers", i)). Layers, polygons and vertices
-// are counted from 1 in the messages.
+// The problems of surface layers on a slider of length_m x width_m x thickness_m (a layer is
+// shallower than the slider is thick), each prefixed with the source of its layer
+// (sources.of_element("slider.layers", i)). Layers, polygons and vertices are counted from 1
+// in the messages.
 std::vector<std::string> find_layer_problems(const std::vector<SurfaceLayer>& layers,
-                                             double length_m, double width_m,
+                                             double length_m, double width_m, double thickness_m,
                                              const ValueSources& sources);
 
 }  // namespace opshock

@@ -47,7 +47,8 @@ opshock_add_test(test_shock_and_modal_response SOURCES test_shock_and_modal_resp
 # check-config from a file and from standard input, --set, exit status 2 on bad input, and
 # fly's result files.
 foreach(cli_case help default-via-file default-via-stdin set-overrides bad-key bad-value
-                 bad-usage fly fly-fixed modes structure run run-interrupt plot-failure)
+                 bad-usage fly fly-fixed modes structure run run-interrupt plot-failure
+                 referenced-files)
   add_test(NAME cli_${cli_case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:opshock> ${cli_case}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli/${cli_case})

@@ -162,6 +162,36 @@ case $case_name in
     expect_in nosteps/summary.json '"completed": false'
     [ -z "$(ls nosteps/*.png 2> /dev/null)" ] || fail "a run with no steps left a PNG"
     ;;
+  referenced-files)
+    # Files a configuration refers to are input too: read and checked by check-config (and
+    # before any computation by every command), bad ones are exit 2 naming key, line, column.
+    printf 'time_s,acceleration_G\n0,0\n1e-4,nan\n2e-4,0\n' > nan.csv
+    printf 'time_s,acceleration_G\n0,0\n1e-4,1e7\n2e-4,0\n' > huge.csv
+    printf 'time_s,acceleration_G\n5e-3,0\n6e-3,100\n7e-3,0\n' > late.csv
+    printf 'time_s,acceleration_G\n0,0\n1e-4,100\n2e-4,0\n' > ok.csv
+    printf 'frequency_Hz,damping\n1,2\n' > modes.csv
+    tab="--set shock.shape=tabulated --set shock.table_file"
+    expect_status 2 "$opshock" check-config $tab=nan.csv
+    expect_in err.txt "shock.table_file"
+    expect_in err.txt "row 3, column 2"
+    expect_status 2 "$opshock" check-config $tab=huge.csv
+    expect_in err.txt "outside the accelerations allowed for shock.amplitude_G"
+    expect_status 2 "$opshock" check-config $tab=late.csv
+    expect_in err.txt "the run would see no shock"
+    expect_status 2 "$opshock" check-config --set suspension.modal_file=modes.csv
+    expect_in err.txt "suspension.modal_file"
+    expect_in err.txt "line 1 (header)"
+    expect_status 2 "$opshock" modes --set suspension.modal_file=modes.csv --out m
+    expect_status 2 "$opshock" check-config --set slider.thickness_m=2e-6
+    expect_in err.txt 'layer 1 ("cavity"): depth_m = 2.3e-06 must be less than slider.thickness_m'
+    expect_status 0 "$opshock" check-config $tab=ok.csv
+    expect_status 2 "$opshock" run $tab=ok.csv --shock-g 300 --out tab --quiet
+    expect_in err.txt "scale the table's accelerations instead"
+    expect_status 2 "$opshock" sweep $tab=ok.csv --g 100,200 --out tabsweep
+    expect_in err.txt "tabulated pulse"
+    expect_status 2 "$opshock" run --shock-g '' --out empty --quiet
+    expect_in err.txt "no shock level"
+    ;;
   fly-fixed)
     expect_status 0 "$opshock" fly --fixed 10,150,0 --set grid.nx=32 --set grid.ny=28 --out fixed --quiet
     expect_in fixed/steady.json '"mode": "fixed"'

@@ -1,6 +1,7 @@
 #include "tools/cli_options.hpp"
 
 #include "core/output.hpp"
+#include "solvers/analysis/case_setup.hpp"
 
 #include <iostream>
 #include <iterator>
@@ -26,7 +27,9 @@ void add_run_options(CLI::App& command, RunOptions& options) {
   command.add_flag("--quiet", options.quiet, "no progress output on standard error");
 }
 
-Config config_from_options(const ConfigOptions& options) {
+namespace {
+
+Config load_from_options(const ConfigOptions& options) {
   if (options.config_path.empty()) return opshock::load_config(std::nullopt, options.overrides);
   if (options.config_path == "-") {
     const std::string text{std::istreambuf_iterator<char>(std::cin),
@@ -34,6 +37,14 @@ Config config_from_options(const ConfigOptions& options) {
     return load_config_from_text(text, "<stdin>", options.overrides);
   }
   return opshock::load_config(std::filesystem::path(options.config_path), options.overrides);
+}
+
+}  // namespace
+
+Config config_from_options(const ConfigOptions& options) {
+  Config config = load_from_options(options);
+  check_referenced_files(config);
+  return config;
 }
 
 std::string describe_config_source(const ConfigOptions& options) {

@@ -27,7 +27,8 @@ struct RunOptions {
 void add_config_options(CLI::App& command, ConfigOptions& options);
 void add_run_options(CLI::App& command, RunOptions& options);
 
-// Throws ConfigError.
+// The validated configuration of the options, its referenced files (shock table, imported
+// modes) read and checked too (check_referenced_files). Throws ConfigError.
 Config config_from_options(const ConfigOptions& options);
 
 // Where the configuration came from, for a report line: "case.toml + 2 --set overrides".

@@ -192,6 +192,10 @@ void print_summary(const ShockRunResult& r) { std::fputs(r.summary.report().c_st
 int run_run(const RunCommandOptions& o) {
   Config config = config_from_options(o.run.config);
   if (o.shock_g) {
+    if (config.shock.shape == ShockShape::kTabulated)
+      throw ConfigError({"--shock-g sets shock.amplitude_G, which a tabulated pulse (shock.shape "
+                         "= \"tabulated\", shock.table_file = \"" + config.shock.table_file +
+                         "\") does not use: scale the table's accelerations instead"});
     config.shock.amplitude_G = *o.shock_g;
     validate_config(config);
   }
@@ -253,7 +257,10 @@ Command add_run_command(CLI::App& parent) {
   add_run_options(*command, options->run);
   command->add_option("--shock-g", options->shock_g,
                       "shock amplitude (G), overriding shock.amplitude_G; > 0 pulls the head "
-                      "away from the disk");
+                      "away from the disk; refused for a tabulated pulse")
+      ->check([](const std::string& text) {
+        return text.empty() ? std::string("an empty --shock-g is no shock level") : std::string();
+      });
   return {command, [options] { return run_run(*options); }};
 }
 

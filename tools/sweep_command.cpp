@@ -369,6 +369,9 @@ int run_sweep(const SweepOptions& o) {
     return kExitBadInput;
   }
   Config config = config_from_options(o.run.config);
+  if (config.shock.shape == ShockShape::kTabulated)
+    throw ConfigError({"a sweep sets shock.amplitude_G per level, which a tabulated pulse "
+                       "(shock.shape = \"tabulated\") does not use"});
   for (double g : gs) {  // every level must be a valid case before anything runs
     Config level_config = config;
     level_config.shock.amplitude_G = g;

@@ -1,5 +1,10 @@
 #include "solvers/analysis/case_setup.hpp"
 
+#include "core/config_error.hpp"
+#include "core/config_schema.hpp"
+#include "core/number_format.hpp"
+#include "models/modal_import.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -234,6 +239,37 @@ ShockRunOptions shock_run_options(const Config& config) {
   o.displacement_tolerance_m = config.solver.time_atol_m;
   o.duration_s = config.shock.duration_s;
   return o;
+}
+
+void check_referenced_files(const Config& config) {
+  std::vector<std::string> problems;
+  const ShockConfig& shock = config.shock;
+  if (shock.shape == ShockShape::kTabulated && !shock.table_file.empty()) {
+    try {
+      const ShockPulse pulse = ShockPulse::from_csv(shock.table_file);
+      const NumberRange& limit = find_config_key("shock", "amplitude_G")->range;
+      if (!limit.contains(pulse.amplitude_G()))
+        problems.push_back("shock.table_file = \"" + shock.table_file + "\": its peak " +
+                           format_shortest(pulse.amplitude_G()) +
+                           " G is outside the accelerations allowed for shock.amplitude_G, " +
+                           limit.describe());
+      if (!(pulse.start_s() < shock.duration_s))
+        problems.push_back("shock.table_file = \"" + shock.table_file + "\": the pulse starts at " +
+                           format_shortest(pulse.start_s()) + " s, not before the run ends (" +
+                           "shock.duration_s = " + format_shortest(shock.duration_s) +
+                           " s): the run would see no shock");
+    } catch (const std::invalid_argument& e) {
+      problems.push_back(std::string("shock.table_file: ") + e.what());
+    }
+  }
+  if (!config.suspension.modal_file.empty()) {
+    try {
+      read_suspension_modal_csv(config.suspension.modal_file);
+    } catch (const std::invalid_argument& e) {
+      problems.push_back(std::string("suspension.modal_file: ") + e.what());
+    }
+  }
+  if (!problems.empty()) throw ConfigError(std::move(problems));
 }
 
 }  // namespace opshock

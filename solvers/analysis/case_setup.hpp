@@ -70,6 +70,13 @@ ShockPulse shock_pulse(const Config& config);
 // Everything the shock run builds its models from.
 ShockCase shock_case(const Config& config);
 
+// Reads and checks the files a configuration refers to, before any computation: the shock
+// table (shape "tabulated": a valid table, its accelerations within shock.amplitude_G's range,
+// a pulse that starts before the run ends) and the imported suspension modes
+// (suspension.modal_file). Throws ConfigError listing every problem, each naming its key and
+// the file's own message (line and column).
+void check_referenced_files(const Config& config);
+
 // ----- The solvers' options --------------------------------------------------------------
 
 // The [solver] Newton keys (steady solves).
