@@ -192,6 +192,16 @@ case $case_name in
     expect_status 2 "$opshock" run --shock-g '' --out empty --quiet
     expect_in err.txt "no shock level"
     ;;
+  write-errors)
+    # A write that fails is a failure naming what it could not write, never a silent exit 0;
+    # an --out that cannot be written is bad input.
+    "$opshock" print-default > /dev/full 2> err.txt && fail "print-default > /dev/full exited 0"
+    expect_in err.txt "cannot write standard output"
+    "$opshock" check-config > /dev/full 2> err.txt && fail "check-config > /dev/full exited 0"
+    expect_in err.txt "cannot write standard output"
+    expect_status 2 "$opshock" fly --out /dev/null/results
+    expect_in err.txt "--out /dev/null/results"
+    ;;
   fly-fixed)
     expect_status 0 "$opshock" fly --fixed 10,150,0 --set grid.nx=32 --set grid.ny=28 --out fixed --quiet
     expect_in fixed/steady.json '"mode": "fixed"'

@@ -1,5 +1,6 @@
 #include "tools/cli_options.hpp"
 
+#include "core/config_error.hpp"
 #include "core/output.hpp"
 #include "solvers/analysis/case_setup.hpp"
 
@@ -60,8 +61,12 @@ std::string describe_config_source(const ConfigOptions& options) {
 
 std::filesystem::path prepare_output_directory(const RunOptions& options, const Config& config) {
   const std::filesystem::path directory(options.out_dir);
-  ensure_output_directory(directory);
-  write_config_toml(directory / "config.toml", config);
+  try {
+    ensure_output_directory(directory);
+    write_config_toml(directory / "config.toml", config);
+  } catch (const std::runtime_error& e) {  // an --out that cannot be written is bad input
+    throw ConfigError({"--out " + directory.string() + ": " + e.what()});
+  }
   return directory;
 }
 

@@ -5,6 +5,9 @@
 #include "core/config_error.hpp"
 #include "tools/command.hpp"
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <exception>
 #include <iostream>
 #include <vector>
@@ -29,9 +32,19 @@ constexpr Command (*kCommands[])(CLI::App&) = {
     opshock::cli::add_sweep_command,
 };
 
+// Standard output's last writes, checked: a full disk or a closed pipe is a failure, not a
+// silently truncated result.
+int check_standard_output(const Command& command, int status) {
+  std::cout.flush();
+  if (std::fflush(stdout) == 0 && std::cout) return status;
+  std::cerr << "opshock " << command.app->get_name()
+            << ": error: cannot write standard output (" << std::strerror(errno) << ")\n";
+  return opshock::cli::kExitFailure;
+}
+
 int run_reporting_errors(const Command& command) {
   try {
-    return command.run();
+    return check_standard_output(command, command.run());
   } catch (const opshock::ConfigError& error) {
     std::cerr << "opshock " << command.app->get_name() << ": configuration error: "
               << error.what() << "\n";
