@@ -9,6 +9,22 @@
 
 namespace opshock {
 
+namespace {
+
+// Steps of iterative refinement on the whole matrix after each block-elimination solve: the
+// elimination loses accuracy where the border's scales differ from the leading block's by many
+// orders of magnitude, and two steps recover it (the first corrects, the second confirms).
+constexpr int kRefinementSteps = 2;
+// A pivot of the equilibrated Schur complement (rows and columns scaled to unit largest
+// entries) below this, times the border size, counts as zero: near the round-off of a k x k LU
+// with O(1) entries.
+constexpr double kSingularPivotPerBorderUnknown = 1e-14;
+// Refinement stops when a residual exceeds this multiple of the previous one: the correction
+// diverges (the factorization is too inaccurate to refine) instead of converging.
+constexpr double kRefinementDivergenceRatio = 4.0;
+
+}  // namespace
+
 BorderedSolver::BorderedSolver(std::unique_ptr<SparseLinearSolver> inner, int border_size)
     : inner_(std::move(inner)), k_(border_size) {
   if (!inner_ || k_ < 1) throw std::invalid_argument("BorderedSolver: needs a backend and k >= 1");
@@ -97,7 +113,7 @@ FactorizationStatus BorderedSolver::factorize(const CscMatrix& a) {
   }
   schur_.compute(schur);
   const Eigen::VectorXd pivots = schur_.matrixLU().diagonal().cwiseAbs();
-  if (pivots.minCoeff() <= 1e-14 * static_cast<double>(k_)) {
+  if (pivots.minCoeff() <= kSingularPivotPerBorderUnknown * static_cast<double>(k_)) {
     last_error_ = "bordered solver: the border's Schur complement is singular";
     return FactorizationStatus::kSingular;
   }
@@ -116,16 +132,16 @@ bool BorderedSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   }
   ScopedTimer timer(stats_.solve_time_s);
   if (!solve_once(b, x)) return false;
-  // Iterative refinement: x += A^-1 (b - A x), two steps.
+  // Iterative refinement: x += A^-1 (b - A x).
   double previous = std::numeric_limits<double>::infinity();
   Eigen::VectorXd r(b.size()), d;
-  for (int step = 0; step < 2; ++step) {
+  for (int step = 0; step < kRefinementSteps; ++step) {
     r = b;
     for (int c = 0; c < pattern_.cols; ++c)
       for (int s = pattern_.col_ptr[c]; s < pattern_.col_ptr[c + 1]; ++s)
         r[pattern_.row_index[s]] -= pattern_.values[static_cast<std::size_t>(s)] * x[c];
     const double norm = r.lpNorm<Eigen::Infinity>();
-    if (!(norm < 4.0 * previous) || norm == 0.0) break;  // stop if it diverges
+    if (!(norm < kRefinementDivergenceRatio * previous) || norm == 0.0) break;
     previous = norm;
     if (!solve_once(r, d)) return false;
     x += d;

@@ -4,12 +4,13 @@
 //   [A21 A22] [x2] = [b2]      k border unknowns coupled to all of them (slider attitude,
 //                               structural coordinates), k small.
 // A11 is factorized by a sparse backend (its symbolic analysis reused while the pattern stays),
-// then X = A11^-1 A12 (k solves) and the Schur complement S = A22 - A21 X (dense k x k, LU
-// with partial pivoting). Factorizing the whole matrix instead lets the border's dense rows
-// and columns fill the factors: on the 129 x 129 flying-attitude Jacobian UMFPACK needs ~40x
-// the flops of A11 alone. The border's unknowns may differ from the rest by many orders of
-// magnitude (loads in N beside pressures and attitudes in m): the Schur complement is
-// factorized with full pivoting and every solve is followed by up to two steps of iterative
+// then X = A11^-1 A12 (k solves) and the Schur complement S = A22 - A21 X (dense k x k).
+// Factorizing the whole matrix instead lets the border's dense rows and columns fill the
+// factors: on the 129 x 129 flying-attitude Jacobian UMFPACK needs ~40x the flops of A11
+// alone. The border's unknowns may differ from the rest by many orders of magnitude (loads in
+// N beside pressures and attitudes in m): S is equilibrated (rows, then columns, to unit
+// largest entries) and factorized by LU with full pivoting, singular when a pivot of the
+// equilibrated S is below round-off; every solve is followed by up to two steps of iterative
 // refinement on the whole matrix, which recover the accuracy the elimination loses.
 
 #include "solvers/linear_solver.hpp"

@@ -111,136 +111,162 @@ double NewtonSolver::scaled_step_norm(const Eigen::VectorXd& x, const Eigen::Vec
   return dx.cwiseQuotient(unknown_scale_.cwiseMax(x.cwiseAbs())).lpNorm<Eigen::Infinity>();
 }
 
+void NewtonSolver::evaluate(const Eigen::VectorXd& p, Eigen::VectorXd& res, bool with_jacobian,
+                            NewtonSummary& summary) {
+  ScopedTimer timer(summary.assembly_time_s);
+  system_->evaluate(p, res, with_jacobian ? &jacobian_ : nullptr);
+  ++summary.residual_evaluations;
+  if (with_jacobian) ++summary.jacobian_evaluations;
+}
+
+bool NewtonSolver::may_reuse_factorization(const Iterate& it) const {
+  return options_.reuse_factorization && have_factorization_ &&
+         it.uses_of_factorization < options_.max_reuse_iterations;
+}
+
+NewtonSolver::Direction NewtonSolver::newton_direction(Iterate& it, Eigen::VectorXd& dx,
+                                                       NewtonSummary& summary) {
+  Direction d;
+  d.fresh = !may_reuse_factorization(it);
+  if (d.fresh) {
+    if (!it.jacobian_current) evaluate(it.x, it.r, true, summary);
+    if (linear_solver_->factorize(jacobian_) != FactorizationStatus::kSuccess) {
+      have_factorization_ = false;
+      return d;
+    }
+    have_factorization_ = true;
+    it.uses_of_factorization = 0;
+  }
+  if (!linear_solver_->solve(-it.r, dx)) {
+    have_factorization_ = false;
+    return d;
+  }
+  ++it.uses_of_factorization;
+  d.ok = true;
+  return d;
+}
+
+NewtonSolver::LineSearch NewtonSolver::line_search(const Iterate& it, const Eigen::VectorXd& dx,
+                                                   bool want_jacobian, NewtonSummary& summary) {
+  LineSearch ls;
+  const auto sufficient = [&](double alpha, double norm) {
+    return norm <= (1.0 - options_.armijo * alpha) * it.r_norm;
+  };
+  for (;;) {
+    x_trial_ = it.x + ls.alpha * dx;
+    system_->project(x_trial_);
+    evaluate(x_trial_, r_trial_, want_jacobian, summary);
+    ls.trial_norm = scaled_residual_norm(r_trial_);
+    if (sufficient(ls.alpha, ls.trial_norm) || ls.backtracks == options_.max_backtracks) break;
+    ++ls.backtracks;
+    ls.alpha *= options_.backtrack_factor;
+  }
+  ls.accepted = sufficient(ls.alpha, ls.trial_norm);
+  return ls;
+}
+
+NewtonSummary& NewtonSolver::finish(NewtonSummary& summary, NewtonStatus status,
+                                    const std::string& message, const LinearSolverStats& before,
+                                    std::chrono::steady_clock::time_point start) const {
+  summary.status = status;
+  summary.message = message;
+  const LinearSolverStats& s = linear_solver_->stats();
+  summary.factorizations = s.factorizations - before.factorizations;
+  summary.linear_solves = s.solves - before.solves;
+  summary.analysis_time_s = s.analysis_time_s - before.analysis_time_s;
+  summary.factorization_time_s = s.factorization_time_s - before.factorization_time_s;
+  summary.solve_time_s = s.solve_time_s - before.solve_time_s;
+  summary.total_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
 NewtonSummary NewtonSolver::solve(Eigen::VectorXd& x) {
   if (!system_) throw std::logic_error("NewtonSolver::solve called before bind()");
-  NonlinearSystem& system = *system_;
-  const int n = system.size();
+  const int n = system_->size();
   if (x.size() != n) throw std::invalid_argument("NewtonSolver::solve: x has the wrong size");
 
   NewtonSummary summary;
-  const auto start_time = std::chrono::steady_clock::now();
-  const LinearSolverStats stats_before = linear_solver_->stats();
+  const auto start = std::chrono::steady_clock::now();
+  const LinearSolverStats before = linear_solver_->stats();
+  Iterate it;
+  // Ends the solve: x is the last accepted point.
+  const auto stop = [&](NewtonStatus status, const std::string& message) {
+    x = it.x;
+    return finish(summary, status, message, before, start);
+  };
   if (!options_.reuse_across_solves) have_factorization_ = false;
-  const bool reuse = options_.reuse_factorization;
+  // Without reuse every iteration refactors at the accepted point: evaluate the Jacobian with
+  // each line-search trial so it is at hand.
+  const bool want_jacobian = !options_.reuse_factorization;
 
-  Eigen::VectorXd r(n), r_trial(n), dx(n), x_trial(n);
-  // Evaluates r (and J when asked) at point p; counts and times it.
-  auto evaluate = [&](const Eigen::VectorXd& p, Eigen::VectorXd& res, bool with_jacobian) {
-    ScopedTimer timer(summary.assembly_time_s);
-    system.evaluate(p, res, with_jacobian ? &jacobian_ : nullptr);
-    ++summary.residual_evaluations;
-    if (with_jacobian) ++summary.jacobian_evaluations;
-  };
-  // Whether jacobian_ holds dr/dx at the current x.
-  bool jacobian_current = !have_factorization_;
-  evaluate(x, r, jacobian_current);
-  double r_norm = scaled_residual_norm(r);
-  summary.residual_norms.push_back(r_norm);
-  if (!std::isfinite(r_norm)) {
-    summary.status = NewtonStatus::kNonFiniteResidual;
-    summary.message = "the residual at the initial guess is not finite";
-    summary.total_time_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
-    return summary;
-  }
-  int uses_of_factorization = 0;
+  it.x = x;
+  it.r.resize(n);
+  x_trial_.resize(n);
+  r_trial_.resize(n);
+  Eigen::VectorXd dx(n);
+  it.jacobian_current = !have_factorization_;
+  evaluate(it.x, it.r, it.jacobian_current, summary);
+  it.r_norm = scaled_residual_norm(it.r);
+  summary.residual_norms.push_back(it.r_norm);
+  if (!std::isfinite(it.r_norm))
+    return stop(NewtonStatus::kNonFiniteResidual, "the residual at the initial guess is not finite");
 
-  auto finish = [&](NewtonStatus status, const std::string& message) {
-    summary.status = status;
-    summary.message = message;
-    const LinearSolverStats& s = linear_solver_->stats();
-    summary.factorizations = s.factorizations - stats_before.factorizations;
-    summary.linear_solves = s.solves - stats_before.solves;
-    summary.analysis_time_s = s.analysis_time_s - stats_before.analysis_time_s;
-    summary.factorization_time_s = s.factorization_time_s - stats_before.factorization_time_s;
-    summary.solve_time_s = s.solve_time_s - stats_before.solve_time_s;
-    summary.total_time_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
-    return summary;
-  };
-
-  for (int iter = 0;; ++iter) {
-    if (r_norm <= options_.residual_tolerance) {
+  for (;;) {
+    // Convergence test on the residual at the current point.
+    if (it.r_norm <= options_.residual_tolerance) {
       summary.criterion = ConvergenceCriterion::kResidual;
-      return finish(NewtonStatus::kConverged, "");
+      return stop(NewtonStatus::kConverged, "");
     }
-    if (iter >= options_.max_iterations)
-      return finish(NewtonStatus::kMaxIterations, "");
+    if (summary.iterations >= options_.max_iterations) {
+      return stop(NewtonStatus::kMaxIterations, "");
+    }
 
-    // Refactor unless a kept factorization may be reused.
-    const bool stale_ok = reuse && have_factorization_ &&
-                          uses_of_factorization < options_.max_reuse_iterations;
-    if (!stale_ok) {
-      if (!jacobian_current) evaluate(x, r, true);
-      const FactorizationStatus fs = linear_solver_->factorize(jacobian_);
-      if (fs != FactorizationStatus::kSuccess) {
-        have_factorization_ = false;
-        return finish(NewtonStatus::kLinearSolverFailure, linear_solver_->last_error());
+    const Direction d = newton_direction(it, dx, summary);
+    if (!d.ok) {
+      return stop(NewtonStatus::kLinearSolverFailure, linear_solver_->last_error());
+    }
+    const LineSearch ls = line_search(it, dx, want_jacobian, summary);
+    summary.backtracks += ls.backtracks;
+    if (!ls.accepted) {
+      if (d.fresh && scaled_step_norm(it.x, dx) <= options_.step_tolerance) {
+        // At the round-off floor of the residual: the full step is negligible, x is the root.
+        summary.criterion = ConvergenceCriterion::kStep;
+          return stop(NewtonStatus::kConverged, "");
       }
-      have_factorization_ = true;
-      uses_of_factorization = 0;
-    }
-    const bool fresh = !stale_ok;
-    if (!linear_solver_->solve(-r, dx)) {
-      have_factorization_ = false;
-      return finish(NewtonStatus::kLinearSolverFailure, linear_solver_->last_error());
-    }
-    ++uses_of_factorization;
-
-    // Backtracking line search. Without reuse the Jacobian is evaluated with each trial, as
-    // the next iteration needs it at the accepted point.
-    const bool want_jacobian = !reuse;
-    double alpha = 1.0;
-    double trial_norm = std::numeric_limits<double>::infinity();
-    int backtracks = 0;
-    for (;;) {
-      x_trial = x + alpha * dx;
-      system.project(x_trial);
-      evaluate(x_trial, r_trial, want_jacobian);
-      trial_norm = scaled_residual_norm(r_trial);
-      if (trial_norm <= (1.0 - options_.armijo * alpha) * r_norm) break;
-      if (backtracks == options_.max_backtracks) break;
-      ++backtracks;
-      alpha *= options_.backtrack_factor;
-    }
-    summary.backtracks += backtracks;
-    const bool accepted = trial_norm <= (1.0 - options_.armijo * alpha) * r_norm;
-    if (!accepted && fresh && scaled_step_norm(x, dx) <= options_.step_tolerance) {
-      // At the round-off floor of the residual: the full step is negligible, x is the root.
-      summary.criterion = ConvergenceCriterion::kStep;
-      return finish(NewtonStatus::kConverged, "");
-    }
-    if (!accepted) {
-      if (!fresh) {
-        // Escalate: the stale factorization gave a poor direction; refactor at x.
+      if (!d.fresh) {
+        // The stale factorization gave a poor direction: refactor at x and retry; the failed
+        // attempt is not an iteration.
         have_factorization_ = false;
-        jacobian_current = false;
-        --iter;  // the failed attempt does not count as an iteration
+        it.jacobian_current = false;
         continue;
       }
-      have_factorization_ = have_factorization_ && reuse;
-      return finish(NewtonStatus::kLineSearchFailure,
-                    "no step fraction down to " + std::to_string(alpha) +
-                        " reduced the scaled residual norm " + std::to_string(r_norm));
+      have_factorization_ = have_factorization_ && options_.reuse_factorization;
+      return stop(NewtonStatus::kLineSearchFailure,
+                  "no step fraction down to " + std::to_string(ls.alpha) +
+                      " reduced the scaled residual norm " + std::to_string(it.r_norm));
     }
 
-    const double step_norm = scaled_step_norm(x, alpha * dx);
-    x = x_trial;
-    r.swap(r_trial);
-    const double previous_norm = r_norm;
-    r_norm = trial_norm;
-    jacobian_current = want_jacobian;
+    // Accept the trial point.
+    const double step_norm = scaled_step_norm(it.x, ls.alpha * dx);
+    const double previous_norm = it.r_norm;
+    it.x.swap(x_trial_);
+    it.r.swap(r_trial_);
+    it.r_norm = ls.trial_norm;
+    it.jacobian_current = want_jacobian;
     ++summary.iterations;
-    summary.residual_norms.push_back(r_norm);
+    summary.residual_norms.push_back(it.r_norm);
     summary.step_norms.push_back(step_norm);
-    summary.step_fractions.push_back(alpha);
+    summary.step_fractions.push_back(ls.alpha);
 
-    if (alpha == 1.0 && step_norm <= options_.step_tolerance) {
+    // Convergence test on a full step.
+    if (ls.alpha == 1.0 && step_norm <= options_.step_tolerance) {
       summary.criterion = ConvergenceCriterion::kStep;
-      return finish(NewtonStatus::kConverged, "");
+      return stop(NewtonStatus::kConverged, "");
     }
     // Slow convergence with a reused factorization: refactor next iteration.
-    if (reuse && r_norm > options_.reuse_max_ratio * previous_norm) have_factorization_ = false;
+    if (options_.reuse_factorization && it.r_norm > options_.reuse_max_ratio * previous_norm)
+      have_factorization_ = false;
   }
 }
 

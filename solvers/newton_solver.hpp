@@ -7,6 +7,7 @@
 #include "core/nonlinear_system.hpp"
 #include "solvers/linear_solver.hpp"
 
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -99,8 +100,46 @@ class NewtonSolver {
   const CscMatrix& jacobian() const { return jacobian_; }
 
  private:
+  // The state of one solve() between its steps.
+  struct Iterate {
+    Eigen::VectorXd x, r;         // the current point and r(x)
+    double r_norm = 0.0;          // scaled_residual_norm(r)
+    bool jacobian_current = false;  // jacobian_ holds dr/dx at x
+    int uses_of_factorization = 0;  // linear solves with the kept factorization
+  };
+  // The outcome of newton_direction().
+  struct Direction {
+    bool ok = false;     // false: the factorization or solve failed (last_error() says why)
+    bool fresh = false;  // solved with a factorization of the Jacobian at x
+  };
+  // The outcome of line_search().
+  struct LineSearch {
+    bool accepted = false;  // the Armijo test held at alpha
+    double alpha = 1.0;     // the last fraction tried
+    double trial_norm = 0.0;
+    int backtracks = 0;
+  };
+
   double scaled_residual_norm(const Eigen::VectorXd& r) const;
   double scaled_step_norm(const Eigen::VectorXd& x, const Eigen::VectorXd& dx) const;
+  // r(p) into res, and dr/dp into jacobian_ when with_jacobian; counted and timed in summary.
+  void evaluate(const Eigen::VectorXd& p, Eigen::VectorXd& res, bool with_jacobian,
+                NewtonSummary& summary);
+  // Whether the next direction may use the kept factorization instead of refactoring.
+  bool may_reuse_factorization(const Iterate& it) const;
+  // dx with J dx = -r: refactors at it.x (evaluating J there first if not current) unless the
+  // kept factorization may be reused, then solves. On failure no factorization is kept.
+  Direction newton_direction(Iterate& it, Eigen::VectorXd& dx, NewtonSummary& summary);
+  // Backtracking from the full step: the first fraction alpha = backtrack_factor^k,
+  // k <= max_backtracks, with ||r(x + alpha dx)|| <= (1 - armijo alpha) ||r(x)||, the trial
+  // point projected; x_trial_ and r_trial_ hold the last trial (with its Jacobian in jacobian_
+  // when want_jacobian).
+  LineSearch line_search(const Iterate& it, const Eigen::VectorXd& dx, bool want_jacobian,
+                         NewtonSummary& summary);
+  // Copies the summary's counters and times from the linear solver's since `before`.
+  NewtonSummary& finish(NewtonSummary& summary, NewtonStatus status, const std::string& message,
+                        const LinearSolverStats& before,
+                        std::chrono::steady_clock::time_point start) const;
 
   NewtonOptions options_;
   std::unique_ptr<SparseLinearSolver> linear_solver_;
@@ -110,6 +149,7 @@ class NewtonSolver {
   Eigen::VectorXd unknown_scale_;
   bool have_factorization_ = false;
   int border_size_ = 0;  // the bound system's dense border (see BorderedSolver)
+  Eigen::VectorXd x_trial_, r_trial_;  // line-search work vectors
 };
 
 }  // namespace opshock
