@@ -128,6 +128,8 @@ struct SolverConfig {
   double newton_step_tolerance = 0.0;
   double time_step_residual_tolerance = 0.0;  // Newton of each time step of the shock run
   bool reuse_factorization = false;
+  LinearIteration linear_iteration = LinearIteration::kDirect;  // how Newton's steps are solved
+  int krylov_refactor_iterations = 0;  // kKrylov: GMRES iterations of a step before a refactor
   double time_rtol = 0.0;
   double time_atol_m = 0.0;
   double initial_step_s = 0.0;

@@ -21,6 +21,14 @@ std::string to_string(LinearSolverKind kind) {
   return {};
 }
 
+std::string to_string(LinearIteration iteration) {
+  switch (iteration) {
+    case LinearIteration::kDirect: return "direct";
+    case LinearIteration::kKrylov: return "krylov";
+  }
+  return "unknown";
+}
+
 std::string to_string(CouplingScheme scheme) {
   switch (scheme) {
     case CouplingScheme::kMonolithic: return "monolithic";

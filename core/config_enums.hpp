@@ -20,6 +20,12 @@ std::string to_string(ShockShape shape);  // "half_sine", "haversine", ...
 enum class LinearSolverKind { kUmfpack, kCholmod };
 std::string to_string(LinearSolverKind kind);  // "umfpack", "cholmod"
 
+// How Newton solves each linear system J dx = -r (solvers/newton_solver.hpp): with the LU
+// factorization (kDirect), or by GMRES on the current Jacobian preconditioned by a kept,
+// possibly stale, factorization (kKrylov).
+enum class LinearIteration { kDirect, kKrylov };
+std::string to_string(LinearIteration iteration);  // "direct", "krylov"
+
 // How a time step couples the air bearing to the structures (DESIGN.md 3).
 enum class CouplingScheme { kMonolithic, kPartitioned };
 std::string to_string(CouplingScheme scheme);  // "monolithic", "partitioned"
@@ -43,6 +49,11 @@ template <>
 struct EnumValues<LinearSolverKind> {
   static constexpr std::array<LinearSolverKind, 2> all{LinearSolverKind::kUmfpack,
                                                        LinearSolverKind::kCholmod};
+};
+template <>
+struct EnumValues<LinearIteration> {
+  static constexpr std::array<LinearIteration, 2> all{LinearIteration::kDirect,
+                                                      LinearIteration::kKrylov};
 };
 template <>
 struct EnumValues<CouplingScheme> {

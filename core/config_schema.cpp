@@ -326,6 +326,15 @@ std::vector<KeySpec> build_keys() {
       boolean(OPSHOCK_FIELD(solver, reuse_factorization), false,
               "reuse a Jacobian factorization over Newton iterations, refactoring when "
               "convergence slows"),
+      choice(OPSHOCK_FIELD(solver, linear_iteration), LinearIteration::kKrylov,
+             "how the Newton steps of the shock run's time steps are solved: \"direct\" with "
+             "a fresh LU factorization every iteration (or a reused one with "
+             "reuse_factorization), \"krylov\" by GMRES on the current Jacobian preconditioned "
+             "by an LU kept over iterations and steps, refactored when GMRES slows (the steady "
+             "solves are always direct)"),
+      integer(OPSHOCK_FIELD(solver, krylov_refactor_iterations), 8, closed(0, 1000),
+              "linear_iteration = \"krylov\": a Newton step whose GMRES solve needs more "
+              "iterations than this refactors the preconditioner before the next step"),
       real(OPSHOCK_FIELD(solver, time_rtol), 1e-4, open(0.0, 1.0),
            "relative local-error tolerance of the BDF2 step control (1)"),
       real(OPSHOCK_FIELD(solver, time_atol_m), 1e-11, left_open(0.0, 1e-6),

@@ -1,11 +1,12 @@
-# Generic numerics: linear solvers (UMFPACK, CHOLMOD, the bordered elimination), the one Newton
-# solver, step solvers (monolithic, partitioned over subsystem views), the BDF2 integrator and
+# Generic numerics: linear solvers (UMFPACK, CHOLMOD, the bordered elimination, GMRES), the one
+# Newton solver, step solvers (monolithic, partitioned over subsystem views), the BDF2 integrator and
 # the generalized eigen solve. They know the core interfaces only: this target links core alone.
 add_library(opshock_solvers
   linear_solver.cpp
   umfpack_solver.cpp
   cholmod_solver.cpp
   bordered_solver.cpp
+  gmres.cpp
   newton_solver.cpp
   subsystem_view.cpp
   partitioned_step_solver.cpp

@@ -150,6 +150,21 @@ bool BorderedSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   return true;
 }
 
+bool BorderedSolver::precondition(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  if (!factorized_) {
+    last_error_ = "bordered solver: preconditioning without a successful factorization";
+    return false;
+  }
+  if (b.size() != pattern_.rows) {
+    last_error_ = "bordered solver: right-hand side has the wrong size";
+    return false;
+  }
+  ScopedTimer timer(stats_.solve_time_s);
+  if (!solve_once(b, x)) return false;
+  ++stats_.preconditionings;
+  return true;
+}
+
 bool BorderedSolver::solve_once(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   const int m = pattern_.rows - k_;
   Eigen::VectorXd y1;

@@ -28,6 +28,8 @@ class BorderedSolver final : public SparseLinearSolver {
 
   FactorizationStatus factorize(const CscMatrix& a) override;
   bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
+  // The block elimination without refinement.
+  bool precondition(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
   LinearSolverKind type() const override { return inner_->type(); }
   int border_size() const { return k_; }
 

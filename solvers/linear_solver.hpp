@@ -26,6 +26,7 @@ struct LinearSolverStats {
   int analyses = 0;
   int factorizations = 0;
   int solves = 0;
+  int preconditionings = 0;  // precondition() calls
   double analysis_time_s = 0.0;
   double factorization_time_s = 0.0;
   double solve_time_s = 0.0;
@@ -42,6 +43,17 @@ class SparseLinearSolver {
   // Solves A x = b with the last successful factorization. Returns false if there is none or
   // the backend reports an error.
   virtual bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) = 0;
+
+  // x ~ A^-1 b with the last successful factorization, as a Krylov method's preconditioner: a
+  // backend may skip work that only sharpens x (BorderedSolver skips its refinement steps).
+  // Counted in stats().preconditionings, timed in solve_time_s.
+  virtual bool precondition(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+    const int solves = stats_.solves;
+    const bool ok = solve(b, x);
+    stats_.solves = solves;
+    ++stats_.preconditionings;
+    return ok;
+  }
 
   virtual LinearSolverKind type() const = 0;
   // Backend's message of the last failure ("" after success).

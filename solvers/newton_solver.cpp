@@ -33,6 +33,14 @@ void NewtonOptions::validate() const {
   require(max_reuse_iterations >= 1, "max_reuse_iterations", max_reuse_iterations, ">= 1");
   require(reuse_max_ratio > 0.0 && reuse_max_ratio < 1.0, "reuse_max_ratio", reuse_max_ratio,
           "(0, 1)");
+  require(krylov_restart >= 1, "krylov_restart", krylov_restart, ">= 1");
+  require(krylov_max_iterations >= 1, "krylov_max_iterations", krylov_max_iterations, ">= 1");
+  require(krylov_refactor_iterations >= 0, "krylov_refactor_iterations",
+          krylov_refactor_iterations, ">= 0");
+  require(krylov_absolute_fraction >= 0.0 && krylov_absolute_fraction < 1.0,
+          "krylov_absolute_fraction", krylov_absolute_fraction, "[0, 1)");
+  require(krylov_forcing >= 0.0 && krylov_forcing < 1.0, "krylov_forcing", krylov_forcing,
+          "[0, 1)");
 }
 
 std::string to_string(NewtonStatus status) {
@@ -60,13 +68,14 @@ std::string NewtonSummary::report() const {
   out << "Newton: " << to_string(status);
   if (converged()) out << " (" << to_string(criterion) << " criterion)";
   out << " after " << iterations << " iterations; " << factorizations << " factorizations, "
-      << linear_solves << " solves, " << jacobian_evaluations << " Jacobians, "
+      << linear_solves << " solves (" << krylov_solves << " by GMRES, " << krylov_iterations
+      << " GMRES iterations), " << jacobian_evaluations << " Jacobians, "
       << residual_evaluations << " residuals, " << backtracks << " backtracks\n";
   out << "  residual norms:";
   for (double r : residual_norms) out << ' ' << r;
   out << "\n  time: assembly " << assembly_time_s << " s, analysis " << analysis_time_s
       << " s, factorization " << factorization_time_s << " s, solve " << solve_time_s
-      << " s, total " << total_time_s << " s";
+      << " s, GMRES " << krylov_time_s << " s, total " << total_time_s << " s";
   if (!message.empty()) out << "\n  " << message;
   return out.str();
 }
@@ -120,13 +129,50 @@ void NewtonSolver::evaluate(const Eigen::VectorXd& p, Eigen::VectorXd& res, bool
 }
 
 bool NewtonSolver::may_reuse_factorization(const Iterate& it) const {
-  return options_.reuse_factorization && have_factorization_ &&
+  return options_.linear_iteration == LinearIteration::kDirect &&
+         options_.reuse_factorization && have_factorization_ &&
          it.uses_of_factorization < options_.max_reuse_iterations;
+}
+
+GmresSummary NewtonSolver::krylov_direction(const Iterate& it, Eigen::VectorXd& dx,
+                                    NewtonSummary& summary) {
+  ScopedTimer timer(summary.krylov_time_s);
+  GmresOptions g;
+  g.restart = options_.krylov_restart;
+  g.max_iterations = options_.krylov_max_iterations;
+  const double r_norm_2 = it.r.cwiseProduct(residual_scale_inverse_).norm();
+  g.absolute_tolerance = std::max(options_.krylov_absolute_fraction * options_.residual_tolerance,
+                                  options_.krylov_forcing * r_norm_2);
+  g.relative_tolerance = 0.0;
+  dx.setZero();
+  const GmresSummary s = gmres(
+      [this](const Eigen::VectorXd& in, Eigen::VectorXd& out) { out = jacobian_.multiply(in); },
+      [this](const Eigen::VectorXd& in, Eigen::VectorXd& out) {
+        return linear_solver_->precondition(in, out);
+      },
+      -it.r, residual_scale_inverse_, dx, g);
+  ++summary.krylov_solves;
+  summary.krylov_iterations += s.iterations;
+  return s;
 }
 
 NewtonSolver::Direction NewtonSolver::newton_direction(Iterate& it, Eigen::VectorXd& dx,
                                                        NewtonSummary& summary) {
   Direction d;
+  if (options_.linear_iteration == LinearIteration::kKrylov && have_factorization_) {
+    if (!it.jacobian_current) evaluate(it.x, it.r, true, summary);
+    it.jacobian_current = true;
+    const GmresSummary g = krylov_direction(it, dx, summary);
+    if (g.converged()) {
+      ++it.uses_of_factorization;
+      ++summary.linear_solves;
+      // A slow GMRES solve: the preconditioner has gone stale; refactor for the next step.
+      if (g.iterations > options_.krylov_refactor_iterations) have_factorization_ = false;
+      d.ok = d.krylov = true;
+      return d;
+    }
+    have_factorization_ = false;  // GMRES did not converge: refactor at x now
+  }
   d.fresh = !may_reuse_factorization(it);
   if (d.fresh) {
     if (!it.jacobian_current) evaluate(it.x, it.r, true, summary);
@@ -142,6 +188,7 @@ NewtonSolver::Direction NewtonSolver::newton_direction(Iterate& it, Eigen::Vecto
     return d;
   }
   ++it.uses_of_factorization;
+  ++summary.linear_solves;
   d.ok = true;
   return d;
 }
@@ -172,7 +219,6 @@ NewtonSummary& NewtonSolver::finish(NewtonSummary& summary, NewtonStatus status,
   summary.message = message;
   const LinearSolverStats& s = linear_solver_->stats();
   summary.factorizations = s.factorizations - before.factorizations;
-  summary.linear_solves = s.solves - before.solves;
   summary.analysis_time_s = s.analysis_time_s - before.analysis_time_s;
   summary.factorization_time_s = s.factorization_time_s - before.factorization_time_s;
   summary.solve_time_s = s.solve_time_s - before.solve_time_s;
@@ -195,17 +241,18 @@ NewtonSummary NewtonSolver::solve(Eigen::VectorXd& x) {
     x = it.x;
     return finish(summary, status, message, before, start);
   };
-  if (!options_.reuse_across_solves) have_factorization_ = false;
-  // Without reuse every iteration refactors at the accepted point: evaluate the Jacobian with
-  // each line-search trial so it is at hand.
-  const bool want_jacobian = !options_.reuse_factorization;
+  const bool krylov = options_.linear_iteration == LinearIteration::kKrylov;
+  if (!options_.reuse_across_solves && !krylov) have_factorization_ = false;
+  // Without reuse every iteration refactors at the accepted point, and GMRES multiplies by the
+  // Jacobian there: evaluate it with each line-search trial so it is at hand.
+  const bool want_jacobian = !options_.reuse_factorization || krylov;
 
   it.x = x;
   it.r.resize(n);
   x_trial_.resize(n);
   r_trial_.resize(n);
   Eigen::VectorXd dx(n);
-  it.jacobian_current = !have_factorization_;
+  it.jacobian_current = !have_factorization_ || krylov;
   evaluate(it.x, it.r, it.jacobian_current, summary);
   it.r_norm = scaled_residual_norm(it.r);
   summary.residual_norms.push_back(it.r_norm);
@@ -264,8 +311,9 @@ NewtonSummary NewtonSolver::solve(Eigen::VectorXd& x) {
       summary.criterion = ConvergenceCriterion::kStep;
       return stop(NewtonStatus::kConverged, "");
     }
-    // Slow convergence with a reused factorization: refactor next iteration.
-    if (options_.reuse_factorization && it.r_norm > options_.reuse_max_ratio * previous_norm)
+    // Slow convergence with a reused factorization (modified Newton): refactor next iteration.
+    if (!krylov && options_.reuse_factorization &&
+        it.r_norm > options_.reuse_max_ratio * previous_norm)
       have_factorization_ = false;
   }
 }

@@ -1,10 +1,14 @@
 #pragma once
-// The one Newton solver of opshock. It solves r(x) = 0 for any NonlinearSystem with a sparse
-// direct factorization of the analytic Jacobian, a backtracking line search, and optionally
-// reuses a factorization over several iterations (and solves) with escalation
-// reuse -> refactor when the residual stops falling fast enough.
+// The one Newton solver of opshock. It solves r(x) = 0 for any NonlinearSystem with the analytic
+// Jacobian and a backtracking line search. Each step J dx = -r is solved either directly with a
+// sparse LU factorization (refactored every iteration, or reused over several iterations and
+// solves as a modified Newton with escalation reuse -> refactor when the residual stops falling
+// fast enough), or by GMRES on the current Jacobian right-preconditioned by a kept, possibly
+// stale, factorization that is refactored when GMRES needs too many iterations (as SUNDIALS
+// CVODE/IDA lag their preconditioners; Brown & Saad 1990, SIAM J. Sci. Stat. Comput. 11(3)).
 
 #include "core/nonlinear_system.hpp"
+#include "solvers/gmres.hpp"
 #include "solvers/linear_solver.hpp"
 
 #include <chrono>
@@ -38,6 +42,24 @@ struct NewtonOptions {
   // Also start a solve with the previous solve's factorization (time stepping).
   bool reuse_across_solves = false;
 
+  // kKrylov: every step is J dx = -r with J at the current x, solved by restarted GMRES
+  // right-preconditioned by the kept factorization, which is kept across iterations and solves
+  // (whatever reuse_factorization and reuse_across_solves say: a stale preconditioner costs
+  // Krylov iterations, never accuracy) and refactored (a direct step at the current x) when
+  //  - there is none (the first solve, after bind() or a failure),
+  //  - GMRES does not converge within krylov_max_iterations (then at once),
+  //  - a GMRES solve needed more than krylov_refactor_iterations (before the next step), or
+  //  - a Krylov step fails the line search (then at once).
+  // GMRES stops when ||W (J dx + r)||_2 <= max(krylov_absolute_fraction * residual_tolerance,
+  // krylov_forcing * ||W r||_2), W the inverse residual scales: the linear residual left is
+  // below the Newton tolerance, so Newton takes the direct path's iterations.
+  LinearIteration linear_iteration = LinearIteration::kDirect;
+  int krylov_restart = 10;
+  int krylov_max_iterations = 30;
+  int krylov_refactor_iterations = 8;
+  double krylov_absolute_fraction = 0.1;
+  double krylov_forcing = 1e-10;
+
   void validate() const;  // throws std::invalid_argument naming the bad field and value
 };
 
@@ -60,7 +82,9 @@ struct NewtonSummary {
   int residual_evaluations = 0;
   int jacobian_evaluations = 0;
   int factorizations = 0;
-  int linear_solves = 0;
+  int linear_solves = 0;      // Newton steps J dx = -r solved (directly or by GMRES)
+  int krylov_solves = 0;      // of which by GMRES (kKrylov), converged or not
+  int krylov_iterations = 0;  // GMRES iterations (= preconditioner applications), summed
   int backtracks = 0;
   std::vector<double> residual_norms;  // scaled max norm at x0, x1, ...
   std::vector<double> step_norms;      // scaled max norm of each accepted step
@@ -68,7 +92,8 @@ struct NewtonSummary {
   double assembly_time_s = 0.0;        // residual and Jacobian evaluations
   double analysis_time_s = 0.0;
   double factorization_time_s = 0.0;
-  double solve_time_s = 0.0;
+  double solve_time_s = 0.0;           // direct solves and preconditioner applications
+  double krylov_time_s = 0.0;          // GMRES, its preconditioner applications included
   double total_time_s = 0.0;
   std::string message;                 // why it stopped, with the linear solver's words
 
@@ -111,6 +136,7 @@ class NewtonSolver {
   struct Direction {
     bool ok = false;     // false: the factorization or solve failed (last_error() says why)
     bool fresh = false;  // solved with a factorization of the Jacobian at x
+    bool krylov = false;  // solved by GMRES
   };
   // The outcome of line_search().
   struct LineSearch {
@@ -127,7 +153,11 @@ class NewtonSolver {
                 NewtonSummary& summary);
   // Whether the next direction may use the kept factorization instead of refactoring.
   bool may_reuse_factorization(const Iterate& it) const;
-  // dx with J dx = -r: refactors at it.x (evaluating J there first if not current) unless the
+  // kKrylov: dx by GMRES on jacobian_ (current at it.x) preconditioned by the kept
+  // factorization; dx is unusable unless the result converged.
+  GmresSummary krylov_direction(const Iterate& it, Eigen::VectorXd& dx, NewtonSummary& summary);
+  // dx with J dx = -r: by krylov_direction() when kKrylov keeps a factorization and GMRES
+  // converges; else refactors at it.x (evaluating J there first if not current) unless the
   // kept factorization may be reused, then solves. On failure no factorization is kept.
   Direction newton_direction(Iterate& it, Eigen::VectorXd& dx, NewtonSummary& summary);
   // Backtracking from the full step: the first fraction alpha = backtrack_factor^k,

@@ -1,12 +1,15 @@
 // UMFPACK and CHOLMOD behind the one SparseLinearSolver interface: accuracy against dense
-// solves, symbolic analysis reuse, and numerical failure reported as a status.
+// solves, symbolic analysis reuse, and numerical failure reported as a status. GMRES
+// preconditioned by the LU of a perturbed matrix against a direct solve.
 
 #include "core/sparsity_pattern.hpp"
+#include "solvers/gmres.hpp"
 #include "solvers/linear_solver.hpp"
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <random>
 
 namespace opshock {
@@ -183,6 +186,88 @@ TEST(BorderedSolver, ReportsASingularSchurComplement) {
   for (int c = 0; c < a.cols; ++c) a.values[a.slot(last, c)] = 0.0;
   auto solver = make_linear_solver(LinearSolverKind::kUmfpack, 2);
   EXPECT_EQ(solver->factorize(a), FactorizationStatus::kSingular) << solver->last_error();
+}
+
+// GMRES on A (nonsymmetric, with a dense border) right-preconditioned by the bordered LU of a
+// perturbed copy of A (every value scaled by 1 + 0.1 u, u uniform in [-1, 1]: a stale
+// Jacobian), with badly scaled rows (weights over six decades), against a direct solve of A.
+// Restarted every 10 iterations, so the restart is exercised.
+TEST(Gmres, PreconditionedByAPerturbedLuMatchesADirectSolve) {
+  constexpr int kBorder = 3;
+  constexpr double kPerturbation = 0.1;
+  const CscMatrix a = bordered_matrix(20, kBorder, 2.0);
+  CscMatrix stale = a;
+  const Eigen::VectorXd u = random_vector(a.nnz(), 11);
+  for (int s = 0; s < a.nnz(); ++s) stale.values[s] *= 1.0 + kPerturbation * u[s];
+  auto lu = make_linear_solver(LinearSolverKind::kUmfpack, kBorder);
+  ASSERT_EQ(lu->factorize(stale), FactorizationStatus::kSuccess) << lu->last_error();
+
+  const Eigen::VectorXd b = random_vector(a.rows, 12);
+  Eigen::VectorXd weights(a.rows);
+  for (int i = 0; i < a.rows; ++i) weights[i] = std::pow(10.0, 6.0 * i / (a.rows - 1) - 3.0);
+  GmresOptions o;
+  o.restart = 10;
+  o.max_iterations = 60;
+  o.relative_tolerance = 1e-12;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(a.rows);
+  const auto multiply = [&](const Eigen::VectorXd& in, Eigen::VectorXd& out) {
+    out = a.multiply(in);
+  };
+  const auto precondition = [&](const Eigen::VectorXd& in, Eigen::VectorXd& out) {
+    return lu->precondition(in, out);
+  };
+  const GmresSummary s = gmres(multiply, precondition, b, weights, x, o);
+  ASSERT_TRUE(s.converged()) << to_string(s.status) << " after " << s.iterations;
+  std::printf("GMRES, 10 %% perturbed LU: %d iterations, %d restarts\n", s.iterations, s.restarts);
+  // 18 iterations measured (a contraction of about 0.2 per iteration, 1e-12 in all); the
+  // bound leaves room for round-off in another BLAS, not for a broken recurrence.
+  EXPECT_LE(s.iterations, 25);
+  EXPECT_GE(s.restarts, 1);
+  EXPECT_EQ(lu->stats().preconditionings, s.iterations);
+  EXPECT_EQ(lu->stats().solves, 0);
+  // The returned residual norm is the true weighted residual, below the requested tolerance.
+  const double true_norm = weights.cwiseProduct(b - a.multiply(x)).norm();
+  EXPECT_NEAR(s.residual_norm, true_norm, 1e-12 * s.initial_residual_norm);
+  EXPECT_LE(s.residual_norm, o.relative_tolerance * s.initial_residual_norm);
+  // The solution: A's condition number (~1e2) times the weighted residual's relative size.
+  const Eigen::VectorXd ref = a.to_dense().partialPivLu().solve(b);
+  EXPECT_LT(relative_error(x, ref), 1e-8);
+
+  // With the LU of A itself the preconditioned operator is the identity: one iteration.
+  ASSERT_EQ(lu->factorize(a), FactorizationStatus::kSuccess);
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(a.rows);
+  o.relative_tolerance = 1e-8;
+  const GmresSummary exact = gmres(multiply, precondition, b, weights, y, o);
+  EXPECT_TRUE(exact.converged());
+  EXPECT_LE(exact.iterations, 2);
+}
+
+TEST(Gmres, ReportsTheIterationLimitAndABadOption) {
+  const CscMatrix a = grid_matrix(15, 0.0, 0.4);
+  const Eigen::VectorXd b = random_vector(a.rows, 13), w = Eigen::VectorXd::Ones(a.rows);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(a.rows);
+  GmresOptions o;
+  o.restart = 3;
+  o.max_iterations = 5;
+  // No preconditioner (the identity): five iterations cannot solve a 225-unknown Laplacian.
+  const GmresSummary s = gmres(
+      [&](const Eigen::VectorXd& in, Eigen::VectorXd& out) { out = a.multiply(in); },
+      [](const Eigen::VectorXd& in, Eigen::VectorXd& out) {
+        out = in;
+        return true;
+      },
+      b, w, x, o);
+  EXPECT_EQ(s.status, GmresStatus::kMaxIterations);
+  EXPECT_EQ(s.iterations, 5);
+  EXPECT_EQ(s.restarts, 1);
+  EXPECT_LT(s.residual_norm, s.initial_residual_norm);  // GMRES never increases it
+  o.restart = 0;
+  try {
+    o.validate();
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("restart"), std::string::npos) << e.what();
+  }
 }
 
 TEST(LinearSolverFactory, MakesTheBackendItIsAskedFor) {

@@ -1,13 +1,17 @@
 // The Newton core on real nonlinear problems: the Bratu equation in 1-D (closed-form solution)
 // and 2-D (manufactured solution) with UMFPACK, quadratic convergence, second-order
-// discretization error, the line search, factorization reuse and failure statuses.
+// discretization error, the line search, factorization reuse, the stale-LU-preconditioned
+// GMRES steps and failure statuses.
 
 #include "core/jacobian_check.hpp"
+#include "solvers/analysis/shock_run.hpp"
 #include "solvers/newton_solver.hpp"
 #include "support/bratu.hpp"
+#include "support/shock_case.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace opshock {
@@ -136,6 +140,100 @@ TEST(Newton, ReuseAcrossSolvesStartsFromTheKeptFactorization) {
   const NewtonSummary again = newton.solve(u);
   ASSERT_TRUE(again.converged()) << again.report();
   EXPECT_EQ(again.factorizations, 0);
+}
+
+// The Krylov steps (GMRES on the current Jacobian, preconditioned by the LU kept from an
+// earlier iterate) converge to the direct path's root in as many iterations, with one
+// factorization; a second solve from near the root refactors nothing.
+TEST(Newton, KrylovStepsWithAStaleLuReachTheDirectRoot) {
+  BratuSystem s(2, 31, 1.0, 2.0);
+  NewtonOptions direct = tight_options();
+  NewtonOptions krylov = direct;
+  krylov.linear_iteration = LinearIteration::kKrylov;
+  krylov.krylov_refactor_iterations = 20;  // keep the first LU throughout
+  NewtonSolver a(direct), b(krylov);
+  a.bind(s);
+  b.bind(s);
+  Eigen::VectorXd ua = Eigen::VectorXd::Zero(s.size()), ub = ua;
+  const NewtonSummary sa = a.solve(ua), sb = b.solve(ub);
+  ASSERT_TRUE(sa.converged()) << sa.report();
+  ASSERT_TRUE(sb.converged()) << sb.report();
+  EXPECT_EQ(sb.iterations, sa.iterations) << sb.report();
+  EXPECT_EQ(sb.factorizations, 1) << sb.report();
+  EXPECT_EQ(sb.linear_solves, sb.iterations);
+  EXPECT_EQ(sb.krylov_solves, sb.iterations - 1);
+  EXPECT_GE(sb.krylov_iterations, sb.krylov_solves);
+  EXPECT_EQ(sa.krylov_solves, 0);
+  EXPECT_EQ(sa.linear_solves, sa.iterations);
+  // Both roots are within the Newton tolerance of the discrete solution: the scaled residual
+  // ~ 1/h^2 * du, so du ~ 1e-8 h^2 ~ 1e-11.
+  EXPECT_LT((ua - ub).lpNorm<Eigen::Infinity>(), 1e-9);
+
+  ub *= 1.0 + 1e-6;
+  const NewtonSummary again = b.solve(ub);
+  ASSERT_TRUE(again.converged()) << again.report();
+  EXPECT_EQ(again.factorizations, 0) << again.report();
+  EXPECT_GE(again.krylov_solves, 1);
+}
+
+// A GMRES solve that needs more than krylov_refactor_iterations refactors before the next
+// step; with 0 allowed every Krylov step is followed by a direct one.
+TEST(Newton, SlowKrylovSolvesRefactorTheNextStep) {
+  BratuSystem s(2, 31, 1.0, 2.0);
+  NewtonOptions o = tight_options();
+  o.linear_iteration = LinearIteration::kKrylov;
+  o.krylov_refactor_iterations = 0;
+  NewtonSolver newton(o);
+  newton.bind(s);
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(s.size());
+  const NewtonSummary sum = newton.solve(u);
+  ASSERT_TRUE(sum.converged()) << sum.report();
+  EXPECT_EQ(sum.factorizations + sum.krylov_solves, sum.iterations) << sum.report();
+  EXPECT_GE(sum.factorizations, sum.krylov_solves) << sum.report();
+}
+
+// The nominal fly height of history `b` at time t, linear between its rows.
+double fly_height_at(const std::vector<ShockHistoryRow>& b, double t) {
+  const auto it = std::lower_bound(b.begin(), b.end(), t, [](const ShockHistoryRow& r,
+                                                             double time) {
+    return r.time_s < time;
+  });
+  if (it == b.begin()) return it->nominal_fly_height_m;
+  if (it == b.end()) return b.back().nominal_fly_height_m;
+  const ShockHistoryRow& hi = *it;
+  const ShockHistoryRow& lo = *(it - 1);
+  const double f = (t - lo.time_s) / (hi.time_s - lo.time_s);
+  return lo.nominal_fly_height_m + f * (hi.nominal_fly_height_m - lo.nominal_fly_height_m);
+}
+
+// The shock run (+200 G on 40 x 36 cells, through the pulse and 0.3 ms after it) with the
+// factorization kept over iterations and steps as GMRES's preconditioner gives the trajectory
+// of the path that refactors every iteration: the nominal fly heights differ by less than the
+// absolute local-error tolerance solver.time_atol_m (both solve every step to the same
+// Newton tolerance, so they differ by far less), with a fraction of the factorizations.
+TEST(Newton, ReusedFactorizationGivesTheRefactoringPathsShockTrajectory) {
+  Config config = testing::small_shock_case(40, 36);
+  config.shock.duration_s = 0.8e-3;
+  config.solver.linear_iteration = LinearIteration::kDirect;
+  const ShockRunResult direct = run_shock(config);
+  config.solver.linear_iteration = LinearIteration::kKrylov;
+  const ShockRunResult krylov = run_shock(config);
+  ASSERT_TRUE(direct.completed) << direct.message;
+  ASSERT_TRUE(krylov.completed) << krylov.message;
+  double worst = 0.0;
+  for (const ShockHistoryRow& row : krylov.history)
+    worst = std::max(worst, std::abs(row.nominal_fly_height_m -
+                                     fly_height_at(direct.history, row.time_s)));
+  const Bdf2Summary& d = direct.summary.integration;
+  const Bdf2Summary& k = krylov.summary.integration;
+  std::printf("direct: %d steps, %d Newton, %d factorizations; krylov: %d steps, %d Newton, %d "
+              "factorizations; largest fly-height difference %.3e nm\n",
+              d.steps, d.newton_iterations, d.factorizations, k.steps, k.newton_iterations,
+              k.factorizations, worst * 1e9);
+  EXPECT_LT(worst, config.solver.time_atol_m);
+  EXPECT_EQ(d.factorizations, d.newton_iterations);
+  EXPECT_LT(4 * k.factorizations, d.factorizations);
+  EXPECT_LE(k.newton_iterations, d.newton_iterations + d.steps / 10);
 }
 
 // r(x) = atan(x): undamped Newton from |x0| > 1.39 diverges; the line search must rescue it.

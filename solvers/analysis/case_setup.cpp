@@ -79,13 +79,15 @@ ContactParams contact_params(const Config& config) {
   return p;
 }
 
-NewtonOptions newton_options(const Config& config) {
+NewtonOptions newton_options(const Config& config, NewtonUse use) {
   NewtonOptions o;
   o.max_iterations = config.solver.newton_max_iterations;
   o.residual_tolerance = config.solver.newton_residual_tolerance;
   o.step_tolerance = config.solver.newton_step_tolerance;
   o.linear_solver = config.solver.linear_solver;
   o.reuse_factorization = config.solver.reuse_factorization;
+  if (use == NewtonUse::kTimeStep) o.linear_iteration = config.solver.linear_iteration;
+  o.krylov_refactor_iterations = config.solver.krylov_refactor_iterations;
   return o;
 }
 

@@ -26,8 +26,11 @@ SuspensionStatics suspension_statics(const Config& config);
 // floor and the quadrature are ContactParams' defaults.
 ContactParams contact_params(const Config& config);
 
+// Which Newton solves the options are for: the steady solves (flying attitude, fixed attitude)
+// always take direct steps; the time steps of the shock run take solver.linear_iteration.
+enum class NewtonUse { kSteady, kTimeStep };
 // The [solver] Newton keys.
-NewtonOptions newton_options(const Config& config);
+NewtonOptions newton_options(const Config& config, NewtonUse use = NewtonUse::kSteady);
 
 // The steady air-bearing model of a configuration: its slider, its grid (config grid.nx x
 // grid.ny cells, clustered and snapped to the ABS), air, disk motion and options.

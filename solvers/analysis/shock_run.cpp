@@ -106,7 +106,7 @@ ShockRunResult run_shock(const Config& config, const ShockRunControls& controls)
                      result.steady.attitude, &contact);
   system.set_error_tolerance(config.solver.time_atol_m);
 
-  NewtonOptions newton_opts = newton_options(config);
+  NewtonOptions newton_opts = newton_options(config, NewtonUse::kTimeStep);
   newton_opts.reuse_across_solves = config.solver.reuse_factorization;
   newton_opts.residual_tolerance = config.solver.time_step_residual_tolerance;
   // The step solver: one Newton solve of the whole system, or the partitioned iteration of
