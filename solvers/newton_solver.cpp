@@ -257,7 +257,8 @@ NewtonSummary NewtonSolver::solve(Eigen::VectorXd& x) {
   it.r_norm = scaled_residual_norm(it.r);
   summary.residual_norms.push_back(it.r_norm);
   if (!std::isfinite(it.r_norm))
-    return stop(NewtonStatus::kNonFiniteResidual, "the residual at the initial guess is not finite");
+    return stop(NewtonStatus::kNonFiniteResidual,
+                "the residual at the initial guess is not finite");
 
   for (;;) {
     // Convergence test on the residual at the current point.
