@@ -243,9 +243,11 @@ NewtonSummary NewtonSolver::solve(Eigen::VectorXd& x) {
   };
   const bool krylov = options_.linear_iteration == LinearIteration::kKrylov;
   if (!options_.reuse_across_solves && !krylov) have_factorization_ = false;
-  // Without reuse every iteration refactors at the accepted point, and GMRES multiplies by the
-  // Jacobian there: evaluate it with each line-search trial so it is at hand.
-  const bool want_jacobian = !options_.reuse_factorization || krylov;
+  // Without reuse every iteration refactors at the accepted point: evaluate the Jacobian with
+  // each line-search trial so it is at hand. The Krylov path evaluates it only when the next
+  // iteration needs it (most time steps converge at the first trial point, whose Jacobian
+  // would go unused), at the price of evaluating that point's residual again.
+  const bool want_jacobian = !options_.reuse_factorization && !krylov;
 
   it.x = x;
   it.r.resize(n);
