@@ -1,5 +1,6 @@
 #include "solvers/newton_solver.hpp"
 
+#include "core/option_check.hpp"
 #include "core/scoped_timer.hpp"
 
 #include <algorithm>
@@ -12,12 +13,8 @@ namespace opshock {
 
 namespace {
 
-void require(bool ok, const std::string& field, double value, const std::string& allowed) {
-  if (!ok) {
-    std::ostringstream msg;
-    msg << "NewtonOptions." << field << " = " << value << " is invalid; allowed: " << allowed;
-    throw std::invalid_argument(msg.str());
-  }
+void require(bool ok, const char* field, double value, const char* rule) {
+  require_option(ok, "NewtonOptions", field, value, rule);
 }
 
 }  // namespace
@@ -27,12 +24,20 @@ void NewtonOptions::validate() const {
   require(residual_tolerance > 0.0, "residual_tolerance", residual_tolerance, "> 0");
   require(step_tolerance >= 0.0, "step_tolerance", step_tolerance, ">= 0");
   require(max_backtracks >= 0, "max_backtracks", max_backtracks, ">= 0");
-  require(armijo >= 0.0 && armijo < 1.0, "armijo", armijo, "[0, 1)");
+  require(armijo >= 0.0 && armijo < 1.0, "armijo", armijo, "in [0, 1)");
   require(backtrack_factor > 0.0 && backtrack_factor < 1.0, "backtrack_factor",
-          backtrack_factor, "(0, 1)");
+          backtrack_factor, "in (0, 1)");
   require(max_reuse_iterations >= 1, "max_reuse_iterations", max_reuse_iterations, ">= 1");
   require(reuse_max_ratio > 0.0 && reuse_max_ratio < 1.0, "reuse_max_ratio", reuse_max_ratio,
-          "(0, 1)");
+          "in (0, 1)");
+  require(krylov_restart >= 1, "krylov_restart", krylov_restart, ">= 1");
+  require(krylov_max_iterations >= 1, "krylov_max_iterations", krylov_max_iterations, ">= 1");
+  require(krylov_refactor_iterations >= 0, "krylov_refactor_iterations",
+          krylov_refactor_iterations, ">= 0");
+  require(krylov_absolute_fraction >= 0.0 && krylov_absolute_fraction < 1.0,
+          "krylov_absolute_fraction", krylov_absolute_fraction, "in [0, 1)");
+  require(krylov_forcing >= 0.0 && krylov_forcing < 1.0, "krylov_forcing", krylov_forcing,
+          "in [0, 1)");
 }
 
 std::string to_string(NewtonStatus status) {
@@ -60,13 +65,14 @@ std::string NewtonSummary::report() const {
   out << "Newton: " << to_string(status);
   if (converged()) out << " (" << to_string(criterion) << " criterion)";
   out << " after " << iterations << " iterations; " << factorizations << " factorizations, "
-      << linear_solves << " solves, " << jacobian_evaluations << " Jacobians, "
+      << linear_solves << " solves (" << krylov_solves << " by GMRES, " << krylov_iterations
+      << " GMRES iterations), " << jacobian_evaluations << " Jacobians, "
       << residual_evaluations << " residuals, " << backtracks << " backtracks\n";
   out << "  residual norms:";
   for (double r : residual_norms) out << ' ' << r;
   out << "\n  time: assembly " << assembly_time_s << " s, analysis " << analysis_time_s
       << " s, factorization " << factorization_time_s << " s, solve " << solve_time_s
-      << " s, total " << total_time_s << " s";
+      << " s, GMRES " << krylov_time_s << " s, total " << total_time_s << " s";
   if (!message.empty()) out << "\n  " << message;
   return out.str();
 }
@@ -111,136 +117,204 @@ double NewtonSolver::scaled_step_norm(const Eigen::VectorXd& x, const Eigen::Vec
   return dx.cwiseQuotient(unknown_scale_.cwiseMax(x.cwiseAbs())).lpNorm<Eigen::Infinity>();
 }
 
+void NewtonSolver::evaluate(const Eigen::VectorXd& p, Eigen::VectorXd& res, bool with_jacobian,
+                            NewtonSummary& summary) {
+  ScopedTimer timer(summary.assembly_time_s);
+  system_->evaluate(p, res, with_jacobian ? &jacobian_ : nullptr);
+  ++summary.residual_evaluations;
+  if (with_jacobian) ++summary.jacobian_evaluations;
+}
+
+bool NewtonSolver::may_reuse_factorization(const Iterate& it) const {
+  return options_.linear_iteration == LinearIteration::kDirect &&
+         options_.reuse_factorization && have_factorization_ &&
+         it.uses_of_factorization < options_.max_reuse_iterations;
+}
+
+GmresSummary NewtonSolver::krylov_direction(const Iterate& it, Eigen::VectorXd& dx,
+                                    NewtonSummary& summary) {
+  ScopedTimer timer(summary.krylov_time_s);
+  GmresOptions g;
+  g.restart = options_.krylov_restart;
+  g.max_iterations = options_.krylov_max_iterations;
+  const double r_norm_2 = it.r.cwiseProduct(residual_scale_inverse_).norm();
+  g.absolute_tolerance = std::max(options_.krylov_absolute_fraction * options_.residual_tolerance,
+                                  options_.krylov_forcing * r_norm_2);
+  g.relative_tolerance = 0.0;
+  dx.setZero();
+  const GmresSummary s = gmres(
+      [this](const Eigen::VectorXd& in, Eigen::VectorXd& out) { out = jacobian_.multiply(in); },
+      [this](const Eigen::VectorXd& in, Eigen::VectorXd& out) {
+        return linear_solver_->precondition(in, out);
+      },
+      -it.r, residual_scale_inverse_, dx, g);
+  ++summary.krylov_solves;
+  summary.krylov_iterations += s.iterations;
+  return s;
+}
+
+NewtonSolver::Direction NewtonSolver::newton_direction(Iterate& it, Eigen::VectorXd& dx,
+                                                       NewtonSummary& summary) {
+  Direction d;
+  if (options_.linear_iteration == LinearIteration::kKrylov && have_factorization_) {
+    if (!it.jacobian_current) evaluate(it.x, it.r, true, summary);
+    it.jacobian_current = true;
+    const GmresSummary g = krylov_direction(it, dx, summary);
+    if (g.converged()) {
+      ++it.uses_of_factorization;
+      ++summary.linear_solves;
+      // A slow GMRES solve: the preconditioner has gone stale; refactor for the next step.
+      if (g.iterations > options_.krylov_refactor_iterations) have_factorization_ = false;
+      d.ok = d.krylov = true;
+      return d;
+    }
+    have_factorization_ = false;  // GMRES did not converge: refactor at x now
+  }
+  d.fresh = !may_reuse_factorization(it);
+  if (d.fresh) {
+    if (!it.jacobian_current) evaluate(it.x, it.r, true, summary);
+    if (linear_solver_->factorize(jacobian_) != FactorizationStatus::kSuccess) {
+      have_factorization_ = false;
+      return d;
+    }
+    have_factorization_ = true;
+    it.uses_of_factorization = 0;
+  }
+  if (!linear_solver_->solve(-it.r, dx)) {
+    have_factorization_ = false;
+    return d;
+  }
+  ++it.uses_of_factorization;
+  ++summary.linear_solves;
+  d.ok = true;
+  return d;
+}
+
+NewtonSolver::LineSearch NewtonSolver::line_search(const Iterate& it, const Eigen::VectorXd& dx,
+                                                   bool want_jacobian, NewtonSummary& summary) {
+  LineSearch ls;
+  const auto sufficient = [&](double alpha, double norm) {
+    return norm <= (1.0 - options_.armijo * alpha) * it.r_norm;
+  };
+  for (;;) {
+    x_trial_ = it.x + ls.alpha * dx;
+    system_->project(x_trial_);
+    evaluate(x_trial_, r_trial_, want_jacobian, summary);
+    ls.trial_norm = scaled_residual_norm(r_trial_);
+    if (sufficient(ls.alpha, ls.trial_norm) || ls.backtracks == options_.max_backtracks) break;
+    ++ls.backtracks;
+    ls.alpha *= options_.backtrack_factor;
+  }
+  ls.accepted = sufficient(ls.alpha, ls.trial_norm);
+  return ls;
+}
+
+NewtonSummary& NewtonSolver::finish(NewtonSummary& summary, NewtonStatus status,
+                                    const std::string& message, const LinearSolverStats& before,
+                                    std::chrono::steady_clock::time_point start) const {
+  summary.status = status;
+  summary.message = message;
+  const LinearSolverStats& s = linear_solver_->stats();
+  summary.factorizations = s.factorizations - before.factorizations;
+  summary.analysis_time_s = s.analysis_time_s - before.analysis_time_s;
+  summary.factorization_time_s = s.factorization_time_s - before.factorization_time_s;
+  summary.solve_time_s = s.solve_time_s - before.solve_time_s;
+  summary.total_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
 NewtonSummary NewtonSolver::solve(Eigen::VectorXd& x) {
   if (!system_) throw std::logic_error("NewtonSolver::solve called before bind()");
-  NonlinearSystem& system = *system_;
-  const int n = system.size();
+  const int n = system_->size();
   if (x.size() != n) throw std::invalid_argument("NewtonSolver::solve: x has the wrong size");
 
   NewtonSummary summary;
-  const auto start_time = std::chrono::steady_clock::now();
-  const LinearSolverStats stats_before = linear_solver_->stats();
-  if (!options_.reuse_across_solves) have_factorization_ = false;
-  const bool reuse = options_.reuse_factorization;
-
-  Eigen::VectorXd r(n), r_trial(n), dx(n), x_trial(n);
-  // Evaluates r (and J when asked) at point p; counts and times it.
-  auto evaluate = [&](const Eigen::VectorXd& p, Eigen::VectorXd& res, bool with_jacobian) {
-    ScopedTimer timer(summary.assembly_time_s);
-    system.evaluate(p, res, with_jacobian ? &jacobian_ : nullptr);
-    ++summary.residual_evaluations;
-    if (with_jacobian) ++summary.jacobian_evaluations;
+  const auto start = std::chrono::steady_clock::now();
+  const LinearSolverStats before = linear_solver_->stats();
+  Iterate it;
+  // Ends the solve: x is the last accepted point.
+  const auto stop = [&](NewtonStatus status, const std::string& message) {
+    x = it.x;
+    return finish(summary, status, message, before, start);
   };
-  // Whether jacobian_ holds dr/dx at the current x.
-  bool jacobian_current = !have_factorization_;
-  evaluate(x, r, jacobian_current);
-  double r_norm = scaled_residual_norm(r);
-  summary.residual_norms.push_back(r_norm);
-  if (!std::isfinite(r_norm)) {
-    summary.status = NewtonStatus::kNonFiniteResidual;
-    summary.message = "the residual at the initial guess is not finite";
-    summary.total_time_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
-    return summary;
-  }
-  int uses_of_factorization = 0;
+  const bool krylov = options_.linear_iteration == LinearIteration::kKrylov;
+  if (!options_.reuse_across_solves && !krylov) have_factorization_ = false;
+  // Without reuse every iteration refactors at the accepted point: evaluate the Jacobian with
+  // each line-search trial so it is at hand. The Krylov path evaluates it only when the next
+  // iteration needs it (most time steps converge at the first trial point, whose Jacobian
+  // would go unused), at the price of evaluating that point's residual again.
+  const bool want_jacobian = !options_.reuse_factorization && !krylov;
 
-  auto finish = [&](NewtonStatus status, const std::string& message) {
-    summary.status = status;
-    summary.message = message;
-    const LinearSolverStats& s = linear_solver_->stats();
-    summary.factorizations = s.factorizations - stats_before.factorizations;
-    summary.linear_solves = s.solves - stats_before.solves;
-    summary.analysis_time_s = s.analysis_time_s - stats_before.analysis_time_s;
-    summary.factorization_time_s = s.factorization_time_s - stats_before.factorization_time_s;
-    summary.solve_time_s = s.solve_time_s - stats_before.solve_time_s;
-    summary.total_time_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
-    return summary;
-  };
+  it.x = x;
+  it.r.resize(n);
+  x_trial_.resize(n);
+  r_trial_.resize(n);
+  Eigen::VectorXd dx(n);
+  it.jacobian_current = !have_factorization_ || krylov;
+  evaluate(it.x, it.r, it.jacobian_current, summary);
+  it.r_norm = scaled_residual_norm(it.r);
+  summary.residual_norms.push_back(it.r_norm);
+  if (!std::isfinite(it.r_norm))
+    return stop(NewtonStatus::kNonFiniteResidual,
+                "the residual at the initial guess is not finite");
 
-  for (int iter = 0;; ++iter) {
-    if (r_norm <= options_.residual_tolerance) {
+  for (;;) {
+    // Convergence test on the residual at the current point.
+    if (it.r_norm <= options_.residual_tolerance) {
       summary.criterion = ConvergenceCriterion::kResidual;
-      return finish(NewtonStatus::kConverged, "");
+      return stop(NewtonStatus::kConverged, "");
     }
-    if (iter >= options_.max_iterations)
-      return finish(NewtonStatus::kMaxIterations, "");
+    if (summary.iterations >= options_.max_iterations) {
+      return stop(NewtonStatus::kMaxIterations, "");
+    }
 
-    // Refactor unless a kept factorization may be reused.
-    const bool stale_ok = reuse && have_factorization_ &&
-                          uses_of_factorization < options_.max_reuse_iterations;
-    if (!stale_ok) {
-      if (!jacobian_current) evaluate(x, r, true);
-      const FactorizationStatus fs = linear_solver_->factorize(jacobian_);
-      if (fs != FactorizationStatus::kSuccess) {
-        have_factorization_ = false;
-        return finish(NewtonStatus::kLinearSolverFailure, linear_solver_->last_error());
+    const Direction d = newton_direction(it, dx, summary);
+    if (!d.ok) {
+      return stop(NewtonStatus::kLinearSolverFailure, linear_solver_->last_error());
+    }
+    const LineSearch ls = line_search(it, dx, want_jacobian, summary);
+    summary.backtracks += ls.backtracks;
+    if (!ls.accepted) {
+      if (d.fresh && scaled_step_norm(it.x, dx) <= options_.step_tolerance) {
+        // At the round-off floor of the residual: the full step is negligible, x is the root.
+        summary.criterion = ConvergenceCriterion::kStep;
+          return stop(NewtonStatus::kConverged, "");
       }
-      have_factorization_ = true;
-      uses_of_factorization = 0;
-    }
-    const bool fresh = !stale_ok;
-    if (!linear_solver_->solve(-r, dx)) {
-      have_factorization_ = false;
-      return finish(NewtonStatus::kLinearSolverFailure, linear_solver_->last_error());
-    }
-    ++uses_of_factorization;
-
-    // Backtracking line search. Without reuse the Jacobian is evaluated with each trial, as
-    // the next iteration needs it at the accepted point.
-    const bool want_jacobian = !reuse;
-    double alpha = 1.0;
-    double trial_norm = std::numeric_limits<double>::infinity();
-    int backtracks = 0;
-    for (;;) {
-      x_trial = x + alpha * dx;
-      system.project(x_trial);
-      evaluate(x_trial, r_trial, want_jacobian);
-      trial_norm = scaled_residual_norm(r_trial);
-      if (trial_norm <= (1.0 - options_.armijo * alpha) * r_norm) break;
-      if (backtracks == options_.max_backtracks) break;
-      ++backtracks;
-      alpha *= options_.backtrack_factor;
-    }
-    summary.backtracks += backtracks;
-    const bool accepted = trial_norm <= (1.0 - options_.armijo * alpha) * r_norm;
-    if (!accepted && fresh && scaled_step_norm(x, dx) <= options_.step_tolerance) {
-      // At the round-off floor of the residual: the full step is negligible, x is the root.
-      summary.criterion = ConvergenceCriterion::kStep;
-      return finish(NewtonStatus::kConverged, "");
-    }
-    if (!accepted) {
-      if (!fresh) {
-        // Escalate: the stale factorization gave a poor direction; refactor at x.
+      if (!d.fresh) {
+        // The stale factorization gave a poor direction: refactor at x and retry; the failed
+        // attempt is not an iteration.
         have_factorization_ = false;
-        jacobian_current = false;
-        --iter;  // the failed attempt does not count as an iteration
+        it.jacobian_current = false;
         continue;
       }
-      have_factorization_ = have_factorization_ && reuse;
-      return finish(NewtonStatus::kLineSearchFailure,
-                    "no step fraction down to " + std::to_string(alpha) +
-                        " reduced the scaled residual norm " + std::to_string(r_norm));
+      have_factorization_ = have_factorization_ && options_.reuse_factorization;
+      return stop(NewtonStatus::kLineSearchFailure,
+                  "no step fraction down to " + std::to_string(ls.alpha) +
+                      " reduced the scaled residual norm " + std::to_string(it.r_norm));
     }
 
-    const double step_norm = scaled_step_norm(x, alpha * dx);
-    x = x_trial;
-    r.swap(r_trial);
-    const double previous_norm = r_norm;
-    r_norm = trial_norm;
-    jacobian_current = want_jacobian;
+    // Accept the trial point.
+    const double step_norm = scaled_step_norm(it.x, ls.alpha * dx);
+    const double previous_norm = it.r_norm;
+    it.x.swap(x_trial_);
+    it.r.swap(r_trial_);
+    it.r_norm = ls.trial_norm;
+    it.jacobian_current = want_jacobian;
     ++summary.iterations;
-    summary.residual_norms.push_back(r_norm);
+    summary.residual_norms.push_back(it.r_norm);
     summary.step_norms.push_back(step_norm);
-    summary.step_fractions.push_back(alpha);
+    summary.step_fractions.push_back(ls.alpha);
 
-    if (alpha == 1.0 && step_norm <= options_.step_tolerance) {
+    // Convergence test on a full step.
+    if (ls.alpha == 1.0 && step_norm <= options_.step_tolerance) {
       summary.criterion = ConvergenceCriterion::kStep;
-      return finish(NewtonStatus::kConverged, "");
+      return stop(NewtonStatus::kConverged, "");
     }
-    // Slow convergence with a reused factorization: refactor next iteration.
-    if (reuse && r_norm > options_.reuse_max_ratio * previous_norm) have_factorization_ = false;
+    // Slow convergence with a reused factorization (modified Newton): refactor next iteration.
+    if (!krylov && options_.reuse_factorization &&
+        it.r_norm > options_.reuse_max_ratio * previous_norm)
+      have_factorization_ = false;
   }
 }
 

@@ -1,12 +1,17 @@
 #pragma once
-// The one Newton solver of opshock. It solves r(x) = 0 for any NonlinearSystem with a sparse
-// direct factorization of the analytic Jacobian, a backtracking line search, and optionally
-// reuses a factorization over several iterations (and solves) with escalation
-// reuse -> refactor when the residual stops falling fast enough.
+// The one Newton solver of opshock. It solves r(x) = 0 for any NonlinearSystem with the analytic
+// Jacobian and a backtracking line search. Each step J dx = -r is solved either directly with a
+// sparse LU factorization (refactored every iteration, or reused over several iterations and
+// solves as a modified Newton with escalation reuse -> refactor when the residual stops falling
+// fast enough), or by GMRES on the current Jacobian right-preconditioned by a kept, possibly
+// stale, factorization that is refactored when GMRES needs too many iterations (as SUNDIALS
+// CVODE/IDA lag their preconditioners; Brown & Saad 1990, SIAM J. Sci. Stat. Comput. 11(3)).
 
 #include "core/nonlinear_system.hpp"
+#include "solvers/gmres.hpp"
 #include "solvers/linear_solver.hpp"
 
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -37,6 +42,24 @@ struct NewtonOptions {
   // Also start a solve with the previous solve's factorization (time stepping).
   bool reuse_across_solves = false;
 
+  // kKrylov: every step is J dx = -r with J at the current x, solved by restarted GMRES
+  // right-preconditioned by the kept factorization, which is kept across iterations and solves
+  // (whatever reuse_factorization and reuse_across_solves say: a stale preconditioner costs
+  // Krylov iterations, never accuracy) and refactored (a direct step at the current x) when
+  //  - there is none (the first solve, after bind() or a failure),
+  //  - GMRES does not converge within krylov_max_iterations (then at once),
+  //  - a GMRES solve needed more than krylov_refactor_iterations (before the next step), or
+  //  - a Krylov step fails the line search (then at once).
+  // GMRES stops when ||W (J dx + r)||_2 <= max(krylov_absolute_fraction * residual_tolerance,
+  // krylov_forcing * ||W r||_2), W the inverse residual scales: the linear residual left is
+  // below the Newton tolerance, so Newton takes the direct path's iterations.
+  LinearIteration linear_iteration = LinearIteration::kDirect;
+  int krylov_restart = 10;
+  int krylov_max_iterations = 30;
+  int krylov_refactor_iterations = 8;
+  double krylov_absolute_fraction = 0.1;
+  double krylov_forcing = 1e-10;
+
   void validate() const;  // throws std::invalid_argument naming the bad field and value
 };
 
@@ -59,7 +82,9 @@ struct NewtonSummary {
   int residual_evaluations = 0;
   int jacobian_evaluations = 0;
   int factorizations = 0;
-  int linear_solves = 0;
+  int linear_solves = 0;      // Newton steps J dx = -r solved (directly or by GMRES)
+  int krylov_solves = 0;      // of which by GMRES (kKrylov), converged or not
+  int krylov_iterations = 0;  // GMRES iterations (= preconditioner applications), summed
   int backtracks = 0;
   std::vector<double> residual_norms;  // scaled max norm at x0, x1, ...
   std::vector<double> step_norms;      // scaled max norm of each accepted step
@@ -67,7 +92,8 @@ struct NewtonSummary {
   double assembly_time_s = 0.0;        // residual and Jacobian evaluations
   double analysis_time_s = 0.0;
   double factorization_time_s = 0.0;
-  double solve_time_s = 0.0;
+  double solve_time_s = 0.0;           // direct solves and preconditioner applications
+  double krylov_time_s = 0.0;          // GMRES, its preconditioner applications included
   double total_time_s = 0.0;
   std::string message;                 // why it stopped, with the linear solver's words
 
@@ -99,8 +125,51 @@ class NewtonSolver {
   const CscMatrix& jacobian() const { return jacobian_; }
 
  private:
+  // The state of one solve() between its steps.
+  struct Iterate {
+    Eigen::VectorXd x, r;         // the current point and r(x)
+    double r_norm = 0.0;          // scaled_residual_norm(r)
+    bool jacobian_current = false;  // jacobian_ holds dr/dx at x
+    int uses_of_factorization = 0;  // linear solves with the kept factorization
+  };
+  // The outcome of newton_direction().
+  struct Direction {
+    bool ok = false;     // false: the factorization or solve failed (last_error() says why)
+    bool fresh = false;  // solved with a factorization of the Jacobian at x
+    bool krylov = false;  // solved by GMRES
+  };
+  // The outcome of line_search().
+  struct LineSearch {
+    bool accepted = false;  // the Armijo test held at alpha
+    double alpha = 1.0;     // the last fraction tried
+    double trial_norm = 0.0;
+    int backtracks = 0;
+  };
+
   double scaled_residual_norm(const Eigen::VectorXd& r) const;
   double scaled_step_norm(const Eigen::VectorXd& x, const Eigen::VectorXd& dx) const;
+  // r(p) into res, and dr/dp into jacobian_ when with_jacobian; counted and timed in summary.
+  void evaluate(const Eigen::VectorXd& p, Eigen::VectorXd& res, bool with_jacobian,
+                NewtonSummary& summary);
+  // Whether the next direction may use the kept factorization instead of refactoring.
+  bool may_reuse_factorization(const Iterate& it) const;
+  // kKrylov: dx by GMRES on jacobian_ (current at it.x) preconditioned by the kept
+  // factorization; dx is unusable unless the result converged.
+  GmresSummary krylov_direction(const Iterate& it, Eigen::VectorXd& dx, NewtonSummary& summary);
+  // dx with J dx = -r: by krylov_direction() when kKrylov keeps a factorization and GMRES
+  // converges; else refactors at it.x (evaluating J there first if not current) unless the
+  // kept factorization may be reused, then solves. On failure no factorization is kept.
+  Direction newton_direction(Iterate& it, Eigen::VectorXd& dx, NewtonSummary& summary);
+  // Backtracking from the full step: the first fraction alpha = backtrack_factor^k,
+  // k <= max_backtracks, with ||r(x + alpha dx)|| <= (1 - armijo alpha) ||r(x)||, the trial
+  // point projected; x_trial_ and r_trial_ hold the last trial (with its Jacobian in jacobian_
+  // when want_jacobian).
+  LineSearch line_search(const Iterate& it, const Eigen::VectorXd& dx, bool want_jacobian,
+                         NewtonSummary& summary);
+  // Copies the summary's counters and times from the linear solver's since `before`.
+  NewtonSummary& finish(NewtonSummary& summary, NewtonStatus status, const std::string& message,
+                        const LinearSolverStats& before,
+                        std::chrono::steady_clock::time_point start) const;
 
   NewtonOptions options_;
   std::unique_ptr<SparseLinearSolver> linear_solver_;
@@ -110,6 +179,7 @@ class NewtonSolver {
   Eigen::VectorXd unknown_scale_;
   bool have_factorization_ = false;
   int border_size_ = 0;  // the bound system's dense border (see BorderedSolver)
+  Eigen::VectorXd x_trial_, r_trial_;  // line-search work vectors
 };
 
 }  // namespace opshock

@@ -102,6 +102,7 @@ NewtonOptions newton_options(const Config& config) {
   o.step_tolerance = config.solver.newton_step_tolerance;
   o.linear_solver = config.solver.linear_solver;
   o.reuse_factorization = config.solver.reuse_factorization;
+  o.krylov_refactor_iterations = config.solver.krylov_refactor_iterations;
   return o;
 }
 
@@ -233,6 +234,7 @@ ShockRunOptions shock_run_options(const Config& config) {
   o.step_newton = newton_options(config);
   o.step_newton.reuse_across_solves = config.solver.reuse_factorization;
   o.step_newton.residual_tolerance = config.solver.time_step_residual_tolerance;
+  o.step_newton.linear_iteration = config.solver.linear_iteration;  // the steady solves: direct
   o.coupling = config.solver.coupling;
   o.partitioned = partitioned_options(config);
   o.integrator = bdf2_options(config);

@@ -79,7 +79,7 @@ void check_referenced_files(const Config& config);
 
 // ----- The solvers' options --------------------------------------------------------------
 
-// The [solver] Newton keys (steady solves).
+// The [solver] Newton keys of the steady solves (direct linear steps).
 NewtonOptions newton_options(const Config& config);
 // The steady flying solve: newton_options and SteadyOptions' continuation.
 SteadyOptions steady_options(const Config& config);
@@ -87,8 +87,9 @@ SteadyOptions steady_options(const Config& config);
 PartitionedOptions partitioned_options(const Config& config);
 // solver.time_rtol, initial_step_s, max_step_s, min_step_s.
 Bdf2Options bdf2_options(const Config& config);
-// The shock run: the steady solve, the step's Newton (solver.time_step_residual_tolerance, the
-// factorization kept across steps with solver.reuse_factorization), the coupling scheme and
+// The shock run: the steady solve, the step's Newton (solver.time_step_residual_tolerance,
+// solver.linear_iteration, the factorization kept across steps with
+// solver.reuse_factorization), the coupling scheme and
 // its partitioned options, the step control, solver.time_atol_m and shock.duration_s.
 ShockRunOptions shock_run_options(const Config& config);
 
