@@ -121,15 +121,20 @@ FactorizationStatus BorderedSolver::factorize(const CscMatrix& a) {
   return FactorizationStatus::kSuccess;
 }
 
-bool BorderedSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+bool BorderedSolver::ready_for(const Eigen::VectorXd& b, const char* what) {
   if (!factorized_) {
-    last_error_ = "bordered solver: solve without a successful factorization";
+    last_error_ = std::string("bordered solver: ") + what + " without a successful factorization";
     return false;
   }
   if (b.size() != pattern_.rows) {
     last_error_ = "bordered solver: right-hand side has the wrong size";
     return false;
   }
+  return true;
+}
+
+bool BorderedSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  if (!ready_for(b, "solve")) return false;
   ScopedTimer timer(stats_.solve_time_s);
   if (!solve_once(b, x)) return false;
   // Iterative refinement: x += A^-1 (b - A x).
@@ -151,14 +156,7 @@ bool BorderedSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
 }
 
 bool BorderedSolver::precondition(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
-  if (!factorized_) {
-    last_error_ = "bordered solver: preconditioning without a successful factorization";
-    return false;
-  }
-  if (b.size() != pattern_.rows) {
-    last_error_ = "bordered solver: right-hand side has the wrong size";
-    return false;
-  }
+  if (!ready_for(b, "preconditioning")) return false;
   ScopedTimer timer(stats_.solve_time_s);
   if (!solve_once(b, x)) return false;
   ++stats_.preconditionings;

@@ -44,6 +44,9 @@ class BorderedSolver final : public SparseLinearSolver {
   Eigen::MatrixXd a12_, a21_, a22_, x12_;
   Eigen::FullPivLU<Eigen::MatrixXd> schur_;  // of the equilibrated Schur complement
   Eigen::VectorXd schur_row_scale_, schur_col_scale_;
+  // False (with last_error_) without a factorization or for a right-hand side of the wrong
+  // size; `what` names the operation in the message.
+  bool ready_for(const Eigen::VectorXd& b, const char* what);
   bool solve_once(const Eigen::VectorXd& b, Eigen::VectorXd& x);
   bool factorized_ = false;
 };
