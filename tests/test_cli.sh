@@ -202,6 +202,35 @@ case $case_name in
     expect_status 2 "$opshock" fly --out /dev/null/results
     expect_in err.txt "--out /dev/null/results"
     ;;
+  sweep-interrupt)
+    # SIGTERM to a sweep reaches its running levels, which stop after their current step and
+    # keep their results; no level starts after it, no process is left, exit 143.
+    "$opshock" sweep --set grid.nx=40 --set grid.ny=36 --g 100,200,300,400 --jobs 2 \
+        --out sw --quiet > out.txt 2> err.txt &
+    pid=$!
+    tries=0
+    until [ -f sw/g+100/history.csv ] && [ -f sw/g+200/history.csv ] &&
+          [ "$(wc -l < sw/g+100/history.csv)" -ge 30 ] &&
+          [ "$(wc -l < sw/g+200/history.csv)" -ge 30 ]; do
+      tries=$((tries + 1))
+      [ "$tries" -lt 600 ] || { kill -KILL "$pid"; fail "the levels did not start in 60 s"; }
+      sleep 0.1
+    done
+    kill -TERM "$pid"
+    wait "$pid"
+    got=$?
+    [ "$got" -eq 143 ] || { cat err.txt >&2; fail "the sweep exited $got, expected 143"; }
+    expect_in err.txt "interrupted by SIGTERM"
+    for level in g+100 g+200; do
+      expect_in sw/$level/summary.json '"interrupted": true'
+    done
+    [ ! -f sw/g+300/summary.json ] || fail "a level started after the signal"
+    for cmdline in /proc/[0-9]*/cmdline; do  # no procps needed
+      if (tr '\0' ' ' < "$cmdline") 2> /dev/null | grep -qF -- "$PWD/sw/"; then
+        fail "a level run is still running: $( (tr '\0' ' ' < "$cmdline") 2> /dev/null)"
+      fi
+    done
+    ;;
   fly-fixed)
     expect_status 0 "$opshock" fly --fixed 10,150,0 --set grid.nx=32 --set grid.ny=28 --out fixed --quiet
     expect_in fixed/steady.json '"mode": "fixed"'

@@ -11,12 +11,10 @@
 #include "tools/cli_options.hpp"
 #include "tools/command.hpp"
 #include "tools/plot.hpp"
+#include "tools/stop_signals.hpp"
 #include "tools/summary_keys.hpp"
 
-#include <signal.h>
-
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -63,40 +61,6 @@ std::vector<double> history_values(const ShockHistoryRow& r) {
           r.nominal_fly_height_m, r.min_fly_height_m, r.air_bearing_force_N,
           r.positive_force_N, r.negative_force_N, r.contact_force_N, r.impact_force_N,
           r.step_s, static_cast<double>(r.newton_iterations)};
-}
-
-// SIGINT and SIGTERM during a run: the handler records the signal (and restores the default
-// action, so a second one ends the process at once); the run stops after its current step.
-volatile std::sig_atomic_t g_stop_signal = 0;
-
-extern "C" void record_stop_signal(int signal_number) { g_stop_signal = signal_number; }
-
-// Installs record_stop_signal for SIGINT and SIGTERM while it lives.
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop_signal = 0;
-    struct sigaction action {};
-    action.sa_handler = record_stop_signal;
-    sigemptyset(&action.sa_mask);
-    action.sa_flags = SA_RESETHAND;
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-  static int received() { return g_stop_signal; }
-
- private:
-  struct sigaction old_int_ {}, old_term_ {};
-};
-
-const char* signal_name(int signal_number) {
-  return signal_number == SIGINT ? "SIGINT" : signal_number == SIGTERM ? "SIGTERM" : "a signal";
 }
 
 nlohmann::json time_or_null(double t) { return std::isnan(t) ? nlohmann::json() : nlohmann::json(t); }

@@ -13,6 +13,7 @@
 #include "tools/cli_options.hpp"
 #include "tools/command.hpp"
 #include "tools/plot.hpp"
+#include "tools/stop_signals.hpp"
 #include "tools/summary_keys.hpp"
 
 #include <fcntl.h>
@@ -142,7 +143,7 @@ fs::path this_executable() {
 }
 
 // Starts `exe run CONFIG --shock-g=G --out DIR --quiet` with stdout and stderr to DIR/run.log
-// and stdin from /dev/null.
+// and stdin from /dev/null, in a process group of its own.
 // On failure returns -1 and sets level.spawn_error.
 pid_t spawn_level(const fs::path& exe, const fs::path& config, Level& level) {
   const fs::path log = level.dir / "run.log";
@@ -160,8 +161,15 @@ pid_t spawn_level(const fs::path& exe, const fs::path& config, Level& level) {
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  // Each level in its own process group: a terminal's Ctrl-C reaches the sweep alone, which
+  // forwards it once to every running level.
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
   pid_t pid = -1;
-  const int error = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ);
+  const int error = posix_spawn(&pid, exe.c_str(), &actions, &attributes, argv.data(), environ);
+  posix_spawnattr_destroy(&attributes);
   posix_spawn_file_actions_destroy(&actions);
   if (error != 0) {
     level.spawn_error = std::string("cannot start ") + exe.string() + ": " + std::strerror(error);
@@ -424,8 +432,19 @@ int run_sweep(const SweepOptions& o) {
     show_progress(true);
   };
 
+  // SIGINT/SIGTERM: forwarded once to every running level (each stops after its current step
+  // and keeps its results), no level is started after it, and the sweep waits for them.
+  const StopSignals signals;
+  bool forwarded = false;
   while (done < levels.size()) {
-    while (running.size() < jobs && next < levels.size()) {
+    if (StopSignals::received() != 0) {
+      if (!forwarded) {
+        for (const auto& [child_pid, level] : running) kill(child_pid, StopSignals::received());
+        forwarded = true;
+      }
+      if (running.empty()) break;
+    }
+    while (StopSignals::received() == 0 && running.size() < jobs && next < levels.size()) {
       const std::size_t k = next++;
       const pid_t pid = spawn_level(exe, config_file, levels[k]);
       if (pid < 0) finish(k);
@@ -448,6 +467,13 @@ int run_sweep(const SweepOptions& o) {
     finish(k);
   }
   if (!o.run.quiet) std::fprintf(stderr, "\n");
+  if (const int signal_number = StopSignals::received(); signal_number != 0) {
+    std::cerr << "opshock sweep: interrupted by " << signal_name(signal_number) << ": "
+              << results.size() << " of " << levels.size()
+              << " levels ended (the interrupted ones keep their results up to there), "
+              << levels.size() - next << " not started; sweep.csv lists the ended ones\n";
+    return 128 + signal_number;
+  }
 
   std::sort(results.begin(), results.end(),
             [](const LevelResult& a, const LevelResult& b) { return a.g < b.g; });
