@@ -4,11 +4,8 @@
 // GMRES steps and failure statuses.
 
 #include "core/jacobian_check.hpp"
-#include "solvers/analysis/case_setup.hpp"
-#include "solvers/analysis/shock_run.hpp"
 #include "solvers/newton_solver.hpp"
 #include "support/bratu.hpp"
-#include "support/shock_case.hpp"
 
 #include <gtest/gtest.h>
 
@@ -191,50 +188,6 @@ TEST(Newton, SlowKrylovSolvesRefactorTheNextStep) {
   ASSERT_TRUE(sum.converged()) << sum.report();
   EXPECT_EQ(sum.factorizations + sum.krylov_solves, sum.iterations) << sum.report();
   EXPECT_GE(sum.factorizations, sum.krylov_solves) << sum.report();
-}
-
-// The nominal fly height of history `b` at time t, linear between its rows.
-double fly_height_at(const std::vector<ShockHistoryRow>& b, double t) {
-  const auto it = std::lower_bound(b.begin(), b.end(), t, [](const ShockHistoryRow& r,
-                                                             double time) {
-    return r.time_s < time;
-  });
-  if (it == b.begin()) return it->nominal_fly_height_m;
-  if (it == b.end()) return b.back().nominal_fly_height_m;
-  const ShockHistoryRow& hi = *it;
-  const ShockHistoryRow& lo = *(it - 1);
-  const double f = (t - lo.time_s) / (hi.time_s - lo.time_s);
-  return lo.nominal_fly_height_m + f * (hi.nominal_fly_height_m - lo.nominal_fly_height_m);
-}
-
-// The shock run (+200 G on 40 x 36 cells, through the pulse and 0.3 ms after it) with the
-// factorization kept over iterations and steps as GMRES's preconditioner gives the trajectory
-// of the path that refactors every iteration: the nominal fly heights differ by less than the
-// absolute local-error tolerance solver.time_atol_m (both solve every step to the same
-// Newton tolerance, so they differ by far less), with a fraction of the factorizations.
-TEST(Newton, ReusedFactorizationGivesTheRefactoringPathsShockTrajectory) {
-  Config config = testing::small_shock_case(40, 36);
-  config.shock.duration_s = 0.8e-3;
-  config.solver.linear_iteration = LinearIteration::kDirect;
-  const ShockRunResult direct = run_shock(shock_case(config), shock_run_options(config));
-  config.solver.linear_iteration = LinearIteration::kKrylov;
-  const ShockRunResult krylov = run_shock(shock_case(config), shock_run_options(config));
-  ASSERT_TRUE(direct.completed) << direct.message;
-  ASSERT_TRUE(krylov.completed) << krylov.message;
-  double worst = 0.0;
-  for (const ShockHistoryRow& row : krylov.history)
-    worst = std::max(worst, std::abs(row.nominal_fly_height_m -
-                                     fly_height_at(direct.history, row.time_s)));
-  const Bdf2Summary& d = direct.summary.integration;
-  const Bdf2Summary& k = krylov.summary.integration;
-  std::printf("direct: %d steps, %d Newton, %d factorizations; krylov: %d steps, %d Newton, %d "
-              "factorizations; largest fly-height difference %.3e nm\n",
-              d.steps, d.newton_iterations, d.factorizations, k.steps, k.newton_iterations,
-              k.factorizations, worst * 1e9);
-  EXPECT_LT(worst, config.solver.time_atol_m);
-  EXPECT_EQ(d.factorizations, d.newton_iterations);
-  EXPECT_LT(4 * k.factorizations, d.factorizations);
-  EXPECT_LE(k.newton_iterations, d.newton_iterations + d.steps / 10);
 }
 
 // r(x) = atan(x): undamped Newton from |x0| > 1.39 diverges; the line search must rescue it.

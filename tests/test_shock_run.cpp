@@ -1,7 +1,8 @@
 // The operational-shock run (models/shock_system.hpp, solvers/bdf2_integrator.hpp,
-// solvers/analysis/shock_run.hpp): the whole step Jacobian against finite differences, equilibrium
-// under zero shock, BDF2's measured order on an ODE with a known solution and on a moderate
-// shock, and the step control.
+// solvers/analysis/shock_run.hpp): the whole step Jacobian against finite differences,
+// equilibrium under zero shock, BDF2's measured order on an ODE with a known solution and on a
+// moderate shock, the step control, the stop request, and the Krylov steps' trajectory
+// against the direct path's.
 
 #include "core/config.hpp"
 #include "core/jacobian_check.hpp"
@@ -17,6 +18,7 @@
 #include <Eigen/SparseLU>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -144,6 +146,50 @@ TEST(Bdf2Integrator, CoefficientsAreExactForQuadratics) {
   EXPECT_NEAR(d, 2 * h, 1e-12);
   const double d_linear = c.c0 * h + c.c1 * 0.0 + c.c2 * (-h1);
   EXPECT_NEAR(d_linear, 1.0, 1e-12);
+}
+
+// The nominal fly height of history `b` at time t, linear between its rows.
+double fly_height_at(const std::vector<ShockHistoryRow>& b, double t) {
+  const auto it = std::lower_bound(b.begin(), b.end(), t, [](const ShockHistoryRow& r,
+                                                             double time) {
+    return r.time_s < time;
+  });
+  if (it == b.begin()) return it->nominal_fly_height_m;
+  if (it == b.end()) return b.back().nominal_fly_height_m;
+  const ShockHistoryRow& hi = *it;
+  const ShockHistoryRow& lo = *(it - 1);
+  const double f = (t - lo.time_s) / (hi.time_s - lo.time_s);
+  return lo.nominal_fly_height_m + f * (hi.nominal_fly_height_m - lo.nominal_fly_height_m);
+}
+
+// The shock run (+200 G on 40 x 36 cells, through the pulse and 0.3 ms after it) with the
+// factorization kept over iterations and steps as GMRES's preconditioner gives the trajectory
+// of the path that refactors every iteration: the nominal fly heights differ by less than the
+// absolute local-error tolerance solver.time_atol_m (both solve every step to the same
+// Newton tolerance, so they differ by far less), with a fraction of the factorizations.
+TEST(ShockRun, ReusedFactorizationGivesTheRefactoringPathsTrajectory) {
+  Config config = testing::small_shock_case(40, 36);
+  config.shock.duration_s = 0.8e-3;
+  config.solver.linear_iteration = LinearIteration::kDirect;
+  const ShockRunResult direct = run_shock(shock_case(config), shock_run_options(config));
+  config.solver.linear_iteration = LinearIteration::kKrylov;
+  const ShockRunResult krylov = run_shock(shock_case(config), shock_run_options(config));
+  ASSERT_TRUE(direct.completed) << direct.message;
+  ASSERT_TRUE(krylov.completed) << krylov.message;
+  double worst = 0.0;
+  for (const ShockHistoryRow& row : krylov.history)
+    worst = std::max(worst, std::abs(row.nominal_fly_height_m -
+                                     fly_height_at(direct.history, row.time_s)));
+  const Bdf2Summary& d = direct.summary.integration;
+  const Bdf2Summary& k = krylov.summary.integration;
+  std::printf("direct: %d steps, %d Newton, %d factorizations; krylov: %d steps, %d Newton, %d "
+              "factorizations; largest fly-height difference %.3e nm\n",
+              d.steps, d.newton_iterations, d.factorizations, k.steps, k.newton_iterations,
+              k.factorizations, worst * 1e9);
+  EXPECT_LT(worst, config.solver.time_atol_m);
+  EXPECT_EQ(d.factorizations, d.newton_iterations);
+  EXPECT_LT(4 * k.factorizations, d.factorizations);
+  EXPECT_LE(k.newton_iterations, d.newton_iterations + d.steps / 10);
 }
 
 TEST(ShockSystem, StepJacobianMatchesFiniteDifferences) {
