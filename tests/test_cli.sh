@@ -205,6 +205,7 @@ case $case_name in
   sweep-interrupt)
     # SIGTERM to a sweep reaches its running levels, which stop after their current step and
     # keep their results; no level starts after it, no process is left, exit 143.
+    rm -rf sw
     "$opshock" sweep --set grid.nx=40 --set grid.ny=36 --g 100,200,300,400 --jobs 2 \
         --out sw --quiet > out.txt 2> err.txt &
     pid=$!
