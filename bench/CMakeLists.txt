@@ -16,8 +16,3 @@ add_executable(bench_coupling bench_coupling.cpp)
 target_link_libraries(bench_coupling PRIVATE opshock_analysis opshock_core
                       opshock_build_flags)
 
-# The default run's Newton steps solved directly (a fresh LU every iteration) against GMRES
-# preconditioned by a kept LU (solver.linear_iteration), over windows of the run.
-add_executable(bench_linear_iteration bench_linear_iteration.cpp)
-target_link_libraries(bench_linear_iteration PRIVATE opshock_analysis opshock_core
-                      opshock_build_flags benchmark::benchmark)

@@ -1,9 +1,14 @@
-// A short window of the default operational-shock run (default_config(): 128 x 112 cells,
-// +200 G, 0.5 ms half-sine): the first `window` of simulated time of run_shock, which includes
-// the steady flying solve that starts every run, and the steady solve alone, so their
-// difference is the time stepping. Counters: accepted and rejected steps, Newton iterations,
-// factorizations and linear solves per step, unknowns, and the wall time per step.
-// Run: bench_shock_run --benchmark_counters_tabular=true ; compare times within one run.
+// Windows of the default operational-shock run (default_config(): 128 x 112 cells, +200 G,
+// 0.5 ms half-sine) from its start: 0.1 ms, 0.3 ms (the first part of the pulse) and 1 ms (the
+// whole pulse and half a millisecond after it), each with the Newton steps solved directly
+// with a fresh LU every iteration (solver.linear_iteration = "direct", the old path) and by
+// GMRES on the current Jacobian preconditioned by an LU kept over iterations and steps
+// ("krylov", the default). Each run includes the steady flying solve that starts it (direct in
+// both), which is also timed alone, so the difference is the time stepping. Counters: accepted
+// and rejected steps, Newton iterations, factorizations and linear solves per step, unknowns,
+// the wall time per step and the largest nominal fly height.
+// Run: bench_shock_run --benchmark_counters_tabular=true ; compare times within one run (the
+// machine's load changes between runs).
 
 #include "core/config.hpp"
 #include "solvers/analysis/case_setup.hpp"
@@ -12,12 +17,16 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+
 namespace opshock {
 namespace {
 
 void BM_ShockRunWindow(benchmark::State& state) {
   Config config = default_config();
   config.shock.duration_s = static_cast<double>(state.range(0)) * 1e-6;
+  config.solver.linear_iteration = static_cast<LinearIteration>(state.range(1));
+  state.SetLabel(to_string(config.solver.linear_iteration));
   ShockRunResult result;
   for (auto _ : state) {
     result = run_shock(shock_case(config), shock_run_options(config));
@@ -32,9 +41,16 @@ void BM_ShockRunWindow(benchmark::State& state) {
   state.counters["factor/step"] = s.factorizations / steps;
   state.counters["solves/step"] = s.linear_solves / steps;
   state.counters["unknowns"] = result.unknowns;
-  state.counters["s/step"] = (result.summary.wall_time_s) / steps;
+  state.counters["s/step"] = result.summary.wall_time_s / steps;
+  state.counters["max_fh_nm"] = result.summary.max_nominal_fly_height_m * 1e9;
 }
-BENCHMARK(BM_ShockRunWindow)->Arg(100)->Arg(300)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_ShockRunWindow)
+    ->ArgNames({"window_us", "krylov"})
+    ->ArgsProduct({{100, 300, 1000},
+                   {static_cast<long>(LinearIteration::kDirect),
+                    static_cast<long>(LinearIteration::kKrylov)}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 void BM_SteadyStart(benchmark::State& state) {
   const Config config = default_config();
