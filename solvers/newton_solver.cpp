@@ -279,13 +279,15 @@ NewtonSummary NewtonSolver::solve(Eigen::VectorXd& x) {
       if (d.fresh && scaled_step_norm(it.x, dx) <= options_.step_tolerance) {
         // At the round-off floor of the residual: the full step is negligible, x is the root.
         summary.criterion = ConvergenceCriterion::kStep;
-          return stop(NewtonStatus::kConverged, "");
+        return stop(NewtonStatus::kConverged, "");
       }
       if (!d.fresh) {
         // The stale factorization gave a poor direction: refactor at x and retry; the failed
-        // attempt is not an iteration.
+        // attempt is not an iteration. A Krylov direction was computed with the Jacobian at x
+        // (the line search evaluated residuals only), so it is still current; a reused LU's
+        // Jacobian is not.
         have_factorization_ = false;
-        it.jacobian_current = false;
+        it.jacobian_current = d.krylov;
         continue;
       }
       have_factorization_ = have_factorization_ && options_.reuse_factorization;
