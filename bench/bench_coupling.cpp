@@ -103,8 +103,7 @@ double evaluation_time_s(NonlinearSystem& system, const Eigen::VectorXd& x) {
 void print_view_overhead(const Config& config) {
   const AirBearingCase ab(air_bearing_params(config));
   const HeadDiskContact contact(contact_params(config), ab.reynolds);
-  SteadyOptions so;
-  so.newton = newton_options(config);
+  const SteadyOptions so = steady_options(config);
   const SteadySolution steady = solve_flying_attitude(
       ab.reynolds, suspension_statics(config),
       generic_start_attitude(ab.reynolds), so, &contact);

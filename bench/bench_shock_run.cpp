@@ -55,8 +55,7 @@ BENCHMARK(BM_ShockRunWindow)
 void BM_SteadyStart(benchmark::State& state) {
   const Config config = default_config();
   const AirBearingCase ab(air_bearing_params(config));
-  SteadyOptions o;
-  o.newton = newton_options(config);
+  const SteadyOptions o = steady_options(config);
   for (auto _ : state) {
     const SteadySolution s = solve_flying_attitude(
         ab.reynolds, suspension_statics(config),

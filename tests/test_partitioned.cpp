@@ -36,8 +36,7 @@ struct StepCase {
         suspension(suspension_modal_structure(suspension_model_params(config))),
         disk(disk_modal_structure(disk_structure_params(config))),
         pulse(ShockShape::kHalfSine, shock_G, config.shock.width_s) {
-    SteadyOptions so;
-    so.newton = newton_options(config);
+    const SteadyOptions so = steady_options(config);
     steady = solve_flying_attitude(
         air_bearing.reynolds, suspension_statics(config),
         generic_start_attitude(air_bearing.reynolds), so, &contact);

@@ -217,8 +217,7 @@ TEST(ShockSystem, RestStateIsAnExactSolutionWithoutShock) {
   disk_params.cutoff_Hz = 60e3;
   const ModalStructure disk = disk_modal_structure(disk_params);
   const ShockPulse pulse(ShockShape::kHalfSine, 0.0, 0.5e-3);
-  SteadyOptions so;
-  so.newton = newton_options(config);
+  const SteadyOptions so = steady_options(config);
   const SteadySolution steady =
       solve_flying_attitude(ab.reynolds, suspension_statics(config),
                             generic_start_attitude(ab.reynolds), so);

@@ -171,8 +171,7 @@ int run_fly(const FlyOptions& o) {
   const std::filesystem::path dir = prepare_output_directory(o.run, config);
   const AirBearingCase c(air_bearing_params(config));
   const HeadDiskContact contact(contact_params(config), c.reynolds);
-  SteadyOptions so;
-  so.newton = newton_options(config);
+  const SteadyOptions so = steady_options(config);
   const bool flying = o.fixed.empty();
   SteadySolution s;
   if (flying) {
