@@ -88,3 +88,6 @@ endforeach()
 # The partitioned coupling scheme: subsystem views' Jacobians (finite differences, the full
 # Jacobian's blocks), one step partitioned vs monolithic, a moderate shock run with both.
 opshock_add_test(test_partitioned SOURCES test_partitioned.cpp)
+# The elastic-perfectly-plastic half-space contact against Hertz (sphere), the line contact,
+# the flat punch and the fully plastic limit; its pressure derivative against finite differences.
+opshock_add_test(test_elastic_contact SOURCES test_elastic_contact.cpp)
