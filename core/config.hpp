@@ -54,6 +54,7 @@ struct SliderConfig {
   double crown_m = 0.0;            // profile 4 crown (x/L)(1 - x/L), > 0 convex
   double camber_m = 0.0;           // profile 4 camber (y/W)(1 - y/W), > 0 convex
   double twist_m = 0.0;            // profile 4 twist (x/L - 1/2)(y/W - 1/2)
+  double edge_blend_radius_m = 0.0;  // radius of the rounded edges the contact sees
   Point2D nominal_point_m;         // where the nominal fly height is measured
   std::vector<SurfaceLayer> layers;
 };
@@ -111,10 +112,15 @@ struct ContactConfig {
   double summit_height_std_m = 0.0;
   double summit_density_per_m2 = 0.0;
   double summit_radius_m = 0.0;
-  double composite_modulus_Pa = 0.0;
+  double slider_youngs_modulus_Pa = 0.0;  // E' of the pair from both materials
+  double slider_poisson_ratio = 0.0;
+  double disk_youngs_modulus_Pa = 0.0;
+  double disk_poisson_ratio = 0.0;
+  double hardness_Pa = 0.0;  // of the softer surface: caps the contact pressure
   double glide_height_m = 0.0;
   double coefficient_of_restitution = 0.0;
-  double impact_stiffness_Pa_per_m = 0.0;
+  int patch_elements = 0;   // per direction of a contact patch
+  int screening_cells = 0;  // along the slider's longer side
   double min_flow_gap_m = 0.0;  // floor of the gap the flow equation sees
 };
 

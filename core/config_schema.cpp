@@ -189,6 +189,12 @@ std::vector<KeySpec> build_keys() {
            "camber, profile 4 camber (y/W)(1 - y/W), > 0 convex (m)"),
       real(OPSHOCK_FIELD(slider, twist_m), 0.0, closed(-1e-6, 1e-6),
            "twist, profile 4 twist (x/L - 1/2)(y/W - 1/2) (m)"),
+      // Blended (rounded) ABS edges: lapping and burnish round the slider's edges and corners
+      // (Suk and Gillis, J. Tribol. 120, 1998); 5 um is our choice within the micrometre
+      // range, not a measured value of a product.
+      real(OPSHOCK_FIELD(slider, edge_blend_radius_m), 5e-6, closed(0.0, 1e-3),
+           "radius of the blended edges and corners of the slider and of every recess, as the "
+           "head-disk contact sees them; 0: sharp (m)"),
       point(OPSHOCK_FIELD(slider, nominal_point_m), Point2D{0.85e-3, 0.35e-3},
             "[x, y] of the nominal fly-height point (read/write element) in the slider frame "
             "(m), on the slider; default the trailing-edge centre"),
@@ -283,22 +289,32 @@ std::vector<KeySpec> build_keys() {
 
       // [contact]  Defaults: a smooth disk (summit height std 1 nm) with
       // density * radius * std = 0.04, inside Greenwood-Williamson's typical 0.03-0.05; an AlTiC
-      // slider on a NiP/aluminium disk (1/E' = (1 - nu1^2)/E1 + (1 - nu2^2)/E2).
+      // slider (E 400 GPa, nu 0.23) on a NiP/aluminium disk (E 110 GPa, nu 0.30): E' = 94 GPa
+      // (1/E' = (1 - nu1^2)/E1 + (1 - nu2^2)/E2); the hardness of NiP, about 8 GPa.
       real(OPSHOCK_FIELD(contact, summit_height_std_m), 1.0e-9, left_open(0.0, 1e-6),
            "standard deviation of the asperity summit heights (m)"),
       real(OPSHOCK_FIELD(contact, summit_density_per_m2), 2.0e12, left_open(0.0, 1e18),
            "asperity summits per unit area (1/m^2)"),
       real(OPSHOCK_FIELD(contact, summit_radius_m), 20e-6, left_open(0.0, 1e-3),
            "radius of curvature of the asperity summits (m)"),
-      real(OPSHOCK_FIELD(contact, composite_modulus_Pa), 95e9, left_open(0.0, 1e12),
-           "composite elastic modulus E' of slider and disk (Pa)"),
+      real(OPSHOCK_FIELD(contact, slider_youngs_modulus_Pa), 400e9, left_open(0.0, 2e12),
+           "Young's modulus of the slider (AlTiC) for the contact (Pa)"),
+      real(OPSHOCK_FIELD(contact, slider_poisson_ratio), 0.23, right_open(0.0, 0.5),
+           "Poisson ratio of the slider for the contact (1)"),
+      real(OPSHOCK_FIELD(contact, disk_youngs_modulus_Pa), 110e9, left_open(0.0, 2e12),
+           "Young's modulus of the disk's surface (NiP/aluminium) for the contact (Pa)"),
+      real(OPSHOCK_FIELD(contact, disk_poisson_ratio), 0.30, right_open(0.0, 0.5),
+           "Poisson ratio of the disk's surface for the contact (1)"),
+      real(OPSHOCK_FIELD(contact, hardness_Pa), 8e9, left_open(0.0, 1e12),
+           "hardness of the softer surface: the elastic-plastic contact pressure's cap (Pa)"),
       real(OPSHOCK_FIELD(contact, glide_height_m), 3e-9, closed(0.0, 1e-6),
            "glide height: asperity contact acts where the gap is below it (m)"),
       real(OPSHOCK_FIELD(contact, coefficient_of_restitution), 0.5, left_open(0.0, 1.0),
            "coefficient of restitution of the Hunt-Crossley impact damping (1)"),
-      real(OPSHOCK_FIELD(contact, impact_stiffness_Pa_per_m), 1e17, left_open(0.0, 1e24),
-           "impact penalty: contact pressure per metre of penetration where the gap is "
-           "negative (Pa/m)"),
+      integer(OPSHOCK_FIELD(contact, patch_elements), 32, closed(4, 64),
+              "elements per direction of a contact patch (the elastic contact's resolution)"),
+      integer(OPSHOCK_FIELD(contact, screening_cells), 256, closed(8, 4096),
+              "screening cells along the slider's longer side (where patches are placed)"),
       real(OPSHOCK_FIELD(contact, min_flow_gap_m), 0.1e-9, left_open(0.0, 10e-9),
            "smallest gap the flow equation sees; contact models carry the penetration (m)"),
 

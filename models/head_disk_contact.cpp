@@ -144,9 +144,13 @@ void ContactParams::validate() const {
   require(std::isfinite(coefficient_of_restitution) && coefficient_of_restitution > 0.0 &&
               coefficient_of_restitution <= 1.0,
           "coefficient_of_restitution", coefficient_of_restitution, "in (0, 1]");
-  require(positive(impact_stiffness_Pa_per_m), "impact_stiffness_Pa_per_m",
-          impact_stiffness_Pa_per_m, "> 0");
-  require(positive(impact_smoothing_m), "impact_smoothing_m", impact_smoothing_m, "> 0");
+  require(positive(hardness_Pa), "hardness_Pa", hardness_Pa, "> 0");
+  require(std::isfinite(edge_blend_radius_m) && edge_blend_radius_m >= 0.0,
+          "edge_blend_radius_m", edge_blend_radius_m, ">= 0");
+  require(patch_elements >= 4 && patch_elements <= 64, "patch_elements", patch_elements,
+          "in [4, 64]");
+  require(screening_cells >= 8 && screening_cells <= 4096, "screening_cells", screening_cells,
+          "in [8, 4096]");
   require(std::isfinite(damping_clip_width) && damping_clip_width > 0.0 &&
               damping_clip_width <= 0.5,
           "damping_clip_width", damping_clip_width, "in (0, 0.5] (g(1) = 1 needs b < 1)");
@@ -217,119 +221,195 @@ ContactLaw::Asperity ContactLaw::asperity(double h) const {
   return {asperity_constant_ * 2.0 * span * i4, -asperity_constant_ * 3.0 * span * i2};
 }
 
-double ContactLaw::penetration_m(double h, double* d_dgap) const {
-  const double w = params_.impact_smoothing_m;
-  double d;
-  double value;
-  if (h <= -w) {
-    value = -h;
-    d = -1.0;
-  } else if (h >= w) {
-    value = 0.0;
-    d = 0.0;
-  } else {
-    value = (w - h) * (w - h) / (4.0 * w);
-    d = -(w - h) / (2.0 * w);
-  }
-  if (d_dgap) *d_dgap = d;
-  return value;
-}
-
-ContactLaw::Impact ContactLaw::impact(double h, double h_rate, double v_impact) const {
-  double dd;
-  const double delta = penetration_m(h, &dd);
-  if (delta == 0.0 && dd == 0.0) return {0.0, 0.0, 0.0};
+ContactLaw::Damping ContactLaw::damping(double h_rate, double v_impact) const {
   const double alpha = damping_coefficient_ / std::max(v_impact, params_.min_impact_speed_m_per_s);
   double dg;
   const double g = clip(1.0 - alpha * h_rate, params_.damping_clip_width, &dg);
-  const double k = params_.impact_stiffness_Pa_per_m;
-  return {k * delta * g, k * dd * g, -k * delta * dg * alpha};
+  return {g, -alpha * dg};
 }
+
+// The patches met so far: their geometry, influence tables and last active sets, least
+// recently used dropped beyond kCapacity.
+struct HeadDiskContact::CachedPatch {
+  ContactPatchGeometry geometry;
+  std::unique_ptr<ElasticPatchSolver> solver;  // built at the first interpenetration
+  std::vector<ElasticPatchSolver::ElementState> last_state;
+  Eigen::MatrixXd gap_gradient;  // elements x 3: dh / d(z, pitch, roll)
+  std::uint64_t last_use = 0;
+};
+
+struct HeadDiskContact::PatchCache {
+  static constexpr std::size_t kCapacity = 64;
+  std::vector<std::unique_ptr<CachedPatch>> entries;
+  std::uint64_t clock = 0;
+};
 
 HeadDiskContact::HeadDiskContact(const ContactParams& params, const ReynoldsModel& reynolds)
+    : HeadDiskContact(params, reynolds.slider()) {}
+
+HeadDiskContact::HeadDiskContact(const ContactParams& params, const SliderGeometry& slider)
     : law_(params),
-      geometric_gap_m_(reynolds.cell_geometric_gaps_m()),
-      arm_x_m_(reynolds.cell_arms_x_m()),
-      arm_y_m_(reynolds.cell_arms_y_m()) {
-  const TensorGrid& g = reynolds.grid();
-  area_m2_.assign(geometric_gap_m_.size(), 0.0);
-  for (int j = 0; j < g.ny(); ++j)
-    for (int i = 0; i < g.nx(); ++i) area_m2_[static_cast<std::size_t>(g.index(i, j))] = g.area(i, j);
+      surface_(slider, params.edge_blend_radius_m, params.screening_cells, params.patch_elements),
+      cache_(std::make_unique<PatchCache>()) {}
+
+HeadDiskContact::~HeadDiskContact() = default;
+
+HeadDiskContact::CachedPatch& HeadDiskContact::cached(const ScreeningCluster& k) const {
+  PatchCache& c = *cache_;
+  ++c.clock;
+  for (auto& e : c.entries)
+    if (e->geometry.cluster == k) {
+      e->last_use = c.clock;
+      return *e;
+    }
+  auto entry = std::make_unique<CachedPatch>();
+  entry->geometry = surface_.patch(k);
+  const int n = entry->geometry.grid.size();
+  entry->gap_gradient.resize(n, 3);
+  for (int e = 0; e < n; ++e)
+    entry->gap_gradient.row(e) = gap_attitude_gradient(entry->geometry.arm_x_m[static_cast<std::size_t>(e)],
+                                                       entry->geometry.arm_y_m[static_cast<std::size_t>(e)])
+                                     .transpose();
+  entry->last_use = c.clock;
+  if (c.entries.size() >= PatchCache::kCapacity) {
+    auto oldest = std::min_element(c.entries.begin(), c.entries.end(), [](const auto& x, const auto& y) {
+      return x->last_use < y->last_use;
+    });
+    *oldest = std::move(entry);
+    return **oldest;
+  }
+  c.entries.push_back(std::move(entry));
+  return *c.entries.back();
 }
 
-template <class CellRate>
-HeadDiskContact::Loads HeadDiskContact::evaluate(const Attitude& a, CellRate&& rate_and_speed,
-                                                 Eigen::Matrix3d* d_attitude,
+HeadDiskContact::Loads HeadDiskContact::evaluate(const Attitude& a, const Attitude* rate,
+                                                 double impact_speed, Eigen::Matrix3d* d_attitude,
                                                  Eigen::Matrix3d* d_rate) const {
   Loads l;
   if (d_attitude) d_attitude->setZero();
   if (d_rate) d_rate->setZero();
-  const double onset = std::max(law_.asperity_onset_gap_m(), law_.impact_onset_gap_m());
-  for (std::size_t c = 0; c < geometric_gap_m_.size(); ++c) {
-    const double h = gap_m(geometric_gap_m_[c], a, arm_x_m_[c], arm_y_m_[c]);
-    if (h >= onset) continue;  // the flying state: nothing to do
-    const Eigen::Vector3d dh = gap_attitude_gradient(arm_x_m_[c], arm_y_m_[c]);
-    const double area = area_m2_[c];
-    double dp_dh = 0.0, dp_dhdot = 0.0;
-    if (h < law_.asperity_onset_gap_m()) {
-      const ContactLaw::Asperity p = law_.asperity(h);
+  const double onset = law_.asperity_onset_gap_m();
+  // Asperity patches: the cells below the asperity onset (GW is smooth in the gap, so their
+  // elements may be coarse); impact patches: the cells that may interpenetrate, a tighter box
+  // and finer elements where the slider is lowest.
+  const std::vector<ScreeningCluster> near = surface_.clusters(a, std::max(onset, 0.0));
+  l.patches = static_cast<int>(near.size());
+  if (near.empty()) return l;
+  const auto gaps = [&](const ContactPatchGeometry& g) {
+    Eigen::VectorXd h(g.grid.size());
+    for (int e = 0; e < g.grid.size(); ++e) {
+      const std::size_t u = static_cast<std::size_t>(e);
+      h[e] = gap_m(g.surface_gap_m[u], a, g.arm_x_m[u], g.arm_y_m[u]);
+      if (h[e] < l.min_gap_m) {
+        l.min_gap_m = h[e];
+        l.min_gap_point_m = g.element_center_m(e);
+      }
+    }
+    return h;
+  };
+  for (const ScreeningCluster& k : near) {
+    CachedPatch& patch = cached(k);
+    const ContactPatchGeometry& g = patch.geometry;
+    const double area = g.grid.element_area_m2();
+    const Eigen::VectorXd h = gaps(g);
+    for (int e = 0; e < g.grid.size(); ++e) {
+      if (!(h[e] < onset)) continue;
+      const ContactLaw::Asperity p = law_.asperity(h[e]);
+      const Eigen::Vector3d dh = patch.gap_gradient.row(e).transpose();
       l.asperity += area * p.pressure_Pa * dh;
       l.max_asperity_pressure_Pa = std::max(l.max_asperity_pressure_Pa, p.pressure_Pa);
-      ++l.cells_in_asperity_contact;
-      dp_dh += p.dp_dgap_Pa_per_m;
+      if (d_attitude) *d_attitude += (area * p.dp_dgap_Pa_per_m) * dh * dh.transpose();
     }
-    if (h < law_.impact_onset_gap_m()) {
-      const std::pair<double, double> rs = rate_and_speed(c, dh);
-      const ContactLaw::Impact p = law_.impact(h, rs.first, rs.second);
-      l.impact += area * p.pressure_Pa * dh;
-      l.max_impact_pressure_Pa = std::max(l.max_impact_pressure_Pa, p.pressure_Pa);
-      ++l.cells_penetrating;
-      dp_dh += p.dp_dgap_Pa_per_m;
-      dp_dhdot += p.dp_dgap_rate_Pa_s_per_m;
+  }
+  const std::vector<ScreeningCluster> inside = surface_.clusters(a, 0.0);
+  if (inside.empty()) {
+    l.asperity_force_N = l.asperity[0];
+    return l;
+  }
+  // With no recorded impact speed, the current approach speed (a constant for the derivative).
+  const double v_impact = rate && !(impact_speed > 0.0) ? approach_speed_m_per_s(a, *rate)
+                                                        : impact_speed;
+  const Eigen::Vector3d w = rate ? Eigen::Vector3d(rate->z_m, rate->pitch_rad, rate->roll_rad)
+                                 : Eigen::Vector3d::Zero();
+  for (const ScreeningCluster& k : inside) {
+    CachedPatch& patch = cached(k);
+    const ContactPatchGeometry& g = patch.geometry;
+    const int n = g.grid.size();
+    const double area = g.grid.element_area_m2();
+    const Eigen::VectorXd h = gaps(g);
+    if (!(h.minCoeff() < 0.0)) continue;
+    if (!patch.solver)
+      patch.solver = std::make_unique<ElasticPatchSolver>(
+          g.grid, ElasticPlasticPair{law_.params().composite_modulus_Pa, law_.params().hardness_Pa});
+    const ElasticPatchSolver::Solution s = patch.solver->solve(h, patch.last_state);
+    patch.last_state = s.state;
+    l.converged = l.converged && s.converged;
+    Eigen::MatrixXd dp;
+    if (d_attitude) dp = patch.solver->pressure_derivative(s, patch.gap_gradient);
+    for (int e = 0; e < n; ++e) {
+      if (-h[e] > l.max_penetration_m) {
+        l.max_penetration_m = -h[e];
+        l.penetration_point_m = g.element_center_m(e);
+      }
+      const double p = s.pressure_Pa[e];
+      if (!(p > 0.0)) continue;
+      const Eigen::Vector3d dh = patch.gap_gradient.row(e).transpose();
+      const ContactLaw::Damping damping = law_.damping(dh.dot(w), v_impact);
+      const double pd = p * damping.factor;
+      l.impact += area * pd * dh;
+      l.max_impact_pressure_Pa = std::max(l.max_impact_pressure_Pa, pd);
+      l.contact_area_m2 += area;
+      ++l.elements_in_contact;
+      if (s.state[static_cast<std::size_t>(e)] == ElasticPatchSolver::ElementState::kPlastic)
+        ++l.plastic_elements;
+      if (d_attitude) *d_attitude += (area * damping.factor) * dh * dp.row(e);
+      if (d_rate && rate) *d_rate += (area * p * damping.dfactor_drate) * dh * dh.transpose();
     }
-    if (d_attitude) *d_attitude += (area * dp_dh) * dh * dh.transpose();
-    if (d_rate && dp_dhdot != 0.0) *d_rate += (area * dp_dhdot) * dh * dh.transpose();
   }
   l.asperity_force_N = l.asperity[0];
   l.impact_force_N = l.impact[0];
   return l;
 }
 
+double HeadDiskContact::approach_speed_m_per_s(const Attitude& a, const Attitude& rate) const {
+  const std::vector<ScreeningCluster> clusters =
+      surface_.clusters(a, std::max(law_.asperity_onset_gap_m(), 0.0));
+  if (clusters.empty()) return 0.0;
+  const ScreeningCluster* lowest = &clusters.front();
+  for (const ScreeningCluster& k : clusters)
+    if (k.lowest_bound_m < lowest->lowest_bound_m) lowest = &k;
+  // The cluster's centre: the rate differs across it by the angular rate times its size.
+  const double cell = surface_.screening_cell_m();
+  const Eigen::Vector2d c = surface_.slider().center_m();
+  const double x = 0.5 * (lowest->i0 + lowest->i1 + 1) * cell - c.x();
+  const double y = 0.5 * (lowest->j0 + lowest->j1 + 1) * cell - c.y();
+  return -gap_rate_m_per_s(rate, x, y);
+}
+
 HeadDiskContact::Loads HeadDiskContact::loads(const Attitude& a, const Attitude& a_rate,
-                                              const std::vector<double>& impact_speed_m_per_s,
+                                              const std::vector<double>& memory,
                                               Eigen::Matrix3d* d_attitude,
                                               Eigen::Matrix3d* d_rate) const {
-  if (impact_speed_m_per_s.size() != geometric_gap_m_.size())
-    throw std::invalid_argument("HeadDiskContact::loads: " +
-                                std::to_string(impact_speed_m_per_s.size()) +
-                                " impact speeds for " + std::to_string(cells()) + " cells");
-  const Eigen::Vector3d rate(a_rate.z_m, a_rate.pitch_rad, a_rate.roll_rad);
-  return evaluate(
-      a,
-      [&](std::size_t c, const Eigen::Vector3d& dh) {
-        return std::make_pair(dh.dot(rate), impact_speed_m_per_s[c]);
-      },
-      d_attitude, d_rate);
+  if (static_cast<int>(memory.size()) != memory_size())
+    throw std::invalid_argument("HeadDiskContact::loads: a memory of " +
+                                std::to_string(memory.size()) + " values, " +
+                                std::to_string(memory_size()) + " expected");
+  return evaluate(a, &a_rate, memory[0], d_attitude, d_rate);
 }
 
 HeadDiskContact::Loads HeadDiskContact::loads(const Attitude& a, Eigen::Matrix3d* d_attitude) const {
-  return evaluate(
-      a, [](std::size_t, const Eigen::Vector3d&) { return std::make_pair(0.0, 0.0); }, d_attitude,
-      nullptr);
+  return evaluate(a, nullptr, 0.0, d_attitude, nullptr);
 }
 
 void HeadDiskContact::update_impact_speeds(const Attitude& a, const Attitude& a_rate,
-                                           std::vector<double>& speeds) const {
-  speeds.resize(geometric_gap_m_.size(), 0.0);
-  const double floor = law_.params().min_impact_speed_m_per_s;
-  for (std::size_t c = 0; c < geometric_gap_m_.size(); ++c) {
-    const double h = gap_m(geometric_gap_m_[c], a, arm_x_m_[c], arm_y_m_[c]);
-    if (h >= law_.impact_onset_gap_m()) {
-      speeds[c] = 0.0;
-    } else if (speeds[c] == 0.0) {
-      const double h_rate = gap_rate_m_per_s(a_rate, arm_x_m_[c], arm_y_m_[c]);
-      speeds[c] = std::max(-h_rate, floor);
-    }
+                                           std::vector<double>& memory) const {
+  memory.resize(static_cast<std::size_t>(memory_size()), 0.0);
+  const std::vector<ScreeningCluster> clusters =
+      surface_.clusters(a, std::max(law_.asperity_onset_gap_m(), 0.0));
+  if (clusters.empty()) {
+    memory[0] = 0.0;
+  } else if (memory[0] == 0.0) {
+    memory[0] = std::max(approach_speed_m_per_s(a, a_rate), law_.params().min_impact_speed_m_per_s);
   }
 }
 

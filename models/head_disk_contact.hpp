@@ -15,51 +15,72 @@
 // 2 u^4 phi(h + u^2) is smooth, so p_a is smooth in h, and p_a and dp_a/dh vanish at the upper
 // limit (C1 at h = h_g).
 //
-// Impact pressure [Pa]: p_i = k delta(h) g(1 + alpha delta_rate), delta_rate = -dh/dt, with
-//  - delta the smooth penetration, C1, zero for h >= w (w = impact_smoothing_m):
-//      delta = -h (h <= -w),  (w - h)^2 / (4 w) (|h| < w),  0 (h >= w);
-//  - the Hunt-Crossley factor alpha = c(e) / v_impact, v_impact the approach speed recorded
-//    when the cell's current impact began (at least min_impact_speed_m_per_s);
+// Impact (DESIGN.md 2.5): where the slider's surface (models/contact_surface.hpp: its real
+// surface with blended edges, sampled on contact patches finer than the Reynolds cells where
+// the slider is lowest) interpenetrates the disk, the pressure of the elastic-perfectly-plastic
+// half-space pair (models/elastic_contact.hpp: Boussinesq influence coefficients, p >= 0,
+// gap >= 0, p gap = 0, p <= the hardness) on each patch, times the Hunt-Crossley factor
+//   g(1 + alpha delta_rate),  delta_rate = -dh/dt at the element,
+// with
+//  - alpha = c(e) / v_impact, v_impact the approach speed recorded when the slider last came
+//    within the asperity onset of the disk (at least min_impact_speed_m_per_s; the memory, kept
+//    by update_impact_speeds); with none recorded yet (a step that jumps from clear flight
+//    straight into interpenetration) the current approach speed of the lowest cell, taken as a
+//    constant in the derivative;
 //  - g(q) a smooth clip of the damping factor at >= 0 so the damping never pulls (no tension):
 //      g = q (q >= b),  (q + b)^2 / (4 b) (|q| < b),  0 (q <= -b),  b = damping_clip_width.
-// c(e) is calibrated at construction on a single mass m on a patch of area A, entering at
-// speed v: m x'' = -k A delta(x) g(1 + (c / v) x'), x the penetration depth. With V = x' / v,
-// dV/dx = x'' / (v^2 V) = -(k A / (m v^2)) delta(x) g(1 + c V) / V separates; integrating from
-// entry (V = 1) to exit (V = -e) at the same depth, where int delta dx in and out cancels:
+// c(e) is calibrated at construction on a single mass m on a contact of any force-penetration
+// law K(x), entering at speed v: m x'' = -K(x) g(1 + (c / v) x'), x the penetration depth. With
+// V = x' / v, dV/dx = -(K(x) / (m v^2)) g(1 + c V) / V separates; integrating from entry
+// (V = 1) to exit (V = -e) at the same depth, where int K dx in and out cancels:
 //   F(c, e) = integral_{-e}^{1} V / g(1 + c V) dV = 0,
-// free of v, m, k, A and even of the shape of delta(h): a mass hitting at any speed rebounds
-// with exactly e, the smoothing of delta included. F is closed-form piecewise (g = q, and the
-// quadratic blend), decreasing in c from (1 - e^2) / 2 at c = 0, so c(e) is its root in
+// free of v, m and of K: a body hitting at any speed rebounds with exactly e wherever its
+// contact is a single point moving along the normal. F is closed-form piecewise (g = q, and
+// the quadratic blend), decreasing in c from (1 - e^2) / 2 at c = 0, so c(e) is its root in
 // (0, (1 + b) / e) (c = 0 for e = 1). Where the clip never acts (1 - c e >= b at exit) this is
 // the exact calibration of the unclipped linear Hunt-Crossley law; weak damping gives
-// e = 1 - 2c/3 + 4c^2/9 + O(c^3).
+// e = 1 - 2c/3 + 4c^2/9 + O(c^3). The plastic cap is memoryless (no permanent dent is kept):
+// the energy lost to plastic flow is part of e.
 //
-// Cells, gap and signs as the Reynolds model (reynolds.hpp): h = h_geom + z - pitch (x - x_c)
-// + roll (y - y_c) at the cell centres (area-averaged recess), midpoint rule over the cells;
-// loads on the slider: force along +z (away from the disk), pitch moment raising the leading
-// edge, roll moment raising y = W, about the slider centre. The contact gap floors nothing.
+// Loads on the slider: force along +z (away from the disk), pitch moment raising the leading
+// edge, roll moment raising y = W, about the slider centre. The asperity pressure acts on the
+// elements of the patches of the screening cells below the asperity onset (GW is smooth in the
+// gap, coarse elements do), the elastic-plastic pressure on those of the patches of the cells
+// that can interpenetrate (lower bound < 0: a tighter box, finer elements). Patches are
+// elastically independent of each other (their interaction is neglected: they are apart by a
+// screening cell). The contact loads depend only on the relative attitude and its rate.
+//
+// Not thread-safe: the patches' geometry, influence tables and last active sets are cached
+// (results do not depend on the cache).
 
+#include "models/contact_surface.hpp"
+#include "models/elastic_contact.hpp"
 #include "models/reynolds.hpp"
 
 #include <Eigen/Core>
 
+#include <cstdint>
+#include <limits>
+#include <memory>
 #include <vector>
 
 namespace opshock {
 
-// The first seven fields are configuration keys (case_setup's contact_params gives their
+// The first ten fields are configuration keys (case_setup's contact_params gives their
 // values; value-initialized they are zero and invalid); the rest are the model's own.
 struct ContactParams {
   double summit_height_std_m = 0.0;              // sigma_s
   double summit_density_per_m2 = 0.0;            // eta
   double summit_radius_m = 0.0;                  // R
-  double composite_modulus_Pa = 0.0;             // E'
+  double composite_modulus_Pa = 0.0;             // E' of slider and disk
   double glide_height_m = 0.0;                   // h_g: no summit above it
   double coefficient_of_restitution = 0.0;       // e in (0, 1]
-  double impact_stiffness_Pa_per_m = 0.0;        // k: impact pressure per metre of penetration
-  double impact_smoothing_m = 0.1e-9;            // w: half-width of the smooth onset at gap 0
+  double hardness_Pa = 0.0;                      // of the softer surface
+  double edge_blend_radius_m = -1.0;             // of the slider's edges (0: sharp)
+  int patch_elements = 0;                        // per direction of a contact patch
+  int screening_cells = 0;                       // along the slider's longer side
   double damping_clip_width = 0.05;              // b: half-width of the clip of 1 + alpha rate
-  double min_impact_speed_m_per_s = 1e-3;        // floor of the recorded impact speeds
+  double min_impact_speed_m_per_s = 1e-3;        // floor of the recorded impact speed
   // Gauss-Legendre points of the asperity integral (in u, s - h = u^2).
   int quadrature_points = 48;
   // std::invalid_argument naming the bad field and its value.
@@ -84,21 +105,16 @@ class ContactLaw {
   // Greenwood-Williamson pressure and slope at a local gap [m].
   Asperity asperity(double gap_m) const;
 
-  struct Impact {
-    double pressure_Pa;
-    double dp_dgap_Pa_per_m;
-    double dp_dgap_rate_Pa_s_per_m;  // d p / d(dh/dt)
+  struct Damping {
+    double factor;         // g(1 - alpha dh/dt)
+    double dfactor_drate;  // d g / d(dh/dt) [s/m]
   };
-  // Impact pressure at gap h [m], gap rate dh/dt [m/s], recorded impact speed [m/s] (values
-  // below min_impact_speed_m_per_s, e.g. 0 for none, use that floor).
-  Impact impact(double gap_m, double gap_rate_m_per_s, double impact_speed_m_per_s) const;
+  // The Hunt-Crossley factor at gap rate dh/dt [m/s] and impact speed [m/s] (values below
+  // min_impact_speed_m_per_s use that floor).
+  Damping damping(double gap_rate_m_per_s, double impact_speed_m_per_s) const;
 
-  // Smooth penetration delta(h) [m] and d delta / dh.
-  double penetration_m(double gap_m, double* d_dgap = nullptr) const;
-
-  // Gaps below which each law acts: min(h_g, 8 sigma_s), and impact_smoothing_m.
+  // Gap below which the asperity law acts: min(h_g, 8 sigma_s).
   double asperity_onset_gap_m() const { return asperity_onset_m_; }
-  double impact_onset_gap_m() const { return params_.impact_smoothing_m; }
   // c(e) of the Hunt-Crossley factor alpha = c / v_impact.
   double damping_coefficient() const { return damping_coefficient_; }
   const ContactParams& params() const { return params_; }
@@ -115,8 +131,10 @@ class ContactLaw {
 
 class HeadDiskContact {
  public:
-  // The cells of the Reynolds model: geometric gap, lever arms about the slider centre, areas.
+  // The slider of the Reynolds model (its geometry only; the contact does not use the cells).
   HeadDiskContact(const ContactParams& params, const ReynoldsModel& reynolds);
+  HeadDiskContact(const ContactParams& params, const SliderGeometry& slider);
+  ~HeadDiskContact();
 
   struct Loads {
     double asperity_force_N = 0.0;
@@ -124,42 +142,55 @@ class HeadDiskContact {
     Eigen::Vector3d asperity = Eigen::Vector3d::Zero();  // force [N], pitch, roll moment [N m]
     Eigen::Vector3d impact = Eigen::Vector3d::Zero();
     double max_asperity_pressure_Pa = 0.0;
-    double max_impact_pressure_Pa = 0.0;
-    int cells_in_asperity_contact = 0;  // gap below asperity_onset_gap_m()
-    int cells_penetrating = 0;          // gap below impact_onset_gap_m() (delta > 0)
+    double max_impact_pressure_Pa = 0.0;     // the elastic-plastic contact pressure, damped
+    double contact_area_m2 = 0.0;            // elements carrying impact pressure
+    double max_penetration_m = 0.0;          // largest rigid interpenetration (elastic approach)
+    Eigen::Vector2d penetration_point_m = Eigen::Vector2d::Constant(kNaN);  // where, slider frame
+    // Lowest gap of the contact surface over the patches (+inf with none) and where.
+    double min_gap_m = std::numeric_limits<double>::infinity();
+    Eigen::Vector2d min_gap_point_m = Eigen::Vector2d::Constant(kNaN);
+    int patches = 0;
+    int elements_in_contact = 0;  // pressed elements (impact)
+    int plastic_elements = 0;     // of them at the hardness
+    bool converged = true;        // every patch's active sets settled
     Eigen::Vector3d total() const { return asperity + impact; }
+    bool in_contact() const { return max_asperity_pressure_Pa > 0.0 || elements_in_contact > 0; }
+    static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   };
 
   // Loads for the relative attitude a (slider minus disk plane) and its rate a_rate (d/dt of
-  // z, pitch, roll); impact_speed_m_per_s per cell (size cells(), as kept by
-  // update_impact_speeds). d_attitude, d_rate (when not null): 3 x 3 Jacobians of the total
-  // (asperity + impact) loads, rows force / pitch / roll moment, columns z / pitch / roll and
-  // their rates.
-  Loads loads(const Attitude& a, const Attitude& a_rate,
-              const std::vector<double>& impact_speed_m_per_s, Eigen::Matrix3d* d_attitude,
-              Eigen::Matrix3d* d_rate) const;
-  // Static loads (zero rate: the damping factor is 1, no impact speeds needed).
+  // z, pitch, roll); memory as kept by update_impact_speeds (size memory_size()).
+  // d_attitude, d_rate (when not null): 3 x 3 Jacobians of the total (asperity + impact)
+  // loads, rows force / pitch / roll moment, columns z / pitch / roll and their rates.
+  Loads loads(const Attitude& a, const Attitude& a_rate, const std::vector<double>& memory,
+              Eigen::Matrix3d* d_attitude, Eigen::Matrix3d* d_rate) const;
+  // Static loads (zero rate: the damping factor is 1, no impact speed needed).
   Loads loads(const Attitude& a, Eigen::Matrix3d* d_attitude = nullptr) const;
 
-  // After an accepted time step: cells penetrating now (gap below impact_onset_gap_m()) with
-  // no speed (0) get max(approach speed -dh/dt, min_impact_speed_m_per_s); cells no longer
-  // penetrating are cleared to 0; others keep theirs. Resizes the vector to cells() if needed.
+  // The memory: one impact speed [m/s], 0 while the slider is clear of the disk by more than
+  // the asperity onset.
+  int memory_size() const { return 1; }
+  // After an accepted time step: when the slider is within the asperity onset of the disk and
+  // no speed is recorded, record max(approach speed of its lowest screening cell,
+  // min_impact_speed_m_per_s); when it is clear again, 0.
   void update_impact_speeds(const Attitude& a, const Attitude& a_rate,
-                            std::vector<double>& impact_speed_m_per_s) const;
+                            std::vector<double>& memory) const;
 
-  int cells() const { return static_cast<int>(geometric_gap_m_.size()); }
   const ContactLaw& law() const { return law_; }
+  const ContactSurface& surface() const { return surface_; }
 
  private:
-  template <class CellRate>
-  Loads evaluate(const Attitude& a, CellRate&& rate_and_speed, Eigen::Matrix3d* d_attitude,
-                 Eigen::Matrix3d* d_rate) const;
+  struct PatchCache;
+  struct CachedPatch;
+  CachedPatch& cached(const ScreeningCluster& cluster) const;
+  Loads evaluate(const Attitude& a, const Attitude* rate, double impact_speed_m_per_s,
+                 Eigen::Matrix3d* d_attitude, Eigen::Matrix3d* d_rate) const;
+  // The lowest cell's approach speed -dh/dt at attitude a and rate (0 when no cluster).
+  double approach_speed_m_per_s(const Attitude& a, const Attitude& rate) const;
 
   ContactLaw law_;
-  std::vector<double> geometric_gap_m_;
-  std::vector<double> arm_x_m_;
-  std::vector<double> arm_y_m_;
-  std::vector<double> area_m2_;
+  ContactSurface surface_;
+  std::unique_ptr<PatchCache> cache_;
 };
 
 }  // namespace opshock

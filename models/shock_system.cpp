@@ -64,8 +64,8 @@ ShockSystem::ShockSystem(const ReynoldsModel& reynolds, const ModalStructure& su
           suspension.jacobian_entries({layout_.suspension_q, layout_.suspension_v})),
       disk_block_(disk.jacobian_entries({layout_.disk_q, layout_.disk_v})),
       coupling_block_(coupling_entries()) {
-  if (contact_ && contact_->cells() != reynolds.cells())
-    throw std::invalid_argument("ShockSystem: the contact model has another cell count");
+  if (contact_ && &contact_->surface().slider() != &reynolds.slider())
+    throw std::invalid_argument("ShockSystem: the contact model is of another slider");
   if (p0_.size() != reynolds.cells())
     throw std::invalid_argument("ShockSystem: one steady pressure per cell expected");
   // The steady loads (f = 0 at rest).
@@ -302,7 +302,7 @@ Eigen::VectorXd ShockSystem::error_tolerance() const {
 
 std::vector<double> ShockSystem::initial_memory() const {
   if (!contact_) return {};
-  return std::vector<double>(static_cast<std::size_t>(reynolds_.cells()), 0.0);
+  return std::vector<double>(static_cast<std::size_t>(contact_->memory_size()), 0.0);
 }
 
 std::vector<double> ShockSystem::accepted_memory(const TimeLevel& level,
@@ -334,7 +334,11 @@ ShockSystemOutputs ShockSystem::outputs(const std::vector<double>& memory,
   contact_loads(x, memory, o.contact, nullptr, nullptr);
   const Eigen::Vector2d np = reynolds_.slider().params().nominal_point_m;
   o.nominal_fly_height_m = reynolds_.gap_at_m(np.x(), np.y(), o.relative);
+  // The lowest point: the contact surface's where it is near the disk (the points the contact
+  // laws act on), the ABS's nodes elsewhere.
   o.min_gap = reynolds_.min_gap(o.relative);
+  if (o.contact.patches > 0)
+    o.min_gap = {o.contact.min_gap_m, o.contact.min_gap_point_m.x(), o.contact.min_gap_point_m.y()};
   return o;
 }
 

@@ -86,8 +86,8 @@ class ShockSystem final : public TransientSystem {
   // through the slider's half length); pressures, modal coordinates, rates and loads are not
   // controlled. Set by set_error_tolerance (default 1e-11 m).
   Eigen::VectorXd error_tolerance() const override;
-  // The memory: the contact's impact speed per cell (HeadDiskContact::update_impact_speeds),
-  // none without a contact model.
+  // The memory: the contact's impact speed (HeadDiskContact::update_impact_speeds), none
+  // without a contact model.
   std::vector<double> initial_memory() const override;
   std::vector<double> accepted_memory(const TimeLevel& level,
                                       const Eigen::VectorXd& x) const override;

@@ -47,10 +47,8 @@ SteadyAirBearingSystem::SteadyAirBearingSystem(const ReynoldsModel& reynolds, At
       contact_(contact),
       reynolds_block_(reynolds_entries(reynolds, mode, reynolds_keep_)),
       load_block_(load_entries(reynolds, mode)) {
-  if (contact_ && contact_->cells() != reynolds_.cells())
-    throw std::invalid_argument("SteadyAirBearingSystem: the contact model has " +
-                                std::to_string(contact_->cells()) + " cells, the Reynolds model " +
-                                std::to_string(reynolds_.cells()));
+  if (contact_ && &contact_->surface().slider() != &reynolds_.slider())
+    throw std::invalid_argument("SteadyAirBearingSystem: the contact model is of another slider");
 }
 
 void SteadyAirBearingSystem::declare_pattern(SparsityPatternBuilder& pattern) const {

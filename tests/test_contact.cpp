@@ -1,10 +1,11 @@
 // The head-disk contact model (models/head_disk_contact): the Greenwood-Williamson pressure
 // against an independent adaptive-Simpson evaluation of the original integral and against
 // closed forms far below the summits, its slope against finite differences and its C1 onset
-// at the glide height; the impact law's slopes; the loads on the slider against a direct sum
-// over the flow's cells and their Jacobians against finite differences, also inside the steady
-// flying system; the Hunt-Crossley restitution of a point mass at several speeds; the
-// impact-speed memory; bad parameters.
+// at the glide height; the damping factor's slope; the loads on the slider against a direct sum
+// over the contact patches, a force wherever the slider is inside the disk, and their Jacobians
+// against finite differences, also inside the steady flying system; the Hunt-Crossley
+// restitution of a point mass on a Hertzian contact at several speeds; the impact-speed memory;
+// bad parameters.
 
 #include "core/jacobian_check.hpp"
 #include "models/head_disk_contact.hpp"
@@ -178,43 +179,23 @@ TEST(Contact, AsperitySlopeMatchesFiniteDifferencesAndIsC1AtTheGlideHeight) {
   EXPECT_NEAR(a1.dp_dgap_Pa_per_m / a2.dp_dgap_Pa_per_m, 8.0, 8.0 * 2e-3);
 }
 
-TEST(Contact, ImpactLawSlopesMatchFiniteDifferencesAndTheOnsetIsC1) {
+TEST(Contact, DampingFactorSlopeMatchesFiniteDifferencesAndNeverPulls) {
   const ContactParams params = contact_params(default_config());
   const ContactLaw law(params);
-  const double w = params.impact_smoothing_m;
   const double v0 = 0.05;  // recorded impact speed [m/s]
-  const double k = params.impact_stiffness_Pa_per_m;
-  // Linear law below -w, zero above w, no pressure above w.
-  EXPECT_DOUBLE_EQ(law.penetration_m(-3e-9), 3e-9);
-  EXPECT_EQ(law.penetration_m(w), 0.0);
-  EXPECT_EQ(law.impact(2.0 * w, -1.0, v0).pressure_Pa, 0.0);
-  // C1 at +/- w: values and slopes from both sides.
-  double d_left, d_right;
-  EXPECT_NEAR(law.penetration_m(-w - 1e-18, &d_left), law.penetration_m(-w + 1e-18, &d_right),
-              1e-17);
-  EXPECT_NEAR(d_left, d_right, 1e-7);
-  EXPECT_NEAR(law.penetration_m(w - 1e-18, &d_left), 0.0, 1e-17);
-  EXPECT_NEAR(d_left, 0.0, 1e-7);
-  // Zero rate: p = k delta, whatever the impact speed.
-  EXPECT_DOUBLE_EQ(law.impact(-2e-9, 0.0, v0).pressure_Pa, k * 2e-9);
-  // Slopes in the gap and the gap rate, approaching and separating, undamped-clip range and
-  // its blend (1 - alpha hdot near 0: hdot ~ v0 / c).
   const double c = law.damping_coefficient();
-  const double rates[] = {-0.03, 0.0, 0.02, v0 / c, 1.02 * v0 / c};
+  // Zero rate: factor 1, whatever the impact speed.
+  EXPECT_EQ(law.damping(0.0, v0).factor, 1.0);
+  // Approaching (dh/dt < 0) stiffens, separating softens, down to the clip's zero.
+  EXPECT_GT(law.damping(-0.01, v0).factor, 1.0);
+  EXPECT_LT(law.damping(0.01, v0).factor, 1.0);
+  EXPECT_EQ(law.damping(2.0 * v0 / c, v0).factor, 0.0);
   constexpr double kSlopeTolerance = 1e-7;
-  for (double g : {-3e-9, -0.05e-9, 0.05e-9}) {
-    for (double hd : rates) {
-      const ContactLaw::Impact p = law.impact(g, hd, v0);
-      const double fd_h = central([&](double x) { return law.impact(x, hd, v0).pressure_Pa; }, g,
-                                  1e-16);
-      const double fd_r = central([&](double x) { return law.impact(g, x, v0).pressure_Pa; }, hd,
-                                  1e-8);
-      const double scale_h = std::abs(k * law.penetration_m(g) / w) + std::abs(fd_h);
-      const double scale_r = std::abs(k * law.penetration_m(g) * c / v0);
-      EXPECT_NEAR(p.dp_dgap_Pa_per_m, fd_h, kSlopeTolerance * scale_h) << g << " " << hd;
-      EXPECT_NEAR(p.dp_dgap_rate_Pa_s_per_m, fd_r, kSlopeTolerance * scale_r) << g << " " << hd;
-      EXPECT_GE(p.pressure_Pa, 0.0) << "the damping must not pull";
-    }
+  for (double hd : {-0.03, 0.0, 0.02, v0 / c, 1.02 * v0 / c}) {
+    const ContactLaw::Damping d = law.damping(hd, v0);
+    const double fd = central([&](double x) { return law.damping(x, v0).factor; }, hd, 1e-8);
+    EXPECT_NEAR(d.dfactor_drate, fd, kSlopeTolerance * c / v0) << hd;
+    EXPECT_GE(d.factor, 0.0) << "the damping must not pull";
   }
 }
 
@@ -235,46 +216,73 @@ Attitude touching_attitude(const ReynoldsModel& r) {
   return attitude_from_nominal(r, 0.4e-9, 130e-6, 8e-6);
 }
 
-TEST(Contact, LoadsAreTheSumsOverTheFlowCellsWithTheSignsOfTheAirBearing) {
+TEST(Contact, LoadsAreTheSumsOverThePatchesWithTheSignsOfTheAirBearing) {
   const Config config = coarse_default();
   const AirBearingCase c(air_bearing_params(config));
-  const HeadDiskContact contact(contact_params(config), c.reynolds);
-  ASSERT_EQ(contact.cells(), c.reynolds.cells());
+  const ContactParams params = contact_params(config);
+  const HeadDiskContact contact(params, c.reynolds);
 
   // Flying at the default's ~10 nm: no contact at all.
   const HeadDiskContact::Loads flying =
       contact.loads(attitude_from_nominal(c.reynolds, 10e-9, 130e-6, 4e-6));
-  EXPECT_EQ(flying.cells_in_asperity_contact, 0);
-  EXPECT_EQ(flying.cells_penetrating, 0);
+  EXPECT_EQ(flying.patches, 0);
+  EXPECT_FALSE(flying.in_contact());
   EXPECT_EQ(flying.total().norm(), 0.0);
 
   const Attitude a = touching_attitude(c.reynolds);
   const HeadDiskContact::Loads l = contact.loads(a);
-  std::printf("touching attitude: %d cells in asperity contact, %d penetrating; asperity "
-              "%.6e N, impact %.6e N, max pressures %.4e / %.4e Pa\n",
-              l.cells_in_asperity_contact, l.cells_penetrating, l.asperity_force_N,
-              l.impact_force_N, l.max_asperity_pressure_Pa, l.max_impact_pressure_Pa);
-  EXPECT_GT(l.cells_penetrating, 0);
-  EXPECT_GT(l.cells_in_asperity_contact, l.cells_penetrating);
+  std::printf("touching attitude: %d patches, %d elements pressed (%d plastic); asperity %.6e N, "
+              "impact %.6e N, max pressures %.4e / %.4e Pa, penetration %.3f nm at (%.4f, %.4f) "
+              "mm, area %.4e m^2\n",
+              l.patches, l.elements_in_contact, l.plastic_elements, l.asperity_force_N,
+              l.impact_force_N, l.max_asperity_pressure_Pa, l.max_impact_pressure_Pa,
+              l.max_penetration_m * 1e9, l.penetration_point_m.x() * 1e3,
+              l.penetration_point_m.y() * 1e3, l.contact_area_m2);
+  ASSERT_GT(l.elements_in_contact, 0);
+  EXPECT_TRUE(l.converged);
 
-  // Direct sum from the Reynolds model's public gaps and the grid.
-  const Eigen::VectorXd gaps = c.reynolds.cell_gaps_m(a);
+  // Direct sum: the surface's own clusters and patches, an independent elastic solve on each,
+  // the asperity law on each element.
   const Eigen::Vector2d centre = c.slider.center_m();
-  const TensorGrid& g = c.reynolds.grid();
   Eigen::Vector3d asperity = Eigen::Vector3d::Zero(), impact = Eigen::Vector3d::Zero();
-  for (int j = 0; j < g.ny(); ++j)
-    for (int i = 0; i < g.nx(); ++i) {
-      const int cell = g.index(i, j);
-      const double pa = contact.law().asperity(gaps[cell]).pressure_Pa;
-      const double pi = contact.law().impact(gaps[cell], 0.0, 0.0).pressure_Pa;
-      const Eigen::Vector3d lever(1.0, -(g.x.centers[i] - centre.x()), g.y.centers[j] - centre.y());
-      asperity += g.area(i, j) * pa * lever;
-      impact += g.area(i, j) * pi * lever;
+  double area = 0.0, deepest = 0.0;
+  const ContactSurface& surface = contact.surface();
+  const auto gaps = [&](const ContactPatchGeometry& g) {
+    Eigen::VectorXd h(g.grid.size());
+    for (int e = 0; e < g.grid.size(); ++e) {
+      const Eigen::Vector2d x = g.element_center_m(e);
+      h[e] = surface.surface_gap_m(x.x(), x.y()) + a.z_m - a.pitch_rad * (x.x() - centre.x()) +
+             a.roll_rad * (x.y() - centre.y());
     }
-  for (int k = 0; k < 3; ++k) {
-    EXPECT_NEAR(l.asperity[k], asperity[k], 1e-12 * std::abs(asperity[k]));
-    EXPECT_NEAR(l.impact[k], impact[k], 1e-12 * std::abs(impact[k]));
+    return h;
+  };
+  const auto lever = [&](const Eigen::Vector2d& x) {
+    return Eigen::Vector3d(1.0, -(x.x() - centre.x()), x.y() - centre.y());
+  };
+  for (const ScreeningCluster& k : surface.clusters(a, contact.law().asperity_onset_gap_m())) {
+    const ContactPatchGeometry g = surface.patch(k);
+    const Eigen::VectorXd h = gaps(g);
+    for (int e = 0; e < g.grid.size(); ++e)
+      asperity += g.grid.element_area_m2() * contact.law().asperity(h[e]).pressure_Pa *
+                  lever(g.element_center_m(e));
   }
+  for (const ScreeningCluster& k : surface.clusters(a, 0.0)) {
+    const ContactPatchGeometry g = surface.patch(k);
+    const Eigen::VectorXd h = gaps(g);
+    deepest = std::max(deepest, -h.minCoeff());
+    const ElasticPatchSolver solver(g.grid, {params.composite_modulus_Pa, params.hardness_Pa});
+    const Eigen::VectorXd p = solver.solve(h).pressure_Pa;
+    for (int e = 0; e < g.grid.size(); ++e) {
+      impact += g.grid.element_area_m2() * p[e] * lever(g.element_center_m(e));
+      if (p[e] > 0.0) area += g.grid.element_area_m2();
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(l.asperity[k], asperity[k], 1e-9 * std::abs(asperity[k]));
+    EXPECT_NEAR(l.impact[k], impact[k], 1e-9 * std::abs(impact[k]));
+  }
+  EXPECT_NEAR(l.contact_area_m2, area, 1e-12 * area);
+  EXPECT_DOUBLE_EQ(l.max_penetration_m, deepest);
   EXPECT_EQ(l.asperity_force_N, l.asperity[0]);
   EXPECT_EQ(l.impact_force_N, l.impact[0]);
   // Contact at the trailing edge pushes the slider up and pitches the leading edge down.
@@ -282,11 +290,40 @@ TEST(Contact, LoadsAreTheSumsOverTheFlowCellsWithTheSignsOfTheAirBearing) {
   EXPECT_GT(l.impact_force_N, 0.0);
   EXPECT_LT(l.asperity[1], 0.0);
   EXPECT_LT(l.impact[1], 0.0);
+  EXPECT_GT(l.penetration_point_m.x(), 0.9 * c.slider.params().length_m);
 
-  // The dynamic overload at zero rate is the static one.
-  const std::vector<double> speeds(static_cast<std::size_t>(contact.cells()), 0.0);
-  const HeadDiskContact::Loads d = contact.loads(a, Attitude{}, speeds, nullptr, nullptr);
+  // The dynamic loads at zero rate are the static ones.
+  const std::vector<double> memory(1, 0.0);
+  const HeadDiskContact::Loads d = contact.loads(a, Attitude{}, memory, nullptr, nullptr);
   EXPECT_EQ((d.total() - l.total()).norm(), 0.0);
+}
+
+// Whatever the attitude, a slider whose contact surface is more than 1 nm inside the disk
+// carries an elastic contact force, and the lowest gap reported is the surface's.
+TEST(Contact, ASliderInsideTheDiskAlwaysFeelsAForce) {
+  const Config config = coarse_default();
+  const AirBearingCase c(air_bearing_params(config));
+  const HeadDiskContact contact(contact_params(config), c.reynolds);
+  int inside = 0;
+  for (double pitch : {-300e-6, -40e-6, 0.0, 60e-6, 250e-6})
+    for (double roll : {-80e-6, 30e-6})
+      for (double z : {-200e-9, -3e-9, 0.0, 3e-9}) {
+        const Attitude a{z, pitch, roll};
+        const HeadDiskContact::Loads l = contact.loads(a);
+        const double lowest = contact.surface().lowest_bound_m(a);
+        if (l.min_gap_m < -1e-9) {
+          ++inside;
+          EXPECT_GT(l.impact_force_N, 0.0) << z << " " << pitch << " " << roll;
+          EXPECT_GT(l.contact_area_m2, 0.0);
+        }
+        // The screening bound is below every sampled gap, and some patch exists whenever it
+        // is below the asperity onset.
+        if (l.patches > 0) {
+          EXPECT_LE(lowest, l.min_gap_m + 1e-15);
+        }
+        EXPECT_EQ(l.patches > 0, lowest < contact.law().asperity_onset_gap_m());
+      }
+  EXPECT_GT(inside, 10);
 }
 
 TEST(Contact, LoadJacobiansMatchFiniteDifferences) {
@@ -294,24 +331,24 @@ TEST(Contact, LoadJacobiansMatchFiniteDifferences) {
   const AirBearingCase c(air_bearing_params(config));
   const HeadDiskContact contact(contact_params(config), c.reynolds);
   const Attitude a = touching_attitude(c.reynolds);
-  // Approaching and pitching: the damping acts (some cells near its clip).
+  // Approaching and pitching: the damping acts.
   const Attitude rate{-0.02, 30.0, -5.0};
-  std::vector<double> speeds(static_cast<std::size_t>(contact.cells()), 0.0);
-  contact.update_impact_speeds(a, {-0.05, 0.0, 0.0}, speeds);
+  std::vector<double> memory;
+  contact.update_impact_speeds(a, {-0.05, 0.0, 0.0}, memory);
 
   Eigen::Matrix3d j_att, j_rate;
-  const HeadDiskContact::Loads l0 = contact.loads(a, rate, speeds, &j_att, &j_rate);
-  ASSERT_GT(l0.cells_penetrating, 0);
+  const HeadDiskContact::Loads l0 = contact.loads(a, rate, memory, &j_att, &j_rate);
+  ASSERT_GT(l0.elements_in_contact, 0);
   auto total = [&](const Attitude& at, const Attitude& rt) {
-    return contact.loads(at, rt, speeds, nullptr, nullptr).total();
+    return contact.loads(at, rt, memory, nullptr, nullptr).total();
   };
   auto shifted = [](Attitude x, int k, double d) {
     (k == 0 ? x.z_m : k == 1 ? x.pitch_rad : x.roll_rad) += d;
     return x;
   };
-  // Steps move the trailing-edge gaps by ~1e-13 m (1e-3 of the impact smoothing): truncation
-  // ~1e-6 relative of the columns' second derivatives, round-off ~eps / 1e-4.
-  const double att_steps[3] = {1e-13, 1e-13 / 4e-4, 1e-13 / 3.5e-4};
+  // Steps move the trailing-edge gaps by ~1e-14 m: small enough that no element changes its
+  // state in the elastic active set, truncation ~1e-8 relative.
+  const double att_steps[3] = {1e-14, 1e-14 / 4e-4, 1e-14 / 3.5e-4};
   const double rate_steps[3] = {1e-6, 1e-6 / 4e-4, 1e-6 / 3.5e-4};
   constexpr double kJacobianTolerance = 1e-5;  // of each row's scale
   Eigen::Matrix3d fd_att, fd_rate;
@@ -339,10 +376,10 @@ TEST(Contact, LoadJacobiansMatchFiniteDifferences) {
       EXPECT_NEAR(j_att(row, col), fd_att(row, col), kJacobianTolerance * s_att);
       EXPECT_NEAR(j_rate(row, col), fd_rate(row, col), kJacobianTolerance * s_rate);
     }
-  // The static overload's Jacobian is the dynamic one at zero rate.
+  // The static loads' Jacobian is the dynamic one at zero rate.
   Eigen::Matrix3d j_static, j_zero;
   contact.loads(a, &j_static);
-  contact.loads(a, Attitude{}, speeds, &j_zero, nullptr);
+  contact.loads(a, Attitude{}, memory, &j_zero, nullptr);
   EXPECT_LT((j_static - j_zero).norm(), 1e-14 * j_zero.norm());
 }
 
@@ -358,9 +395,13 @@ TEST(Contact, SteadyFlyingSystemWithContactJacobianMatchesFiniteDifferences) {
   const Attitude a = touching_attitude(c.reynolds);
   Eigen::VectorXd x = system.initial_guess(a);
   for (int k = 0; k < c.reynolds.cells(); ++k) x[k] = 1.0 + 0.8 * std::sin(0.37 * k) * std::cos(0.11 * k);
-  ASSERT_GT(contact.loads(a).cells_penetrating, 0);
+  ASSERT_GT(contact.loads(a).elements_in_contact, 0);
   JacobianCheckOptions o;
   o.relative_tolerance = 1e-5;  // as the flying rows' check in test_reynolds
+  // The elastic contact's loads are piecewise smooth (a kink where an element enters or leaves
+  // the contact, elements ~1e-11 m apart in gap): steps moving the gaps by ~1e-14 m stay on
+  // one piece, while the flow rows' round-off (~eps / step) stays below their tolerance.
+  o.relative_step = 2e-7;
   const JacobianCheckResult res = check_jacobian(system, x, o);
   EXPECT_TRUE(res.passed()) << res.report();
   // The contact is in the rows: the force residual differs from the contact-free one by it.
@@ -374,44 +415,27 @@ TEST(Contact, SteadyFlyingSystemWithContactJacobianMatchesFiniteDifferences) {
     EXPECT_NEAR(r[n + k] - r_bare[n + k], loads[k], 1e-12 * std::abs(loads[k]) + 1e-15);
 }
 
-TEST(Contact, ImpactSpeedMemoryRecordsTheApproachSpeedAtTheStartOfAnImpact) {
+TEST(Contact, ImpactSpeedMemoryRecordsTheApproachSpeedAsTheSliderComesNear) {
   const Config config = coarse_default();
   const AirBearingCase c(air_bearing_params(config));
   const HeadDiskContact contact(contact_params(config), c.reynolds);
   const Attitude a = touching_attitude(c.reynolds);
-  const Eigen::VectorXd gaps = c.reynolds.cell_gaps_m(a);
-  const double w = contact.law().impact_onset_gap_m();
   const double floor = contact.law().params().min_impact_speed_m_per_s;
 
-  std::vector<double> speeds;
-  contact.update_impact_speeds(a, {-0.04, 0.0, 0.0}, speeds);  // approaching at 4 cm/s
-  ASSERT_EQ(static_cast<int>(speeds.size()), contact.cells());
-  int recorded = 0;
-  for (int k = 0; k < contact.cells(); ++k) {
-    if (gaps[k] < w) {
-      EXPECT_DOUBLE_EQ(speeds[static_cast<std::size_t>(k)], 0.04);
-      ++recorded;
-    } else {
-      EXPECT_EQ(speeds[static_cast<std::size_t>(k)], 0.0);
-    }
-  }
-  EXPECT_GT(recorded, 0);
-  // Still penetrating a step later, now separating: the recorded speeds stay.
-  contact.update_impact_speeds(a, {0.01, 0.0, 0.0}, speeds);
-  for (int k = 0; k < contact.cells(); ++k)
-    if (gaps[k] < w) {
-      EXPECT_DOUBLE_EQ(speeds[static_cast<std::size_t>(k)], 0.04);
-    }
+  std::vector<double> memory;
+  contact.update_impact_speeds(a, {-0.04, 0.0, 0.0}, memory);  // approaching at 4 cm/s
+  ASSERT_EQ(static_cast<int>(memory.size()), contact.memory_size());
+  EXPECT_DOUBLE_EQ(memory[0], 0.04);
+  // Still near a step later, now separating: the recorded speed stays.
+  contact.update_impact_speeds(a, {0.01, 0.0, 0.0}, memory);
+  EXPECT_DOUBLE_EQ(memory[0], 0.04);
   // Lifted clear: cleared; back in while separating: the floor.
   Attitude up = a;
   up.z_m += 20e-9;
-  contact.update_impact_speeds(up, {0.01, 0.0, 0.0}, speeds);
-  for (double v : speeds) EXPECT_EQ(v, 0.0);
-  contact.update_impact_speeds(a, {0.01, 0.0, 0.0}, speeds);
-  for (int k = 0; k < contact.cells(); ++k)
-    if (gaps[k] < w) {
-      EXPECT_EQ(speeds[static_cast<std::size_t>(k)], floor);
-    }
+  contact.update_impact_speeds(up, {0.01, 0.0, 0.0}, memory);
+  EXPECT_EQ(memory[0], 0.0);
+  contact.update_impact_speeds(a, {0.01, 0.0, 0.0}, memory);
+  EXPECT_EQ(memory[0], floor);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -470,47 +494,50 @@ TEST(Contact, HuntCrossleyCalibrationSolvesTheDimensionlessImpact) {
   }
 }
 
-// A point mass m on a patch of area A under the impact law: m h'' = A p_impact(h, h', v),
-// from above the onset at speed v (the recorded impact speed), integrated with RK4 until it
-// leaves the onset again. Returns the rebound speed h' there (no force above the onset).
+// A point mass m on a Hertzian contact K(x) = k x^(3/2) with the Hunt-Crossley factor of the
+// law: m x'' = -K(x) g(1 + alpha x'), x the penetration, entering at speed v (the recorded
+// impact speed), integrated with RK4 until it leaves again. Returns the rebound speed.
 struct Bounce {
   double rebound_speed_m_per_s;
   double max_penetration_m;
 };
-Bounce point_mass_bounce(const ContactLaw& law, double mass_kg, double area_m2, double v) {
-  const double w = law.impact_onset_gap_m();
-  const double omega = std::sqrt(law.params().impact_stiffness_Pa_per_m * area_m2 / mass_kg);
-  const double dt = M_PI / omega / 40000.0;  // 40000 steps over an undamped half period
-  auto accel = [&](double h, double hd) { return area_m2 * law.impact(h, hd, v).pressure_Pa / mass_kg; };
-  double h = w, hd = -v, deepest = w;
+Bounce point_mass_bounce(const ContactLaw& law, double mass_kg, double k, double v) {
+  // Hertz contact time ~ 3.2 (m^2 / (k^2 v))^(1/5).
+  const double t_contact = 3.2 * std::pow(mass_kg * mass_kg / (k * k * v), 0.2);
+  const double dt = t_contact / 40000.0;
+  auto accel = [&](double x, double xd) {
+    if (x <= 0.0) return 0.0;
+    return -k * std::pow(x, 1.5) * law.damping(-xd, v).factor / mass_kg;
+  };
+  double x = 0.0, xd = v, deepest = 0.0;
   for (long step = 0; step < 10'000'000; ++step) {
-    const double k1h = hd, k1v = accel(h, hd);
-    const double k2h = hd + 0.5 * dt * k1v, k2v = accel(h + 0.5 * dt * k1h, hd + 0.5 * dt * k1v);
-    const double k3h = hd + 0.5 * dt * k2v, k3v = accel(h + 0.5 * dt * k2h, hd + 0.5 * dt * k2v);
-    const double k4h = hd + dt * k3v, k4v = accel(h + dt * k3h, hd + dt * k3v);
-    h += dt / 6.0 * (k1h + 2.0 * k2h + 2.0 * k3h + k4h);
-    hd += dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
-    deepest = std::min(deepest, h);
-    if (h >= w && hd > 0.0) return {hd, -deepest};
+    const double k1x = xd, k1v = accel(x, xd);
+    const double k2x = xd + 0.5 * dt * k1v, k2v = accel(x + 0.5 * dt * k1x, xd + 0.5 * dt * k1v);
+    const double k3x = xd + 0.5 * dt * k2v, k3v = accel(x + 0.5 * dt * k2x, xd + 0.5 * dt * k2v);
+    const double k4x = xd + dt * k3v, k4v = accel(x + dt * k3x, xd + dt * k3v);
+    x += dt / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+    xd += dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+    deepest = std::max(deepest, x);
+    if (x <= 0.0 && xd < 0.0) return {-xd, deepest};
   }
   ADD_FAILURE() << "no rebound";
   return {0.0, 0.0};
 }
 
 TEST(Contact, PointMassReboundsWithTheCoefficientOfRestitutionAtAnySpeed) {
-  // A femto slider's mass on a 10 um x 10 um patch: k A = 1e7 N/m, sqrt(m / kA) = 2.4e-7 s;
-  // impacts at 3, 10, 30 cm/s penetrate 4-70 nm. The rebound ratio is e for any speed and any
-  // penetration law (header), so what is left is RK4's error at 40000 steps per half period
-  // (the C1 kinks of delta and g cost it an order locally): 1e-9 bounds it.
+  // A femto slider's mass on a blended corner (R = 5 um, E' = 94 GPa: k = (4/3) E' sqrt(R));
+  // impacts at 3, 10, 30 cm/s. The rebound ratio is e for any speed and any force law
+  // (header), so what is left is RK4's error at 40000 steps over the contact, with the kink of
+  // x^(3/2) at entry and the clip's blend: 1e-6 bounds it.
   constexpr double kMass_kg = 5.8e-7;
-  constexpr double kArea_m2 = 1e-10;
-  constexpr double kRestitutionTolerance = 1e-9;
+  const double k = (4.0 / 3.0) * 94e9 * std::sqrt(5e-6);
+  constexpr double kRestitutionTolerance = 1e-6;
   for (double e : {0.9, 0.5, 0.2}) {
     ContactParams params = contact_params(default_config());
     params.coefficient_of_restitution = e;
     const ContactLaw law(params);
     for (double v : {0.03, 0.1, 0.3}) {
-      const Bounce b = point_mass_bounce(law, kMass_kg, kArea_m2, v);
+      const Bounce b = point_mass_bounce(law, kMass_kg, k, v);
       const double ratio = b.rebound_speed_m_per_s / v;
       std::printf("e = %.2f (c = %.6f), impact %.2f m/s: penetration %.3f nm, rebound %.6f m/s, "
                   "ratio %.6f (%.1e from e)\n",
@@ -546,9 +573,10 @@ TEST(Contact, BadParametersAreRejectedNamingTheField) {
                   [](ContactParams& p) { p.coefficient_of_restitution = 0.0; });
   expect_rejected("coefficient_of_restitution",
                   [](ContactParams& p) { p.coefficient_of_restitution = 1.5; });
-  expect_rejected("impact_stiffness_Pa_per_m",
-                  [](ContactParams& p) { p.impact_stiffness_Pa_per_m = INFINITY; });
-  expect_rejected("impact_smoothing_m", [](ContactParams& p) { p.impact_smoothing_m = 0.0; });
+  expect_rejected("hardness_Pa", [](ContactParams& p) { p.hardness_Pa = INFINITY; });
+  expect_rejected("edge_blend_radius_m", [](ContactParams& p) { p.edge_blend_radius_m = -1e-6; });
+  expect_rejected("patch_elements", [](ContactParams& p) { p.patch_elements = 2; });
+  expect_rejected("screening_cells", [](ContactParams& p) { p.screening_cells = 5000; });
   expect_rejected("damping_clip_width", [](ContactParams& p) { p.damping_clip_width = 1.0; });
   expect_rejected("min_impact_speed_m_per_s",
                   [](ContactParams& p) { p.min_impact_speed_m_per_s = 0.0; });

@@ -389,18 +389,18 @@ TEST(FlyingAttitudeBeyondCapacity, ThreeGramsForceConvergesPartlyOnTheAsperities
               "urad\n",
               s.nominal_fly_height_m * 1e9, s.min_gap.gap_m * 1e9, s.min_gap.x_m * 1e3,
               s.min_gap.y_m * 1e3, s.attitude.pitch_rad * 1e6, s.attitude.roll_rad * 1e6);
-  std::printf("  air bearing %.6e N, asperity contact %.6e N (%d cells, max %.4e Pa), impact "
-              "%.6e N (%d cells); scaled balance %.2e %.2e %.2e\n",
-              s.loads.force_N, s.contact.asperity_force_N, s.contact.cells_in_asperity_contact,
+  std::printf("  air bearing %.6e N, asperity contact %.6e N (%d patches, max %.4e Pa), impact "
+              "%.6e N (%d elements); scaled balance %.2e %.2e %.2e\n",
+              s.loads.force_N, s.contact.asperity_force_N, s.contact.patches,
               s.contact.max_asperity_pressure_Pa, s.contact.impact_force_N,
-              s.contact.cells_penetrating, balance[0], balance[1], balance[2]);
+              s.contact.elements_in_contact, balance[0], balance[1], balance[2]);
   ASSERT_TRUE(s.converged) << s.message;
   // Balanced at the full gram load, to the Newton tolerance of each row's scale.
   const double tol = config.solver.newton_residual_tolerance;
   for (int k = 0; k < 3; ++k) EXPECT_LE(std::abs(balance[k]), tol) << "row " << k;
   // Partly on the asperities: a positive contact force, a minimum gap below the glide height.
   EXPECT_GT(s.contact.asperity_force_N, 0.0);
-  EXPECT_GT(s.contact.cells_in_asperity_contact, 0);
+  EXPECT_GT(s.contact.patches, 0);
   EXPECT_LT(s.min_gap.gap_m, config.contact.glide_height_m);
   // The contact takes the load the air bearing cannot: the air bearing still carries most of
   // it (its capacity clear of the disk is about 2.3-2.4 gf).
@@ -409,14 +409,15 @@ TEST(FlyingAttitudeBeyondCapacity, ThreeGramsForceConvergesPartlyOnTheAsperities
 }
 
 // At the default 1.5 gf the slider flies at ~10 nm, far above the glide height: the contact
-// model adds nothing (exactly: no cell is below its onsets), so the solve is the same.
+// model adds nothing (exactly: no screening cell is below the asperity onset), so the solve is
+// the same.
 TEST(FlyingAttitudeWithContact, DefaultCaseIsUnchangedByTheContactModel) {
   const SteadySolution& without = default_flight().solution;
   const testing::FlyingRun run = testing::fly_with_contact(default_config());
   const SteadySolution& with = run.solution;
   ASSERT_TRUE(with.converged) << with.message;
-  EXPECT_EQ(with.contact.cells_in_asperity_contact, 0);
-  EXPECT_EQ(with.contact.cells_penetrating, 0);
+  EXPECT_EQ(with.contact.patches, 0);
+  EXPECT_FALSE(with.contact.in_contact());
   EXPECT_EQ(with.contact.total().norm(), 0.0);
   EXPECT_EQ(with.attitude.z_m, without.attitude.z_m);
   EXPECT_EQ(with.attitude.pitch_rad, without.attitude.pitch_rad);

@@ -39,11 +39,11 @@ TEST_P(FlyingAttitudeBySkew, ConvergesFromAGenericStartOverTheGramLoads) {
     const SteadySolution& s = run.solution;
     const double carried = s.loads.force_N + s.contact.total()[0];
     std::printf("skew %6.1f deg, %.1f gf: %s, nominal %.4f nm, min %.4f nm, pitch %.3f urad, "
-                "roll %.4f urad, contact %.4e N (%d cells), impact %.3e N, F - W %.3e N, %d "
+                "roll %.4f urad, contact %.4e N (%d patches), impact %.3e N, F - W %.3e N, %d "
                 "iterations, %d continuation stages, %.2f s\n",
                 skew, gf, s.converged ? "converged" : "FAILED", s.nominal_fly_height_m * 1e9,
                 s.min_gap.gap_m * 1e9, s.attitude.pitch_rad * 1e6, s.attitude.roll_rad * 1e6,
-                s.contact.asperity_force_N, s.contact.cells_in_asperity_contact,
+                s.contact.asperity_force_N, s.contact.patches,
                 s.contact.impact_force_N, carried - config.suspension.gram_load_N,
                 s.newton_iterations, s.continuation_stages, run.seconds);
     EXPECT_TRUE(s.converged) << gf << " gf: " << s.message;
@@ -52,14 +52,14 @@ TEST_P(FlyingAttitudeBySkew, ConvergesFromAGenericStartOverTheGramLoads) {
     EXPECT_LE(std::abs(carried - config.suspension.gram_load_N),
               config.solver.newton_residual_tolerance * config.suspension.gram_load_N)
         << gf << " gf";
-    if (s.contact.cells_in_asperity_contact == 0) {
+    if (s.contact.max_asperity_pressure_Pa == 0.0) {
       // Clear of the asperities: flying clear of the disk everywhere.
       EXPECT_GT(s.min_gap.gap_m, 0.0) << gf << " gf";
-      EXPECT_EQ(s.contact.cells_penetrating, 0) << gf << " gf";
+      EXPECT_EQ(s.contact.elements_in_contact, 0) << gf << " gf";
     }
     if (gf <= 1.5) {
       // Up to the default load: clear of the asperities over the whole skew range.
-      EXPECT_EQ(s.contact.cells_in_asperity_contact, 0) << gf << " gf";
+      EXPECT_EQ(s.contact.max_asperity_pressure_Pa, 0.0) << gf << " gf";
     }
     if (gf >= 3.0) {
       // Beyond the capacity: partly on the asperities.
@@ -76,7 +76,7 @@ TEST_P(FlyingAttitudeBySkew, ConvergesFromAGenericStartOverTheGramLoads) {
     // ... and sinks while it flies clear; once it touches it pivots on the trailing pad's
     // lowest point, which crown and the falling pitch move toward the pad's front (the
     // trailing edge may then rise), and the contact takes ever more load.
-    if (heavier.contact.cells_in_asperity_contact == 0) {
+    if (heavier.contact.max_asperity_pressure_Pa == 0.0) {
       EXPECT_LT(heavier.nominal_fly_height_m, lighter.nominal_fly_height_m) << loads_gf[k] << what;
     } else {
       EXPECT_GT(heavier.contact.asperity_force_N, lighter.contact.asperity_force_N)

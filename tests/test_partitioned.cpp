@@ -61,7 +61,7 @@ TEST(SubsystemView, JacobiansMatchFiniteDifferencesAndTheFullBlocks) {
   // the trailing edge penetrating, approaching the disk, inside the pulse, a BDF time level.
   TransientStep& step = c.step;
   const Eigen::VectorXd x = testing::perturbed_step_state(step, system, 11);
-  ASSERT_GT(system.outputs(step.level().memory, x).contact.cells_penetrating, 0);
+  ASSERT_GT(system.outputs(step.level().memory, x).contact.elements_in_contact, 0);
 
   const Partition partition = air_bearing_structure_partition(system);
   CscMatrix full = build_jacobian_pattern(step);

@@ -199,8 +199,8 @@ TEST(ShockSystem, StepJacobianMatchesFiniteDifferences) {
   ASSERT_GT(c.disk.modes(), 1);
   const Eigen::VectorXd x = testing::perturbed_step_state(c.step, system, 7);
   const ShockSystemOutputs o = system.outputs(c.step.level().memory, x);
-  ASSERT_GT(o.contact.cells_in_asperity_contact, 0);
-  ASSERT_GT(o.contact.cells_penetrating, 0);
+  ASSERT_GT(o.contact.max_asperity_pressure_Pa, 0.0);
+  ASSERT_GT(o.contact.elements_in_contact, 0);
   JacobianCheckOptions options;
   options.relative_tolerance = 2e-5;
   const JacobianCheckResult r = check_jacobian(c.step, x, options);

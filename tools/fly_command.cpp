@@ -49,19 +49,21 @@ nlohmann::json steady_json(const SteadySolution& s, const ReynoldsModel& r, bool
   j["shear_roll_moment_Nm"] = s.loads.shear_roll_moment_Nm;
   j["moments_about"] = "the load point: slider centre, a slider thickness above the ABS";
   // The head-disk contact at the attitude (static): Greenwood-Williamson asperity contact below
-  // the glide height, impact penalty where the gap is negative; moments about the slider centre.
+  // the glide height, elastic-plastic contact where the slider's surface interpenetrates the
+  // disk; moments about the slider centre.
   const HeadDiskContact::Loads& c = s.contact;
-  j["in_contact"] = c.cells_in_asperity_contact > 0 || c.cells_penetrating > 0;
+  j["in_contact"] = c.in_contact();
   j["contact_force_N"] = c.asperity_force_N;
   j["contact_pitch_moment_Nm"] = c.asperity[1];
   j["contact_roll_moment_Nm"] = c.asperity[2];
   j["impact_force_N"] = c.impact_force_N;
   j["impact_pitch_moment_Nm"] = c.impact[1];
   j["impact_roll_moment_Nm"] = c.impact[2];
-  j["contact_cells"] = c.cells_in_asperity_contact;
-  j["penetrating_cells"] = c.cells_penetrating;
-  j["max_contact_pressure_Pa"] = c.max_asperity_pressure_Pa;
-  j["max_impact_pressure_Pa"] = c.max_impact_pressure_Pa;
+  j["contact_patches"] = c.patches;
+  j["max_asperity_pressure_Pa"] = c.max_asperity_pressure_Pa;
+  j["max_contact_pressure_Pa"] = c.max_impact_pressure_Pa;
+  j["contact_area_m2"] = c.contact_area_m2;
+  j["max_penetration_nm"] = c.max_penetration_m * 1e9;
   nlohmann::json k = nlohmann::json::array();
   for (int row = 0; row < 3; ++row)
     k.push_back({s.stiffness(row, 0), s.stiffness(row, 1), s.stiffness(row, 2)});
@@ -146,17 +148,16 @@ void print_table(const SteadySolution& s, const ReynoldsModel& r, bool flying) {
               s.loads.shear_roll_moment_Nm);
   std::printf("  shear force x, y     %10.4e, %.4e N\n", s.loads.shear_force_x_N,
               s.loads.shear_force_y_N);
-  std::printf("  asperity contact     %10.4f mN on %d cells (max %.4g MPa)\n",
-              s.contact.asperity_force_N * 1e3, s.contact.cells_in_asperity_contact,
-              s.contact.max_asperity_pressure_Pa * 1e-6);
-  std::printf("  impact penalty       %10.4f mN on %d cells (max %.4g MPa)\n",
-              s.contact.impact_force_N * 1e3, s.contact.cells_penetrating,
-              s.contact.max_impact_pressure_Pa * 1e-6);
+  std::printf("  asperity contact     %10.4f mN (max %.4g MPa)\n",
+              s.contact.asperity_force_N * 1e3, s.contact.max_asperity_pressure_Pa * 1e-6);
+  std::printf("  elastic contact      %10.4f mN on %.4g um^2 (max %.4g MPa, penetration %.3f nm)\n",
+              s.contact.impact_force_N * 1e3, s.contact.contact_area_m2 * 1e12,
+              s.contact.max_impact_pressure_Pa * 1e-6, s.contact.max_penetration_m * 1e9);
   std::printf("  stiffness -dL/dq (rows F, M_pitch, M_roll; columns FH [m], pitch, roll [rad]):\n");
   for (int row = 0; row < 3; ++row)
     std::printf("    %12.4e %12.4e %12.4e\n", s.stiffness(row, 0), s.stiffness(row, 1),
                 s.stiffness(row, 2));
-  if (s.contact.cells_in_asperity_contact > 0 || s.contact.cells_penetrating > 0) {
+  if (s.contact.in_contact()) {
     std::printf("  contact stiffness, the same for the contact's loads:\n");
     for (int row = 0; row < 3; ++row)
       std::printf("    %12.4e %12.4e %12.4e\n", s.contact_stiffness(row, 0),
@@ -191,7 +192,7 @@ int run_fly(const FlyOptions& o) {
     std::cerr << "opshock fly: the solve did not converge: " << s.message << "\n";
     return kExitFailure;
   }
-  if (flying && (s.contact.cells_in_asperity_contact > 0 || s.contact.cells_penetrating > 0))
+  if (flying && s.contact.in_contact())
     std::cout << "opshock fly: the air bearing alone cannot carry the gram load clear of the "
                  "disk; the slider rests partly on the asperities ("
               << (s.contact.asperity_force_N + s.contact.impact_force_N) * 1e3

@@ -77,10 +77,14 @@ ContactParams contact_params(const Config& config) {
   p.summit_height_std_m = c.summit_height_std_m;
   p.summit_density_per_m2 = c.summit_density_per_m2;
   p.summit_radius_m = c.summit_radius_m;
-  p.composite_modulus_Pa = c.composite_modulus_Pa;
+  p.composite_modulus_Pa = composite_modulus_Pa(c.slider_youngs_modulus_Pa, c.slider_poisson_ratio,
+                                                c.disk_youngs_modulus_Pa, c.disk_poisson_ratio);
   p.glide_height_m = c.glide_height_m;
   p.coefficient_of_restitution = c.coefficient_of_restitution;
-  p.impact_stiffness_Pa_per_m = c.impact_stiffness_Pa_per_m;
+  p.hardness_Pa = c.hardness_Pa;
+  p.edge_blend_radius_m = config.slider.edge_blend_radius_m;
+  p.patch_elements = c.patch_elements;
+  p.screening_cells = c.screening_cells;
   return p;
 }
 

@@ -1,0 +1,217 @@
+#include "models/contact_surface.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace opshock {
+
+namespace {
+
+// How far past an edge the depth beyond it is probed [m].
+constexpr double kEdgeProbe_m = 1e-9;
+// A step deeper than this counts as an edge [m].
+constexpr double kStepTolerance_m = 1e-15;
+
+Eigen::Vector2d nearest_on_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                                   const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return a + t * ab;
+}
+
+}  // namespace
+
+ContactSurface::ContactSurface(const SliderGeometry& slider, double blend_m, int screening_cells,
+                               int patch_elements)
+    : slider_(slider),
+      blend_m_(blend_m),
+      patch_elements_(patch_elements),
+      length_m_(slider.params().length_m),
+      width_m_(slider.params().width_m) {
+  if (!(std::isfinite(blend_m) && blend_m >= 0.0))
+    throw std::invalid_argument("ContactSurface: the edge blend radius must be >= 0 m, got " +
+                                std::to_string(blend_m));
+  if (screening_cells < 8 || screening_cells > 4096)
+    throw std::invalid_argument("ContactSurface: screening cells must be in [8, 4096], got " +
+                                std::to_string(screening_cells));
+  if (patch_elements < 4 || patch_elements > 64)
+    throw std::invalid_argument("ContactSurface: patch elements must be in [4, 64], got " +
+                                std::to_string(patch_elements));
+  cell_m_ = std::max(length_m_, width_m_) / screening_cells;
+  nx_ = std::max(1, static_cast<int>(std::ceil(length_m_ / cell_m_ - 1e-9)));
+  ny_ = std::max(1, static_cast<int>(std::ceil(width_m_ / cell_m_ - 1e-9)));
+
+  // The polygon edges and, per cell, those within the blend radius of it.
+  for (const AbsLayer& layer : slider.params().layers)
+    for (const AbsPolygon& poly : layer.polygons)
+      for (std::size_t k = 0; k < poly.size(); ++k)
+        segments_.push_back({poly[k], poly[(k + 1) % poly.size()]});
+  cell_segments_.assign(static_cast<std::size_t>(nx_ * ny_), {});
+  if (blend_m_ > 0.0) {
+    for (std::size_t s = 0; s < segments_.size(); ++s) {
+      const Segment& g = segments_[s];
+      const int i0 = std::max(0, static_cast<int>((std::min(g.a.x(), g.b.x()) - blend_m_) / cell_m_) - 1);
+      const int i1 = std::min(nx_ - 1, static_cast<int>((std::max(g.a.x(), g.b.x()) + blend_m_) / cell_m_) + 1);
+      const int j0 = std::max(0, static_cast<int>((std::min(g.a.y(), g.b.y()) - blend_m_) / cell_m_) - 1);
+      const int j1 = std::min(ny_ - 1, static_cast<int>((std::max(g.a.y(), g.b.y()) + blend_m_) / cell_m_) + 1);
+      for (int j = j0; j <= j1; ++j)
+        for (int i = i0; i <= i1; ++i)
+          cell_segments_[static_cast<std::size_t>(i + nx_ * j)].push_back(static_cast<int>(s));
+    }
+  }
+
+  // Lowest sharp gap per cell: a half-cell raster (corners, edge midpoints, centres) clipped
+  // to the slider, and the polygon vertices.
+  cell_min_gap_m_.assign(static_cast<std::size_t>(nx_ * ny_), std::numeric_limits<double>::infinity());
+  const double half = 0.5 * cell_m_;
+  for (int b = 0; b <= 2 * ny_; ++b) {
+    const double y = std::min(b * half, width_m_);
+    for (int a = 0; a <= 2 * nx_; ++a) {
+      const double x = std::min(a * half, length_m_);
+      const double g = slider.geometric_gap_m(x, y);
+      // The raster point belongs to the cells whose closed square holds it.
+      for (int j = std::max(0, (b - 1) / 2); j <= std::min(ny_ - 1, b / 2); ++j)
+        for (int i = std::max(0, (a - 1) / 2); i <= std::min(nx_ - 1, a / 2); ++i) {
+          double& m = cell_min_gap_m_[static_cast<std::size_t>(i + nx_ * j)];
+          m = std::min(m, g);
+        }
+    }
+  }
+  for (const Segment& s : segments_) {
+    const int i = std::clamp(static_cast<int>(s.a.x() / cell_m_), 0, nx_ - 1);
+    const int j = std::clamp(static_cast<int>(s.a.y() / cell_m_), 0, ny_ - 1);
+    double& m = cell_min_gap_m_[static_cast<std::size_t>(i + nx_ * j)];
+    m = std::min(m, slider.geometric_gap_m(s.a.x(), s.a.y()));
+  }
+}
+
+double ContactSurface::blend_drop_m(double x, double y) const {
+  if (blend_m_ == 0.0) return 0.0;
+  const double r = blend_m_;
+  const double d0 = slider_.recess_depth_m(x, y);
+  const auto arc = [r](double dist) {
+    return dist >= r ? 0.0 : r - std::sqrt(std::max(r * r - (r - dist) * (r - dist), 0.0));
+  };
+  // The deepest removal among the edges near the point: min(d0 + b(dist), d_next).
+  double depth = d0;
+  const double to_outline = std::min({x, length_m_ - x, y, width_m_ - y});
+  if (to_outline < r) depth = std::max(depth, d0 + arc(std::max(to_outline, 0.0)));
+  const int i = std::clamp(static_cast<int>(x / cell_m_), 0, nx_ - 1);
+  const int j = std::clamp(static_cast<int>(y / cell_m_), 0, ny_ - 1);
+  const Eigen::Vector2d p(x, y);
+  const auto inside = [&](const Eigen::Vector2d& q) {
+    return q.x() >= 0.0 && q.x() <= length_m_ && q.y() >= 0.0 && q.y() <= width_m_;
+  };
+  for (int s : cell_segments_[static_cast<std::size_t>(i + nx_ * j)]) {
+    const Segment& g = segments_[static_cast<std::size_t>(s)];
+    const Eigen::Vector2d q = nearest_on_segment(p, g.a, g.b);
+    const double dist = (q - p).norm();
+    if (dist >= r) continue;
+    // The depth just beyond the edge, away from the point (both sides when on it).
+    double beyond = -std::numeric_limits<double>::infinity();
+    const auto probe = [&](const Eigen::Vector2d& at) {
+      if (inside(at)) beyond = std::max(beyond, slider_.recess_depth_m(at.x(), at.y()));
+    };
+    if (dist > kEdgeProbe_m) {
+      probe(q + (q - p) / dist * kEdgeProbe_m);
+    } else {
+      const Eigen::Vector2d t = (g.b - g.a).normalized();
+      const Eigen::Vector2d n(-t.y(), t.x());
+      probe(q + n * 2.0 * kEdgeProbe_m);
+      probe(q - n * 2.0 * kEdgeProbe_m);
+    }
+    if (beyond > d0 + kStepTolerance_m) depth = std::max(depth, std::min(d0 + arc(dist), beyond));
+  }
+  return depth - d0;
+}
+
+double ContactSurface::surface_gap_m(double x, double y) const {
+  return slider_.geometric_gap_m(x, y) + blend_drop_m(x, y);
+}
+
+double ContactSurface::cell_bound_m(int c, const Attitude& a) const {
+  const int i = c % nx_, j = c / nx_;
+  const double xc = (i + 0.5) * cell_m_, yc = (j + 0.5) * cell_m_;
+  const Eigen::Vector2d center = slider_.center_m();
+  const double half = 0.5 * cell_m_;
+  return gap_m(cell_min_gap_m_[static_cast<std::size_t>(c)], a, xc - center.x(),
+               yc - center.y()) -
+         (std::abs(a.pitch_rad) + std::abs(a.roll_rad)) * half;
+}
+
+double ContactSurface::lowest_bound_m(const Attitude& a) const {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int c = 0; c < nx_ * ny_; ++c) lowest = std::min(lowest, cell_bound_m(c, a));
+  return lowest;
+}
+
+std::vector<ScreeningCluster> ContactSurface::clusters(const Attitude& a, double threshold) const {
+  const int n = nx_ * ny_;
+  std::vector<double> bound(static_cast<std::size_t>(n));
+  bool any = false;
+  for (int c = 0; c < n; ++c) {
+    bound[static_cast<std::size_t>(c)] = cell_bound_m(c, a);
+    any = any || bound[static_cast<std::size_t>(c)] < threshold;
+  }
+  std::vector<ScreeningCluster> out;
+  if (!any) return out;
+  std::vector<char> seen(static_cast<std::size_t>(n), 0);
+  std::vector<int> stack;
+  for (int c = 0; c < n; ++c) {
+    if (seen[static_cast<std::size_t>(c)] || !(bound[static_cast<std::size_t>(c)] < threshold)) continue;
+    ScreeningCluster k{c % nx_, c % nx_, c / nx_, c / nx_, bound[static_cast<std::size_t>(c)]};
+    seen[static_cast<std::size_t>(c)] = 1;
+    stack.assign(1, c);
+    while (!stack.empty()) {
+      const int e = stack.back();
+      stack.pop_back();
+      const int i = e % nx_, j = e / nx_;
+      k.i0 = std::min(k.i0, i);
+      k.i1 = std::max(k.i1, i);
+      k.j0 = std::min(k.j0, j);
+      k.j1 = std::max(k.j1, j);
+      k.lowest_bound_m = std::min(k.lowest_bound_m, bound[static_cast<std::size_t>(e)]);
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          const int ii = i + di, jj = j + dj;
+          if (ii < 0 || jj < 0 || ii >= nx_ || jj >= ny_) continue;
+          const int f = ii + nx_ * jj;
+          if (seen[static_cast<std::size_t>(f)] || !(bound[static_cast<std::size_t>(f)] < threshold))
+            continue;
+          seen[static_cast<std::size_t>(f)] = 1;
+          stack.push_back(f);
+        }
+    }
+    out.push_back(k);
+  }
+  return out;
+}
+
+ContactPatchGeometry ContactSurface::patch(const ScreeningCluster& k) const {
+  ContactPatchGeometry p;
+  p.cluster = k;
+  p.x0_m = k.i0 * cell_m_;
+  p.y0_m = k.j0 * cell_m_;
+  const double x1 = std::min((k.i1 + 1) * cell_m_, length_m_);
+  const double y1 = std::min((k.j1 + 1) * cell_m_, width_m_);
+  const int n = patch_elements_;
+  p.grid = {n, n, (x1 - p.x0_m) / n, (y1 - p.y0_m) / n};
+  const int size = p.grid.size();
+  p.surface_gap_m.resize(static_cast<std::size_t>(size));
+  p.arm_x_m.resize(static_cast<std::size_t>(size));
+  p.arm_y_m.resize(static_cast<std::size_t>(size));
+  const Eigen::Vector2d center = slider_.center_m();
+  for (int e = 0; e < size; ++e) {
+    const Eigen::Vector2d c = p.element_center_m(e);
+    p.surface_gap_m[static_cast<std::size_t>(e)] = surface_gap_m(c.x(), c.y());
+    p.arm_x_m[static_cast<std::size_t>(e)] = c.x() - center.x();
+    p.arm_y_m[static_cast<std::size_t>(e)] = c.y() - center.y();
+  }
+  return p;
+}
+
+}  // namespace opshock

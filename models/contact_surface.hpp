@@ -1,0 +1,102 @@
+#pragma once
+// Where the slider can touch the disk (DESIGN.md 2.5): its air-bearing surface with rounded
+// edges, sampled independently of the Reynolds grid and finest where the slider is lowest.
+//
+// The surface's gap at zero attitude (the slider's reference plane on the disk), slider frame:
+//   s(x, y) = min(d0 + b(dist), d_next) - profile(x, y),
+// d0 the recess depth at the point (SliderGeometry), dist its distance to the nearest edge
+// across which the surface steps deeper (a recess edge, or the slider's outline), d_next the
+// depth beyond that edge (infinite past the outline), profile the crown, camber and twist, and
+// the edge blend of radius R
+//   b(dist) = R - sqrt(R^2 - (R - dist)^2)  for dist < R,  0 beyond:
+// a circular arc tangent to the face a distance R inside the sharp edge; where it would cut
+// below the deeper neighbour's floor the floor continues (blending only removes the material
+// standing above it). The gap at an attitude is gap_m(s, attitude, arms) (models/gap.hpp).
+//
+// Screening: a lattice of square screening cells covers the slider. Each cell keeps the lowest
+// SHARP surface gap (no blend: a lower bound of s) over its corners, edge midpoints, centre and
+// the polygon vertices inside it; where the recess depth is piecewise constant these include a
+// point of every region that reaches into the cell, so the minimum is exact for the depth (the
+// profile changes by ~1e-12 m over a cell). At an attitude the gap's lower bound over a cell is
+// that minimum plus the attitude's plane at the cell centre minus |pitch| hx + |roll| hy (hx,
+// hy the half sides), exact for the plane. The cells whose bound is below a threshold, grouped
+// in 8-connected clusters, are where contact can act; each cluster's bounding box of cells is
+// one contact patch of n x n elements. A patch changes only when a cell enters or leaves a
+// cluster, so on a settled contact the loads are smooth in the attitude.
+
+#include "models/elastic_contact.hpp"
+#include "models/gap.hpp"
+#include "models/slider_geometry.hpp"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace opshock {
+
+// A cluster of screening cells, by its bounding box of cell indices (inclusive).
+struct ScreeningCluster {
+  int i0 = 0, i1 = -1, j0 = 0, j1 = -1;
+  double lowest_bound_m = 0.0;  // the lowest cell bound in it
+  bool operator==(const ScreeningCluster& o) const {
+    return i0 == o.i0 && i1 == o.i1 && j0 == o.j0 && j1 == o.j1;
+  }
+};
+
+// A contact patch: elements of `grid` from the corner (x0, y0) [m], slider frame.
+struct ContactPatchGeometry {
+  ScreeningCluster cluster;
+  PatchGrid grid;
+  double x0_m = 0.0, y0_m = 0.0;  // corner of element 0
+  // Per element (index i + nx j): the surface gap at zero attitude s and the arms from the
+  // slider centre.
+  std::vector<double> surface_gap_m, arm_x_m, arm_y_m;
+  Eigen::Vector2d element_center_m(int e) const {
+    return {x0_m + (e % grid.nx + 0.5) * grid.dx_m, y0_m + (e / grid.nx + 0.5) * grid.dy_m};
+  }
+};
+
+class ContactSurface {
+ public:
+  // edge_blend_radius_m >= 0 (0: sharp edges); screening_cells along the slider's longer side
+  // (the cells are square); patch_elements per direction of a patch. Throws
+  // std::invalid_argument naming a bad value.
+  ContactSurface(const SliderGeometry& slider, double edge_blend_radius_m, int screening_cells,
+                 int patch_elements);
+
+  // s(x, y) above [m], and the blend's part of it (>= 0).
+  double surface_gap_m(double x_m, double y_m) const;
+  double blend_drop_m(double x_m, double y_m) const;
+
+  // The clusters of cells whose lower bound at attitude a is below threshold_m, in the order
+  // of their first cell (j, then i).
+  std::vector<ScreeningCluster> clusters(const Attitude& a, double threshold_m) const;
+  // The lowest lower bound over the slider at attitude a [m].
+  double lowest_bound_m(const Attitude& a) const;
+
+  ContactPatchGeometry patch(const ScreeningCluster& cluster) const;
+
+  int screening_nx() const { return nx_; }
+  int screening_ny() const { return ny_; }
+  double screening_cell_m() const { return cell_m_; }
+  int patch_elements() const { return patch_elements_; }
+  double edge_blend_radius_m() const { return blend_m_; }
+  const SliderGeometry& slider() const { return slider_; }
+
+ private:
+  struct Segment {
+    Eigen::Vector2d a, b;
+  };
+  double cell_bound_m(int c, const Attitude& a) const;
+
+  const SliderGeometry& slider_;
+  double blend_m_;
+  int patch_elements_;
+  double length_m_, width_m_, cell_m_;
+  int nx_ = 0, ny_ = 0;
+  std::vector<double> cell_min_gap_m_;       // per cell, i + nx j
+  std::vector<Segment> segments_;            // every polygon edge
+  std::vector<std::vector<int>> cell_segments_;  // per cell: segments within R of it
+};
+
+}  // namespace opshock
