@@ -222,10 +222,13 @@ ContactLaw::Asperity ContactLaw::asperity(double h) const {
 }
 
 ContactLaw::Damping ContactLaw::damping(double h_rate, double v_impact) const {
-  const double alpha = damping_coefficient_ / std::max(v_impact, params_.min_impact_speed_m_per_s);
+  const bool floored = !(v_impact > params_.min_impact_speed_m_per_s);
+  const double v = floored ? params_.min_impact_speed_m_per_s : v_impact;
+  const double alpha = damping_coefficient_ / v;
   double dg;
   const double g = clip(1.0 - alpha * h_rate, params_.damping_clip_width, &dg);
-  return {g, -alpha * dg};
+  // d alpha / dv = -alpha / v.
+  return {g, -alpha * dg, floored ? 0.0 : dg * h_rate * alpha / v};
 }
 
 // The patches met so far: their geometry, influence tables and last active sets, least
@@ -326,9 +329,11 @@ HeadDiskContact::Loads HeadDiskContact::evaluate(const Attitude& a, const Attitu
     l.asperity_force_N = l.asperity[0];
     return l;
   }
-  // With no recorded impact speed, the current approach speed (a constant for the derivative).
-  const double v_impact = rate && !(impact_speed > 0.0) ? approach_speed_m_per_s(a, *rate)
-                                                        : impact_speed;
+  // With no recorded impact speed, the current approach speed, a function of the rate.
+  const bool speed_from_rate = rate && !(impact_speed > 0.0);
+  Eigen::Vector3d dv_drate = Eigen::Vector3d::Zero();
+  const double v_impact =
+      speed_from_rate ? approach_speed_m_per_s(a, *rate, &dv_drate) : impact_speed;
   const Eigen::Vector3d w = rate ? Eigen::Vector3d(rate->z_m, rate->pitch_rad, rate->roll_rad)
                                  : Eigen::Vector3d::Zero();
   for (const ScreeningCluster& k : inside) {
@@ -363,7 +368,10 @@ HeadDiskContact::Loads HeadDiskContact::evaluate(const Attitude& a, const Attitu
       if (s.state[static_cast<std::size_t>(e)] == ElasticPatchSolver::ElementState::kPlastic)
         ++l.plastic_elements;
       if (d_attitude) *d_attitude += (area * damping.factor) * dh * dp.row(e);
-      if (d_rate && rate) *d_rate += (area * p * damping.dfactor_drate) * dh * dh.transpose();
+      if (d_rate && rate) {
+        *d_rate += (area * p * damping.dfactor_drate) * dh * dh.transpose();
+        if (speed_from_rate) *d_rate += (area * p * damping.dfactor_dspeed) * dh * dv_drate.transpose();
+      }
     }
   }
   l.asperity_force_N = l.asperity[0];
@@ -371,7 +379,9 @@ HeadDiskContact::Loads HeadDiskContact::evaluate(const Attitude& a, const Attitu
   return l;
 }
 
-double HeadDiskContact::approach_speed_m_per_s(const Attitude& a, const Attitude& rate) const {
+double HeadDiskContact::approach_speed_m_per_s(const Attitude& a, const Attitude& rate,
+                                               Eigen::Vector3d* d_rate) const {
+  if (d_rate) d_rate->setZero();
   const std::vector<ScreeningCluster> clusters =
       surface_.clusters(a, std::max(law_.asperity_onset_gap_m(), 0.0));
   if (clusters.empty()) return 0.0;
@@ -383,6 +393,7 @@ double HeadDiskContact::approach_speed_m_per_s(const Attitude& a, const Attitude
   const Eigen::Vector2d c = surface_.slider().center_m();
   const double x = 0.5 * (lowest->i0 + lowest->i1 + 1) * cell - c.x();
   const double y = 0.5 * (lowest->j0 + lowest->j1 + 1) * cell - c.y();
+  if (d_rate) *d_rate = -gap_attitude_gradient(x, y);
   return -gap_rate_m_per_s(rate, x, y);
 }
 

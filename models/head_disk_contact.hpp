@@ -25,8 +25,8 @@
 //  - alpha = c(e) / v_impact, v_impact the approach speed recorded when the slider last came
 //    within the asperity onset of the disk (at least min_impact_speed_m_per_s; the memory, kept
 //    by update_impact_speeds); with none recorded yet (a step that jumps from clear flight
-//    straight into interpenetration) the current approach speed of the lowest cell, taken as a
-//    constant in the derivative;
+//    straight into interpenetration) the current approach speed of the lowest cluster's
+//    centre, a function of the rate (and so in the rate derivative);
 //  - g(q) a smooth clip of the damping factor at >= 0 so the damping never pulls (no tension):
 //      g = q (q >= b),  (q + b)^2 / (4 b) (|q| < b),  0 (q <= -b),  b = damping_clip_width.
 // c(e) is calibrated at construction on a single mass m on a contact of any force-penetration
@@ -106,8 +106,9 @@ class ContactLaw {
   Asperity asperity(double gap_m) const;
 
   struct Damping {
-    double factor;         // g(1 - alpha dh/dt)
-    double dfactor_drate;  // d g / d(dh/dt) [s/m]
+    double factor;             // g(1 - alpha dh/dt)
+    double dfactor_drate;      // d g / d(dh/dt) [s/m]
+    double dfactor_dspeed;     // d g / d(impact speed) [s/m]; 0 where the floor acts
   };
   // The Hunt-Crossley factor at gap rate dh/dt [m/s] and impact speed [m/s] (values below
   // min_impact_speed_m_per_s use that floor).
@@ -185,8 +186,10 @@ class HeadDiskContact {
   CachedPatch& cached(const ScreeningCluster& cluster) const;
   Loads evaluate(const Attitude& a, const Attitude* rate, double impact_speed_m_per_s,
                  Eigen::Matrix3d* d_attitude, Eigen::Matrix3d* d_rate) const;
-  // The lowest cell's approach speed -dh/dt at attitude a and rate (0 when no cluster).
-  double approach_speed_m_per_s(const Attitude& a, const Attitude& rate) const;
+  // The approach speed -dh/dt at the centre of the lowest cluster at attitude a and rate (0
+  // when no cluster), and its gradient with respect to the rate (when not null).
+  double approach_speed_m_per_s(const Attitude& a, const Attitude& rate,
+                                Eigen::Vector3d* d_rate = nullptr) const;
 
   ContactLaw law_;
   ContactSurface surface_;
