@@ -143,10 +143,18 @@ double ContactSurface::cell_bound_m(int c, const Attitude& a) const {
          (std::abs(a.pitch_rad) + std::abs(a.roll_rad)) * half;
 }
 
-double ContactSurface::lowest_bound_m(const Attitude& a) const {
+ContactSurface::LowestCell ContactSurface::lowest_cell(const Attitude& a) const {
   double lowest = std::numeric_limits<double>::infinity();
-  for (int c = 0; c < nx_ * ny_; ++c) lowest = std::min(lowest, cell_bound_m(c, a));
-  return lowest;
+  int at = 0;
+  for (int c = 0; c < nx_ * ny_; ++c) {
+    const double b = cell_bound_m(c, a);
+    if (b < lowest) {
+      lowest = b;
+      at = c;
+    }
+  }
+  const Eigen::Vector2d center = slider_.center_m();
+  return {lowest, (at % nx_ + 0.5) * cell_m_ - center.x(), (at / nx_ + 0.5) * cell_m_ - center.y()};
 }
 
 std::vector<ScreeningCluster> ContactSurface::clusters(const Attitude& a, double threshold) const {

@@ -71,8 +71,14 @@ class ContactSurface {
   // The clusters of cells whose lower bound at attitude a is below threshold_m, in the order
   // of their first cell (j, then i).
   std::vector<ScreeningCluster> clusters(const Attitude& a, double threshold_m) const;
-  // The lowest lower bound over the slider at attitude a [m].
-  double lowest_bound_m(const Attitude& a) const;
+  // The cell of the lowest lower bound at attitude a: its bound [m] and its centre's arms from
+  // the slider centre [m].
+  struct LowestCell {
+    double bound_m;
+    double arm_x_m, arm_y_m;
+  };
+  LowestCell lowest_cell(const Attitude& a) const;
+  double lowest_bound_m(const Attitude& a) const { return lowest_cell(a).bound_m; }
 
   ContactPatchGeometry patch(const ScreeningCluster& cluster) const;
 

@@ -22,18 +22,19 @@ void require(bool ok, const char* field, double value, const char* rule) {
   require_option(ok, "ContactParams", field, value, rule);
 }
 
-// C1 clip of q at >= 0 with half-width b (header).
-double clip(double q, double b, double* d_dq) {
-  if (q >= b) {
+// The damping factor g(q) = f + clip_b(q - f) of the header, C1, >= f, and dg/dq.
+double clip(double q, double b, double f, double* d_dq) {
+  const double s = q - f;
+  if (s >= b) {
     *d_dq = 1.0;
     return q;
   }
-  if (q <= -b) {
+  if (s <= -b) {
     *d_dq = 0.0;
-    return 0.0;
+    return f;
   }
-  *d_dq = (q + b) / (2.0 * b);
-  return (q + b) * (q + b) / (4.0 * b);
+  *d_dq = (s + b) / (2.0 * b);
+  return f + (s + b) * (s + b) / (4.0 * b);
 }
 
 // Gauss-Legendre nodes and weights on [0, 1] (Newton on the Legendre polynomial P_n).
@@ -69,17 +70,18 @@ void gauss_legendre_unit(int n, std::vector<double>& nodes, std::vector<double>&
 
 // The phase-plane integral of the calibration impact (header):
 //   F(c, e) = integral_{-e}^{1} V / g(1 + c V) dV,
-// in closed form over the pieces of g: where q = 1 + c V >= b, g = q and
+// over the pieces of g: where q = 1 + c V >= f + b, g = q and, in closed form,
 //   int V / (1 + c V) dV = V / c - ln(1 + c V) / c^2   (the series sum (-c)^n V^(n+2) / (n+2) for
 //   small c V, free of cancellation);
-// where |q| < b, g = (q + b)^2 / (4 b) and, with u = q + b,
-//   int V / g dV = (4 b / c^2) (ln u + (1 + b) / u);
-// below q = -b, g = 0 and V cannot get there (the integral diverges at u -> 0+).
-double phase_integral(double c, double b, double e) {
+// where |q - f| < b, g = f + (q - f + b)^2 / (4 b) >= f > 0 is smooth: Gauss-Legendre;
+// below q = f - b, g = f: int V / f dV = V^2 / (2 f).
+double phase_integral(double c, double b, double f, double e) {
   const double lo = -e, hi = 1.0;
   double sum = 0.0;
-  // The g = q piece: V in [max(lo, (b - 1) / c), hi].
-  const double v_blend = c > 0.0 ? (b - 1.0) / c : -std::numeric_limits<double>::infinity();
+  const double inf = std::numeric_limits<double>::infinity();
+  // The g = q piece: V in [max(lo, v_blend), hi].
+  const double v_blend = c > 0.0 ? (f + b - 1.0) / c : -inf;
+  const double v_floor = c > 0.0 ? (f - b - 1.0) / c : -inf;
   const double a = std::max(lo, v_blend);
   if (c * std::max(std::abs(a), std::abs(hi)) < 0.1) {
     double term_hi = hi * hi, term_a = a * a;  // V^(n+2), n = 0
@@ -93,13 +95,22 @@ double phase_integral(double c, double b, double e) {
   } else {
     sum += (hi - a) / c - (std::log1p(c * hi) - std::log1p(c * a)) / (c * c);
   }
-  // The blend piece: V in [lo, (b - 1) / c] when lo is below the blend's start.
+  // The blend piece: V in [max(lo, v_floor), v_blend].
   if (lo < v_blend) {
-    const double u0 = 1.0 + b + c * lo;  // > 0 for reachable e
-    if (!(u0 > 0.0)) return -std::numeric_limits<double>::infinity();
-    const double u1 = 2.0 * b;
-    sum += 4.0 * b / (c * c) * (std::log(u1 / u0) + (1.0 + b) * (1.0 / u1 - 1.0 / u0));
+    static const std::pair<std::vector<double>, std::vector<double>> rule = [] {
+      std::pair<std::vector<double>, std::vector<double>> r;
+      gauss_legendre_unit(48, r.first, r.second);
+      return r;
+    }();
+    const double v0 = std::max(lo, v_floor), span = v_blend - v0;
+    for (std::size_t k = 0; k < rule.first.size(); ++k) {
+      const double v = v0 + span * rule.first[k];
+      double dg;
+      sum += span * rule.second[k] * v / clip(1.0 + c * v, b, f, &dg);
+    }
   }
+  // The floor piece: V in [lo, v_floor].
+  if (lo < v_floor) sum += (v_floor * v_floor - lo * lo) / (2.0 * f);
   return sum;
 }
 
@@ -154,37 +165,47 @@ void ContactParams::validate() const {
   require(std::isfinite(damping_clip_width) && damping_clip_width > 0.0 &&
               damping_clip_width <= 0.5,
           "damping_clip_width", damping_clip_width, "in (0, 0.5] (g(1) = 1 needs b < 1)");
+  require(std::isfinite(damping_floor) && damping_floor > 0.0 &&
+              damping_floor + damping_clip_width <= 0.5,
+          "damping_floor", damping_floor, "> 0 with damping_floor + damping_clip_width <= 0.5");
   require(positive(min_impact_speed_m_per_s), "min_impact_speed_m_per_s",
           min_impact_speed_m_per_s, "> 0");
   require(quadrature_points >= 8 && quadrature_points <= 256, "quadrature_points",
           quadrature_points, "in [8, 256]");
 }
 
-double hunt_crossley_restitution(double c, double b) {
-  if (!(c >= 0.0 && std::isfinite(c)) || !(b > 0.0 && b <= 0.5))
-    throw std::invalid_argument("hunt_crossley_restitution: needs c >= 0 and 0 < b <= 0.5, got "
-                                "c = " + std::to_string(c) + ", b = " + std::to_string(b));
+namespace {
+void check_clip(const char* who, double b, double f) {
+  if (!(b > 0.0 && b <= 0.5) || !(f > 0.0 && f + b <= 0.5))
+    throw std::invalid_argument(std::string(who) + ": needs a clip width in (0, 0.5] and a "
+                                "floor > 0 with floor + width <= 0.5, got " +
+                                std::to_string(b) + ", " + std::to_string(f));
+}
+}  // namespace
+
+double hunt_crossley_restitution(double c, double b, double f) {
+  check_clip("hunt_crossley_restitution", b, f);
+  if (!(c >= 0.0 && std::isfinite(c)))
+    throw std::invalid_argument("hunt_crossley_restitution: needs c >= 0, got " +
+                                std::to_string(c));
   if (c == 0.0) return 1.0;
-  // F(c, e) falls in e (dF/de = -e / g(1 - c e)) from F(c, 0) > 0; the exit speed cannot pass
-  // the clip's zero (1 + b) / c.
-  const double hi = std::min(1.0, (1.0 + b) / c);
-  auto f = [&](double e) { return phase_integral(c, b, e); };
-  return decreasing_root(f, 0.0, hi, f(0.0), f(hi));
+  // F(c, e) falls in e (dF/de = -e / g(1 - c e)) from F(c, 0) > 0 to F(c, 1) < 0.
+  auto fe = [&](double e) { return phase_integral(c, b, f, e); };
+  return decreasing_root(fe, 0.0, 1.0, fe(0.0), fe(1.0));
 }
 
-double hunt_crossley_damping_for_restitution(double e, double b) {
+double hunt_crossley_damping_for_restitution(double e, double b, double f) {
+  check_clip("hunt_crossley_damping_for_restitution", b, f);
   if (!(e > 0.0 && e <= 1.0))
     throw std::invalid_argument("hunt_crossley_damping_for_restitution: restitution must be in "
                                 "(0, 1], got " + std::to_string(e));
-  if (!(b > 0.0 && b <= 0.5))
-    throw std::invalid_argument("hunt_crossley_damping_for_restitution: clip width must be in "
-                                "(0, 0.5], got " + std::to_string(b));
   if (e == 1.0) return 0.0;
-  // F(c, e) falls in c (dF/dc = -int V^2 g' / g^2 dV) from F(0, e) = (1 - e^2) / 2 > 0 to -inf
-  // as c -> (1 + b) / e, where the exit speed e reaches the clip's zero.
-  const double hi = (1.0 + b) / e;
-  auto f = [&](double c) { return phase_integral(c, b, e); };
-  return decreasing_root(f, 0.0, hi, f(0.0), -std::numeric_limits<double>::infinity());
+  // F(c, e) falls in c (dF/dc = -int V^2 g' / g^2 dV) from F(0, e) = (1 - e^2) / 2 > 0 towards
+  // -e^2 / (2 f) as c grows (the exit half of the phase plane on the floor).
+  auto fc = [&](double c) { return phase_integral(c, b, f, e); };
+  double hi = 1.0;
+  while (fc(hi) > 0.0 && hi < 1e12) hi *= 4.0;
+  return decreasing_root(fc, 0.0, hi, fc(0.0), fc(hi));
 }
 
 ContactLaw::ContactLaw(const ContactParams& params) : params_(params) {
@@ -197,7 +218,7 @@ ContactLaw::ContactLaw(const ContactParams& params) : params_(params) {
   asperity_onset_m_ = std::min(params_.glide_height_m, kSummitSpanStd * sigma);
   asperity_floor_m_ = -kSummitSpanStd * sigma;
   damping_coefficient_ = hunt_crossley_damping_for_restitution(
-      params_.coefficient_of_restitution, params_.damping_clip_width);
+      params_.coefficient_of_restitution, params_.damping_clip_width, params_.damping_floor);
   gauss_legendre_unit(params_.quadrature_points, nodes_, weights_);
 }
 
@@ -226,7 +247,7 @@ ContactLaw::Damping ContactLaw::damping(double h_rate, double v_impact) const {
   const double v = floored ? params_.min_impact_speed_m_per_s : v_impact;
   const double alpha = damping_coefficient_ / v;
   double dg;
-  const double g = clip(1.0 - alpha * h_rate, params_.damping_clip_width, &dg);
+  const double g = clip(1.0 - alpha * h_rate, params_.damping_clip_width, params_.damping_floor, &dg);
   // d alpha / dv = -alpha / v.
   return {g, -alpha * dg, floored ? 0.0 : dg * h_rate * alpha / v};
 }
@@ -381,20 +402,9 @@ HeadDiskContact::Loads HeadDiskContact::evaluate(const Attitude& a, const Attitu
 
 double HeadDiskContact::approach_speed_m_per_s(const Attitude& a, const Attitude& rate,
                                                Eigen::Vector3d* d_rate) const {
-  if (d_rate) d_rate->setZero();
-  const std::vector<ScreeningCluster> clusters =
-      surface_.clusters(a, std::max(law_.asperity_onset_gap_m(), 0.0));
-  if (clusters.empty()) return 0.0;
-  const ScreeningCluster* lowest = &clusters.front();
-  for (const ScreeningCluster& k : clusters)
-    if (k.lowest_bound_m < lowest->lowest_bound_m) lowest = &k;
-  // The cluster's centre: the rate differs across it by the angular rate times its size.
-  const double cell = surface_.screening_cell_m();
-  const Eigen::Vector2d c = surface_.slider().center_m();
-  const double x = 0.5 * (lowest->i0 + lowest->i1 + 1) * cell - c.x();
-  const double y = 0.5 * (lowest->j0 + lowest->j1 + 1) * cell - c.y();
-  if (d_rate) *d_rate = -gap_attitude_gradient(x, y);
-  return -gap_rate_m_per_s(rate, x, y);
+  const ContactSurface::LowestCell low = surface_.lowest_cell(a);
+  if (d_rate) *d_rate = -gap_attitude_gradient(low.arm_x_m, low.arm_y_m);
+  return -gap_rate_m_per_s(rate, low.arm_x_m, low.arm_y_m);
 }
 
 HeadDiskContact::Loads HeadDiskContact::loads(const Attitude& a, const Attitude& a_rate,
@@ -415,12 +425,12 @@ HeadDiskContact::Loads HeadDiskContact::loads(const Attitude& a, Eigen::Matrix3d
 void HeadDiskContact::update_impact_speeds(const Attitude& a, const Attitude& a_rate,
                                            std::vector<double>& memory) const {
   memory.resize(static_cast<std::size_t>(memory_size()), 0.0);
-  const std::vector<ScreeningCluster> clusters =
-      surface_.clusters(a, std::max(law_.asperity_onset_gap_m(), 0.0));
-  if (clusters.empty()) {
-    memory[0] = 0.0;
-  } else if (memory[0] == 0.0) {
-    memory[0] = std::max(approach_speed_m_per_s(a, a_rate), law_.params().min_impact_speed_m_per_s);
+  const double lowest = surface_.lowest_bound_m(a);
+  const double approach = approach_speed_m_per_s(a, a_rate);
+  if (lowest >= std::max(law_.asperity_onset_gap_m(), 0.0) || (lowest >= 0.0 && approach < 0.0)) {
+    memory[0] = 0.0;  // clear of the disk, or out of it and leaving: the impact is over
+  } else if (memory[0] == 0.0 && approach > 0.0) {
+    memory[0] = std::max(approach, law_.params().min_impact_speed_m_per_s);
   }
 }
 

@@ -22,23 +22,26 @@
 // gap >= 0, p gap = 0, p <= the hardness) on each patch, times the Hunt-Crossley factor
 //   g(1 + alpha delta_rate),  delta_rate = -dh/dt at the element,
 // with
-//  - alpha = c(e) / v_impact, v_impact the approach speed recorded when the slider last came
-//    within the asperity onset of the disk (at least min_impact_speed_m_per_s; the memory, kept
-//    by update_impact_speeds); with none recorded yet (a step that jumps from clear flight
-//    straight into interpenetration) the current approach speed of the lowest cluster's
-//    centre, a function of the rate (and so in the rate derivative);
-//  - g(q) a smooth clip of the damping factor at >= 0 so the damping never pulls (no tension):
-//      g = q (q >= b),  (q + b)^2 / (4 b) (|q| < b),  0 (q <= -b),  b = damping_clip_width.
+//  - alpha = c(e) / v_impact, v_impact the approach speed of the lowest point recorded when it
+//    came within the asperity onset of the disk, approaching (at least min_impact_speed_m_per_s;
+//    the memory, kept by update_impact_speeds); with none recorded yet (a step that jumps from
+//    clear flight straight into interpenetration) the current approach speed of the lowest
+//    point, a function of the rate (and so in the rate derivative);
+//  - g(q) a smooth clip of the damping factor at a small floor f > 0, so that the damping never
+//    pulls (no tension) and a slider inside the disk always feels a force, also while it leaves
+//    faster than the surfaces recover:
+//      g = q (q >= f + b),  f + (q - f + b)^2 / (4 b) (|q - f| < b),  f (q <= f - b),
+//    b = damping_clip_width, f = damping_floor.
 // c(e) is calibrated at construction on a single mass m on a contact of any force-penetration
 // law K(x), entering at speed v: m x'' = -K(x) g(1 + (c / v) x'), x the penetration depth. With
 // V = x' / v, dV/dx = -(K(x) / (m v^2)) g(1 + c V) / V separates; integrating from entry
 // (V = 1) to exit (V = -e) at the same depth, where int K dx in and out cancels:
 //   F(c, e) = integral_{-e}^{1} V / g(1 + c V) dV = 0,
 // free of v, m and of K: a body hitting at any speed rebounds with exactly e wherever its
-// contact is a single point moving along the normal. F is closed-form piecewise (g = q, and
-// the quadratic blend), decreasing in c from (1 - e^2) / 2 at c = 0, so c(e) is its root in
-// (0, (1 + b) / e) (c = 0 for e = 1). Where the clip never acts (1 - c e >= b at exit) this is
-// the exact calibration of the unclipped linear Hunt-Crossley law; weak damping gives
+// contact is a single point moving along the normal. F is closed-form on the pieces g = q and
+// g = f and Gauss-Legendre on the smooth blend, decreasing in c from (1 - e^2) / 2 at c = 0,
+// so c(e) is its root (c = 0 for e = 1). Where the clip never acts (1 - c e >= f + b at exit)
+// this is the exact calibration of the unclipped linear Hunt-Crossley law; weak damping gives
 // e = 1 - 2c/3 + 4c^2/9 + O(c^3). The plastic cap is memoryless (no permanent dent is kept):
 // the energy lost to plastic flow is part of e.
 //
@@ -80,6 +83,7 @@ struct ContactParams {
   int patch_elements = 0;                        // per direction of a contact patch
   int screening_cells = 0;                       // along the slider's longer side
   double damping_clip_width = 0.05;              // b: half-width of the clip of 1 + alpha rate
+  double damping_floor = 0.02;                   // f: the damping factor's floor
   double min_impact_speed_m_per_s = 1e-3;        // floor of the recorded impact speed
   // Gauss-Legendre points of the asperity integral (in u, s - h = u^2).
   int quadrature_points = 48;
@@ -88,10 +92,11 @@ struct ContactParams {
 };
 
 // Hunt-Crossley calibration (above): the rebound speed ratio e(c), the root of F(c, e) = 0, for
-// damping coefficient c >= 0 and clip half-width 0 < b <= 0.5.
-double hunt_crossley_restitution(double damping_coefficient, double clip_width);
+// damping coefficient c >= 0, clip half-width b and floor f (b > 0, f > 0, f + b <= 0.5).
+double hunt_crossley_restitution(double damping_coefficient, double clip_width, double floor);
 // The c >= 0 with e(c) = restitution, 0 < restitution <= 1 (c = 0 for e = 1).
-double hunt_crossley_damping_for_restitution(double restitution, double clip_width);
+double hunt_crossley_damping_for_restitution(double restitution, double clip_width,
+                                             double floor);
 
 // The pointwise contact laws of one set of parameters.
 class ContactLaw {
@@ -168,12 +173,12 @@ class HeadDiskContact {
   // Static loads (zero rate: the damping factor is 1, no impact speed needed).
   Loads loads(const Attitude& a, Eigen::Matrix3d* d_attitude = nullptr) const;
 
-  // The memory: one impact speed [m/s], 0 while the slider is clear of the disk by more than
-  // the asperity onset.
+  // The memory: one impact speed [m/s], 0 between impacts.
   int memory_size() const { return 1; }
-  // After an accepted time step: when the slider is within the asperity onset of the disk and
-  // no speed is recorded, record max(approach speed of its lowest screening cell,
-  // min_impact_speed_m_per_s); when it is clear again, 0.
+  // After an accepted time step, with the lowest point the centre of the lowest screening cell:
+  // the impact is over (0) when the slider is clear of the disk by the asperity onset, or out
+  // of it (no cell can interpenetrate) and leaving; otherwise, with no speed recorded and the
+  // lowest point approaching, record max(its approach speed, min_impact_speed_m_per_s).
   void update_impact_speeds(const Attitude& a, const Attitude& a_rate,
                             std::vector<double>& memory) const;
 
@@ -186,8 +191,8 @@ class HeadDiskContact {
   CachedPatch& cached(const ScreeningCluster& cluster) const;
   Loads evaluate(const Attitude& a, const Attitude* rate, double impact_speed_m_per_s,
                  Eigen::Matrix3d* d_attitude, Eigen::Matrix3d* d_rate) const;
-  // The approach speed -dh/dt at the centre of the lowest cluster at attitude a and rate (0
-  // when no cluster), and its gradient with respect to the rate (when not null).
+  // The approach speed -dh/dt of the lowest point (the centre of the lowest screening cell) at
+  // attitude a and rate, and its gradient with respect to the rate (when not null).
   double approach_speed_m_per_s(const Attitude& a, const Attitude& rate,
                                 Eigen::Vector3d* d_rate = nullptr) const;
 

@@ -189,13 +189,13 @@ TEST(Contact, DampingFactorSlopeMatchesFiniteDifferencesAndNeverPulls) {
   // Approaching (dh/dt < 0) stiffens, separating softens, down to the clip's zero.
   EXPECT_GT(law.damping(-0.01, v0).factor, 1.0);
   EXPECT_LT(law.damping(0.01, v0).factor, 1.0);
-  EXPECT_EQ(law.damping(2.0 * v0 / c, v0).factor, 0.0);
+  EXPECT_EQ(law.damping(2.0 * v0 / c, v0).factor, params.damping_floor);
   constexpr double kSlopeTolerance = 1e-7;
   for (double hd : {-0.03, 0.0, 0.02, v0 / c, 1.02 * v0 / c}) {
     const ContactLaw::Damping d = law.damping(hd, v0);
     const double fd = central([&](double x) { return law.damping(x, v0).factor; }, hd, 1e-8);
     EXPECT_NEAR(d.dfactor_drate, fd, kSlopeTolerance * c / v0) << hd;
-    EXPECT_GE(d.factor, 0.0) << "the damping must not pull";
+    EXPECT_GE(d.factor, params.damping_floor) << "the damping must not pull";
   }
 }
 
@@ -429,13 +429,25 @@ TEST(Contact, ImpactSpeedMemoryRecordsTheApproachSpeedAsTheSliderComesNear) {
   // Still near a step later, now separating: the recorded speed stays.
   contact.update_impact_speeds(a, {0.01, 0.0, 0.0}, memory);
   EXPECT_DOUBLE_EQ(memory[0], 0.04);
-  // Lifted clear: cleared; back in while separating: the floor.
+  // Lifted clear: cleared; back in while separating: nothing recorded (the loads then take the
+  // current approach speed); approaching slower than the floor: the floor.
   Attitude up = a;
   up.z_m += 20e-9;
   contact.update_impact_speeds(up, {0.01, 0.0, 0.0}, memory);
   EXPECT_EQ(memory[0], 0.0);
   contact.update_impact_speeds(a, {0.01, 0.0, 0.0}, memory);
+  EXPECT_EQ(memory[0], 0.0);
+  contact.update_impact_speeds(a, {-0.1 * floor, 0.0, 0.0}, memory);
   EXPECT_EQ(memory[0], floor);
+  // Out of the disk but near it (no cell can interpenetrate, within the asperity onset) and
+  // leaving: the impact is over; still approaching there: kept.
+  Attitude near = a;
+  near.z_m -= contact.surface().lowest_bound_m(a) - 0.5 * contact.law().asperity_onset_gap_m();
+  ASSERT_GT(contact.surface().lowest_bound_m(near), 0.0);
+  contact.update_impact_speeds(near, {-0.02, 0.0, 0.0}, memory);
+  EXPECT_EQ(memory[0], floor);
+  contact.update_impact_speeds(near, {0.02, 0.0, 0.0}, memory);
+  EXPECT_EQ(memory[0], 0.0);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -446,8 +458,11 @@ TEST(Contact, ImpactSpeedMemoryRecordsTheApproachSpeedAsTheSliderComesNear) {
 // header's clip g written out here again), and its rebound speed -X' when X returns to 0
 // (linear interpolation in the last step: its error is O(dt^2 X'') at the crossing, where
 // X'' = 0).
-double dimensionless_rebound(double c, double b) {
-  auto g = [b](double q) { return q >= b ? q : q <= -b ? 0.0 : (q + b) * (q + b) / (4.0 * b); };
+double dimensionless_rebound(double c, double b, double f) {
+  auto g = [b, f](double q) {
+    const double s = q - f;
+    return s >= b ? q : s <= -b ? f : f + (s + b) * (s + b) / (4.0 * b);
+  };
   auto acc = [&](double x, double v) { return -x * g(1.0 + c * v); };
   const double dt = 1e-4 / std::sqrt(1.0 + c);
   double x = 0.0, v = 1.0;
@@ -459,8 +474,8 @@ double dimensionless_rebound(double c, double b) {
     const double xn = x + dt / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
     const double vn = v + dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
     if (xn < 0.0) {
-      const double f = x / (x - xn);
-      return -(v + f * (vn - v));
+      const double frac = x / (x - xn);
+      return -(v + frac * (vn - v));
     }
     x = xn;
     v = vn;
@@ -471,12 +486,13 @@ double dimensionless_rebound(double c, double b) {
 
 TEST(Contact, HuntCrossleyCalibrationSolvesTheDimensionlessImpact) {
   constexpr double kClip = ContactParams{}.damping_clip_width;
+  constexpr double kFloor = ContactParams{}.damping_floor;
   // Undamped: e = 1, c = 0. Weak damping: e = 1 - 2c/3 + 4c^2/9 + O(c^3) (the series of
   // F(c, e) = 0 of the header), at c = 1e-3 within ~c^3.
-  EXPECT_EQ(hunt_crossley_restitution(0.0, kClip), 1.0);
-  EXPECT_EQ(hunt_crossley_damping_for_restitution(1.0, kClip), 0.0);
+  EXPECT_EQ(hunt_crossley_restitution(0.0, kClip, kFloor), 1.0);
+  EXPECT_EQ(hunt_crossley_damping_for_restitution(1.0, kClip, kFloor), 0.0);
   const double c = 1e-3;
-  const double weak = hunt_crossley_restitution(c, kClip);
+  const double weak = hunt_crossley_restitution(c, kClip, kFloor);
   std::printf("c = 1e-3: e = %.15f, 1 - 2c/3 + 4c^2/9 = %.15f\n", weak,
               1.0 - 2.0 * c / 3.0 + 4.0 * c * c / 9.0);
   EXPECT_NEAR(weak, 1.0 - 2.0 * c / 3.0 + 4.0 * c * c / 9.0, c * c * c);
@@ -484,9 +500,9 @@ TEST(Contact, HuntCrossleyCalibrationSolvesTheDimensionlessImpact) {
   // interpolated crossing ~1e-9 at most).
   constexpr double kOdeTolerance = 1e-8;
   for (double e : {0.95, 0.9, 0.5, 0.2, 0.05}) {
-    const double ce = hunt_crossley_damping_for_restitution(e, kClip);
-    const double back = hunt_crossley_restitution(ce, kClip);
-    const double ode = dimensionless_rebound(ce, kClip);
+    const double ce = hunt_crossley_damping_for_restitution(e, kClip, kFloor);
+    const double back = hunt_crossley_restitution(ce, kClip, kFloor);
+    const double ode = dimensionless_rebound(ce, kClip, kFloor);
     std::printf("e = %.2f: c(e) = %.12f, e(c(e)) - e = %.2e, ODE rebound - e = %.2e\n", e, ce,
                 back - e, ode - e);
     EXPECT_NEAR(back, e, 1e-13);
@@ -578,6 +594,7 @@ TEST(Contact, BadParametersAreRejectedNamingTheField) {
   expect_rejected("patch_elements", [](ContactParams& p) { p.patch_elements = 2; });
   expect_rejected("screening_cells", [](ContactParams& p) { p.screening_cells = 5000; });
   expect_rejected("damping_clip_width", [](ContactParams& p) { p.damping_clip_width = 1.0; });
+  expect_rejected("damping_floor", [](ContactParams& p) { p.damping_floor = 0.0; });
   expect_rejected("min_impact_speed_m_per_s",
                   [](ContactParams& p) { p.min_impact_speed_m_per_s = 0.0; });
   expect_rejected("quadrature_points", [](ContactParams& p) { p.quadrature_points = 2; });
