@@ -49,6 +49,11 @@ const std::vector<std::string>& history_columns() {
       "negative_force_N",
       "contact_force_N",
       "impact_force_N",
+      "max_contact_pressure_Pa",
+      "contact_area_m2",
+      "max_penetration_m",
+      "penetration_x_m",
+      "penetration_y_m",
       "step_s",
       "newton_iterations"};
   return columns;
@@ -60,7 +65,8 @@ std::vector<double> history_values(const ShockHistoryRow& r) {
           r.plane.roll_rad, r.relative.z_m, r.relative.pitch_rad, r.relative.roll_rad,
           r.nominal_fly_height_m, r.min_fly_height_m, r.air_bearing_force_N,
           r.positive_force_N, r.negative_force_N, r.contact_force_N, r.impact_force_N,
-          r.step_s, static_cast<double>(r.newton_iterations)};
+          r.max_contact_pressure_Pa, r.contact_area_m2, r.max_penetration_m,
+          r.penetration_point_m.x(), r.penetration_point_m.y(), r.step_s, static_cast<double>(r.newton_iterations)};
 }
 
 nlohmann::json time_or_null(double t) { return std::isnan(t) ? nlohmann::json() : nlohmann::json(t); }
@@ -81,6 +87,14 @@ nlohmann::json summary_json(const ShockRunResult& r, const std::vector<std::stri
   j[summary_key::kMinAirBearingForce_N] = s.min_air_bearing_force_N;
   j[summary_key::kMaxContactForce_N] = s.max_contact_force_N;
   j[summary_key::kMaxImpactForce_N] = s.max_impact_force_N;
+  j[summary_key::kMaxContactPressure_Pa] = s.max_contact_pressure_Pa;
+  j[summary_key::kMaxContactArea_m2] = s.max_contact_area_m2;
+  j[summary_key::kMaxPenetration_nm] = s.max_penetration_m * 1e9;
+  j[summary_key::kMaxPenetrationTime_s] = time_or_null(s.max_penetration_time_s);
+  j[summary_key::kMaxPenetrationPoint_m] =
+      std::isnan(s.max_penetration_time_s)
+          ? nlohmann::json()
+          : nlohmann::json({s.max_penetration_point_m.x(), s.max_penetration_point_m.y()});
   j[summary_key::kAirBearingBroke] = s.air_bearing_broke;
   j[summary_key::kAirBearingBrokeCriterion] =
       "the nominal fly height exceeded " + std::to_string(kLiftOffFlyHeightRatio).substr(0, 3) +
@@ -111,7 +125,9 @@ nlohmann::json summary_json(const ShockRunResult& r, const std::vector<std::stri
           summary_key::kMaxNominalFlyHeight_nm, summary_key::kMinNominalFlyHeight_nm,
           summary_key::kMinFlyHeight_nm, summary_key::kMaxAirBearingForce_N,
           summary_key::kMinAirBearingForce_N, summary_key::kMaxContactForce_N,
-          summary_key::kMaxImpactForce_N, summary_key::kAirBearingBroke})
+          summary_key::kMaxImpactForce_N, summary_key::kMaxContactPressure_Pa,
+          summary_key::kMaxContactArea_m2, summary_key::kMaxPenetration_nm,
+          summary_key::kAirBearingBroke})
       j[key] = nullptr;
   }
   return j;
@@ -145,6 +161,13 @@ std::vector<std::string> plot_history(const std::filesystem::path& dir, bool qui
       {csv, dir / "contact_force.png", "Contact and impact force", t, "force (mN)",
        {curve("contact_force_N", "asperity contact", 1e3),
         curve("impact_force_N", "impact", 1e3)}},
+      {csv, dir / "contact.png",
+       "Elastic-plastic contact: peak pressure, contact area, largest penetration", t,
+       "GPa, um^2, nm (log scale)",
+       {curve("max_contact_pressure_Pa", "peak contact pressure (GPa)", 1e-9),
+        curve("contact_area_m2", "contact area (um^2)", 1e12),
+        curve("max_penetration_m", "penetration (nm)", 1e9)},
+       0.0, true},
       {csv, dir / "shock.png", "Shock pulse", t, "acceleration (G)",
        {Curve{"time_s", "shock_acceleration_G", "shock", 1e3, 1.0}}},
   };

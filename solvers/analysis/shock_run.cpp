@@ -34,6 +34,10 @@ ShockHistoryRow history_row(const ShockSystem& system, const ShockPulse& pulse, 
   row.negative_force_N = o.air.negative_force_N;
   row.contact_force_N = o.contact.asperity_force_N;
   row.impact_force_N = o.contact.impact_force_N;
+  row.max_contact_pressure_Pa = o.contact.max_impact_pressure_Pa;
+  row.contact_area_m2 = o.contact.contact_area_m2;
+  row.max_penetration_m = o.contact.max_penetration_m;
+  row.penetration_point_m = o.contact.penetration_point_m;
   return row;
 }
 
@@ -65,6 +69,15 @@ std::string ShockRunSummary::report() const {
       max_air_bearing_force_N * 1e3);
   add("  max contact / impact force  %10.4f / %.4f mN\n", max_contact_force_N * 1e3,
       max_impact_force_N * 1e3);
+  add("  max contact pressure, area  %10.4f GPa, %.4g um^2\n", max_contact_pressure_Pa * 1e-9,
+      max_contact_area_m2 * 1e12);
+  if (std::isnan(max_penetration_time_s)) {
+    add("  max penetration                   none\n");
+  } else {
+    add("  max penetration             %10.3f nm at %s, (%.4f, %.4f) mm\n",
+        max_penetration_m * 1e9, when(max_penetration_time_s).c_str(),
+        max_penetration_point_m.x() * 1e3, max_penetration_point_m.y() * 1e3);
+  }
   const std::string broke_at = air_bearing_broke ? " at " + when(break_time_s) : "";
   add("  air bearing broke           %10s%s\n", air_bearing_broke ? "yes" : "no",
       broke_at.c_str());
@@ -89,6 +102,13 @@ ShockRunSummary summarize_history(const std::vector<ShockHistoryRow>& history,
     s.min_air_bearing_force_N = std::min(s.min_air_bearing_force_N, r.air_bearing_force_N);
     s.max_contact_force_N = std::max(s.max_contact_force_N, r.contact_force_N);
     s.max_impact_force_N = std::max(s.max_impact_force_N, r.impact_force_N);
+    s.max_contact_pressure_Pa = std::max(s.max_contact_pressure_Pa, r.max_contact_pressure_Pa);
+    s.max_contact_area_m2 = std::max(s.max_contact_area_m2, r.contact_area_m2);
+    if (r.max_penetration_m > s.max_penetration_m) {
+      s.max_penetration_m = r.max_penetration_m;
+      s.max_penetration_time_s = r.time_s;
+      s.max_penetration_point_m = r.penetration_point_m;
+    }
     if (r.contact_force_N > 0.0 && std::isnan(s.first_contact_time_s))
       s.first_contact_time_s = r.time_s;
     if (r.impact_force_N > 0.0 && std::isnan(s.first_impact_time_s))

@@ -58,7 +58,12 @@ struct ShockHistoryRow {
   double positive_force_N = 0.0;
   double negative_force_N = 0.0;
   double contact_force_N = 0.0;  // asperity (Greenwood-Williamson)
-  double impact_force_N = 0.0;
+  double impact_force_N = 0.0;    // elastic-plastic contact where the slider interpenetrates
+  double max_contact_pressure_Pa = 0.0;  // of the elastic-plastic contact (damped)
+  double contact_area_m2 = 0.0;
+  double max_penetration_m = 0.0;  // largest rigid interpenetration (the elastic approach)
+  Eigen::Vector2d penetration_point_m = Eigen::Vector2d::Constant(
+      std::numeric_limits<double>::quiet_NaN());  // where, slider frame; NaN: none
   double step_s = 0.0;
   int newton_iterations = 0;
 };
@@ -78,6 +83,12 @@ struct ShockRunSummary {
   double min_air_bearing_force_N = 0.0;
   double max_contact_force_N = 0.0;
   double max_impact_force_N = 0.0;
+  double max_contact_pressure_Pa = 0.0;
+  double max_contact_area_m2 = 0.0;
+  double max_penetration_m = 0.0;
+  double max_penetration_time_s = std::numeric_limits<double>::quiet_NaN();  // NaN: none
+  Eigen::Vector2d max_penetration_point_m =
+      Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
   bool air_bearing_broke = false;
   double break_time_s = std::numeric_limits<double>::quiet_NaN();
   double first_contact_time_s = std::numeric_limits<double>::quiet_NaN();  // NaN: none
