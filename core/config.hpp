@@ -115,7 +115,9 @@ struct ContactConfig {
   double glide_height_m = 0.0;
   double coefficient_of_restitution = 0.0;
   double impact_stiffness_Pa_per_m = 0.0;
-  double min_flow_gap_m = 0.0;  // floor of the gap the flow equation sees
+  // Floor of the flow's mean gap (Patir-Cheng average flow through the roughness of std
+  // summit_height_std_m), as a multiple of that std.
+  double min_mean_flow_gap_per_sigma = 0.0;
 };
 
 struct SolverConfig {

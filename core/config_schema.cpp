@@ -299,8 +299,9 @@ std::vector<KeySpec> build_keys() {
       real(OPSHOCK_FIELD(contact, impact_stiffness_Pa_per_m), 1e17, left_open(0.0, 1e24),
            "impact penalty: contact pressure per metre of penetration where the gap is "
            "negative (Pa/m)"),
-      real(OPSHOCK_FIELD(contact, min_flow_gap_m), 0.1e-9, left_open(0.0, 10e-9),
-           "smallest gap the flow equation sees; contact models carry the penetration (m)"),
+      real(OPSHOCK_FIELD(contact, min_mean_flow_gap_per_sigma), 0.4, left_open(0.0, 1.0),
+           "floor of the flow's mean gap through the roughness, in summit height stds: "
+           "0.4 ~ the mean gap 1/sqrt(2 pi) where the flow paths stop percolating (1)"),
 
       // [solver]
       choice(OPSHOCK_FIELD(solver, linear_solver), LinearSolverKind::kUmfpack,

@@ -12,25 +12,23 @@ namespace opshock {
 
 namespace {
 
-// Smooth gap floor of the flow: h_flow = (h + sqrt(h^2 + 4 h_min^2)) / 2 and dh_flow/dh.
+// The gap of the shear stress, h_T [m], and dh_T/dh.
 struct FlowGap {
   double h;
   double dh;
 };
-FlowGap flow_gap(double h, double h_min) {
-  const double root = std::sqrt(h * h + 4.0 * h_min * h_min);
-  return {0.5 * (h + root), 0.5 * (1.0 + h / root)};
-}
 
 // One side of a face: the half cell between a cell centre and the face, with the cell's
-// pressure, gap and Poiseuille coefficient d = Q P H^3 (and its derivatives), frozen over the
-// half cell, and the half cell's length.
+// pressure, Couette gap H_C and Poiseuille coefficient d = Q P C (and their derivatives; gap
+// derivatives with respect to the cell's non-dimensional gap h / h_ref), frozen over the half
+// cell, and the half cell's length.
 struct Side {
   double p;
-  double h;
+  double h;      // H_C
+  double dh;     // dH_C / d(h / h_ref)
   double d;
   double dd_dp;
-  double dd_dh;
+  double dd_dh;  // dd / d(h / h_ref)
   double distance;  // cell centre to face
 };
 
@@ -44,8 +42,8 @@ struct FaceFlux {
 //   m = alpha P_near_end - beta P_far_end (in the flow's +n direction from the first point
 //   to the second), alpha = (d / delta) B(-s), beta = (d / delta) B(s), s = Lambda H delta / d.
 // alpha - beta = Lambda H (Couette); d(alpha)/dd = d(beta)/dd = B(s) B(-s) / delta (no
-// cancellation at |s| ~ 1e14, a floored gap in contact); d(alpha)/dH = -Lambda B'(-s),
-// d(beta)/dH = Lambda B'(s).
+// cancellation at |s| ~ 1e14, a floored gap in contact); d(alpha)/dH_C = -Lambda B'(-s),
+// d(beta)/dH_C = Lambda B'(s), times dH_C/dH for the derivatives by the gap.
 struct HalfCell {
   double alpha, beta, dab_dd, dalpha_dh, dbeta_dh;
 };
@@ -53,8 +51,8 @@ HalfCell half_cell(const Side& side, double lambda) {
   const double e = side.d / side.distance;
   const double s = lambda * side.h * side.distance / side.d;
   const BernoulliValue bp = bernoulli(s), bm = bernoulli(-s);
-  return {e * bm.b, e * bp.b, bp.b * bm.b / side.distance, -lambda * bm.db_dz,
-          lambda * bp.db_dz};
+  return {e * bm.b, e * bp.b, bp.b * bm.b / side.distance, -lambda * bm.db_dz * side.dh,
+          lambda * bp.db_dz * side.dh};
 }
 
 // The flux through a face between two half cells, exact for piecewise-constant coefficients
@@ -102,19 +100,22 @@ FaceFlux edge_flux(const Side& cell, double lambda, bool cell_on_left) {
 
 }  // namespace
 
+// Per cell: P, the Couette gap H_C, the stored gap H_T (P H_T under the time derivative) and
+// d = Q P C, with derivatives by the non-dimensional gap H = h / h_ref, and dH / d(attitude).
 struct ReynoldsModel::CellCoefficients {
-  double p, h, d, dd_dp, dd_dh;
-  double dh_dz, dh_dpitch, dh_droll;  // of the non-dimensional flow gap H
+  double p, h, dh, hs, dhs, d, dd_dp, dd_dh;
+  double dh_dz, dh_dpitch, dh_droll;  // of the non-dimensional gap H
 };
 
 ReynoldsModel::ReynoldsModel(const SliderGeometry& slider, TensorGrid grid,
                              const AirProperties& air, const DiskMotion& disk,
                              const ReynoldsOptions& options)
-    : slider_(slider), grid_(std::move(grid)), air_(air), disk_(disk), options_(options) {
-  if (!(options_.min_flow_gap_m > 0.0) || !(options_.reference_gap_m > 0.0) ||
+    : slider_(slider), grid_(std::move(grid)), air_(air), disk_(disk), options_(options),
+      roughness_(options.roughness) {
+  if (!(options_.reference_gap_m > 0.0) ||
       !(options_.min_pressure > 0.0 && options_.min_pressure < 1.0))
     throw std::invalid_argument(
-        "ReynoldsOptions: min_flow_gap_m and reference_gap_m must be > 0, min_pressure in (0, 1)");
+        "ReynoldsOptions: reference_gap_m must be > 0, min_pressure in (0, 1)");
   if (!(air_.viscosity_Pa_s > 0.0) || !(air_.mean_free_path_m > 0.0) ||
       !(air_.ambient_pressure_Pa > 0.0))
     throw std::invalid_argument("AirProperties: viscosity, mean free path and pressure must be > 0");
@@ -186,19 +187,24 @@ void ReynoldsModel::cell_coefficients(const Eigen::VectorXd& x, const Offsets& a
   const double z = x[at.attitude], pitch = x[at.attitude + 1], roll = x[at.attitude + 2];
   for (int c = 0; c < n; ++c) {
     const double h_m = gap_m(geometric_gap_m_[c], z, pitch, roll, arm_x_m_[c], arm_y_m_[c]);
-    const FlowGap g = flow_gap(h_m, options_.min_flow_gap_m);
+    const RoughnessFlow f = roughness_.at(h_m);
     CellCoefficients& k = out[static_cast<std::size_t>(c)];
     k.p = x[at.pressure + c];
-    k.h = g.h / h_ref_m_;
-    const double dH_dh = g.dh / h_ref_m_;
+    k.h = f.couette_gap_m / h_ref_m_;
+    k.dh = f.dcouette_gap;
+    k.hs = f.mean_gap_m / h_ref_m_;
+    k.dhs = f.dmean_gap;
+    const double dH_dh = 1.0 / h_ref_m_;
     k.dh_dz = dH_dh;
     k.dh_dpitch = -dH_dh * arm_x_m_[c];
     k.dh_droll = dH_dh * arm_y_m_[c];
-    const FlowFactor q = poiseuille_flow_factor(air_.slip_model, inverse_knudsen_per_PH_ * k.p * k.h);
-    const double h3 = k.h * k.h * k.h;
-    k.d = q.q * k.p * h3;
-    k.dd_dp = q.dq_dD * inverse_knudsen_per_PH_ * k.h * k.p * h3 + q.q * h3;
-    k.dd_dh = q.dq_dD * inverse_knudsen_per_PH_ * k.p * k.p * h3 + 3.0 * q.q * k.p * k.h * k.h;
+    const double cond = f.conductance_m3 / (h_ref_m_ * h_ref_m_ * h_ref_m_);
+    const double dcond = f.dconductance_m2 / (h_ref_m_ * h_ref_m_);
+    const double d0 = inverse_knudsen_per_PH_;
+    const FlowFactor q = poiseuille_flow_factor(air_.slip_model, d0 * k.p * k.hs);
+    k.d = q.q * k.p * cond;
+    k.dd_dp = q.dq_dD * d0 * k.hs * k.p * cond + q.q * cond;
+    k.dd_dh = q.dq_dD * d0 * k.p * k.dhs * k.p * cond + q.q * k.p * dcond;
   }
 }
 
@@ -220,7 +226,7 @@ void ReynoldsModel::evaluate(const Eigen::VectorXd& x, const Offsets& at,
 
   auto side_of = [&](int c, double distance) {
     const CellCoefficients& k = cc[static_cast<std::size_t>(c)];
-    return Side{k.p, k.h, k.d, k.dd_dp, k.dd_dh, distance};
+    return Side{k.p, k.h, k.dh, k.d, k.dd_dp, k.dd_dh, distance};
   };
   // Adds a face flux m (from `left` to `right`) times the face length to both cells' rows:
   // + for the cell it leaves, - for the one it enters. A cell index -1 is the boundary.
@@ -288,7 +294,7 @@ void ReynoldsModel::evaluate(const Eigen::VectorXd& x, const Offsets& at,
                len, kNorth, kSouth);
     }
   }
-  // Time term sigma_t A (c0 P H + history), A the non-dimensional cell area.
+  // Time term sigma_t A (c0 P H_T + history), A the non-dimensional cell area.
   if (time && time->history_per_s) {
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
@@ -296,10 +302,10 @@ void ReynoldsModel::evaluate(const Eigen::VectorXd& x, const Offsets& at,
         const CellCoefficients& k = cc[static_cast<std::size_t>(c)];
         const double area = grid_.area(i, j) * inv_l * inv_l;
         const double coef = sigma_s_ * area;
-        residual[at.pressure + c] += coef * (time->c0_per_s * k.p * k.h + (*time->history_per_s)[c]);
+        residual[at.pressure + c] += coef * (time->c0_per_s * k.p * k.hs + (*time->history_per_s)[c]);
         if (jacobian_values) {
-          rj[static_cast<std::size_t>(c)].dp[kSelf] += coef * time->c0_per_s * k.h;
-          rj[static_cast<std::size_t>(c)].dh[kSelf] += coef * time->c0_per_s * k.p;
+          rj[static_cast<std::size_t>(c)].dp[kSelf] += coef * time->c0_per_s * k.hs;
+          rj[static_cast<std::size_t>(c)].dh[kSelf] += coef * time->c0_per_s * k.p * k.dhs;
         }
       }
   }
@@ -334,7 +340,7 @@ Eigen::VectorXd ReynoldsModel::storage(const Eigen::VectorXd& x, const Offsets& 
   std::vector<CellCoefficients> cc;
   cell_coefficients(x, at, cc);
   Eigen::VectorXd s(cells());
-  for (int c = 0; c < cells(); ++c) s[c] = cc[static_cast<std::size_t>(c)].p * cc[static_cast<std::size_t>(c)].h;
+  for (int c = 0; c < cells(); ++c) s[c] = cc[static_cast<std::size_t>(c)].p * cc[static_cast<std::size_t>(c)].hs;
   return s;
 }
 
@@ -370,7 +376,8 @@ AirBearingLoads ReynoldsModel::loads(const Eigen::VectorXd& x, const Offsets& at
       const int c = grid_.index(i, j);
       const double area = grid_.area(i, j);
       const double h_raw = gap_m(geometric_gap_m_[c], z, pitch, roll, arm_x_m_[c], arm_y_m_[c]);
-      const FlowGap g = flow_gap(h_raw, options_.min_flow_gap_m);
+      const RoughnessFlow f = roughness_.at(h_raw);
+      const FlowGap g{f.mean_gap_m, f.dmean_gap};
       const double dh_da[3] = {g.dh, -g.dh * arm_x_m_[c], g.dh * arm_y_m_[c]};
       const double pc = p_at(c);
       // Couette: mu U / (h + 2 lambda / P), lambda_local = lambda / P.

@@ -11,13 +11,21 @@
 // Unknowns read: the cell pressures P (a block of cells()), and the relative attitude block
 // (z_m, pitch_rad, roll_rad) of slider minus disk plane; the gap is
 //   h = h_geom(x, y) + z - pitch (x - x_c) + roll (y - y_c),
-// floored smoothly at min_flow_gap_m for the flow (contact models carry penetration).
+// and the flow sees it through the disk's roughness (models/roughness_flow.hpp: Patir-Cheng
+// average flow, floored at the roughness scale; contact models carry the penetration): in
+// terms of the stored (mean) gap H_T, the Couette gap H_C = H_T + sigma Phi_s and the
+// conductance C (phi_x H^3 where the flow factors' fits hold),
+//   div(Lambda P H_C - Q(D) P C grad P) + sigma_t d(P H_T)/dt = 0,  D = D_ref P H_T,
+// all non-dimensional with h_ref (C with h_ref^3); for H = h / sigma -> infinity this is the
+// equation above. The Knudsen number takes the mean gap h_T: the molecules' mean distance
+// between the walls.
 
 #include "core/jacobian_block.hpp"
 #include "core/slip_model.hpp"
 #include "core/tensor_grid.hpp"
 #include "models/disk_velocity.hpp"
 #include "models/gap.hpp"
+#include "models/roughness_flow.hpp"
 #include "models/slider_geometry.hpp"
 
 #include <Eigen/Core>
@@ -34,11 +42,11 @@ struct AirProperties {
   SlipModel slip_model = SlipModel::kFukuiKaneko;
 };
 
-// min_flow_gap_m and shear_moments are configuration keys (case_setup's reynolds_options);
-// the others are the model's own.
+// roughness and shear_moments are configuration keys (case_setup's reynolds_options); the
+// others are the model's own.
 struct ReynoldsOptions {
-  // Smooth floor of the gap the flow sees: h_flow = (h + sqrt(h^2 + 4 h_min^2)) / 2.
-  double min_flow_gap_m = 0.0;
+  // The disk's roughness the flow goes through, and the floor of the mean gap.
+  RoughnessFlowParams roughness;
   // Reference gap h_ref of the non-dimensionalization (any positive value; results do not
   // depend on it beyond round-off).
   double reference_gap_m = 25e-9;
@@ -108,9 +116,10 @@ class ReynoldsModel {
 
   // Loads from the cell pressures (midpoint rule) and, when asked, their derivatives.
   // Shear stress on the slider (force per area, +x from leading to trailing edge):
-  //   tau = mu U / (h + 2 lambda_local) - (h / 2) grad p,  lambda_local = lambda p_a / p,
-  // the Couette part with first-order slip (continuum: mu U / h), grad p by central
-  // differences between cell centres (P = 1 on the edges).
+  //   tau = mu U / (h_T + 2 lambda_local) - (h_T / 2) grad p,  lambda_local = lambda p_a / p,
+  // the Couette part with first-order slip (continuum: mu U / h_T), grad p by central
+  // differences between cell centres (P = 1 on the edges); h_T the floored mean gap of the
+  // flow (Patir-Cheng's shear-stress factors phi_f, phi_fs, phi_fp are not applied: 1 + O(H^-2)).
   AirBearingLoads loads(const Eigen::VectorXd& x, const Offsets& at,
                         AirBearingLoadJacobian* jacobian = nullptr) const;
 
@@ -154,6 +163,7 @@ class ReynoldsModel {
   AirProperties air_;
   DiskMotion disk_;
   ReynoldsOptions options_;
+  RoughnessFlowModel roughness_;
 
   double length_m_;                      // L
   double h_ref_m_;

@@ -25,6 +25,8 @@ opshock_add_test(test_sparse_core SOURCES test_sparse_core.cpp)
 opshock_add_test(test_linear_solvers SOURCES test_linear_solvers.cpp)
 opshock_add_test(test_newton SOURCES test_newton.cpp)
 opshock_add_test(test_flow_factor SOURCES test_flow_factor.cpp)
+# Patir-Cheng flow through the roughness: published fits, the Gaussian mean gap, derivatives.
+opshock_add_test(test_roughness_flow SOURCES test_roughness_flow.cpp)
 opshock_add_test(test_slider_geometry SOURCES test_slider_geometry.cpp)
 opshock_add_test(test_reynolds SOURCES test_reynolds.cpp)
 opshock_add_test(test_config SOURCES test_config.cpp)

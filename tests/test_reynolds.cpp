@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -256,6 +257,46 @@ TEST(Reynolds, TimeTermJacobianMatchesFiniteDifferences) {
   EXPECT_NEAR(r_time[0] - r_steady[0],
               model.sigma_s() * area0 * (1.5e6 * ph[0] - 3e4),
               1e-9 * std::abs(model.sigma_s() * area0 * 1.5e6 * ph[0]));
+}
+
+// Near contact the flow goes through the disk's roughness (models/roughness_flow): the Reynolds
+// rows with their time term, and the flying system's rows with the loads (shear stress
+// included), against finite differences at attitudes whose gaps run from a few summit height
+// stds down to 50 nm into the disk: every branch of the flow factors (fits, the Phi_s blend,
+// the continuation below H = 0.5, the floor) is met on some cell.
+TEST(Reynolds, JacobianThroughTheRoughnessMatchesFiniteDifferencesNearAndInContact) {
+  const SliderGeometry g = small_abs();
+  const Config config = default_config();
+  const double sigma = config.contact.summit_height_std_m;
+  ReynoldsModel model(g, make_abs_grid(g, 16, 12), air_properties(config), disk_motion(config),
+                      reynolds_options(config));
+  SteadyAirBearingSystem flying(model, AttitudeMode::kFlying, {}, suspension_statics(config));
+  ReynoldsWithTimeTerm transient(model, 1.5e6);
+  int cells_near_contact = 0;  // 0 < h < 3 sigma
+  double lowest_gap_m = 0.0;
+  for (double nominal_m : {3.0 * sigma, 0.5 * sigma, -5e-9, -50e-9}) {
+    const Attitude a = attitude_from_nominal(model, nominal_m, 150e-6, 3e-6);
+    const Eigen::VectorXd gaps = model.cell_gaps_m(a);
+    for (int c = 0; c < model.cells(); ++c)
+      if (gaps[c] > 0.0 && gaps[c] < 3.0 * sigma) ++cells_near_contact;
+    lowest_gap_m = std::min(lowest_gap_m, gaps.minCoeff());
+
+    Eigen::VectorXd x = flying.initial_guess(a);
+    for (int c = 0; c < model.cells(); ++c)
+      x[c] = 1.0 + 0.8 * std::sin(0.37 * c) * std::cos(0.11 * c);
+    JacobianCheckOptions o;
+    o.relative_tolerance = 1e-5;  // as for the flying system above
+    const JacobianCheckResult res = check_jacobian(flying, x, o);
+    EXPECT_TRUE(res.passed()) << "flying, nominal gap " << nominal_m << ": " << res.report();
+
+    Eigen::VectorXd xt(transient.size());
+    xt.head(model.cells()) = x.head(model.cells());
+    xt.tail(3) << a.z_m, a.pitch_rad, a.roll_rad;
+    const JacobianCheckResult rt = check_jacobian(transient, xt);
+    EXPECT_TRUE(rt.passed()) << "time term, nominal gap " << nominal_m << ": " << rt.report();
+  }
+  EXPECT_GT(cells_near_contact, 0);
+  EXPECT_LT(lowest_gap_m, -40e-9);
 }
 
 TEST(Reynolds, StiffnessFromTheJacobianMatchesFiniteDifferencesOfFixedAttitudeSolves) {

@@ -53,7 +53,9 @@ DiskMotion disk_motion(const Config& config) {
 
 ReynoldsOptions reynolds_options(const Config& config) {
   ReynoldsOptions o;
-  o.min_flow_gap_m = config.contact.min_flow_gap_m;
+  // The disk carries the roughness of the contact model's summits (the slider is smooth).
+  o.roughness.roughness_std_m = config.contact.summit_height_std_m;
+  o.roughness.min_mean_gap_per_sigma = config.contact.min_mean_flow_gap_per_sigma;
   o.shear_moments = config.air.shear_moments;
   return o;
 }
