@@ -15,7 +15,7 @@
 //     h_T = integral of max(h - delta, 0) f(delta) d delta = sigma [H Phi(H) + phi(H)],
 //     dh_T/dh = Phi(H)   (Wu & Zheng's 1989 contact factor phi_c, J. Tribology 111:188-191;
 //     their fit exp(-0.6912 + 0.782 H - 0.304 H^2 + 0.0401 H^3), 0 <= H < 3, is this Phi(H)
-//     to 3e-3),
+//     to 3.4e-3),
 //   phi, Phi the standard normal pdf and cdf.
 // - Floor at the roughness scale: h_T is positive for every h but underflows far inside the
 //   disk, so the flow sees

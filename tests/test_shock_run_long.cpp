@@ -3,7 +3,7 @@
 // it (fly height up, air-bearing force down) without breaking it; a positive 550 G shock
 // breaks it: the slider lifts off to micrometres and slaps back onto the disk. Minutes each:
 // label "long". The +550 G run uses a 64 x 56 grid (the default case's surface; it flies at
-// 10.4 nm there instead of 9.97 nm) to keep its impact phase, resolved in sub-microsecond
+// 10.33 nm there instead of 9.88 nm) to keep its impact phase, resolved in sub-microsecond
 // steps, within a few minutes.
 
 #include "core/config.hpp"
