@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 namespace opshock {
 namespace {
@@ -297,6 +298,38 @@ TEST(Reynolds, JacobianThroughTheRoughnessMatchesFiniteDifferencesNearAndInConta
   }
   EXPECT_GT(cells_near_contact, 0);
   EXPECT_LT(lowest_gap_m, -40e-9);
+}
+
+// The floor of the flow's mean gap (contact.min_mean_flow_gap_per_sigma) is not what carries a
+// penetrating slider: at a fixed attitude with the trailing edge on the disk or 50 nm into it,
+// halving the floor from 0.4 to 0.2 summit height stds moves the air-bearing force by a few
+// per cent and the peak pressure by much less than the factor 2 of a film that compressed air
+// into the floor (the former 0.1 nm floor of the gap gave 25 MPa at the default case's corner,
+// 3 MPa now).
+constexpr double kFloorForceSensitivity = 0.05;
+constexpr double kFloorPeakPressureRatio = 1.25;
+TEST(Reynolds, PenetratingSliderLoadDoesNotHingeOnTheFlowFloor) {
+  const SliderGeometry g = small_abs();
+  const Config config = default_config();
+  auto solve = [&](double floor_per_sigma, double nominal_m) {
+    ReynoldsOptions o = reynolds_options(config);
+    o.roughness.min_mean_gap_per_sigma = floor_per_sigma;
+    ReynoldsModel model(g, make_abs_grid(g, 40, 32), air_properties(config), disk_motion(config), o);
+    const SteadySolution s = solve_fixed_attitude(model, attitude_from_nominal(model, nominal_m, 150e-6, 2e-6));
+    EXPECT_TRUE(s.converged) << s.message;
+    const double p_max = s.pressure.maxCoeff() * air_properties(config).ambient_pressure_Pa;
+    return std::pair<double, double>(s.loads.force_N, p_max);
+  };
+  for (double nominal_m : {0.0, -50e-9}) {
+    const auto [f4, p4] = solve(0.4, nominal_m);
+    const auto [f2, p2] = solve(0.2, nominal_m);
+    std::printf("nominal %.0f nm: force %.4f mN (floor 0.4 sigma), %.4f mN (0.2 sigma); peak "
+                "pressure %.3f, %.3f MPa\n", nominal_m * 1e9, f4 * 1e3, f2 * 1e3, p4 * 1e-6, p2 * 1e-6);
+    // Air compressed into the floor would scale with 1 / floor: a factor 2 here. Measured:
+    // 1.5 % and 0.1 % in force, 11 % and 0.5 % in peak pressure.
+    EXPECT_LT(std::abs(f2 / f4 - 1.0), kFloorForceSensitivity) << "nominal " << nominal_m;
+    EXPECT_LT(p2 / p4, kFloorPeakPressureRatio) << "nominal " << nominal_m;
+  }
 }
 
 TEST(Reynolds, StiffnessFromTheJacobianMatchesFiniteDifferencesOfFixedAttitudeSolves) {
