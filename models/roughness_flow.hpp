@@ -1,17 +1,20 @@
 #pragma once
 // Flow through the roughness: the average-flow model of Patir & Cheng for a gap between a
 // smooth, stationary slider and a rough, moving disk (DESIGN.md 2.5, "Flow near contact").
+// Patir & Cheng, "An average flow model for determining effects of three-dimensional roughness
+// on partial hydrodynamic lubrication", J. Lubr. Technol. 100:12-17 (1978), and "Application
+// of average flow model to lubrication between rough sliding surfaces", 101:220-230 (1979).
 //
 // h is the nominal gap [m] from the slider to the mean plane of the disk's roughness (taken as
 // the contact model's summit mean plane), sigma the combined roughness std [m] (Gaussian,
 // isotropic: Peklenik's gamma = 1), H = h / sigma. The averaged Reynolds equation's flux per
 // unit width (dimensional, disk velocity U, the slider's velocity 0) is
 //   q = -(phi_x h^3 / (12 mu)) grad p + (U / 2) (h_T + sigma phi_s),
-// with its storage h_T under the time derivative (Patir & Cheng 1979, eq. 3 with U_1 = U the
-// rough moving surface, U_2 = 0: the shear flow (U_1 - U_2)/2 sigma phi_s adds to the Couette
+// with its storage h_T under the time derivative (Patir & Cheng 1979's average Reynolds
+// equation with U_1 = U the rough moving surface, U_2 = 0: the shear flow (U_1 - U_2)/2 sigma phi_s adds to the Couette
 // flow; a rough moving surface carries air in its valleys). The functions:
 //
-// - Mean gap (the expected film thickness of a Gaussian surface; Patir & Cheng 1978 eq. 7):
+// - Mean gap (the expected film thickness of a Gaussian surface, Patir & Cheng 1978):
 //     h_T = integral of max(h - delta, 0) f(delta) d delta = sigma [H Phi(H) + phi(H)],
 //     dh_T/dh = Phi(H)   (Wu & Zheng's 1989 contact factor phi_c, J. Tribology 111:188-191;
 //     their fit exp(-0.6912 + 0.782 H - 0.304 H^2 + 0.0401 H^3), 0 <= H < 3, is this Phi(H)
@@ -21,11 +24,11 @@
 //   disk, so the flow sees
 //     h_Tf = h_T + h_min exp(-h_T / h_min) >= h_min,  h_min = min_mean_gap_per_sigma * sigma,
 //   monotone (dh_Tf/dh_T = 1 - exp(-h_T / h_min)), C-infinity, equal to h_T within
-//   h_min exp(-h_T / h_min) (1e-10 nm at 10 nm flying, h_min = 0.4 nm).
-// - Pressure flow factor (Patir & Cheng 1978, eq. 13 and table 1, gamma = 1, fit to their
-//   simulations for H > 0.5):  phi_x = phi_y = 1 - 0.90 exp(-0.56 H)  (phi_x(10) = 0.9967).
+//   h_min exp(-h_T / h_min) (6e-12 nm at 10 nm flying, h_min = 0.4 nm).
+// - Pressure flow factor (Patir & Cheng 1978, their fit's coefficients for gamma = 1, fit to
+//   their flow simulations for H > 0.5):  phi_x = phi_y = 1 - 0.90 exp(-0.56 H)  (phi_x(10) = 0.9967).
 //   The flow's conductance is C = phi_x h^3 for H >= H_j = 0.5.
-// - Shear flow factor (Patir & Cheng 1979, eq. 17 and table 2, gamma = 1):
+// - Shear flow factor (Patir & Cheng 1979, their fit's coefficients for gamma = 1):
 //     Phi_s = 1.899 H^0.98 exp(-0.92 H + 0.05 H^2)  for H <= 5,
 //     Phi_s = 1.126 exp(-0.25 H)                    for H > 5,
 //   joined C1 by a cubic smoothstep blend of the two fits over 5 +/- 0.25 (the fits differ by

@@ -17,8 +17,8 @@
 namespace opshock {
 namespace {
 
-// The published fits, transcribed here independently of models/ (gamma = 1):
-// Patir & Cheng 1978 table 1, Patir & Cheng 1979 table 2.
+// The published fits, transcribed here independently of models/ (gamma = 1): the pressure flow
+// factor of Patir & Cheng 1978, the shear flow factor of Patir & Cheng 1979.
 double published_phi_x(double H) { return 1.0 - 0.90 * std::exp(-0.56 * H); }
 double published_phi_s(double H) {
   return H <= 5.0 ? 1.899 * std::pow(H, 0.98) * std::exp(-0.92 * H + 0.05 * H * H)
