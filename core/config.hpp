@@ -121,7 +121,9 @@ struct ContactConfig {
   double coefficient_of_restitution = 0.0;
   int patch_elements = 0;   // per direction of a contact patch
   int screening_cells = 0;  // along the slider's longer side
-  double min_flow_gap_m = 0.0;  // floor of the gap the flow equation sees
+  // Floor of the flow's mean gap (Patir-Cheng average flow through the roughness of std
+  // summit_height_std_m), as a multiple of that std.
+  double min_mean_flow_gap_per_sigma = 0.0;
 };
 
 struct SolverConfig {
