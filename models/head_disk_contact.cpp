@@ -222,6 +222,14 @@ ContactLaw::ContactLaw(const ContactParams& params) : params_(params) {
   gauss_legendre_unit(params_.quadrature_points, nodes_, weights_);
 }
 
+ContactLaw::Asperity ContactLaw::asperity_on_slider(double h) const {
+  if (h >= 0.0) return asperity(h);
+  const Asperity at0 = asperity(0.0);
+  const double w = params_.summit_height_std_m;
+  const double e = std::exp(h / w);
+  return {at0.pressure_Pa - at0.dp_dgap_Pa_per_m * w * (1.0 - e), at0.dp_dgap_Pa_per_m * e};
+}
+
 ContactLaw::Asperity ContactLaw::asperity(double h) const {
   if (h >= asperity_onset_m_) return {0.0, 0.0};
   // s = h + u^2 over s in [max(h, floor), onset]: u in [u_lo, u_hi].
@@ -338,7 +346,7 @@ HeadDiskContact::Loads HeadDiskContact::evaluate(const Attitude& a, const Attitu
     const Eigen::VectorXd h = gaps(g);
     for (int e = 0; e < g.grid.size(); ++e) {
       if (!(h[e] < onset)) continue;
-      const ContactLaw::Asperity p = law_.asperity(h[e]);
+      const ContactLaw::Asperity p = law_.asperity_on_slider(h[e]);
       const Eigen::Vector3d dh = patch.gap_gradient.row(e).transpose();
       l.asperity += area * p.pressure_Pa * dh;
       l.max_asperity_pressure_Pa = std::max(l.max_asperity_pressure_Pa, p.pressure_Pa);
@@ -350,11 +358,12 @@ HeadDiskContact::Loads HeadDiskContact::evaluate(const Attitude& a, const Attitu
     l.asperity_force_N = l.asperity[0];
     return l;
   }
-  // With no recorded impact speed, the current approach speed, a function of the rate.
-  const bool speed_from_rate = rate && !(impact_speed > 0.0);
+  // The recorded impact speed, or the current approach speed (a function of the rate) where it
+  // is faster: none recorded, or a stale one of an earlier, slower approach.
   Eigen::Vector3d dv_drate = Eigen::Vector3d::Zero();
-  const double v_impact =
-      speed_from_rate ? approach_speed_m_per_s(a, *rate, &dv_drate) : impact_speed;
+  const double v_now = rate ? approach_speed_m_per_s(a, *rate, &dv_drate) : 0.0;
+  const bool speed_from_rate = rate && !(impact_speed >= v_now);
+  const double v_impact = speed_from_rate ? v_now : impact_speed;
   const Eigen::Vector3d w = rate ? Eigen::Vector3d(rate->z_m, rate->pitch_rad, rate->roll_rad)
                                  : Eigen::Vector3d::Zero();
   for (const ScreeningCluster& k : inside) {

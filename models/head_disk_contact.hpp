@@ -24,9 +24,10 @@
 // with
 //  - alpha = c(e) / v_impact, v_impact the approach speed of the lowest point recorded when it
 //    came within the asperity onset of the disk, approaching (at least min_impact_speed_m_per_s;
-//    the memory, kept by update_impact_speeds); with none recorded yet (a step that jumps from
-//    clear flight straight into interpenetration) the current approach speed of the lowest
-//    point, a function of the rate (and so in the rate derivative);
+//    the memory, kept by update_impact_speeds), or the current approach speed of the lowest
+//    point where that is faster (none recorded yet: a step that jumps from clear flight into
+//    interpenetration; or a stale speed of an earlier, slower approach), then a function of the
+//    rate (and so in the rate derivative); so the factor stays below 1 + c during compression;
 //  - g(q) a smooth clip of the damping factor at a small floor f > 0, so that the damping never
 //    pulls (no tension) and a slider inside the disk always feels a force, also while it leaves
 //    faster than the surfaces recover:
@@ -46,7 +47,8 @@
 // the energy lost to plastic flow is part of e.
 //
 // Loads on the slider: force along +z (away from the disk), pitch moment raising the leading
-// edge, roll moment raising y = W, about the slider centre. The asperity pressure acts on the
+// edge, roll moment raising y = W, about the slider centre. The asperity pressure
+// (ContactLaw::asperity_on_slider: saturating below the summits' mean plane) acts on the
 // elements of the patches of the screening cells below the asperity onset (GW is smooth in the
 // gap, coarse elements do), the elastic-plastic pressure on those of the patches of the cells
 // that can interpenetrate (lower bound < 0: a tighter box, finer elements). Patches are
@@ -109,6 +111,11 @@ class ContactLaw {
   };
   // Greenwood-Williamson pressure and slope at a local gap [m].
   Asperity asperity(double gap_m) const;
+  // The asperity pressure the slider feels: Greenwood-Williamson at gaps >= 0; below the
+  // summits' mean plane, where the elastic-plastic contact of the bulk carries the
+  // interpenetration and the summits are flattened, it saturates C1 from p0 = p_a(0),
+  // s0 = dp_a/dh(0) < 0:  p = p0 + |s0| sigma_s (1 - exp(h / sigma_s)),  at most p0 + |s0| sigma_s.
+  Asperity asperity_on_slider(double gap_m) const;
 
   struct Damping {
     double factor;             // g(1 - alpha dh/dt)

@@ -93,3 +93,6 @@ opshock_add_test(test_partitioned SOURCES test_partitioned.cpp)
 # The elastic-perfectly-plastic half-space contact against Hertz (sphere), the line contact,
 # the flat punch and the fully plastic limit; its pressure derivative against finite differences.
 opshock_add_test(test_elastic_contact SOURCES test_elastic_contact.cpp)
+# A free rigid slider dropped flat, on an edge and on a corner: the configured restitution and
+# the peak force's convergence in the contact resolution (about a minute: long).
+opshock_add_test(test_slider_drop SOURCES test_slider_drop.cpp LABELS long)

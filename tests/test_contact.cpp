@@ -179,6 +179,28 @@ TEST(Contact, AsperitySlopeMatchesFiniteDifferencesAndIsC1AtTheGlideHeight) {
   EXPECT_NEAR(a1.dp_dgap_Pa_per_m / a2.dp_dgap_Pa_per_m, 8.0, 8.0 * 2e-3);
 }
 
+// Below the summits' mean plane the slider's asperity pressure saturates: C1 at h = 0 with
+// Greenwood-Williamson, bounded by p0 + |s0| sigma, its slope matching finite differences.
+TEST(Contact, AsperityPressureOnTheSliderSaturatesBelowTheMeanPlane) {
+  const ContactParams params = contact_params(default_config());
+  const ContactLaw law(params);
+  const ContactLaw::Asperity at0 = law.asperity(0.0);
+  const ContactLaw::Asperity below = law.asperity_on_slider(-1e-18), above = law.asperity_on_slider(1e-18);
+  // Continuous: the two sides 2e-18 m apart differ by the slope times that, no more.
+  EXPECT_NEAR(below.pressure_Pa, above.pressure_Pa,
+              2e-18 * std::abs(at0.dp_dgap_Pa_per_m) + 1e-12 * at0.pressure_Pa);
+  EXPECT_NEAR(below.dp_dgap_Pa_per_m, above.dp_dgap_Pa_per_m, 1e-8 * std::abs(at0.dp_dgap_Pa_per_m));
+  const double bound = at0.pressure_Pa - at0.dp_dgap_Pa_per_m * params.summit_height_std_m;
+  for (double h : {-0.3e-9, -2e-9, -50e-9, -1e-6}) {
+    const ContactLaw::Asperity p = law.asperity_on_slider(h);
+    EXPECT_GT(p.pressure_Pa, at0.pressure_Pa);
+    EXPECT_LE(p.pressure_Pa, bound);
+    const double fd = central([&](double x) { return law.asperity_on_slider(x).pressure_Pa; }, h, 1e-13);
+    EXPECT_NEAR(p.dp_dgap_Pa_per_m, fd, 1e-6 * std::abs(at0.dp_dgap_Pa_per_m)) << h;
+  }
+  EXPECT_EQ(law.asperity_on_slider(1e-9).pressure_Pa, law.asperity(1e-9).pressure_Pa);
+}
+
 TEST(Contact, DampingFactorSlopeMatchesFiniteDifferencesAndNeverPulls) {
   const ContactParams params = contact_params(default_config());
   const ContactLaw law(params);
@@ -263,7 +285,7 @@ TEST(Contact, LoadsAreTheSumsOverThePatchesWithTheSignsOfTheAirBearing) {
     const ContactPatchGeometry g = surface.patch(k);
     const Eigen::VectorXd h = gaps(g);
     for (int e = 0; e < g.grid.size(); ++e)
-      asperity += g.grid.element_area_m2() * contact.law().asperity(h[e]).pressure_Pa *
+      asperity += g.grid.element_area_m2() * contact.law().asperity_on_slider(h[e]).pressure_Pa *
                   lever(g.element_center_m(e));
   }
   for (const ScreeningCluster& k : surface.clusters(a, 0.0)) {
