@@ -200,12 +200,18 @@ std::vector<ScreeningCluster> ContactSurface::clusters(const Attitude& a, double
 }
 
 ContactPatchGeometry ContactSurface::patch(const ScreeningCluster& k) const {
+  return patch(k, k.i0 * cell_m_, k.j0 * cell_m_, std::min((k.i1 + 1) * cell_m_, length_m_),
+               std::min((k.j1 + 1) * cell_m_, width_m_));
+}
+
+ContactPatchGeometry ContactSurface::patch(const ScreeningCluster& k, double x0, double y0,
+                                           double x1, double y1) const {
+  if (!(x1 > x0) || !(y1 > y0))
+    throw std::invalid_argument("ContactSurface::patch: an empty box");
   ContactPatchGeometry p;
   p.cluster = k;
-  p.x0_m = k.i0 * cell_m_;
-  p.y0_m = k.j0 * cell_m_;
-  const double x1 = std::min((k.i1 + 1) * cell_m_, length_m_);
-  const double y1 = std::min((k.j1 + 1) * cell_m_, width_m_);
+  p.x0_m = x0;
+  p.y0_m = y0;
   const int n = patch_elements_;
   p.grid = {n, n, (x1 - p.x0_m) / n, (y1 - p.y0_m) / n};
   const int size = p.grid.size();

@@ -81,6 +81,10 @@ class ContactSurface {
   double lowest_bound_m(const Attitude& a) const { return lowest_cell(a).bound_m; }
 
   ContactPatchGeometry patch(const ScreeningCluster& cluster) const;
+  // A patch over the box [x0, x1] x [y0, y1] (slider frame, m; `cluster` is kept as its
+  // origin).
+  ContactPatchGeometry patch(const ScreeningCluster& cluster, double x0_m, double y0_m,
+                             double x1_m, double y1_m) const;
 
   int screening_nx() const { return nx_; }
   int screening_ny() const { return ny_; }

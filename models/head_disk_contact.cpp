@@ -267,11 +267,12 @@ struct HeadDiskContact::CachedPatch {
   std::unique_ptr<ElasticPatchSolver> solver;  // built at the first interpenetration
   std::vector<ElasticPatchSolver::ElementState> last_state;
   Eigen::MatrixXd gap_gradient;  // elements x 3: dh / d(z, pitch, roll)
+  double x1_m = 0.0, y1_m = 0.0;  // the box's far corner (the key, with x0, y0)
   std::uint64_t last_use = 0;
 };
 
 struct HeadDiskContact::PatchCache {
-  static constexpr std::size_t kCapacity = 64;
+  static constexpr std::size_t kCapacity = 256;
   std::vector<std::unique_ptr<CachedPatch>> entries;
   std::uint64_t clock = 0;
 };
@@ -287,15 +288,27 @@ HeadDiskContact::HeadDiskContact(const ContactParams& params, const SliderGeomet
 HeadDiskContact::~HeadDiskContact() = default;
 
 HeadDiskContact::CachedPatch& HeadDiskContact::cached(const ScreeningCluster& k) const {
+  const double cell = surface_.screening_cell_m();
+  const SliderGeometryParams& sp = surface_.slider().params();
+  return cached(k, k.i0 * cell, k.j0 * cell, std::min((k.i1 + 1) * cell, sp.length_m),
+                std::min((k.j1 + 1) * cell, sp.width_m));
+}
+
+HeadDiskContact::CachedPatch& HeadDiskContact::cached(const ScreeningCluster& k, double x0,
+                                                      double y0, double x1, double y1) const {
   PatchCache& c = *cache_;
   ++c.clock;
-  for (auto& e : c.entries)
-    if (e->geometry.cluster == k) {
+  for (auto& e : c.entries) {
+    const ContactPatchGeometry& g = e->geometry;
+    if (g.x0_m == x0 && g.y0_m == y0 && e->x1_m == x1 && e->y1_m == y1) {
       e->last_use = c.clock;
       return *e;
     }
+  }
   auto entry = std::make_unique<CachedPatch>();
-  entry->geometry = surface_.patch(k);
+  entry->geometry = surface_.patch(k, x0, y0, x1, y1);
+  entry->x1_m = x1;
+  entry->y1_m = y1;
   const int n = entry->geometry.grid.size();
   entry->gap_gradient.resize(n, 3);
   for (int e = 0; e < n; ++e)
@@ -367,12 +380,37 @@ HeadDiskContact::Loads HeadDiskContact::evaluate(const Attitude& a, const Attitu
   const Eigen::Vector3d w = rate ? Eigen::Vector3d(rate->z_m, rate->pitch_rad, rate->roll_rad)
                                  : Eigen::Vector3d::Zero();
   for (const ScreeningCluster& k : inside) {
-    CachedPatch& patch = cached(k);
+    // From the cluster's box, refine to the box of the interpenetrating elements (one element
+    // of margin, snapped to the elements: the boxes change only when an element enters or
+    // leaves) while that is at most half as wide or long.
+    CachedPatch* refined = &cached(k);
+    Eigen::VectorXd h = gaps(refined->geometry);
+    for (int level = 0; level < kMaxRefinements && h.minCoeff() < 0.0; ++level) {
+      const ContactPatchGeometry& g = refined->geometry;
+      int i0 = g.grid.nx, i1 = -1, j0 = g.grid.ny, j1 = -1;
+      for (int e = 0; e < g.grid.size(); ++e)
+        if (h[e] < 0.0) {
+          i0 = std::min(i0, e % g.grid.nx);
+          i1 = std::max(i1, e % g.grid.nx);
+          j0 = std::min(j0, e / g.grid.nx);
+          j1 = std::max(j1, e / g.grid.nx);
+        }
+      i0 = std::max(i0 - 1, 0);
+      j0 = std::max(j0 - 1, 0);
+      i1 = std::min(i1 + 1, g.grid.nx - 1);
+      j1 = std::min(j1 + 1, g.grid.ny - 1);
+      if (2 * (i1 - i0 + 1) > g.grid.nx && 2 * (j1 - j0 + 1) > g.grid.ny) break;
+      refined = &cached(k, g.x0_m + i0 * g.grid.dx_m, g.y0_m + j0 * g.grid.dy_m,
+                        i1 + 1 == g.grid.nx ? refined->x1_m : g.x0_m + (i1 + 1) * g.grid.dx_m,
+                        j1 + 1 == g.grid.ny ? refined->y1_m : g.y0_m + (j1 + 1) * g.grid.dy_m);
+      h = gaps(refined->geometry);
+    }
+    CachedPatch& patch = *refined;
     const ContactPatchGeometry& g = patch.geometry;
     const int n = g.grid.size();
     const double area = g.grid.element_area_m2();
-    const Eigen::VectorXd h = gaps(g);
     if (!(h.minCoeff() < 0.0)) continue;
+    l.impact_boxes_m.emplace_back(g.x0_m, g.y0_m, patch.x1_m, patch.y1_m);
     if (!patch.solver)
       patch.solver = std::make_unique<ElasticPatchSolver>(
           g.grid, ElasticPlasticPair{law_.params().composite_modulus_Pa, law_.params().hardness_Pa});

@@ -51,7 +51,10 @@
 // (ContactLaw::asperity_on_slider: saturating below the summits' mean plane) acts on the
 // elements of the patches of the screening cells below the asperity onset (GW is smooth in the
 // gap, coarse elements do), the elastic-plastic pressure on those of the patches of the cells
-// that can interpenetrate (lower bound < 0: a tighter box, finer elements). Patches are
+// that can interpenetrate (lower bound < 0: a tighter box, finer elements), each refined up to
+// kMaxRefinements times to the box of its interpenetrating elements with one element of margin
+// while that is at most half as wide or long (a corner's contact of a fraction of a micrometre
+// gets elements of a few nanometres). Patches are
 // elastically independent of each other (their interaction is neglected: they are apart by a
 // screening cell). The contact loads depend only on the relative attitude and its rate.
 //
@@ -163,6 +166,8 @@ class HeadDiskContact {
     double min_gap_m = std::numeric_limits<double>::infinity();
     Eigen::Vector2d min_gap_point_m = Eigen::Vector2d::Constant(kNaN);
     int patches = 0;
+    // The boxes (x0, y0, x1, y1) [m] of the impact patches solved (refined), slider frame.
+    std::vector<Eigen::Vector4d> impact_boxes_m;
     int elements_in_contact = 0;  // pressed elements (impact)
     int plastic_elements = 0;     // of them at the hardness
     bool converged = true;        // every patch's active sets settled
@@ -196,6 +201,10 @@ class HeadDiskContact {
   struct PatchCache;
   struct CachedPatch;
   CachedPatch& cached(const ScreeningCluster& cluster) const;
+  CachedPatch& cached(const ScreeningCluster& cluster, double x0_m, double y0_m, double x1_m,
+                      double y1_m) const;
+  // Refinements of an impact patch to the box of its interpenetrating elements.
+  static constexpr int kMaxRefinements = 3;
   Loads evaluate(const Attitude& a, const Attitude* rate, double impact_speed_m_per_s,
                  Eigen::Matrix3d* d_attitude, Eigen::Matrix3d* d_rate) const;
   // The approach speed -dh/dt of the lowest point (the centre of the lowest screening cell) at

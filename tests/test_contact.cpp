@@ -288,8 +288,11 @@ TEST(Contact, LoadsAreTheSumsOverThePatchesWithTheSignsOfTheAirBearing) {
       asperity += g.grid.element_area_m2() * contact.law().asperity_on_slider(h[e]).pressure_Pa *
                   lever(g.element_center_m(e));
   }
-  for (const ScreeningCluster& k : surface.clusters(a, 0.0)) {
-    const ContactPatchGeometry g = surface.patch(k);
+  // The impact on the boxes the model refined to, each solved afresh; every interpenetrating
+  // point of the surface (sampled on a 0.5 um raster over the trailing pad) lies in one.
+  ASSERT_FALSE(l.impact_boxes_m.empty());
+  for (const Eigen::Vector4d& b : l.impact_boxes_m) {
+    const ContactPatchGeometry g = surface.patch(ScreeningCluster{}, b[0], b[1], b[2], b[3]);
     const Eigen::VectorXd h = gaps(g);
     deepest = std::max(deepest, -h.minCoeff());
     const ElasticPatchSolver solver(g.grid, {params.composite_modulus_Pa, params.hardness_Pa});
@@ -299,6 +302,17 @@ TEST(Contact, LoadsAreTheSumsOverThePatchesWithTheSignsOfTheAirBearing) {
       if (p[e] > 0.0) area += g.grid.element_area_m2();
     }
   }
+  const double length = c.slider.params().length_m, width = c.slider.params().width_m;
+  for (double x = 0.8 * length; x <= length; x += 0.5e-6)
+    for (double y = 0.0; y <= width; y += 0.5e-6) {
+      const double h = surface.surface_gap_m(x, y) + a.z_m - a.pitch_rad * (x - centre.x()) +
+                       a.roll_rad * (y - centre.y());
+      if (h >= 0.0) continue;
+      bool inside = false;
+      for (const Eigen::Vector4d& b : l.impact_boxes_m)
+        inside = inside || (x >= b[0] && x <= b[2] && y >= b[1] && y <= b[3]);
+      EXPECT_TRUE(inside) << "interpenetrating at (" << x << ", " << y << ") outside the patches";
+    }
   for (int k = 0; k < 3; ++k) {
     EXPECT_NEAR(l.asperity[k], asperity[k], 1e-9 * std::abs(asperity[k]));
     EXPECT_NEAR(l.impact[k], impact[k], 1e-9 * std::abs(impact[k]));
@@ -368,9 +382,10 @@ TEST(Contact, LoadJacobiansMatchFiniteDifferences) {
     (k == 0 ? x.z_m : k == 1 ? x.pitch_rad : x.roll_rad) += d;
     return x;
   };
-  // Steps move the trailing-edge gaps by ~1e-14 m: small enough that no element changes its
-  // state in the elastic active set, truncation ~1e-8 relative.
-  const double att_steps[3] = {1e-14, 1e-14 / 4e-4, 1e-14 / 3.5e-4};
+  // Steps move the trailing-edge gaps by ~1e-15 m: the refined patch's elements lie ~4e-13 m
+  // apart in gap, so hardly one enters or leaves the contact across a step (a kink of the
+  // loads); round-off ~1e-11 of the entries.
+  const double att_steps[3] = {1e-15, 1e-15 / 4e-4, 1e-15 / 3.5e-4};
   const double rate_steps[3] = {1e-6, 1e-6 / 4e-4, 1e-6 / 3.5e-4};
   constexpr double kJacobianTolerance = 1e-5;  // of each row's scale
   Eigen::Matrix3d fd_att, fd_rate;
