@@ -98,8 +98,13 @@ double ContactSurface::blend_drop_m(double x, double y) const {
   };
   // The deepest removal among the edges near the point: min(d0 + b(dist), d_next).
   double depth = d0;
-  const double to_outline = std::min({x, length_m_ - x, y, width_m_ - y});
-  if (to_outline < r) depth = std::max(depth, d0 + arc(std::max(to_outline, 0.0)));
+  // The outline: the distance to the rectangle inset by R (a sphere of radius R at a corner,
+  // a cylinder along an edge).
+  const auto inset = [r](double dist) { return std::max(r - std::max(dist, 0.0), 0.0); };
+  const double ix = std::max(inset(x), inset(length_m_ - x));
+  const double iy = std::max(inset(y), inset(width_m_ - y));
+  const double to_inset = std::min(std::hypot(ix, iy), r);
+  if (to_inset > 0.0) depth = std::max(depth, d0 + r - std::sqrt(r * r - to_inset * to_inset));
   const int i = std::clamp(static_cast<int>(x / cell_m_), 0, nx_ - 1);
   const int j = std::clamp(static_cast<int>(y / cell_m_), 0, ny_ - 1);
   const Eigen::Vector2d p(x, y);

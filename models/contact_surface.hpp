@@ -11,7 +11,10 @@
 //   b(dist) = R - sqrt(R^2 - (R - dist)^2)  for dist < R,  0 beyond:
 // a circular arc tangent to the face a distance R inside the sharp edge; where it would cut
 // below the deeper neighbour's floor the floor continues (blending only removes the material
-// standing above it). The gap at an attitude is gap_m(s, attitude, arms) (models/gap.hpp).
+// standing above it). The slider's outline is rounded exactly: b = R - sqrt(R^2 - d^2), d the
+// distance to the outline inset by R, so its corners are spheres of radius R. A recess's
+// convex corner takes the nearer of its two edges' arcs (a ridge along the bisector, not a
+// sphere: the contact there converges more slowly in the patch resolution). The gap at an attitude is gap_m(s, attitude, arms) (models/gap.hpp).
 //
 // Screening: a lattice of square screening cells covers the slider. Each cell keeps the lowest
 // SHARP surface gap (no blend: a lower bound of s) over its corners, edge midpoints, centre and

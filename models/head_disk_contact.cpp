@@ -430,7 +430,7 @@ HeadDiskContact::Loads HeadDiskContact::evaluate(const Attitude& a, const Attitu
       const ContactLaw::Damping damping = law_.damping(dh.dot(w), v_impact);
       const double pd = p * damping.factor;
       l.impact += area * pd * dh;
-      l.max_impact_pressure_Pa = std::max(l.max_impact_pressure_Pa, pd);
+      l.max_impact_pressure_Pa = std::max(l.max_impact_pressure_Pa, p);
       l.contact_area_m2 += area;
       ++l.elements_in_contact;
       if (s.state[static_cast<std::size_t>(e)] == ElasticPatchSolver::ElementState::kPlastic)

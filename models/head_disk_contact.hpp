@@ -158,7 +158,7 @@ class HeadDiskContact {
     Eigen::Vector3d asperity = Eigen::Vector3d::Zero();  // force [N], pitch, roll moment [N m]
     Eigen::Vector3d impact = Eigen::Vector3d::Zero();
     double max_asperity_pressure_Pa = 0.0;
-    double max_impact_pressure_Pa = 0.0;     // the elastic-plastic contact pressure, damped
+    double max_impact_pressure_Pa = 0.0;     // elastic-plastic (<= hardness), before damping
     double contact_area_m2 = 0.0;            // elements carrying impact pressure
     double max_penetration_m = 0.0;          // largest rigid interpenetration (elastic approach)
     Eigen::Vector2d penetration_point_m = Eigen::Vector2d::Constant(kNaN);  // where, slider frame

@@ -77,6 +77,18 @@ TEST(DefaultCaseShock, Positive550GBreaksTheBearingLiftsOffAndSlapsBack) {
     if (row.time_s > s.break_time_s && row.impact_force_N > 0.0) slap = true;
   EXPECT_TRUE(slap);
   EXPECT_GT(s.max_impact_force_N, 0.0);
+  // Wherever the slider is more than 1 nm inside the disk, the contact carries it; the
+  // elastic-plastic pressure never exceeds the hardness; the largest penetration is reported.
+  const double hardness = contact_params(default_config()).hardness_Pa;
+  for (const ShockHistoryRow& row : r.history) {
+    if (row.min_fly_height_m < -1e-9) {
+      EXPECT_GT(row.impact_force_N, 0.0) << "at " << row.time_s << " s";
+      EXPECT_GT(row.contact_area_m2, 0.0) << "at " << row.time_s << " s";
+    }
+    EXPECT_LE(row.max_contact_pressure_Pa, hardness);
+  }
+  EXPECT_GT(s.max_penetration_m, 0.0);
+  EXPECT_FALSE(std::isnan(s.max_penetration_time_s));
 }
 
 }  // namespace

@@ -100,12 +100,8 @@ Drop drop(const SliderGeometry& slider, const ContactParams& params, double pitc
   return d;
 }
 
-struct Case {
-  const char* name;
-  double pitch_rad, roll_rad;
-};
-
-TEST(SliderDrop, ReboundsWithTheRestitutionAndConvergesInTheContactResolution) {
+// Drops the slider at the tilt and checks the rebound and the peak force's convergence.
+void expect_rebound_and_convergence(const char* name, double pitch_rad, double roll_rad) {
   const SliderGeometry slider(plain_slider());
   ContactParams fine = contact_params(default_config());
   fine.summit_density_per_m2 = 1e3;  // no asperity contact to speak of
@@ -116,19 +112,30 @@ TEST(SliderDrop, ReboundsWithTheRestitutionAndConvergesInTheContactResolution) {
   // a tilted rigid slider's contact point moves a little over the impact (rotation), so 1 %.
   constexpr double kRestitutionTolerance = 0.01;
   constexpr double kResolutionTolerance = 0.03;
-  for (const Case& c : {Case{"flat", 0.0, 0.0}, Case{"trailing edge", 1e-3, 0.0},
-                        Case{"corner", 1e-3, -0.8e-3}}) {
-    const Drop f = drop(slider, fine, c.pitch_rad, c.roll_rad);
-    const Drop g = drop(slider, coarse, c.pitch_rad, c.roll_rad);
-    const double e = f.out_speed_m_per_s / f.in_speed_m_per_s;
-    std::printf("%s: rebound %.4f (e %.2f), peak force %.4f N (halved resolution %.4f N, %+.2f "
-                "%%), penetration %.3f nm, %d patches\n",
-                c.name, e, fine.coefficient_of_restitution, f.peak_force_N, g.peak_force_N,
-                100.0 * (g.peak_force_N / f.peak_force_N - 1.0), f.max_penetration_m * 1e9,
-                f.patches);
-    EXPECT_NEAR(e, fine.coefficient_of_restitution, kRestitutionTolerance) << c.name;
-    EXPECT_NEAR(g.peak_force_N / f.peak_force_N, 1.0, kResolutionTolerance) << c.name;
-  }
+  const Drop f = drop(slider, fine, pitch_rad, roll_rad);
+  const Drop g = drop(slider, coarse, pitch_rad, roll_rad);
+  const double e = f.out_speed_m_per_s / f.in_speed_m_per_s;
+  std::printf("%s: rebound %.4f (e %.2f), peak force %.4f N (halved resolution %.4f N, %+.2f "
+              "%%), penetration %.3f nm, %d patches\n",
+              name, e, fine.coefficient_of_restitution, f.peak_force_N, g.peak_force_N,
+              100.0 * (g.peak_force_N / f.peak_force_N - 1.0), f.max_penetration_m * 1e9,
+              f.patches);
+  EXPECT_NEAR(e, fine.coefficient_of_restitution, kRestitutionTolerance) << name;
+  EXPECT_NEAR(g.peak_force_N / f.peak_force_N, 1.0, kResolutionTolerance) << name;
+}
+
+// Flat: the whole face at once, a flat punch with rounded edges.
+TEST(SliderDrop, FlatReboundsWithTheRestitution) { expect_rebound_and_convergence("flat", 0.0, 0.0); }
+
+// On the trailing edge (pitch 1 mrad): the blended edge and the face behind it.
+TEST(SliderDrop, OnTheTrailingEdgeReboundsWithTheRestitution) {
+  expect_rebound_and_convergence("trailing edge", 1e-3, 0.0);
+}
+
+// On the corner (x = L, y = W), tilted steeply enough (10 and 8 mrad) that only the corner's
+// sphere of the blend radius touches.
+TEST(SliderDrop, OnACornerReboundsWithTheRestitution) {
+  expect_rebound_and_convergence("corner", 10e-3, -8e-3);
 }
 
 }  // namespace

@@ -59,7 +59,7 @@ struct ShockHistoryRow {
   double negative_force_N = 0.0;
   double contact_force_N = 0.0;  // asperity (Greenwood-Williamson)
   double impact_force_N = 0.0;    // elastic-plastic contact where the slider interpenetrates
-  double max_contact_pressure_Pa = 0.0;  // of the elastic-plastic contact (damped)
+  double max_contact_pressure_Pa = 0.0;  // elastic-plastic (<= hardness), before the damping
   double contact_area_m2 = 0.0;
   double max_penetration_m = 0.0;  // largest rigid interpenetration (the elastic approach)
   Eigen::Vector2d penetration_point_m = Eigen::Vector2d::Constant(
