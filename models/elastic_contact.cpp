@@ -74,14 +74,16 @@ double ElasticPatchSolver::influence_m_per_Pa(int e, int f) const {
   return table_[static_cast<std::size_t>(di + grid_.nx * dj)];
 }
 
-ElasticPatchSolver::Solution ElasticPatchSolver::solve(
-    const Eigen::VectorXd& h, const std::vector<ElementState>& warm_start) const {
+ElasticPatchSolver::Solution ElasticPatchSolver::solve(const Eigen::VectorXd& h,
+                                                       const Solution* previous) const {
   const int n = grid_.size();
   if (h.size() != n)
     throw std::invalid_argument("ElasticPatchSolver::solve: " + std::to_string(h.size()) +
                                 " gaps for " + std::to_string(n) + " elements");
-  if (!warm_start.empty() && static_cast<int>(warm_start.size()) != n)
-    throw std::invalid_argument("ElasticPatchSolver::solve: a warm start of another size");
+  if (previous && static_cast<int>(previous->state.size()) != n)
+    throw std::invalid_argument("ElasticPatchSolver::solve: a previous solution of another size");
+  static const std::vector<ElementState> kNone;
+  const std::vector<ElementState>& warm_start = previous ? previous->state : kNone;
   Solution s;
   s.pressure_Pa = Eigen::VectorXd::Zero(n);
   s.deformed_gap_m = h;
@@ -112,20 +114,27 @@ ElasticPatchSolver::Solution ElasticPatchSolver::solve(
     for (int e : plastic) s.pressure_Pa[e] = hardness;
     const int ne = static_cast<int>(s.elastic.size());
     if (ne > 0) {
-      Eigen::MatrixXd k_ee(ne, ne);
       Eigen::VectorXd rhs(ne);
       for (int i = 0; i < ne; ++i) {
         const int e = s.elastic[static_cast<std::size_t>(i)];
-        for (int j = 0; j <= i; ++j)
-          k_ee(i, j) = k_ee(j, i) = influence_m_per_Pa(e, s.elastic[static_cast<std::size_t>(j)]);
         double r = -h[e];
         for (int f : plastic) r -= influence_m_per_Pa(e, f) * hardness;
         rhs[i] = r;
       }
-      s.factor.compute(k_ee);
-      if (s.factor.info() != Eigen::Success)
-        throw std::logic_error("ElasticPatchSolver: the influence matrix is not positive "
-                               "definite");
+      if (previous && previous->elastic == s.elastic && previous->factor.rows() == ne) {
+        s.factor = previous->factor;
+      } else {
+        Eigen::MatrixXd k_ee(ne, ne);
+        for (int i = 0; i < ne; ++i) {
+          const int e = s.elastic[static_cast<std::size_t>(i)];
+          for (int j = 0; j <= i; ++j)
+            k_ee(i, j) = k_ee(j, i) = influence_m_per_Pa(e, s.elastic[static_cast<std::size_t>(j)]);
+        }
+        s.factor.compute(k_ee);
+        if (s.factor.info() != Eigen::Success)
+          throw std::logic_error("ElasticPatchSolver: the influence matrix is not positive "
+                                 "definite");
+      }
       const Eigen::VectorXd p = s.factor.solve(rhs);
       for (int i = 0; i < ne; ++i) s.pressure_Pa[s.elastic[static_cast<std::size_t>(i)]] = p[i];
     } else {

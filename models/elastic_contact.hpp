@@ -78,12 +78,12 @@ class ElasticPatchSolver {
     bool converged = true;
   };
 
-  // The contact at rigid gaps h (size()). `warm_start` (size() or empty): a previous state of
-  // the same patch to start the active sets from; otherwise every element with h < 0 starts
-  // elastic. Not converging in max_iterations (the active set cycling) leaves converged false
-  // with the last iterate.
-  Solution solve(const Eigen::VectorXd& rigid_gap_m,
-                 const std::vector<ElementState>& warm_start = {}) const;
+  // The contact at rigid gaps h (size()). `previous` (or null): an earlier solution of the same
+  // patch; its states start the active sets (otherwise every element with h < 0 starts
+  // elastic) and its Cholesky factor is reused where the elastic set is the same (K_EE depends
+  // on the set only). Not converging in kMaxIterations (the active set cycling) leaves
+  // converged false with the last iterate.
+  Solution solve(const Eigen::VectorXd& rigid_gap_m, const Solution* previous = nullptr) const;
 
   // dp / d(direction) for gap directions dgap (size() x k): zero except on E, where
   // dp_E = -K_EE^{-1} dgap_E.

@@ -265,7 +265,8 @@ ContactLaw::Damping ContactLaw::damping(double h_rate, double v_impact) const {
 struct HeadDiskContact::CachedPatch {
   ContactPatchGeometry geometry;
   std::unique_ptr<ElasticPatchSolver> solver;  // built at the first interpenetration
-  std::vector<ElasticPatchSolver::ElementState> last_state;
+  ElasticPatchSolver::Solution last;  // the last solve (warm start, reusable factor)
+  bool solved = false;
   Eigen::MatrixXd gap_gradient;  // elements x 3: dh / d(z, pitch, roll)
   double x1_m = 0.0, y1_m = 0.0;  // the box's far corner (the key, with x0, y0)
   std::uint64_t last_use = 0;
@@ -414,8 +415,9 @@ HeadDiskContact::Loads HeadDiskContact::evaluate(const Attitude& a, const Attitu
     if (!patch.solver)
       patch.solver = std::make_unique<ElasticPatchSolver>(
           g.grid, ElasticPlasticPair{law_.params().composite_modulus_Pa, law_.params().hardness_Pa});
-    const ElasticPatchSolver::Solution s = patch.solver->solve(h, patch.last_state);
-    patch.last_state = s.state;
+    patch.last = patch.solver->solve(h, patch.solved ? &patch.last : nullptr);
+    patch.solved = true;
+    const ElasticPatchSolver::Solution& s = patch.last;
     l.converged = l.converged && s.converged;
     Eigen::MatrixXd dp;
     if (d_attitude) dp = patch.solver->pressure_derivative(s, patch.gap_gradient);

@@ -18,14 +18,20 @@ constexpr double kShearA1 = 1.899, kShearAlpha1 = 0.98, kShearAlpha2 = 0.92, kSh
 constexpr double kShearA2 = 1.126, kShearDecay = 0.25;
 constexpr double kShearJointH = 5.0;
 
+// exp(x), 0 below x = -700 (where it would underflow: libm's underflow path costs ~100 times a
+// normal exp, and the gaps of a slider lifted off by micrometres are thousands of sigmas).
+double exp_or_zero(double x) { return x < -700.0 ? 0.0 : std::exp(x); }
+// erfc(x), 0 beyond x = 27 (below 1e-318).
+double erfc_or_zero(double x) { return x > 27.0 ? 0.0 : std::erfc(x); }
+
 ValueSlope shear_low(double H) {
   const double v =
-      kShearA1 * std::pow(H, kShearAlpha1) * std::exp(-kShearAlpha2 * H + kShearAlpha3 * H * H);
+      kShearA1 * std::pow(H, kShearAlpha1) * exp_or_zero(-kShearAlpha2 * H + kShearAlpha3 * H * H);
   return {v, v * (kShearAlpha1 / H - kShearAlpha2 + 2.0 * kShearAlpha3 * H)};
 }
 
 ValueSlope shear_high(double H) {
-  const double v = kShearA2 * std::exp(-kShearDecay * H);
+  const double v = kShearA2 * exp_or_zero(-kShearDecay * H);
   return {v, -kShearDecay * v};
 }
 
@@ -42,14 +48,14 @@ void RoughnessFlowParams::validate() const {
 ValueSlope gaussian_mean_gap(double H) {
   // Phi(H) = erfc(-H / sqrt 2) / 2; for H > 0 the form H - H Phi(-H) + phi(H) keeps H's
   // digits, for H < 0 the terms cancel (h_T ~ phi(H) / H^2), harmless under the floor.
-  const double cdf = 0.5 * std::erfc(-H * kInvSqrt2);
-  const double pdf = kInvSqrt2Pi * std::exp(-0.5 * H * H);
-  const double v = H > 0.0 ? H - H * 0.5 * std::erfc(H * kInvSqrt2) + pdf : H * cdf + pdf;
+  const double cdf = 0.5 * erfc_or_zero(-H * kInvSqrt2);
+  const double pdf = kInvSqrt2Pi * exp_or_zero(-0.5 * H * H);
+  const double v = H > 0.0 ? H - H * 0.5 * erfc_or_zero(H * kInvSqrt2) + pdf : H * cdf + pdf;
   return {v > 0.0 ? v : 0.0, cdf};
 }
 
 ValueSlope patir_cheng_pressure_factor(double H) {
-  const double e = kPressureC * std::exp(-kPressureR * H);
+  const double e = kPressureC * exp_or_zero(-kPressureR * H);
   return {1.0 - e, kPressureR * e};
 }
 
@@ -82,7 +88,7 @@ RoughnessFlowModel::RoughnessFlowModel(const RoughnessFlowParams& params) : para
 ValueSlope RoughnessFlowModel::floored_mean_gap(double H) const {
   const ValueSlope t = gaussian_mean_gap(H);
   const double f = params_.min_mean_gap_per_sigma;
-  const double e = std::exp(-t.value / f);
+  const double e = exp_or_zero(-t.value / f);
   return {t.value + f * e, t.slope * (1.0 - e)};
 }
 

@@ -166,10 +166,30 @@ TEST(ElasticPatch, PressureDerivativeMatchesFiniteDifferences) {
   const Eigen::MatrixXd dp = solver.pressure_derivative(s, dir);
   for (int k = 0; k < 2; ++k) {
     const double step = 1e-4 * d;
-    const Eigen::VectorXd fp = solver.solve(h0 + step * dir.col(k), s.state).pressure_Pa;
-    const Eigen::VectorXd fm = solver.solve(h0 - step * dir.col(k), s.state).pressure_Pa;
+    const Eigen::VectorXd fp = solver.solve(h0 + step * dir.col(k), &s).pressure_Pa;
+    const Eigen::VectorXd fm = solver.solve(h0 - step * dir.col(k), &s).pressure_Pa;
     const Eigen::VectorXd fd = (fp - fm) / (2 * step);
     EXPECT_LT((fd - dp.col(k)).norm(), 1e-5 * dp.col(k).norm()) << "direction " << k;
+  }
+}
+
+// Starting from an earlier solution (its states and, for the same elastic set, its factor)
+// gives the same contact as a cold start.
+TEST(ElasticPatch, WarmStartGivesTheColdStartsSolution) {
+  const double radius = 10e-6, d = 20e-9;
+  const double a = std::sqrt(2 * radius * d);
+  const Patch patch = centred_patch(24, 24, 1.1 * a, 1.1 * a);
+  const ElasticPatchSolver solver(patch.grid, {kModulus_Pa, 3e9});
+  const auto sphere = [&](double depth) {
+    return patch.gap([&](double x, double y) { return (x * x + y * y) / (2 * radius) - depth; });
+  };
+  const ElasticPatchSolver::Solution first = solver.solve(sphere(d));
+  for (double depth : {d, 1.0001 * d, 0.7 * d, 1.6 * d}) {
+    const ElasticPatchSolver::Solution cold = solver.solve(sphere(depth));
+    const ElasticPatchSolver::Solution warm = solver.solve(sphere(depth), &first);
+    ASSERT_TRUE(cold.converged && warm.converged);
+    EXPECT_LE((warm.pressure_Pa - cold.pressure_Pa).norm(), 1e-9 * cold.pressure_Pa.norm()) << depth;
+    EXPECT_LE(warm.iterations, cold.iterations) << depth;
   }
 }
 
