@@ -328,8 +328,39 @@ HeadDiskContact::CachedPatch& HeadDiskContact::cached(const ScreeningCluster& k,
   return *c.entries.back();
 }
 
+template <class Gaps>
+HeadDiskContact::CachedPatch& HeadDiskContact::refine(const ScreeningCluster& k, const Attitude&,
+                                                      CachedPatch* refined, Eigen::VectorXd& h,
+                                                      Gaps&& gaps) const {
+  // From the cluster's box, refine to the box of the interpenetrating elements (one element of
+  // margin, snapped to the elements) while that is at most half as wide or long.
+  for (int level = 0; level < kMaxRefinements && h.minCoeff() < 0.0; ++level) {
+    const ContactPatchGeometry& g = refined->geometry;
+    int i0 = g.grid.nx, i1 = -1, j0 = g.grid.ny, j1 = -1;
+    for (int e = 0; e < g.grid.size(); ++e)
+      if (h[e] < 0.0) {
+        i0 = std::min(i0, e % g.grid.nx);
+        i1 = std::max(i1, e % g.grid.nx);
+        j0 = std::min(j0, e / g.grid.nx);
+        j1 = std::max(j1, e / g.grid.nx);
+      }
+    i0 = std::max(i0 - 1, 0);
+    j0 = std::max(j0 - 1, 0);
+    i1 = std::min(i1 + 1, g.grid.nx - 1);
+    j1 = std::min(j1 + 1, g.grid.ny - 1);
+    if (2 * (i1 - i0 + 1) > g.grid.nx && 2 * (j1 - j0 + 1) > g.grid.ny) break;
+    refined = &cached(k, g.x0_m + i0 * g.grid.dx_m, g.y0_m + j0 * g.grid.dy_m,
+                      i1 + 1 == g.grid.nx ? refined->x1_m : g.x0_m + (i1 + 1) * g.grid.dx_m,
+                      j1 + 1 == g.grid.ny ? refined->y1_m : g.y0_m + (j1 + 1) * g.grid.dy_m);
+    h = gaps(refined->geometry);
+  }
+  return *refined;
+}
+
 HeadDiskContact::Loads HeadDiskContact::evaluate(const Attitude& a, const Attitude* rate,
-                                                 double impact_speed, Eigen::Matrix3d* d_attitude,
+                                                 double impact_speed,
+                                                 const std::vector<Eigen::Vector4d>* frozen,
+                                                 Eigen::Matrix3d* d_attitude,
                                                  Eigen::Matrix3d* d_rate) const {
   Loads l;
   if (d_attitude) d_attitude->setZero();
@@ -380,32 +411,32 @@ HeadDiskContact::Loads HeadDiskContact::evaluate(const Attitude& a, const Attitu
   const double v_impact = speed_from_rate ? v_now : impact_speed;
   const Eigen::Vector3d w = rate ? Eigen::Vector3d(rate->z_m, rate->pitch_rad, rate->roll_rad)
                                  : Eigen::Vector3d::Zero();
+  std::vector<char> used(frozen ? frozen->size() : 0, 0);
   for (const ScreeningCluster& k : inside) {
-    // From the cluster's box, refine to the box of the interpenetrating elements (one element
-    // of margin, snapped to the elements: the boxes change only when an element enters or
-    // leaves) while that is at most half as wide or long.
     CachedPatch* refined = &cached(k);
     Eigen::VectorXd h = gaps(refined->geometry);
-    for (int level = 0; level < kMaxRefinements && h.minCoeff() < 0.0; ++level) {
+    // A box kept from the last accepted step that holds every interpenetrating element of the
+    // cluster's patch: within a step the discretization then stays put and the loads smooth.
+    bool kept = false;
+    if (frozen) {
       const ContactPatchGeometry& g = refined->geometry;
-      int i0 = g.grid.nx, i1 = -1, j0 = g.grid.ny, j1 = -1;
-      for (int e = 0; e < g.grid.size(); ++e)
-        if (h[e] < 0.0) {
-          i0 = std::min(i0, e % g.grid.nx);
-          i1 = std::max(i1, e % g.grid.nx);
-          j0 = std::min(j0, e / g.grid.nx);
-          j1 = std::max(j1, e / g.grid.nx);
+      for (std::size_t b = 0; b < frozen->size() && !kept; ++b) {
+        if (used[b]) continue;
+        const Eigen::Vector4d& box = (*frozen)[b];
+        bool holds = true;
+        for (int e = 0; e < g.grid.size() && holds; ++e) {
+          if (!(h[e] < 0.0)) continue;
+          const Eigen::Vector2d c = g.element_center_m(e);
+          holds = c.x() >= box[0] && c.x() <= box[2] && c.y() >= box[1] && c.y() <= box[3];
         }
-      i0 = std::max(i0 - 1, 0);
-      j0 = std::max(j0 - 1, 0);
-      i1 = std::min(i1 + 1, g.grid.nx - 1);
-      j1 = std::min(j1 + 1, g.grid.ny - 1);
-      if (2 * (i1 - i0 + 1) > g.grid.nx && 2 * (j1 - j0 + 1) > g.grid.ny) break;
-      refined = &cached(k, g.x0_m + i0 * g.grid.dx_m, g.y0_m + j0 * g.grid.dy_m,
-                        i1 + 1 == g.grid.nx ? refined->x1_m : g.x0_m + (i1 + 1) * g.grid.dx_m,
-                        j1 + 1 == g.grid.ny ? refined->y1_m : g.y0_m + (j1 + 1) * g.grid.dy_m);
-      h = gaps(refined->geometry);
+        if (!holds) continue;
+        used[b] = 1;
+        kept = true;
+        refined = &cached(k, box[0], box[1], box[2], box[3]);
+        h = gaps(refined->geometry);
+      }
     }
+    if (!kept) refined = &refine(k, a, refined, h, gaps);
     CachedPatch& patch = *refined;
     const ContactPatchGeometry& g = patch.geometry;
     const int n = g.grid.size();
@@ -460,26 +491,51 @@ HeadDiskContact::Loads HeadDiskContact::loads(const Attitude& a, const Attitude&
                                               const std::vector<double>& memory,
                                               Eigen::Matrix3d* d_attitude,
                                               Eigen::Matrix3d* d_rate) const {
-  if (static_cast<int>(memory.size()) != memory_size())
+  if (memory.empty() || (memory.size() - 1) % 4 != 0)
     throw std::invalid_argument("HeadDiskContact::loads: a memory of " +
-                                std::to_string(memory.size()) + " values, " +
-                                std::to_string(memory_size()) + " expected");
-  return evaluate(a, &a_rate, memory[0], d_attitude, d_rate);
+                                std::to_string(memory.size()) +
+                                " values; 1 + 4 k (impact speed, k boxes) expected");
+  std::vector<Eigen::Vector4d> boxes;
+  for (std::size_t b = 1; b + 3 < memory.size(); b += 4)
+    boxes.emplace_back(memory[b], memory[b + 1], memory[b + 2], memory[b + 3]);
+  return evaluate(a, &a_rate, memory[0], &boxes, d_attitude, d_rate);
 }
 
 HeadDiskContact::Loads HeadDiskContact::loads(const Attitude& a, Eigen::Matrix3d* d_attitude) const {
-  return evaluate(a, nullptr, 0.0, d_attitude, nullptr);
+  return evaluate(a, nullptr, 0.0, nullptr, d_attitude, nullptr);
 }
 
 void HeadDiskContact::update_impact_speeds(const Attitude& a, const Attitude& a_rate,
                                            std::vector<double>& memory) const {
-  memory.resize(static_cast<std::size_t>(memory_size()), 0.0);
+  const double v = memory.empty() ? 0.0 : memory[0];
+  memory.assign(1, v);
   const double lowest = surface_.lowest_bound_m(a);
   const double approach = approach_speed_m_per_s(a, a_rate);
   if (lowest >= std::max(law_.asperity_onset_gap_m(), 0.0) || (lowest >= 0.0 && approach < 0.0)) {
     memory[0] = 0.0;  // clear of the disk, or out of it and leaving: the impact is over
   } else if (memory[0] == 0.0 && approach > 0.0) {
     memory[0] = std::max(approach, law_.params().min_impact_speed_m_per_s);
+  }
+  // The impact patches' boxes at this state, widened by a quarter of their size on each side
+  // (within the cluster's box) for the contact to grow into during the next step.
+  const auto gaps = [&](const ContactPatchGeometry& g) {
+    Eigen::VectorXd h(g.grid.size());
+    for (int e = 0; e < g.grid.size(); ++e) {
+      const std::size_t u = static_cast<std::size_t>(e);
+      h[e] = gap_m(g.surface_gap_m[u], a, g.arm_x_m[u], g.arm_y_m[u]);
+    }
+    return h;
+  };
+  for (const ScreeningCluster& k : surface_.clusters(a, 0.0)) {
+    CachedPatch* parent = &cached(k);
+    Eigen::VectorXd h = gaps(parent->geometry);
+    if (!(h.minCoeff() < 0.0)) continue;
+    const double cx0 = parent->geometry.x0_m, cy0 = parent->geometry.y0_m;
+    const double cx1 = parent->x1_m, cy1 = parent->y1_m;
+    const CachedPatch& p = refine(k, a, parent, h, gaps);
+    const double wx = 0.25 * (p.x1_m - p.geometry.x0_m), wy = 0.25 * (p.y1_m - p.geometry.y0_m);
+    memory.insert(memory.end(), {std::max(p.geometry.x0_m - wx, cx0), std::max(p.geometry.y0_m - wy, cy0),
+                                 std::min(p.x1_m + wx, cx1), std::min(p.y1_m + wy, cy1)});
   }
 }
 

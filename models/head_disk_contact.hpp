@@ -185,12 +185,17 @@ class HeadDiskContact {
   // Static loads (zero rate: the damping factor is 1, no impact speed needed).
   Loads loads(const Attitude& a, Eigen::Matrix3d* d_attitude = nullptr) const;
 
-  // The memory: one impact speed [m/s], 0 between impacts.
-  int memory_size() const { return 1; }
+  // The memory: the impact speed [m/s] (0 between impacts), then the boxes (x0, y0, x1, y1)
+  // [m] of the impact patches at the last accepted step, 4 values each.
+  int memory_size() const { return 1; }  // at the start: the speed 0, no boxes
   // After an accepted time step, with the lowest point the centre of the lowest screening cell:
   // the impact is over (0) when the slider is clear of the disk by the asperity onset, or out
   // of it (no cell can interpenetrate) and leaving; otherwise, with no speed recorded and the
-  // lowest point approaching, record max(its approach speed, min_impact_speed_m_per_s).
+  // lowest point approaching, record max(its approach speed, min_impact_speed_m_per_s). The
+  // boxes of the impact patches at this state, each widened by a quarter of its size per side
+  // (within its cluster's box), are kept: during the next step a cluster whose interpenetrating
+  // elements lie in a kept box uses it, so the discretization does not change within a step's
+  // Newton solve (a new contact, or one that outgrows its box, takes a fresh box).
   void update_impact_speeds(const Attitude& a, const Attitude& a_rate,
                             std::vector<double>& memory) const;
 
@@ -205,8 +210,13 @@ class HeadDiskContact {
                       double y1_m) const;
   // Refinements of an impact patch to the box of its interpenetrating elements.
   static constexpr int kMaxRefinements = 3;
+  // `frozen` (or null): impact patch boxes kept from the last accepted step.
   Loads evaluate(const Attitude& a, const Attitude* rate, double impact_speed_m_per_s,
-                 Eigen::Matrix3d* d_attitude, Eigen::Matrix3d* d_rate) const;
+                 const std::vector<Eigen::Vector4d>* frozen, Eigen::Matrix3d* d_attitude,
+                 Eigen::Matrix3d* d_rate) const;
+  template <class Gaps>
+  CachedPatch& refine(const ScreeningCluster& cluster, const Attitude& a, CachedPatch* start,
+                      Eigen::VectorXd& h, Gaps&& gaps) const;
   // The approach speed -dh/dt of the lowest point (the centre of the lowest screening cell) at
   // attitude a and rate, and its gradient with respect to the rate (when not null).
   double approach_speed_m_per_s(const Attitude& a, const Attitude& rate,

@@ -413,10 +413,11 @@ TEST(Contact, LoadJacobiansMatchFiniteDifferences) {
       EXPECT_NEAR(j_att(row, col), fd_att(row, col), kJacobianTolerance * s_att);
       EXPECT_NEAR(j_rate(row, col), fd_rate(row, col), kJacobianTolerance * s_rate);
     }
-  // The static loads' Jacobian is the dynamic one at zero rate.
+  // The static loads' Jacobian is the dynamic one at zero rate (on the same, fresh patches:
+  // a memory without kept boxes).
   Eigen::Matrix3d j_static, j_zero;
   contact.loads(a, &j_static);
-  contact.loads(a, Attitude{}, memory, &j_zero, nullptr);
+  contact.loads(a, Attitude{}, std::vector<double>{memory[0]}, &j_zero, nullptr);
   EXPECT_LT((j_static - j_zero).norm(), 1e-14 * j_zero.norm());
 }
 
@@ -461,7 +462,8 @@ TEST(Contact, ImpactSpeedMemoryRecordsTheApproachSpeedAsTheSliderComesNear) {
 
   std::vector<double> memory;
   contact.update_impact_speeds(a, {-0.04, 0.0, 0.0}, memory);  // approaching at 4 cm/s
-  ASSERT_EQ(static_cast<int>(memory.size()), contact.memory_size());
+  ASSERT_GE(memory.size(), 1u);
+  ASSERT_EQ((memory.size() - 1) % 4, 0u);  // the speed, then the impact patches' boxes
   EXPECT_DOUBLE_EQ(memory[0], 0.04);
   // Still near a step later, now separating: the recorded speed stays.
   contact.update_impact_speeds(a, {0.01, 0.0, 0.0}, memory);
