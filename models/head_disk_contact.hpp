@@ -1,7 +1,8 @@
 #pragma once
 // Head-disk contact (DESIGN.md 2.5): Greenwood-Williamson asperity contact below the glide
-// height and an impact penalty with Hunt-Crossley damping where the gap is negative, as
-// pressures on the Reynolds model's cells and their loads on the slider.
+// height and the elastic-plastic impact with Hunt-Crossley damping where the slider's surface
+// interpenetrates the disk, as pressures on contact patches of that surface (independent of
+// the Reynolds cells) and their loads on the slider.
 //
 // Asperity pressure at a local gap h (separation of the slider surface from the disk's
 // summit mean plane) [Pa]:

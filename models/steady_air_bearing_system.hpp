@@ -8,7 +8,7 @@
 // Rows of the flying attitude, SI: force  F_air + F_contact - W = 0 [N];
 //   pitch  M_pitch,air + M_pitch,contact + W offset_x - k_pitch (pitch - PSA) = 0 [N m];
 //   roll   M_roll,air + M_roll,contact - W offset_y - k_roll (roll - RSA) = 0 [N m],
-// with the head-disk contact's static loads (asperity + impact penalty at zero rate,
+// with the head-disk contact's static loads (asperity + elastic-plastic impact at zero rate,
 // head_disk_contact.hpp) when a contact model is given, so a slider whose air bearing cannot
 // carry the gram load clear of the disk settles partly on the asperities.
 

@@ -4,8 +4,8 @@
 //  - flying attitude: pressure and attitude together in one Newton system, from a generic
 //    start, with automatic load continuation when the direct solve fails;
 //  - the 3x3 air-bearing stiffness at a solution, from the converged system's own Jacobian.
-// With a head-disk contact model the flying rows carry its static loads (asperity + impact
-// penalty), so a gram load beyond the air bearing's capacity clear of the disk settles
+// With a head-disk contact model the flying rows carry its static loads (asperity + elastic-
+// plastic impact), so a gram load beyond the air bearing's capacity clear of the disk settles
 // partly on the asperities; the solution reports the contact loads apart.
 
 #include "models/head_disk_contact.hpp"
