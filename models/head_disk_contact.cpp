@@ -516,7 +516,7 @@ void HeadDiskContact::update_impact_speeds(const Attitude& a, const Attitude& a_
   } else if (memory[0] == 0.0 && approach > 0.0) {
     memory[0] = std::max(approach, law_.params().min_impact_speed_m_per_s);
   }
-  // The impact patches' boxes at this state, widened by a quarter of their size on each side
+  // The impact patches' boxes at this state, widened by a tenth of their size on each side
   // (within the cluster's box) for the contact to grow into during the next step.
   const auto gaps = [&](const ContactPatchGeometry& g) {
     Eigen::VectorXd h(g.grid.size());
@@ -533,7 +533,8 @@ void HeadDiskContact::update_impact_speeds(const Attitude& a, const Attitude& a_
     const double cx0 = parent->geometry.x0_m, cy0 = parent->geometry.y0_m;
     const double cx1 = parent->x1_m, cy1 = parent->y1_m;
     const CachedPatch& p = refine(k, a, parent, h, gaps);
-    const double wx = 0.25 * (p.x1_m - p.geometry.x0_m), wy = 0.25 * (p.y1_m - p.geometry.y0_m);
+    const double wx = kKeptBoxWidening * (p.x1_m - p.geometry.x0_m);
+    const double wy = kKeptBoxWidening * (p.y1_m - p.geometry.y0_m);
     memory.insert(memory.end(), {std::max(p.geometry.x0_m - wx, cx0), std::max(p.geometry.y0_m - wy, cy0),
                                  std::min(p.x1_m + wx, cx1), std::min(p.y1_m + wy, cy1)});
   }

@@ -193,7 +193,7 @@ class HeadDiskContact {
   // the impact is over (0) when the slider is clear of the disk by the asperity onset, or out
   // of it (no cell can interpenetrate) and leaving; otherwise, with no speed recorded and the
   // lowest point approaching, record max(its approach speed, min_impact_speed_m_per_s). The
-  // boxes of the impact patches at this state, each widened by a quarter of its size per side
+  // boxes of the impact patches at this state, each widened by kKeptBoxWidening of its size per side
   // (within its cluster's box), are kept: during the next step a cluster whose interpenetrating
   // elements lie in a kept box uses it, so the discretization does not change within a step's
   // Newton solve (a new contact, or one that outgrows its box, takes a fresh box).
@@ -211,6 +211,8 @@ class HeadDiskContact {
                       double y1_m) const;
   // Refinements of an impact patch to the box of its interpenetrating elements.
   static constexpr int kMaxRefinements = 3;
+  // A kept box is the refined box widened by this fraction of its size on each side.
+  static constexpr double kKeptBoxWidening = 0.1;
   // `frozen` (or null): impact patch boxes kept from the last accepted step.
   Loads evaluate(const Attitude& a, const Attitude* rate, double impact_speed_m_per_s,
                  const std::vector<Eigen::Vector4d>* frozen, Eigen::Matrix3d* d_attitude,
