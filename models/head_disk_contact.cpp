@@ -329,7 +329,7 @@ HeadDiskContact::CachedPatch& HeadDiskContact::cached(const ScreeningCluster& k,
 }
 
 template <class Gaps>
-HeadDiskContact::CachedPatch& HeadDiskContact::refine(const ScreeningCluster& k, const Attitude&,
+HeadDiskContact::CachedPatch& HeadDiskContact::refine(const ScreeningCluster& k,
                                                       CachedPatch* refined, Eigen::VectorXd& h,
                                                       Gaps&& gaps) const {
   // From the cluster's box, refine to the box of the interpenetrating elements (one element of
@@ -436,7 +436,7 @@ HeadDiskContact::Loads HeadDiskContact::evaluate(const Attitude& a, const Attitu
         h = gaps(refined->geometry);
       }
     }
-    if (!kept) refined = &refine(k, a, refined, h, gaps);
+    if (!kept) refined = &refine(k, refined, h, gaps);
     CachedPatch& patch = *refined;
     const ContactPatchGeometry& g = patch.geometry;
     const int n = g.grid.size();
@@ -532,7 +532,7 @@ void HeadDiskContact::update_impact_speeds(const Attitude& a, const Attitude& a_
     if (!(h.minCoeff() < 0.0)) continue;
     const double cx0 = parent->geometry.x0_m, cy0 = parent->geometry.y0_m;
     const double cx1 = parent->x1_m, cy1 = parent->y1_m;
-    const CachedPatch& p = refine(k, a, parent, h, gaps);
+    const CachedPatch& p = refine(k, parent, h, gaps);
     const double wx = kKeptBoxWidening * (p.x1_m - p.geometry.x0_m);
     const double wy = kKeptBoxWidening * (p.y1_m - p.geometry.y0_m);
     memory.insert(memory.end(), {std::max(p.geometry.x0_m - wx, cx0), std::max(p.geometry.y0_m - wy, cy0),

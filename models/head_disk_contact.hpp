@@ -218,7 +218,7 @@ class HeadDiskContact {
                  const std::vector<Eigen::Vector4d>* frozen, Eigen::Matrix3d* d_attitude,
                  Eigen::Matrix3d* d_rate) const;
   template <class Gaps>
-  CachedPatch& refine(const ScreeningCluster& cluster, const Attitude& a, CachedPatch* start,
+  CachedPatch& refine(const ScreeningCluster& cluster, CachedPatch* start,
                       Eigen::VectorXd& h, Gaps&& gaps) const;
   // The approach speed -dh/dt of the lowest point (the centre of the lowest screening cell) at
   // attitude a and rate, and its gradient with respect to the rate (when not null).
