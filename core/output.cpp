@@ -18,22 +18,6 @@ std::string quoted(const fs::path& path) { return "'" + path.string() + "'"; }
 
 }  // namespace
 
-void ensure_output_directory(const fs::path& directory) {
-  std::error_code error;
-  if (fs::exists(directory, error)) {
-    if (!fs::is_directory(directory, error)) {
-      throw std::runtime_error("output folder " + quoted(directory) +
-                               " exists and is not a folder");
-    }
-    return;
-  }
-  fs::create_directories(directory, error);
-  if (error) {
-    throw std::runtime_error("cannot create the output folder " + quoted(directory) + ": " +
-                             error.message());
-  }
-}
-
 void write_text_file_atomically(const fs::path& path, std::string_view text) {
   fs::path temporary = path;
   temporary += ".partial";
@@ -43,7 +27,7 @@ void write_text_file_atomically(const fs::path& path, std::string_view text) {
       throw std::runtime_error("cannot write " + quoted(path) + ": " + std::strerror(errno));
     }
     out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.flush();
+    out.close();  // a failed close (a full disk, a quota) is a failed write
     if (!out) {
       std::error_code ignored;
       fs::remove(temporary, ignored);
@@ -102,7 +86,17 @@ void CsvWriter::write_row(const std::vector<double>& values) {
   ++rows_written_;
 }
 
+void CsvWriter::close() {
+  if (!file_) return;
+  const bool ok = std::fclose(file_.release()) == 0;
+  if (!ok) {
+    throw std::runtime_error("cannot write to CSV file " + quoted(path_) + ": " +
+                             std::strerror(errno));
+  }
+}
+
 void CsvWriter::write_line(const std::string& line) {
+  if (!file_) throw std::logic_error("CSV file " + quoted(path_) + " written after close()");
   const bool ok = std::fputs(line.c_str(), file_.get()) >= 0 &&
                   std::fputc('\n', file_.get()) != EOF && std::fflush(file_.get()) == 0;
   if (!ok) {

@@ -15,9 +15,6 @@
 
 namespace opshock {
 
-// Creates `directory` (and its parents) if missing; throws if it exists and is not a folder.
-void ensure_output_directory(const std::filesystem::path& directory);
-
 // Writes `text` to a temporary file beside `path`, then renames it over `path`.
 void write_text_file_atomically(const std::filesystem::path& path, std::string_view text);
 
@@ -36,6 +33,9 @@ class CsvWriter {
 
   // Writes one row and flushes it to the file; values.size() must equal the column count.
   void write_row(const std::vector<double>& values);
+  // Closes the file, checked (a failed close is a failed write: it throws naming the file).
+  // The destructor closes an unclosed file without the check; no row may follow.
+  void close();
 
   const std::filesystem::path& path() const { return path_; }
   const std::vector<std::string>& columns() const { return columns_; }

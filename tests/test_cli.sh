@@ -5,7 +5,7 @@ set -u
 opshock=$1
 case_name=$2
 work=$3
-mkdir -p "$work" && cd "$work" || exit 1
+rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1  # each case from an empty folder
 
 fail() {
   echo "FAIL ($case_name): $*" >&2
@@ -108,16 +108,18 @@ case $case_name in
   run-interrupt)
     # A run stopped by SIGINT (at about 10 %), SIGTERM (about 50 %) or SIGKILL keeps what it
     # computed: history.csv up to its last step, every row whole; after SIGINT/SIGTERM a
-    # summary with completed false and interrupted true, exit 128 + the signal's number.
+    # summary with completed false and interrupted true, exit 128 + the signal's number, the
+    # results moved into place (no work folder or lock left); after SIGKILL they stay in the
+    # work folder DIR.partial.
     columns=25
     for plan in INT:60:130 TERM:300:143 KILL:150:137; do
       sig=${plan%%:*}; rest=${plan#*:}; rows=${rest%%:*}; want=${rest#*:}
-      rm -rf "run$sig"
       "$opshock" run --set grid.nx=40 --set grid.ny=36 --out "run$sig" --quiet \
           > out.txt 2> err.txt &
       pid=$!
       tries=0
-      until [ -f "run$sig/history.csv" ] && [ "$(wc -l < "run$sig/history.csv")" -ge "$rows" ]; do
+      until [ -f "run$sig.partial/history.csv" ] &&
+            [ "$(wc -l < "run$sig.partial/history.csv")" -ge "$rows" ]; do
         tries=$((tries + 1))
         [ "$tries" -lt 600 ] || { kill -KILL "$pid"; fail "no $rows history rows after 60 s"; }
         sleep 0.1
@@ -126,14 +128,18 @@ case $case_name in
       wait "$pid"
       got=$?
       [ "$got" -eq "$want" ] || { cat err.txt >&2; fail "SIG$sig: exit $got, expected $want"; }
-      n=$(wc -l < "run$sig/history.csv")
+      results="run$sig"
+      [ "$sig" != KILL ] || results="run$sig.partial"
+      n=$(wc -l < "$results/history.csv")
       [ "$n" -ge "$rows" ] || fail "SIG$sig: history.csv lost rows ($n)"
       [ "$n" -lt 700 ] || fail "SIG$sig: the run was not stopped early ($n rows)"
-      awk -F, -v c="$columns" 'NF != c { bad = 1 } END { exit bad }' "run$sig/history.csv" ||
+      awk -F, -v c="$columns" 'NF != c { bad = 1 } END { exit bad }' "$results/history.csv" ||
           fail "SIG$sig: a row of history.csv is not whole"
-      [ "$(tail -c 1 "run$sig/history.csv" | od -An -c | tr -d ' ')" = '\n' ] ||
+      [ "$(tail -c 1 "$results/history.csv" | od -An -c | tr -d ' ')" = '\n' ] ||
           fail "SIG$sig: history.csv does not end with a whole line"
       if [ "$sig" != KILL ]; then
+        [ ! -e "run$sig.partial" ] && [ ! -e "run$sig.lock" ] ||
+            fail "SIG$sig: the work folder or the lock was left: $(ls -d run$sig.*)"
         expect_in "run$sig/summary.json" '"completed": false'
         expect_in "run$sig/summary.json" '"interrupted": true'
         expect_in "run$sig/summary.json" "interrupted by SIG$sig"
@@ -204,17 +210,123 @@ case $case_name in
     expect_status 2 "$opshock" fly --out /dev/null/results
     expect_in err.txt "--out /dev/null/results"
     ;;
+  results-folder)
+    # A results folder holds one command's files or another's, never a mix; one process at a
+    # time writes it; a folder opshock did not write is never replaced; a killed command's
+    # work folder is kept and named.
+    tiny="--set grid.nx=24 --set grid.ny=20 --set shock.duration_s=0.3e-3"
+    expect_status 0 "$opshock" modes --out same
+    [ -f same/modes.json ] && [ -f same/.opshock-results ] || fail "modes wrote no results"
+    expect_status 0 "$opshock" fly --set grid.nx=24 --set grid.ny=20 --out same --quiet
+    [ -f same/steady.json ] || fail "fly wrote no steady.json"
+    [ ! -e same/modes.json ] || fail "the earlier command's modes.json stayed beside fly's results"
+    [ ! -e same.partial ] && [ ! -e same.lock ] || fail "a work folder or lock was left"
+    # A second run killed early into a folder with complete results: the earlier results stay
+    # whole (their summary, their config), the killed run's rows are in the work folder, and
+    # the next command is refused until that folder is moved away.
+    expect_status 0 "$opshock" run $tiny --out r --quiet
+    cp r/summary.json first-summary.json
+    "$opshock" run --set grid.nx=40 --set grid.ny=36 --set shock.amplitude_G=300 --out r \
+        --quiet > out.txt 2> err.txt &
+    pid=$!
+    tries=0
+    until [ -f r.partial/history.csv ] && [ "$(wc -l < r.partial/history.csv)" -ge 20 ]; do
+      tries=$((tries + 1))
+      [ "$tries" -lt 600 ] || { kill -KILL "$pid"; fail "no history rows after 60 s"; }
+      sleep 0.1
+    done
+    # Meanwhile a second process on the same folder is refused at once.
+    expect_status 2 "$opshock" run $tiny --out r --quiet
+    expect_in err.txt "another opshock process (pid $pid) is writing this results folder"
+    kill -KILL "$pid"
+    wait "$pid"
+    cmp -s r/summary.json first-summary.json || fail "the earlier summary.json changed"
+    expect_in r/config.toml "nx = 24"
+    expect_in r.partial/config.toml "nx = 40"
+    expect_status 2 "$opshock" run $tiny --out r --quiet
+    expect_in err.txt "'r.partial' holds the results of an earlier opshock command"
+    rm -rf r.partial
+    expect_status 0 "$opshock" run $tiny --out r --quiet
+    # A folder with files opshock did not write is refused and left as it was.
+    mkdir mine && echo "my notes" > mine/notes.txt
+    expect_status 2 "$opshock" modes --out mine
+    expect_in err.txt "the folder holds files opshock did not write"
+    expect_in mine/notes.txt "my notes"
+    [ ! -e mine.partial ] && [ ! -e mine.lock ] || fail "a refused command left a work folder or lock"
+    # An empty folder is taken; a plain file is not.
+    mkdir empty
+    expect_status 0 "$opshock" modes --out empty
+    echo x > plain
+    expect_status 2 "$opshock" modes --out plain
+    expect_in err.txt "exists and is not a folder"
+    # A smaller sweep into an earlier sweep's folder keeps none of its levels.
+    expect_status 0 "$opshock" sweep $tiny --g 0,100 --out sw --quiet
+    [ -d sw/g+100 ] || fail "no level folder g+100"
+    expect_status 0 "$opshock" sweep $tiny --g 0 --out sw --quiet
+    [ ! -e sw/g+100 ] || fail "the earlier sweep's level g+100 stayed beside the new sweep.csv"
+    [ "$(ls -d sw/g* | tr '\n' ' ')" = "sw/g+0 " ] || fail "sweep folder holds $(ls sw)"
+    expect_in sw/g+0/run.log "opshock run"
+    ;;
+  full-disk)
+    # Results onto a nearly full file system (a small tmpfs if this process may mount one,
+    # else a file-size limit): every command either succeeds with whole files, or exits
+    # non-zero naming the file it could not write; never a 0-byte or cut file with exit 0.
+    mkdir -p disk
+    if mount -t tmpfs -o size=4m tmpfs disk 2> /dev/null; then
+      limit=mount
+      trap 'umount disk 2> /dev/null' EXIT
+    else
+      limit=ulimit
+      echo "full-disk: cannot mount a tmpfs here; limiting the file size instead"
+    fi
+    check_results() {  # check_results STATUS DIR: whole files or a named failure
+      if [ "$1" -eq 0 ]; then
+        for png in $(find "$2" -name '*.png'); do
+          [ "$(tail -c 8 "$png" | od -An -tx1 | tr -d ' \n')" = "49454e44ae426082" ] ||
+              fail "$png is not a whole PNG although the command exited 0"
+        done
+        [ -z "$(find "$2" -type f -size 0)" ] || fail "empty files with exit 0: $(find "$2" -size 0)"
+        for json in $(find "$2" -name '*.json'); do
+          tail -c 2 "$json" | grep -q '}' || fail "$json is cut although the command exited 0"
+        done
+      else
+        grep -q "cannot write\|no space\|No space\|too large" err.txt ||
+            { cat err.txt >&2; fail "exit $1 without naming what could not be written"; }
+      fi
+    }
+    for kb in 8 40 80 160 400; do
+      if [ "$limit" = mount ]; then
+        rm -rf disk/* disk/.[!.]* 2> /dev/null
+        head -c $((4096 - kb))k /dev/zero > disk/filler 2> /dev/null
+        "$opshock" fly --set grid.nx=32 --set grid.ny=28 --out disk/fly --quiet > out.txt 2> err.txt
+        got=$?
+      else
+        rm -rf disk/fly disk/fly.partial
+        (trap '' XFSZ; ulimit -f $((kb * 2)); "$opshock" fly --set grid.nx=32 --set grid.ny=28 \
+            --out disk/fly --quiet) > out.txt 2> err.txt
+        got=$?
+      fi
+      echo "fly with $kb KiB free: exit $got"
+      [ "$got" -le 2 ] || { cat err.txt >&2; fail "fly with $kb KiB free: exit $got"; }
+      results=disk/fly
+      [ -d "$results" ] || results=disk/fly.partial
+      [ ! -d "$results" ] || check_results "$got" "$results"
+      [ "$got" -ne 0 ] || [ "$(wc -l < disk/fly/pressure.csv)" -eq $((32 * 28 + 1)) ] ||
+          fail "pressure.csv is cut although fly exited 0"
+    done
+    [ "$limit" != mount ] || { umount disk; trap - EXIT; }
+    ;;
   sweep-interrupt)
     # SIGTERM to a sweep reaches its running levels, which stop after their current step and
     # keep their results; no level starts after it, no process is left, exit 143.
-    rm -rf sw
     "$opshock" sweep --set grid.nx=40 --set grid.ny=36 --g 100,200,300,400 --jobs 2 \
         --out sw --quiet > out.txt 2> err.txt &
     pid=$!
     tries=0
-    until [ -f sw/g+100/history.csv ] && [ -f sw/g+200/history.csv ] &&
-          [ "$(wc -l < sw/g+100/history.csv)" -ge 30 ] &&
-          [ "$(wc -l < sw/g+200/history.csv)" -ge 30 ]; do
+    until [ -f sw.partial/g+100.partial/history.csv ] &&
+          [ -f sw.partial/g+200.partial/history.csv ] &&
+          [ "$(wc -l < sw.partial/g+100.partial/history.csv)" -ge 30 ] &&
+          [ "$(wc -l < sw.partial/g+200.partial/history.csv)" -ge 30 ]; do
       tries=$((tries + 1))
       [ "$tries" -lt 600 ] || { kill -KILL "$pid"; fail "the levels did not start in 60 s"; }
       sleep 0.1
@@ -227,9 +339,10 @@ case $case_name in
     for level in g+100 g+200; do
       expect_in sw/$level/summary.json '"interrupted": true'
     done
-    [ ! -f sw/g+300/summary.json ] || fail "a level started after the signal"
+    [ ! -e sw/g+300 ] && [ ! -e sw/g+300.log ] || fail "a level started after the signal"
+    [ ! -e sw.partial ] || fail "the sweep's work folder was left"
     for cmdline in /proc/[0-9]*/cmdline; do  # no procps needed
-      if (tr '\0' ' ' < "$cmdline") 2> /dev/null | grep -qF -- "$PWD/sw/"; then
+      if (tr '\0' ' ' < "$cmdline") 2> /dev/null | grep -qF -- "$PWD/sw"; then
         fail "a level run is still running: $( (tr '\0' ' ' < "$cmdline") 2> /dev/null)"
       fi
     done

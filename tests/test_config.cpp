@@ -562,20 +562,6 @@ TEST_F(Output, CsvWriterRejectsBadColumnsAndUnwritablePaths) {
   }
 }
 
-TEST_F(Output, OutputDirectoryIsCreatedAndMustBeAFolder) {
-  const fs::path out = dir_ / "runs" / "a";
-  ensure_output_directory(out);
-  EXPECT_TRUE(fs::is_directory(out));
-  EXPECT_NO_THROW(ensure_output_directory(out));
-  std::ofstream(dir_ / "file") << "x";
-  try {
-    ensure_output_directory(dir_ / "file");
-    FAIL() << "expected std::runtime_error";
-  } catch (const std::runtime_error& error) {
-    EXPECT_CONTAINS(error.what(), ("exists and is not a folder"));
-  }
-}
-
 TEST_F(Output, JsonIsWrittenWholeWithNoTemporaryLeft) {
   const fs::path path = dir_ / "summary.json";
   write_json(path, {{"shock_g", -200.0}, {"first_impact_time_s", nullptr}, {"steps", 812}});

@@ -2,6 +2,7 @@
 add_executable(opshock
   opshock_main.cpp
   cli_options.cpp
+  results_folder.cpp
   print_default_command.cpp
   check_config_command.cpp
   fly_command.cpp

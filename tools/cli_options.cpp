@@ -59,15 +59,16 @@ std::string describe_config_source(const ConfigOptions& options) {
   return text;
 }
 
-std::filesystem::path prepare_output_directory(const RunOptions& options, const Config& config) {
-  const std::filesystem::path directory(options.out_dir);
+std::unique_ptr<ResultsFolder> open_results_folder(const RunOptions& options,
+                                                   const Config& config,
+                                                   const std::string& command) {
+  auto folder = std::make_unique<ResultsFolder>(std::filesystem::path(options.out_dir), command);
   try {
-    ensure_output_directory(directory);
-    write_config_toml(directory / "config.toml", config);
+    write_config_toml(folder->work() / "config.toml", config);
   } catch (const std::runtime_error& e) {  // an --out that cannot be written is bad input
-    throw ConfigError({"--out " + directory.string() + ": " + e.what()});
+    throw ConfigError({"--out " + options.out_dir + ": " + e.what()});
   }
-  return directory;
+  return folder;
 }
 
 }  // namespace opshock::cli

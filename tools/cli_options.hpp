@@ -4,10 +4,12 @@
 // into a validated Config and a prepared output folder.
 
 #include "core/config.hpp"
+#include "tools/results_folder.hpp"
 
 #include <CLI/CLI.hpp>
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -34,8 +36,11 @@ Config config_from_options(const ConfigOptions& options);
 // Where the configuration came from, for a report line: "case.toml + 2 --set overrides".
 std::string describe_config_source(const ConfigOptions& options);
 
-// Creates the output folder and saves the effective configuration in it as config.toml, so
-// the run can be reproduced. Returns the folder.
-std::filesystem::path prepare_output_directory(const RunOptions& options, const Config& config);
+// Opens the results folder of --out (ResultsFolder: locked, written in a work folder beside
+// it and moved into place by publish()) and saves the effective configuration in the work
+// folder as config.toml, so the run can be reproduced. `command` names the writer.
+std::unique_ptr<ResultsFolder> open_results_folder(const RunOptions& options,
+                                                   const Config& config,
+                                                   const std::string& command);
 
 }  // namespace opshock::cli

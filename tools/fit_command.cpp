@@ -152,9 +152,11 @@ int run_fit(const FitCommandOptions& o) {
     overrides.push_back(suspension_parameter_key(p.name) + "=" + format_toml_float(p.fitted));
   const Config fitted = load_config_from_text(config_to_toml(config), "fitted", overrides);
 
-  const std::filesystem::path dir = prepare_output_directory(o.run, config);
-  write_config_toml(dir / "fitted.toml", fitted);
-  write_json(dir / "fit_report.json", report_json(o, fit));
+  const std::unique_ptr<ResultsFolder> folder = open_results_folder(o.run, config, "fit");
+  write_config_toml(folder->work() / "fitted.toml", fitted);
+  write_json(folder->work() / "fit_report.json", report_json(o, fit));
+  folder->publish();
+  const std::filesystem::path& dir = folder->final();
   print_report(fit);
   if (!o.run.quiet)
     std::fprintf(stderr, "opshock fit: wrote %s and %s\n", (dir / "fitted.toml").string().c_str(),

@@ -101,6 +101,8 @@ void write_fields(const std::filesystem::path& dir, const SteadySolution& s,
       gap.write_row({g.x.centers[i], g.y.centers[j], depths[static_cast<std::size_t>(c)],
                      gaps[c] * 1e9});
     }
+  pressure.close();
+  gap.close();
 }
 
 void plot_fields(const std::filesystem::path& dir, const SteadySolution& s,
@@ -169,7 +171,8 @@ int run_fly(const FlyOptions& o) {
   const Config config = config_from_options(o.run.config);
   if (!o.fixed.empty() && o.fixed.size() != 3)
     throw std::invalid_argument("--fixed takes FH_NM,PITCH_URAD,ROLL_URAD (three numbers)");
-  const std::filesystem::path dir = prepare_output_directory(o.run, config);
+  const std::unique_ptr<ResultsFolder> folder = open_results_folder(o.run, config, "fly");
+  const std::filesystem::path& dir = folder->work();
   const AirBearingCase c(air_bearing_params(config));
   const HeadDiskContact contact(contact_params(config), c.reynolds);
   const SteadyOptions so = steady_options(config);
@@ -187,6 +190,7 @@ int run_fly(const FlyOptions& o) {
   write_fields(dir, s, c.reynolds);
   write_json(dir / "steady.json", steady_json(s, c.reynolds, flying));
   plot_fields(dir, s, c.reynolds, o.run.quiet);
+  folder->publish();
   print_table(s, c.reynolds, flying);
   if (!s.converged) {
     std::cerr << "opshock fly: the solve did not converge: " << s.message << "\n";

@@ -22,7 +22,8 @@ constexpr int kDiskModesPerN = 3;
 
 int run_modes(const RunOptions& o) {
   const Config config = config_from_options(o.config);
-  const std::filesystem::path dir = prepare_output_directory(o, config);
+  const std::unique_ptr<ResultsFolder> folder = open_results_folder(o, config, "modes");
+  const std::filesystem::path& dir = folder->work();
 
   const AnnularPlate plate(annular_plate_params(config));
   const std::vector<DiskMode> disk = compute_disk_modes(
@@ -86,6 +87,7 @@ int run_modes(const RunOptions& o) {
   }
   j["suspension"] = sj;
   write_json(dir / "modes.json", j);
+  folder->publish();
   return kExitSuccess;
 }
 

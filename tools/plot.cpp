@@ -20,14 +20,37 @@ std::string quoted(const std::string& s) {
   return out + "\"";
 }
 
+// A whole PNG file: the signature at its start, the IEND chunk at its end (a full disk leaves
+// an empty or cut file, and gnuplot does not always say so).
+bool whole_png(const std::filesystem::path& png) {
+  static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  static constexpr unsigned char kEnd[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+  std::ifstream in(png, std::ios::binary);
+  unsigned char head[8] = {}, tail[12] = {};
+  if (!in.read(reinterpret_cast<char*>(head), sizeof head)) return false;
+  in.seekg(-static_cast<std::streamoff>(sizeof tail), std::ios::end);
+  if (!in.read(reinterpret_cast<char*>(tail), sizeof tail)) return false;
+  return std::equal(head, head + 8, kSignature) && std::equal(tail, tail + 12, kEnd);
+}
+
+// Writes `text` to `path`, checked.
+void write_checked(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  f << text;
+  f.close();
+  if (!f) throw std::runtime_error("cannot write " + path.string());
+}
+
 void run_gnuplot(const std::string& script, const std::filesystem::path& png) {
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0)
     throw PlotUnavailable("gnuplot not found (install the Debian package gnuplot-nox); " +
                           png.string() + " not written");
   const std::filesystem::path script_path = png.string() + ".gp";
-  {
-    std::ofstream f(script_path);
-    f << script;
+  try {
+    write_checked(script_path, script);
+  } catch (...) {
+    std::filesystem::remove(script_path);
+    throw;
   }
   const std::string cmd = "gnuplot " + quoted(script_path.string()) + " 2> " +
                           quoted(script_path.string() + ".log");
@@ -42,6 +65,9 @@ void run_gnuplot(const std::string& script, const std::filesystem::path& png) {
   std::filesystem::remove(script_path);
   std::filesystem::remove(script_path.string() + ".log");
   if (status != 0) throw std::runtime_error("gnuplot failed for " + png.string() + ": " + log);
+  if (!whole_png(png))
+    throw std::runtime_error("gnuplot left no whole PNG file " + png.string() +
+                             " (a full disk?)" + (log.empty() ? "" : ": " + log));
 }
 
 // The header's column names, in order.
@@ -106,12 +132,18 @@ void render(const MapPlot& p) {
   {
     // gnuplot's grid format: one scan line per y, blank line between scans; pm3d with
     // corners2color takes each quadrangle's colour from its corners.
-    std::ofstream f(data);
+    std::ostringstream f;
     f.precision(10);
     for (std::size_t j = 0; j < p.y.size(); ++j) {
       for (std::size_t i = 0; i < p.x.size(); ++i)
         f << p.x[i] << ' ' << p.y[j] << ' ' << p.values[j * p.x.size() + i] << '\n';
       f << '\n';
+    }
+    try {
+      write_checked(data, f.str());
+    } catch (...) {
+      std::filesystem::remove(data);
+      throw;
     }
   }
   std::ostringstream g;

@@ -1,7 +1,8 @@
 // opshock run [CONFIG] [--shock-g G] [--set ...] [--out DIR]: the operational-shock run
 // (solvers/analysis/shock_run.hpp). Writes DIR/history.csv (one row per accepted step, as the
 // run goes), DIR/summary.json and PNG plots of attitudes, fly heights and forces; a progress
-// line on stderr. SIGINT or SIGTERM stops the run after its current step: the summary says
+// line on stderr. The files are written into DIR.partial and moved into place as DIR when the
+// run ends (tools/results_folder.hpp). SIGINT or SIGTERM stops the run after its current step: the summary says
 // so (completed false, interrupted true) and the exit status is 128 + the signal's number.
 
 #include "core/output.hpp"
@@ -186,7 +187,11 @@ int run_run(const RunCommandOptions& o) {
     config.shock.amplitude_G = *o.shock_g;
     validate_config(config);
   }
-  const std::filesystem::path dir = prepare_output_directory(o.run, config);
+  const std::unique_ptr<ResultsFolder> folder = open_results_folder(o.run, config, "run");
+  const std::filesystem::path& dir = folder->work();
+  if (!o.run.quiet)
+    std::cerr << "opshock run: writing into " << dir << ", moved to " << folder->final()
+              << " when the run ends\n";
   ShockRunControls callbacks;
   if (!o.run.quiet)
     callbacks.progress = [last = -1.0](const ShockRunProgress& p) mutable {
@@ -214,18 +219,22 @@ int run_run(const RunCommandOptions& o) {
     r.message = std::string("interrupted by ") + signal_name(stop_signal) + ": " + r.message;
   if (r.interrupted) {
     write_json(dir / "summary.json", summary_json(r, {}));
+    history.close();
+    folder->publish();
     print_summary(r);
-    std::cerr << "opshock run: " << r.message << "; the results up to there are in " << dir
-              << "\n";
+    std::cerr << "opshock run: " << r.message << "; the results up to there are in "
+              << folder->final() << "\n";
     return 128 + stop_signal;
   }
   // The summary first (the results), then the plots (a view of them), then the summary again
   // with the plots' warnings.
   write_json(dir / "summary.json", summary_json(r, {}));
+  history.close();
   const std::vector<std::string> warnings =
       r.history.size() > 1 ? plot_history(dir, o.run.quiet)
                            : std::vector<std::string>{"no time steps: no plot written"};
   if (!warnings.empty()) write_json(dir / "summary.json", summary_json(r, warnings));
+  folder->publish();
   print_summary(r);
   if (!r.completed) {
     std::cerr << "opshock run: the run stopped: " << r.message << "\n";

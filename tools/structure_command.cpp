@@ -60,6 +60,7 @@ void write_spectra(const std::filesystem::path& path, const Eigen::MatrixXd& his
     for (const auto& s : spectra) row.push_back(s.amplitude[k]);
     csv.write_row(row);
   }
+  csv.close();
 }
 
 // Spectrum plots end above the modes that matter: the suspension's flexure modes (< 6 kHz) and
@@ -105,7 +106,8 @@ int run_structure(const StructureOptions& o) {
   validate_config(config);
   if (!(o.duration_s > 0.0) || !(o.output_step_s > 0.0) || o.output_step_s >= o.duration_s)
     throw std::invalid_argument("--duration-s and --step-s must be > 0 with step < duration");
-  const std::filesystem::path dir = prepare_output_directory(o.run, config);
+  const std::unique_ptr<ResultsFolder> folder = open_results_folder(o.run, config, "structure");
+  const std::filesystem::path& dir = folder->work();
   const ShockPulse pulse = shock_pulse(config);
   ModalResponseOptions ro;
   ro.output_step_s = o.output_step_s;
@@ -133,6 +135,9 @@ int run_structure(const StructureOptions& o) {
       plane.write_row({t[k], spinning(k, 1), spinning(k, 2), spinning(k, 3)});
       sl.write_row({t[k], slider(k, 0), slider(k, 1), slider(k, 2)});
     }
+    od.close();
+    plane.close();
+    sl.close();
   }
   Eigen::MatrixXd od(t.size(), 2);
   od << spinning.col(0), rest.col(0);
@@ -152,6 +157,7 @@ int run_structure(const StructureOptions& o) {
                    {"slider_peak_roll_rad", peak(slider.col(2))}};
   write_json(dir / "structure.json", j);
   plot_all(dir, o.run.quiet);  // a view of the results written above
+  folder->publish();
   std::printf("opshock structure: %s, %.1f ms\n", pulse.describe().c_str(), o.duration_s * 1e3);
   std::printf("  disk outer diameter peak  %.4f um spinning, %.4f um at rest (%+.2f %%)\n",
               od_s * 1e6, od_r * 1e6, 100.0 * (od_s - od_r) / od_r);

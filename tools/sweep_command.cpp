@@ -129,7 +129,8 @@ std::string level_name(double g) {
 // One `opshock run` child: its level, folder and, once it ended, its wait status.
 struct Level {
   double g = 0.0;
-  fs::path dir;
+  fs::path dir;  // the level run's --out
+  fs::path log;  // its output: beside dir while it runs, dir/run.log once it ended
   pid_t pid = -1;
   std::optional<int> wait_status;
   std::string spawn_error;
@@ -142,11 +143,12 @@ fs::path this_executable() {
   return exe;
 }
 
-// Starts `exe run CONFIG --shock-g=G --out DIR --quiet` with stdout and stderr to DIR/run.log
-// and stdin from /dev/null, in a process group of its own.
+// Starts `exe run CONFIG --shock-g=G --out DIR --quiet` with stdout and stderr to level.log
+// (DIR.log: DIR is the level run's own results folder, which it replaces when it ends) and
+// stdin from /dev/null, in a process group of its own.
 // On failure returns -1 and sets level.spawn_error.
 pid_t spawn_level(const fs::path& exe, const fs::path& config, Level& level) {
-  const fs::path log = level.dir / "run.log";
+  const fs::path& log = level.log;
   std::vector<std::string> args{exe.string(),       "run",
                                 config.string(),    "--shock-g=" + format_shortest(level.g),
                                 "--out",            level.dir.string(),
@@ -270,7 +272,7 @@ LevelResult collect(const Level& level) {
     if (r.summary.value(summary_key::kSteps, 0) == 0) r.summary = nullptr;
   } else {
     r.summary = nullptr;  // whatever it holds is not this run's result
-    const std::string why = last_log_line(level.dir / "run.log");
+    const std::string why = last_log_line(level.log);
     r.status = "failed: " + exit_text + (why.empty() ? "" : " (" + why + ")");
   }
   r.status = plain_field(r.status);
@@ -388,22 +390,26 @@ int run_sweep(const SweepOptions& o) {
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   const std::size_t jobs = std::min<std::size_t>(o.jobs > 0 ? o.jobs : cores, gs.size());
 
-  const fs::path dir = prepare_output_directory(o.run, config);
+  // The sweep's own results folder (written as DIR.partial, moved into place at the end), so an
+  // earlier sweep's levels never stay beside this one's.
+  const std::unique_ptr<ResultsFolder> folder = open_results_folder(o.run, config, "sweep");
+  const fs::path dir = fs::absolute(folder->work());
   const fs::path config_file = fs::absolute(dir / "config.toml");
   const fs::path exe = this_executable();
   std::vector<Level> levels;
   for (double g : gs) {
     Level level;
     level.g = g;
-    level.dir = fs::absolute(dir / level_name(g));
-    ensure_output_directory(level.dir);
-    std::error_code ignored;
-    fs::remove(level.dir / "summary.json", ignored);  // never read an earlier sweep's result
+    level.dir = dir / level_name(g);
+    level.log = dir / (level_name(g) + ".log");
     levels.push_back(std::move(level));
   }
   if (!o.run.quiet)
-    std::fprintf(stderr, "opshock sweep: %zu levels from %+g to %+g G, %zu at a time, in %s\n",
-                 levels.size(), gs.front(), gs.back(), jobs, dir.string().c_str());
+    std::fprintf(stderr,
+                 "opshock sweep: %zu levels from %+g to %+g G, %zu at a time, in %s (moved to "
+                 "%s at the end)\n",
+                 levels.size(), gs.front(), gs.back(), jobs, folder->work().string().c_str(),
+                 folder->final().string().c_str());
 
   using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();
@@ -425,7 +431,14 @@ int run_sweep(const SweepOptions& o) {
                  eta.c_str());
   };
   const auto finish = [&](std::size_t k) {
-    results.push_back(collect(levels[k]));
+    Level& level = levels[k];
+    // The log joins the level's results folder (if the level run made one).
+    std::error_code error;
+    if (fs::is_directory(level.dir, error)) {
+      fs::rename(level.log, level.dir / "run.log", error);
+      if (!error) level.log = level.dir / "run.log";
+    }
+    results.push_back(collect(level));
     ++done;
     if (!results.back().ok) ++failed;
     write_sweep_csv(dir / "sweep.csv", results);
@@ -468,6 +481,7 @@ int run_sweep(const SweepOptions& o) {
   }
   if (!o.run.quiet) std::fprintf(stderr, "\n");
   if (const int signal_number = StopSignals::received(); signal_number != 0) {
+    folder->publish();
     std::cerr << "opshock sweep: interrupted by " << signal_name(signal_number) << ": "
               << results.size() << " of " << levels.size()
               << " levels ended (the interrupted ones keep their results up to there), "
@@ -478,6 +492,7 @@ int run_sweep(const SweepOptions& o) {
   std::sort(results.begin(), results.end(),
             [](const LevelResult& a, const LevelResult& b) { return a.g < b.g; });
   plot_sweep(dir, o.run.quiet);
+  folder->publish();
   print_table(results);
   if (failed > 0) {
     std::cerr << "opshock sweep: " << failed << " of " << results.size()
@@ -485,7 +500,7 @@ int run_sweep(const SweepOptions& o) {
     for (const LevelResult& r : results)
       if (!r.ok)
         std::cerr << "  " << level_name(r.g) << ": " << r.status << " (see "
-                  << (dir / level_name(r.g) / "run.log").string() << ")\n";
+                  << (folder->final() / level_name(r.g) / "run.log").string() << ")\n";
     return kExitFailure;
   }
   return kExitSuccess;

@@ -1,0 +1,58 @@
+#pragma once
+// The results folder of one command (--out DIR), so that DIR holds one run's files or
+// another's, never a mix, and two processes never write into one folder:
+//
+// - A lock (DIR.lock beside DIR, held with flock while the command works, so a crashed or
+//   killed process releases it): a second process on the same DIR is refused at once.
+// - The command writes into a work folder beside DIR, DIR.partial, which publish() moves into
+//   place as DIR (exchanged with an earlier DIR in one rename, then the earlier one removed):
+//   readers of DIR see the earlier results whole until the new ones are whole.
+// - DIR is replaced only if it is missing, an empty folder, or a folder opshock wrote (it holds
+//   the marker file .opshock-results): a folder with other files is never deleted.
+// - A DIR.partial left by a process that was killed (SIGKILL, power loss) holds that run's
+//   results up to its end; it is never deleted: the next command on DIR refuses to start
+//   until the user moves or removes it.
+//
+// Refusals throw ConfigError (bad input, exit status 2) naming DIR and what to do; a failure of
+// the file system (cannot create, rename) throws std::runtime_error.
+
+#include <filesystem>
+#include <string>
+
+namespace opshock::cli {
+
+class ResultsFolder {
+ public:
+  // Locks DIR, checks that it may be replaced and creates the empty work folder (with the
+  // marker). `command` names the writer in the marker ("run", "sweep", ...).
+  ResultsFolder(const std::filesystem::path& out_dir, const std::string& command);
+  // Not published (an exception left the command): the work folder is published anyway if
+  // the command wrote anything beyond config.toml (its partial results are kept), else it is
+  // removed and an earlier DIR stays as it was. The lock is released.
+  ~ResultsFolder();
+  ResultsFolder(const ResultsFolder&) = delete;
+  ResultsFolder& operator=(const ResultsFolder&) = delete;
+
+  // Where the command writes its files while it works (DIR.partial).
+  const std::filesystem::path& work() const { return work_; }
+  // DIR, where the files are after publish().
+  const std::filesystem::path& final() const { return final_; }
+  // Moves the work folder into place as DIR (replacing an earlier DIR as a whole). Throws
+  // std::runtime_error when the file system refuses.
+  void publish();
+  bool published() const { return published_; }
+
+  // The marker file's name: a folder holding it was written by opshock and may be replaced.
+  static constexpr const char* kMarker = ".opshock-results";
+
+ private:
+  void release_lock() noexcept;
+
+  std::filesystem::path final_;
+  std::filesystem::path work_;
+  std::filesystem::path lock_path_;
+  int lock_fd_ = -1;
+  bool published_ = false;
+};
+
+}  // namespace opshock::cli
