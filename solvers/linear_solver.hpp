@@ -30,6 +30,11 @@ struct LinearSolverStats {
   double analysis_time_s = 0.0;
   double factorization_time_s = 0.0;
   double solve_time_s = 0.0;
+  // UMFPACK: the memory its last symbolic analysis said the factorization needs (checked
+  // against memory_limit() before the numeric factorization), and the largest it reported
+  // using (bytes; 0 for the other backends).
+  double memory_estimate_bytes = 0.0;
+  double memory_peak_bytes = 0.0;
 };
 
 class SparseLinearSolver {

@@ -1,9 +1,11 @@
 #include "solvers/umfpack_solver.hpp"
 
 #include "core/scoped_timer.hpp"
+#include "solvers/memory_limit.hpp"
 
 #include <umfpack.h>
 
+#include <algorithm>
 #include <string>
 
 namespace opshock {
@@ -30,6 +32,31 @@ void UmfpackSolver::free_numeric() {
   numeric_ = nullptr;
 }
 
+// The factorization's memory from the symbolic analysis, before the numeric factorization
+// allocates it. With the symmetric strategy (UMFPACK's choice for the structurally symmetric
+// Reynolds Jacobian) the factors hold Info[UMFPACK_SYMMETRIC_LUNZ] entries (AMD on A + A'); 12
+// bytes an entry (a value and a row index) and half as much again for the frontal work space
+// bound what UMFPACK reports after the factorization (measured on 64 x 56 to 512 x 448 cells:
+// 9-11 bytes an entry at its peak). Its own peak estimate assumes unsymmetric pivoting and was
+// 10-30 times the actual peak there, so it is used only with the unsymmetric strategy.
+void UmfpackSolver::check_memory(const CscMatrix& a, const double* info) {
+  const bool symmetric = info[UMFPACK_STRATEGY_USED] == UMFPACK_STRATEGY_SYMMETRIC;
+  const double lu_entries = info[UMFPACK_SYMMETRIC_LUNZ];
+  const double estimate =
+      symmetric && lu_entries > 0.0
+          ? lu_bytes_of_entries(lu_entries, static_cast<double>(a.rows))
+          : info[UMFPACK_PEAK_MEMORY_ESTIMATE] * info[UMFPACK_SIZE_OF_UNIT];
+  stats_.memory_estimate_bytes = estimate;
+  if (estimate > memory_limit().bytes) {
+    free_symbolic();
+    throw MemoryLimitExceeded(estimate, a.rows,
+                              symmetric ? "UMFPACK's symbolic analysis: " +
+                                              std::to_string(static_cast<long long>(lu_entries)) +
+                                              " entries in L and U"
+                                        : "UMFPACK's symbolic analysis, unsymmetric pivoting");
+  }
+}
+
 FactorizationStatus UmfpackSolver::factorize(const CscMatrix& a) {
   last_error_.clear();
   free_numeric();
@@ -49,6 +76,7 @@ FactorizationStatus UmfpackSolver::factorize(const CscMatrix& a) {
       last_error_ = "UMFPACK symbolic analysis failed, status " + std::to_string(status);
       return FactorizationStatus::kFailure;
     }
+    check_memory(a, info);
     analysed_pattern_.rows = a.rows;
     analysed_pattern_.cols = a.cols;
     analysed_pattern_.col_ptr = a.col_ptr;
@@ -61,6 +89,8 @@ FactorizationStatus UmfpackSolver::factorize(const CscMatrix& a) {
                                 &numeric_, control_.data(), info);
     ++stats_.factorizations;
   }
+  stats_.memory_peak_bytes =
+      std::max(stats_.memory_peak_bytes, info[UMFPACK_PEAK_MEMORY] * info[UMFPACK_SIZE_OF_UNIT]);
   if (status == UMFPACK_WARNING_singular_matrix) {
     free_numeric();
     last_error_ = "UMFPACK: matrix is singular";

@@ -20,6 +20,9 @@ class UmfpackSolver final : public SparseLinearSolver {
 
  private:
   void free_symbolic();
+  // Throws MemoryLimitExceeded when the factorization analysed (`info` of the symbolic
+  // analysis) would need more than memory_limit().
+  void check_memory(const CscMatrix& a, const double* info);
   void free_numeric();
 
   std::vector<double> control_;

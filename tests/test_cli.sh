@@ -316,6 +316,21 @@ case $case_name in
     done
     [ "$limit" != mount ] || { umount disk; trap - EXIT; }
     ;;
+  memory-limit)
+    # A grid whose factorization would not fit is refused before anything of its size is built
+    # (exit 2, naming the estimate, the limit and a grid that fits); the limit can be set.
+    expect_status 2 "$opshock" check-config --set grid.nx=4096 --set grid.ny=4096
+    expect_in err.txt "grid.nx = 4096, grid.ny = 4096: the LU factorization of the 16777216-unknown system needs about"
+    expect_in err.txt "a grid that fits: --set grid.nx="
+    OPSHOCK_MEMORY_LIMIT_MB=5 expect_status 2 "$opshock" fly --out small --quiet
+    expect_in err.txt "more than the 5 MiB opshock may use (OPSHOCK_MEMORY_LIMIT_MB)"
+    [ ! -e small ] && [ ! -e small.partial ] || fail "a refused run left a results folder"
+    # The grid it proposes fits.
+    grid=$(sed -n 's/.*a grid that fits: \(.*\)$/\1/p' err.txt)
+    OPSHOCK_MEMORY_LIMIT_MB=5 expect_status 0 "$opshock" check-config $grid
+    OPSHOCK_MEMORY_LIMIT_MB=lots expect_status 2 "$opshock" check-config
+    expect_in err.txt "OPSHOCK_MEMORY_LIMIT_MB = 'lots' is not a positive number of MiB"
+    ;;
   sweep-interrupt)
     # SIGTERM to a sweep reaches its running levels, which stop after their current step and
     # keep their results; no level starts after it, no process is left, exit 143.

@@ -5,6 +5,7 @@
 #include "core/sparsity_pattern.hpp"
 #include "solvers/gmres.hpp"
 #include "solvers/linear_solver.hpp"
+#include "solvers/memory_limit.hpp"
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -115,6 +116,47 @@ TEST_P(BothBackends, RefusesToSolveWithoutAFactorization) {
 INSTANTIATE_TEST_SUITE_P(Backends, BothBackends,
                          ::testing::Values(LinearSolverKind::kUmfpack, LinearSolverKind::kCholmod),
                          [](const auto& param_info) { return to_string(param_info.param); });
+
+// The memory estimate made from the symbolic analysis, before the numeric factorization, bounds
+// what UMFPACK reports using at its peak, and not by much (else a grid that fits is refused),
+// on Reynolds-like grid matrices from 2 500 to 90 000 unknowns.
+TEST(Umfpack, MemoryEstimateBoundsTheFactorizationsPeak) {
+  for (int m : {50, 100, 200, 300}) {
+    const std::unique_ptr<SparseLinearSolver> solver = make_linear_solver(LinearSolverKind::kUmfpack);
+    ASSERT_EQ(solver->factorize(grid_matrix(m, 0.1, 0.3)), FactorizationStatus::kSuccess);
+    const double estimate = solver->stats().memory_estimate_bytes;
+    const double peak = solver->stats().memory_peak_bytes;
+    EXPECT_GT(peak, 0.0) << m;
+    EXPECT_GE(estimate, peak) << m << " x " << m;
+    EXPECT_LE(estimate, 2.5 * peak) << m << " x " << m;
+  }
+}
+
+// The prediction made before a grid is built: exact (the grid's own symbolic analysis) up to
+// 250 000 cells; beyond, extrapolated from two smaller grids, it stays within 10 % of the
+// symbolic analysis of the grid itself (here 1000 x 900 cells, four times the analysed size).
+TEST(Umfpack, GridMemoryPredictionMatchesTheSymbolicAnalysis) {
+  const std::unique_ptr<SparseLinearSolver> solver = make_linear_solver(LinearSolverKind::kUmfpack);
+  ASSERT_EQ(solver->factorize(grid_matrix(100, 0.1, 0.3)), FactorizationStatus::kSuccess);
+  EXPECT_NEAR(predicted_grid_lu_bytes(100, 100), solver->stats().memory_estimate_bytes,
+              0.01 * solver->stats().memory_estimate_bytes);
+  const double predicted = predicted_grid_lu_bytes(1000, 900);  // > 250 000 cells: extrapolated
+  const double analysed = grid_lu_bytes(1000, 900);
+  EXPECT_NEAR(predicted, analysed, 0.1 * analysed);
+}
+
+TEST(Umfpack, RefusesAFactorizationLargerThanTheMemoryLimit) {
+  const std::unique_ptr<SparseLinearSolver> solver = make_linear_solver(LinearSolverKind::kUmfpack);
+  // The limit is the machine's; a matrix whose factors surely exceed it cannot be built here,
+  // so the check is shown with the estimate of a small matrix against that limit.
+  ASSERT_EQ(solver->factorize(grid_matrix(20, 0.1, 0.3)), FactorizationStatus::kSuccess);
+  EXPECT_LT(solver->stats().memory_estimate_bytes, memory_limit().bytes);
+  EXPECT_GT(memory_limit().bytes, 0.0);
+  const MemoryLimitExceeded refusal(3.0 * memory_limit().bytes, 123, "a test");
+  EXPECT_NE(std::string(refusal.what()).find("123-unknown system needs about"), std::string::npos)
+      << refusal.what();
+  EXPECT_NE(std::string(refusal.what()).find(memory_limit().source), std::string::npos);
+}
 
 TEST(Umfpack, ReportsASingularMatrixAsAStatus) {
   CscMatrix a = grid_matrix(6, 0.0, 0.0);

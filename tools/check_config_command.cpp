@@ -19,6 +19,7 @@ Command add_check_config_command(CLI::App& parent) {
   add_config_options(*command, *options);
   return {command, [options] {
             const Config config = config_from_options(*options);
+            check_grid_memory(config);
             std::cout << "# check-config: valid configuration from "
                       << describe_config_source(*options) << "\n"
                       << config_to_toml(config);

@@ -4,6 +4,8 @@
 #include "core/output.hpp"
 #include "solvers/analysis/case_setup.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <iterator>
 
@@ -46,6 +48,39 @@ Config config_from_options(const ConfigOptions& options) {
   Config config = load_from_options(options);
   check_referenced_files(config);
   return config;
+}
+
+void check_grid_memory(const Config& config) {
+  double limit = 0.0;
+  try {
+    limit = memory_limit().bytes;
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError({e.what()});
+  }
+  const double predicted = predicted_grid_lu_bytes(config.grid.nx, config.grid.ny);
+  if (predicted > limit)
+    throw_grid_too_large(config, MemoryLimitExceeded(
+                                     predicted, config.grid.nx * config.grid.ny,
+                                     "predicted from the symbolic analysis of the grid's pattern"));
+}
+
+void throw_grid_too_large(const Config& config, const MemoryLimitExceeded& refusal) {
+  const double n = static_cast<double>(config.grid.nx) * config.grid.ny;
+  const double target = 0.8 * refusal.limit_bytes();
+  const auto estimate = [&](double s) {  // the estimate with both counts scaled by s
+    return refusal.estimate_bytes() * s * s * std::log(std::max(2.0, s * s * n)) / std::log(n);
+  };
+  double lo = 0.0, hi = 1.0;
+  for (int k = 0; k < 60; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (estimate(mid) <= target ? lo : hi) = mid;
+  }
+  const int nx = std::max(4, static_cast<int>(lo * config.grid.nx));
+  const int ny = std::max(4, static_cast<int>(lo * config.grid.ny));
+  throw ConfigError({"grid.nx = " + std::to_string(config.grid.nx) + ", grid.ny = " +
+                     std::to_string(config.grid.ny) + ": " + refusal.what() +
+                     "; a grid that fits: --set grid.nx=" + std::to_string(nx) +
+                     " --set grid.ny=" + std::to_string(ny)});
 }
 
 std::string describe_config_source(const ConfigOptions& options) {

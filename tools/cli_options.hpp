@@ -4,6 +4,7 @@
 // into a validated Config and a prepared output folder.
 
 #include "core/config.hpp"
+#include "solvers/memory_limit.hpp"
 #include "tools/results_folder.hpp"
 
 #include <CLI/CLI.hpp>
@@ -32,6 +33,16 @@ void add_run_options(CLI::App& command, RunOptions& options);
 // The validated configuration of the options, its referenced files (shock table, imported
 // modes) read and checked too (check_referenced_files). Throws ConfigError.
 Config config_from_options(const ConfigOptions& options);
+
+// Refuses (ConfigError, as throw_grid_too_large) a grid whose factorization is predicted to
+// need more memory than opshock may use (predicted_grid_lu_bytes, memory_limit()), before
+// anything of its size is built. A malformed OPSHOCK_MEMORY_LIMIT_MB is a ConfigError too.
+void check_grid_memory(const Config& config);
+
+// A factorization refused for memory (MemoryLimitExceeded, from the symbolic analysis) as bad
+// input: a ConfigError naming the grid, the estimate and a grid that fits (both cell counts
+// scaled alike, the factors' entries taken to grow as n log n, to 80 % of the limit).
+[[noreturn]] void throw_grid_too_large(const Config& config, const MemoryLimitExceeded& refusal);
 
 // Where the configuration came from, for a report line: "case.toml + 2 --set overrides".
 std::string describe_config_source(const ConfigOptions& options);

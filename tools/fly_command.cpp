@@ -169,6 +169,7 @@ void print_table(const SteadySolution& s, const ReynoldsModel& r, bool flying) {
 
 int run_fly(const FlyOptions& o) {
   const Config config = config_from_options(o.run.config);
+  check_grid_memory(config);
   if (!o.fixed.empty() && o.fixed.size() != 3)
     throw std::invalid_argument("--fixed takes FH_NM,PITCH_URAD,ROLL_URAD (three numbers)");
   const std::unique_ptr<ResultsFolder> folder = open_results_folder(o.run, config, "fly");
@@ -178,14 +179,19 @@ int run_fly(const FlyOptions& o) {
   const SteadyOptions so = steady_options(config);
   const bool flying = o.fixed.empty();
   SteadySolution s;
-  if (flying) {
-    const Attitude start =
-        attitude_from_nominal(c.reynolds, o.start[0] * 1e-9, o.start[1] * 1e-6, o.start[2] * 1e-6);
-    s = solve_flying_attitude(c.reynolds, suspension_statics(config), start, so, &contact);
-  } else {
-    const Attitude a =
-        attitude_from_nominal(c.reynolds, o.fixed[0] * 1e-9, o.fixed[1] * 1e-6, o.fixed[2] * 1e-6);
-    s = solve_fixed_attitude(c.reynolds, a, so, &contact);
+  try {
+    if (flying) {
+      const Attitude start =
+          attitude_from_nominal(c.reynolds, o.start[0] * 1e-9, o.start[1] * 1e-6, o.start[2] * 1e-6);
+      s = solve_flying_attitude(c.reynolds, suspension_statics(config), start, so, &contact);
+    } else {
+      const Attitude a =
+          attitude_from_nominal(c.reynolds, o.fixed[0] * 1e-9, o.fixed[1] * 1e-6, o.fixed[2] * 1e-6);
+      s = solve_fixed_attitude(c.reynolds, a, so, &contact);
+    }
+  } catch (const MemoryLimitExceeded& refusal) {
+    folder->discard();
+    throw_grid_too_large(config, refusal);
   }
   write_fields(dir, s, c.reynolds);
   write_json(dir / "steady.json", steady_json(s, c.reynolds, flying));

@@ -211,6 +211,13 @@ void ResultsFolder::publish() {
   published_ = true;
 }
 
+void ResultsFolder::discard() {
+  if (published_) return;
+  std::error_code error;
+  fs::remove_all(work_, error);
+  published_ = true;  // nothing left to publish
+}
+
 void ResultsFolder::release_lock() noexcept {
   if (lock_fd_ < 0) return;
   ::unlink(lock_path_.c_str());  // while still held: the next process creates a fresh one

@@ -41,6 +41,9 @@ class ResultsFolder {
   // std::runtime_error when the file system refuses.
   void publish();
   bool published() const { return published_; }
+  // Removes the work folder: the command wrote nothing worth keeping (it was refused before it
+  // computed). An earlier DIR stays as it was.
+  void discard();
 
   // The marker file's name: a folder holding it was written by opshock and may be replaced.
   static constexpr const char* kMarker = ".opshock-results";

@@ -187,6 +187,7 @@ int run_run(const RunCommandOptions& o) {
     config.shock.amplitude_G = *o.shock_g;
     validate_config(config);
   }
+  check_grid_memory(config);
   const std::unique_ptr<ResultsFolder> folder = open_results_folder(o.run, config, "run");
   const std::filesystem::path& dir = folder->work();
   if (!o.run.quiet)
@@ -212,7 +213,13 @@ int run_run(const RunCommandOptions& o) {
   };
   const StopSignals signals;
   callbacks.stop = [] { return StopSignals::received() != 0; };
-  ShockRunResult r = run_shock(shock_case(config), shock_run_options(config), callbacks);
+  ShockRunResult r;
+  try {
+    r = run_shock(shock_case(config), shock_run_options(config), callbacks);
+  } catch (const MemoryLimitExceeded& refusal) {
+    folder->discard();
+    throw_grid_too_large(config, refusal);
+  }
   if (!o.run.quiet && !r.completed) std::fprintf(stderr, "\n");
   const int stop_signal = StopSignals::received();
   if (r.interrupted)

@@ -387,6 +387,7 @@ int run_sweep(const SweepOptions& o) {
     level_config.shock.amplitude_G = g;
     validate_config(level_config);
   }
+  check_grid_memory(config);
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   const std::size_t jobs = std::min<std::size_t>(o.jobs > 0 ? o.jobs : cores, gs.size());
 
