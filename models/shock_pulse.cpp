@@ -204,6 +204,32 @@ std::vector<double> ShockPulse::breakpoints_s() const {
   }
 }
 
+std::vector<double> ShockPulse::step_boundaries_s() const {
+  switch (shape_) {
+    case ShockShape::kTabulated: {
+      // The ends (jumps when the end values are not 0) and the kinks that matter: a dense
+      // table of a smooth pulse would make every row a step boundary (a 200 000-row table:
+      // 200 000 steps at least), though its slope changes by little at each row.
+      const std::vector<double>& t = table_time_s_;
+      const std::vector<double>& a = table_acceleration_G_;
+      const std::size_t n = t.size();
+      double peak = 0.0;
+      for (double v : a) peak = std::max(peak, std::abs(v));
+      const double slope_scale = peak / (t.back() - t.front());
+      std::vector<double> kept{t.front()};
+      for (std::size_t i = 1; i + 1 < n; ++i) {
+        const double before = (a[i] - a[i - 1]) / (t[i] - t[i - 1]);
+        const double after = (a[i + 1] - a[i]) / (t[i + 1] - t[i]);
+        if (std::abs(after - before) > kKinkSlopeFraction * slope_scale) kept.push_back(t[i]);
+      }
+      kept.push_back(t.back());
+      return kept;
+    }
+    default:
+      return breakpoints_s();
+  }
+}
+
 double ShockPulse::start_s() const {
   return shape_ == ShockShape::kTabulated ? table_time_s_.front() : 0.0;
 }

@@ -56,9 +56,16 @@ class ShockPulse {
 
   // Start, end and every kink of a(t), ascending, no duplicates: half-sine, haversine and
   // square {0, T}; triangle {0, T/2, T}; tabulated every table time. Between two consecutive
-  // breakpoints a(t) is smooth (a polynomial or sinusoid), so a time stepper makes them step
-  // boundaries.
+  // breakpoints a(t) is smooth (a polynomial or sinusoid).
   std::vector<double> breakpoints_s() const;
+
+  // The breakpoints an error-controlled time stepper must step onto: breakpoints_s() for the
+  // analytic shapes; for a table its first and last times and each table time where the slope
+  // changes by more than kKinkSlopeFraction of (largest |a|) / (table duration). The kinks
+  // dropped are those of a densely sampled smooth pulse (each row a small change of slope),
+  // which the step-size control resolves like any curvature, instead of one step per row.
+  std::vector<double> step_boundaries_s() const;
+  static constexpr double kKinkSlopeFraction = 0.05;
 
   double start_s() const;  // 0, or the first table time
   double end_s() const;    // T, or the last table time

@@ -331,6 +331,27 @@ case $case_name in
     OPSHOCK_MEMORY_LIMIT_MB=lots expect_status 2 "$opshock" check-config
     expect_in err.txt "OPSHOCK_MEMORY_LIMIT_MB = 'lots' is not a positive number of MiB"
     ;;
+  dense-table)
+    # A 200 000-row table of the default half-sine runs like the analytic pulse (its rows are
+    # not step boundaries): the same steps and the same fly heights to 1e-6 nm.
+    awk 'BEGIN { print "time_s,acceleration_G"; n = 200000
+                 for (i = 0; i < n; i++) { t = 0.5e-3 * i / (n - 1)
+                   printf "%.12e,%.12e\n", t, 200 * sin(3.141592653589793 * t / 0.5e-3) } }' \
+        > dense.csv
+    small="--set grid.nx=32 --set grid.ny=28 --set shock.duration_s=1e-3 --quiet"
+    expect_status 0 "$opshock" run $small --set 'shock.shape="tabulated"' \
+        --set "shock.table_file=\"$PWD/dense.csv\"" --out table
+    expect_status 0 "$opshock" run $small --out analytic
+    steps() { sed -n 's/.*"steps": \([0-9]*\).*/\1/p' "$1/summary.json"; }
+    [ "$(steps table)" -eq "$(steps analytic)" ] ||
+        fail "the dense table took $(steps table) steps, the analytic pulse $(steps analytic)"
+    fh() { sed -n "s/.*\"$2\": \([-0-9.e+]*\).*/\1/p" "$1/summary.json"; }
+    for key in max_nominal_fly_height_nm min_nominal_fly_height_nm min_fly_height_nm; do
+      awk -v a="$(fh table $key)" -v b="$(fh analytic $key)" \
+          'BEGIN { d = a - b; exit !(d < 1e-6 && d > -1e-6) }' ||
+          fail "$key: $(fh table $key) with the table, $(fh analytic $key) analytic"
+    done
+    ;;
   sweep-interrupt)
     # SIGTERM to a sweep reaches its running levels, which stop after their current step and
     # keep their results; no level starts after it, no process is left, exit 143.

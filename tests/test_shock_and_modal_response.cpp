@@ -180,6 +180,35 @@ TEST(ShockPulseShapes, BreakpointsAreStartEndAndKinks) {
   EXPECT_TRUE(ShockPulse(ShockShape::kTriangle, 1, T).is_piecewise_linear());
 }
 
+// A time stepper steps onto the table's ends and its real kinks, not onto every row of a
+// densely sampled smooth pulse; the exact breakpoints stay every row.
+TEST(ShockPulseShapes, StepBoundariesOfATableAreItsEndsAndRealKinks) {
+  const double T = 0.5e-3;
+  const auto table = [&](int rows, auto shape) {
+    std::vector<double> t, a;
+    for (int i = 0; i < rows; ++i) {
+      t.push_back(T * i / (rows - 1));
+      a.push_back(shape(t.back() / T));
+    }
+    return ShockPulse::tabulated(t, a);
+  };
+  const auto half_sine = [](double u) { return 200.0 * std::sin(kPi * u); };
+  const auto triangle = [](double u) { return 200.0 * (1.0 - std::abs(2.0 * u - 1.0)); };
+  const ShockPulse dense = table(200000, half_sine);
+  EXPECT_EQ(dense.breakpoints_s().size(), 200000u);
+  EXPECT_EQ(dense.step_boundaries_s(), (std::vector<double>{0.0, T}));
+  // A triangle sampled densely (odd row count: the peak is a row) keeps its peak.
+  const ShockPulse peaked = table(100001, triangle);
+  EXPECT_EQ(peaked.step_boundaries_s(), (std::vector<double>{0.0, T / 2, T}));
+  // A coarse table's rows are real kinks (the slope changes by about 0.4 to 1.1 times
+  // peak / duration at each): all kept.
+  const ShockPulse coarse = table(10, half_sine);
+  EXPECT_EQ(coarse.step_boundaries_s(), coarse.breakpoints_s());
+  // The analytic shapes: their breakpoints.
+  EXPECT_EQ(ShockPulse(ShockShape::kTriangle, 1, T).step_boundaries_s(),
+            (std::vector<double>{0, T / 2, T}));
+}
+
 TEST(ShockPulseShapes, DescribeAndBadArguments) {
   EXPECT_EQ(ShockPulse(ShockShape::kHalfSine, 200, 0.5e-3).describe(),
             "half_sine pulse, 200 G, 0.5 ms");

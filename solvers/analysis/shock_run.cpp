@@ -171,7 +171,7 @@ ShockRunResult run_shock(const ShockCase& shock_case, const ShockRunOptions& opt
   const double t_end = options.duration_s;
   Bdf2Integrator integrator(step, *step_solver, options.integrator);
   const Bdf2Summary integration = integrator.integrate(
-      0.0, t_end, x, pulse.breakpoints_s(),
+      0.0, t_end, x, pulse.step_boundaries_s(),
       [&](const Bdf2StepInfo& info, const Eigen::VectorXd& state) {
         ShockHistoryRow row = history_row(system, pulse, info.time_s, *info.memory, state);
         row.step_s = info.step_s;
