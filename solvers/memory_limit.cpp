@@ -8,6 +8,9 @@
 #include <cstdlib>
 #include <fstream>
 #include <algorithm>
+#include <charconv>
+#include <string_view>
+#include <system_error>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -26,19 +29,41 @@ double number_in(const char* file) {
 
 MemoryLimit find_memory_limit() {
   if (const char* text = std::getenv("OPSHOCK_MEMORY_LIMIT_MB"); text != nullptr) {
-    char* end = nullptr;
-    const double mb = std::strtod(text, &end);
-    if (end == text || *end != '\0' || !(mb > 0.0) || !std::isfinite(mb))
+    // A decimal number, nothing around it, at least 1 MiB.
+    const std::string_view value(text);
+    double mb = 0.0;
+    const auto [end, error] = std::from_chars(value.data(), value.data() + value.size(), mb);
+    if (value.empty() || error != std::errc() || end != value.data() + value.size() ||
+        !std::isfinite(mb) || mb < 1.0)
       throw std::invalid_argument(std::string("OPSHOCK_MEMORY_LIMIT_MB = '") + text +
-                                  "' is not a positive number of MiB");
+                                  "' is not a number of MiB of at least 1");
     return {mb * 1024.0 * 1024.0, "OPSHOCK_MEMORY_LIMIT_MB"};
   }
   MemoryLimit limit{static_cast<double>(sysconf(_SC_PHYS_PAGES)) *
                         static_cast<double>(sysconf(_SC_PAGE_SIZE)),
                     "the machine's physical memory"};
-  for (const char* file : {"/sys/fs/cgroup/memory.max",
-                           "/sys/fs/cgroup/memory/memory.limit_in_bytes"}) {
-    const double cgroup = number_in(file);
+  // The control groups of this process (/proc/self/cgroup lines "id:controllers:path"), each
+  // level of their paths up to the root: the tightest memory limit among them.
+  std::vector<std::string> files;
+  std::ifstream groups("/proc/self/cgroup");
+  for (std::string line; std::getline(groups, line);) {
+    const std::size_t first = line.find(':'), second = line.find(':', first + 1);
+    if (first == std::string::npos || second == std::string::npos) continue;
+    const std::string controllers = line.substr(first + 1, second - first - 1);
+    std::string path = line.substr(second + 1);
+    for (;;) {
+      if (controllers.empty()) files.push_back("/sys/fs/cgroup" + path + "/memory.max");
+      if (controllers.find("memory") != std::string::npos)
+        files.push_back("/sys/fs/cgroup/memory" + path + "/memory.limit_in_bytes");
+      const std::size_t slash = path.find_last_of('/');
+      if (slash == std::string::npos || path == "/") break;
+      path = slash == 0 ? "/" : path.substr(0, slash);
+    }
+  }
+  files.push_back("/sys/fs/cgroup/memory.max");  // a namespaced cgroup: its root is its own
+  files.push_back("/sys/fs/cgroup/memory/memory.limit_in_bytes");
+  for (const std::string& file : files) {
+    const double cgroup = number_in(file.c_str());
     if (cgroup > 0.0 && cgroup < limit.bytes) limit = {cgroup, "the control group's memory limit"};
   }
   return limit;
@@ -110,10 +135,10 @@ const MemoryLimit& memory_limit() {
 
 std::string memory_text(double bytes) {
   char text[32];
-  if (bytes >= 1024.0 * 1024.0 * 1024.0)
-    std::snprintf(text, sizeof text, "%.1f GiB", bytes / (1024.0 * 1024.0 * 1024.0));
-  else
-    std::snprintf(text, sizeof text, "%.0f MiB", bytes / (1024.0 * 1024.0));
+  constexpr double kMiB = 1024.0 * 1024.0, kGiB = 1024.0 * kMiB;
+  if (bytes >= kGiB) std::snprintf(text, sizeof text, "%.3g GiB", bytes / kGiB);
+  else if (bytes >= kMiB) std::snprintf(text, sizeof text, "%.3g MiB", bytes / kMiB);
+  else std::snprintf(text, sizeof text, "%.3g KiB", bytes / 1024.0);
   return text;
 }
 

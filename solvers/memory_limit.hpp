@@ -9,9 +9,9 @@
 namespace opshock {
 
 // The memory opshock may use: the environment variable OPSHOCK_MEMORY_LIMIT_MB when set (a
-// positive number of MiB, e.g. a batch job's allocation), else the smaller of the machine's
-// physical memory and its control group's limit (cgroup v2 memory.max or v1
-// memory.limit_in_bytes). Read once. A malformed OPSHOCK_MEMORY_LIMIT_MB throws
+// decimal number of MiB, at least 1, e.g. a batch job's allocation), else the smallest of the
+// machine's physical memory and the limits of this process's control groups and of their
+// parents (cgroup v2 memory.max, v1 memory.limit_in_bytes). Read once. A malformed OPSHOCK_MEMORY_LIMIT_MB throws
 // std::invalid_argument naming it.
 struct MemoryLimit {
   double bytes = 0.0;
@@ -47,7 +47,7 @@ double grid_lu_bytes(int nx, int ny);
 // 12 an entry (a value and a row index) and half as much again for the frontal work space.
 double lu_bytes_of_entries(double lu_entries, double unknowns);
 
-// "1.5 GiB", "320 MiB".
+// "1.5 GiB", "320 MiB", "900 KiB" (three significant digits).
 std::string memory_text(double bytes);
 
 }  // namespace opshock

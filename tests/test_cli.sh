@@ -266,6 +266,37 @@ case $case_name in
     [ ! -e sw/g+100 ] || fail "the earlier sweep's level g+100 stayed beside the new sweep.csv"
     [ "$(ls -d sw/g* | tr '\n' ' ')" = "sw/g+0 " ] || fail "sweep folder holds $(ls sw)"
     expect_in sw/g+0/run.log "opshock run"
+    # A failed command (here: a write over a file-size limit) never replaces earlier results:
+    # its files go to DIR.failed.
+    expect_status 0 "$opshock" run $tiny --out kept --quiet
+    cp kept/summary.json kept-summary.json
+    (trap '' XFSZ; ulimit -f 64; "$opshock" run --set grid.nx=48 --set grid.ny=40 --out kept \
+        --quiet) > out.txt 2> err.txt && fail "a run over the file-size limit exited 0"
+    expect_in err.txt "the files written before the error are in 'kept.failed' ('kept' keeps the earlier results)"
+    cmp -s kept/summary.json kept-summary.json || fail "the failed run changed the earlier results"
+    [ -f kept.failed/history.csv ] || fail "the failed run's history is not in kept.failed"
+    # Not inside another results folder, not the current folder, not a foreign lock file.
+    expect_status 2 "$opshock" modes --out kept/inner
+    expect_in err.txt "lies inside the results folder"
+    (cd kept && "$opshock" modes --out . > ../out.txt 2> ../err.txt); got=$?
+    [ "$got" -eq 2 ] || fail "--out . inside a results folder: exit $got"
+    expect_in err.txt "is the current folder or holds it"
+    mkdir data && echo mine > data/mine.txt && echo "my notes" > notes.lock
+    mkdir notes
+    expect_status 2 "$opshock" modes --out notes
+    expect_in err.txt "'notes.lock' exists and is not an opshock lock file"
+    expect_in notes.lock "my notes"
+    ln -s notes.lock link.lock
+    expect_status 2 "$opshock" modes --out link
+    expect_in notes.lock "my notes"
+    # A symbolic link to a folder stands for that folder.
+    mkdir -p scratch/target && ln -s scratch/target linked
+    expect_status 0 "$opshock" modes --out linked
+    [ -L linked ] && [ -f scratch/target/modes.json ] || fail "the link was replaced, or its folder not written"
+    # A work folder with nothing computed in it (a command stopped before it computed) does not
+    # block the next command.
+    mkdir stopped.partial && touch stopped.partial/.opshock-results stopped.partial/config.toml
+    expect_status 0 "$opshock" modes --out stopped
     ;;
   full-disk)
     # Results onto a nearly full file system (a small tmpfs if this process may mount one,
@@ -329,7 +360,17 @@ case $case_name in
     grid=$(sed -n 's/.*a grid that fits: \(.*\)$/\1/p' err.txt)
     OPSHOCK_MEMORY_LIMIT_MB=5 expect_status 0 "$opshock" check-config $grid
     OPSHOCK_MEMORY_LIMIT_MB=lots expect_status 2 "$opshock" check-config
-    expect_in err.txt "OPSHOCK_MEMORY_LIMIT_MB = 'lots' is not a positive number of MiB"
+    expect_in err.txt "OPSHOCK_MEMORY_LIMIT_MB = 'lots' is not a number of MiB of at least 1"
+    for bad in 0 0.5 ' 5' '5 ' 0x10 inf nan ''; do
+      OPSHOCK_MEMORY_LIMIT_MB=$bad expect_status 2 "$opshock" check-config
+    done
+    # No grid of the shape fits: said so, not a grid below the smallest allowed.
+    OPSHOCK_MEMORY_LIMIT_MB=1 expect_status 2 "$opshock" check-config --set grid.nx=4096 --set grid.ny=8
+    expect_in err.txt "no grid of this shape with at least 8 cells a side fits"
+    # A sweep runs no more levels at a time than fit in memory together.
+    OPSHOCK_MEMORY_LIMIT_MB=25 expect_status 0 "$opshock" sweep --set grid.nx=128 --set grid.ny=112 \
+        --set shock.duration_s=0.05e-3 --g 0,100,200 --jobs 3 --out sw
+    expect_in err.txt "opshock sweep: 2 levels at a time, not 3"
     ;;
   dense-table)
     # A 200 000-row table of the default half-sine runs like the analytic pulse (its rows are

@@ -65,21 +65,27 @@ void check_grid_memory(const Config& config) {
 }
 
 void throw_grid_too_large(const Config& config, const MemoryLimitExceeded& refusal) {
+  // The grid proposed: both cell counts scaled by one factor s, found by bisection, so that the
+  // estimate scaled as n log n is at most kTargetFraction of the limit.
+  constexpr double kTargetFraction = 0.8;
+  constexpr int kMinCells = 8;  // grid.nx and grid.ny's smallest allowed value
   const double n = static_cast<double>(config.grid.nx) * config.grid.ny;
-  const double target = 0.8 * refusal.limit_bytes();
-  const auto estimate = [&](double s) {  // the estimate with both counts scaled by s
+  const double target = kTargetFraction * refusal.limit_bytes();
+  const auto estimate = [&](double s) {
     return refusal.estimate_bytes() * s * s * std::log(std::max(2.0, s * s * n)) / std::log(n);
   };
   double lo = 0.0, hi = 1.0;
-  for (int k = 0; k < 60; ++k) {
+  while (hi - lo > 1e-6) {
     const double mid = 0.5 * (lo + hi);
     (estimate(mid) <= target ? lo : hi) = mid;
   }
-  const int nx = std::max(4, static_cast<int>(lo * config.grid.nx));
-  const int ny = std::max(4, static_cast<int>(lo * config.grid.ny));
-  throw ConfigError({"grid.nx = " + std::to_string(config.grid.nx) + ", grid.ny = " +
-                     std::to_string(config.grid.ny) + ": " + refusal.what() +
-                     "; a grid that fits: --set grid.nx=" + std::to_string(nx) +
+  const std::string grid = "grid.nx = " + std::to_string(config.grid.nx) + ", grid.ny = " +
+                           std::to_string(config.grid.ny) + ": " + refusal.what();
+  const int nx = static_cast<int>(lo * config.grid.nx), ny = static_cast<int>(lo * config.grid.ny);
+  if (nx < kMinCells || ny < kMinCells)
+    throw ConfigError({grid + "; no grid of this shape with at least " +
+                       std::to_string(kMinCells) + " cells a side fits"});
+  throw ConfigError({grid + "; a grid that fits: --set grid.nx=" + std::to_string(nx) +
                      " --set grid.ny=" + std::to_string(ny)});
 }
 

@@ -44,6 +44,18 @@ void check_grid_memory(const Config& config);
 // scaled alike, the factors' entries taken to grow as n log n, to 80 % of the limit).
 [[noreturn]] void throw_grid_too_large(const Config& config, const MemoryLimitExceeded& refusal);
 
+// compute(), with a factorization refused for memory as bad input (throw_grid_too_large), the
+// results folder's work discarded (nothing was computed).
+template <class Compute>
+auto refusing_grids_too_large(const Config& config, ResultsFolder& folder, Compute&& compute) {
+  try {
+    return compute();
+  } catch (const MemoryLimitExceeded& refusal) {
+    folder.discard();
+    throw_grid_too_large(config, refusal);
+  }
+}
+
 // Where the configuration came from, for a report line: "case.toml + 2 --set overrides".
 std::string describe_config_source(const ConfigOptions& options);
 

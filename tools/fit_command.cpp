@@ -134,6 +134,8 @@ int run_fit(const FitCommandOptions& o) {
     throw ConfigError({"suspension.modal_file = \"" + config.suspension.modal_file +
                        "\": opshock fit fits the built-in suspension model; leave "
                        "suspension.modal_file empty"});
+  // The results folder first: a refused --out must not cost the fit.
+  const std::unique_ptr<ResultsFolder> folder = open_results_folder(o.run, config, "fit");
   SuspensionFitOptions options;
   SuspensionFitSummary fit;
   try {
@@ -152,7 +154,6 @@ int run_fit(const FitCommandOptions& o) {
     overrides.push_back(suspension_parameter_key(p.name) + "=" + format_toml_float(p.fitted));
   const Config fitted = load_config_from_text(config_to_toml(config), "fitted", overrides);
 
-  const std::unique_ptr<ResultsFolder> folder = open_results_folder(o.run, config, "fit");
   write_config_toml(folder->work() / "fitted.toml", fitted);
   write_json(folder->work() / "fit_report.json", report_json(o, fit));
   folder->publish();

@@ -178,21 +178,16 @@ int run_fly(const FlyOptions& o) {
   const HeadDiskContact contact(contact_params(config), c.reynolds);
   const SteadyOptions so = steady_options(config);
   const bool flying = o.fixed.empty();
-  SteadySolution s;
-  try {
+  const SteadySolution s = refusing_grids_too_large(config, *folder, [&] {
     if (flying) {
-      const Attitude start =
-          attitude_from_nominal(c.reynolds, o.start[0] * 1e-9, o.start[1] * 1e-6, o.start[2] * 1e-6);
-      s = solve_flying_attitude(c.reynolds, suspension_statics(config), start, so, &contact);
-    } else {
-      const Attitude a =
-          attitude_from_nominal(c.reynolds, o.fixed[0] * 1e-9, o.fixed[1] * 1e-6, o.fixed[2] * 1e-6);
-      s = solve_fixed_attitude(c.reynolds, a, so, &contact);
+      const Attitude start = attitude_from_nominal(c.reynolds, o.start[0] * 1e-9,
+                                                   o.start[1] * 1e-6, o.start[2] * 1e-6);
+      return solve_flying_attitude(c.reynolds, suspension_statics(config), start, so, &contact);
     }
-  } catch (const MemoryLimitExceeded& refusal) {
-    folder->discard();
-    throw_grid_too_large(config, refusal);
-  }
+    const Attitude a = attitude_from_nominal(c.reynolds, o.fixed[0] * 1e-9, o.fixed[1] * 1e-6,
+                                             o.fixed[2] * 1e-6);
+    return solve_fixed_attitude(c.reynolds, a, so, &contact);
+  });
   write_fields(dir, s, c.reynolds);
   write_json(dir / "steady.json", steady_json(s, c.reynolds, flying));
   plot_fields(dir, s, c.reynolds, o.run.quiet);

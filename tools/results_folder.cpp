@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -23,6 +24,17 @@ namespace fs = std::filesystem;
 
 std::string quoted(const fs::path& path) { return "'" + path.string() + "'"; }
 
+bool exists_no_follow(const fs::path& path) {
+  std::error_code error;
+  return fs::symlink_status(path, error).type() != fs::file_type::not_found;
+}
+
+// The folder may be replaced: empty, or it holds the marker.
+bool replaceable(const fs::path& dir) {
+  std::error_code error;
+  return fs::is_empty(dir, error) || exists_no_follow(dir / ResultsFolder::kMarker);
+}
+
 // DIR as a path whose last part names the folder: "results/" -> "results", "." -> the
 // current folder's absolute path.
 fs::path folder_path(const fs::path& out_dir) {
@@ -35,7 +47,55 @@ fs::path folder_path(const fs::path& out_dir) {
   }
   if (!d.has_filename() || d == d.root_path())
     throw ConfigError({"--out " + out_dir.string() + ": the root folder cannot be a results folder"});
+  // A symbolic link to a folder: the folder itself is the results folder (its work folder and
+  // lock beside it, on its file system), not the link.
+  std::error_code error;
+  if (fs::is_symlink(d, error) && fs::is_directory(d, error)) d = fs::canonical(d, error);
   return d;
+}
+
+// The folder opshock writes DIR.partial and DIR.lock into.
+fs::path parent_of(const fs::path& dir) {
+  return dir.has_parent_path() ? dir.parent_path() : fs::path(".");
+}
+
+bool only_marker_and_config(const fs::path& dir) {
+  std::error_code error;
+  fs::directory_iterator it(dir, error), end;
+  for (; !error && it != end; it.increment(error)) {
+    const std::string file = it->path().filename().string();
+    if (file != ResultsFolder::kMarker && file != "config.toml") return false;
+  }
+  return !error;
+}
+
+// The refusals that do not depend on the lock: DIR must not be (or contain) the current folder,
+// lie inside another results folder (which its next command replaces as a whole) or be a
+// mount point (it cannot be renamed).
+void check_placement(const fs::path& dir, const std::string& name) {
+  std::error_code error;
+  const fs::path absolute = fs::weakly_canonical(fs::absolute(dir), error);
+  const fs::path here = fs::current_path(error);
+  if (!absolute.empty() && !here.empty()) {
+    const auto [a, h] = std::mismatch(absolute.begin(), absolute.end(), here.begin(), here.end());
+    if (a == absolute.end())
+      throw ConfigError({name + ": is the current folder or holds it; a results folder is "
+                                "replaced as a whole: choose a folder beside or inside it"});
+  }
+  for (fs::path up = absolute.parent_path(); !up.empty() && up != up.root_path();
+       up = up.parent_path()) {
+    const std::string upper = up.filename().string();
+    const bool work_folder = upper.size() > 8 && upper.compare(upper.size() - 8, 8, ".partial") == 0;
+    if (!work_folder && exists_no_follow(up / ResultsFolder::kMarker))
+      throw ConfigError({name + ": lies inside the results folder " + quoted(up) +
+                         ", which the next opshock command on it replaces as a whole: choose a "
+                         "folder outside it"});
+  }
+  struct stat inside {}, above {};
+  if (::stat(dir.c_str(), &inside) == 0 && ::stat(parent_of(dir).c_str(), &above) == 0 &&
+      inside.st_dev != above.st_dev)
+    throw ConfigError({name + ": is a mount point, which cannot be replaced by a rename; choose "
+                              "a folder inside it, e.g. --out " + (dir / "results").string()});
 }
 
 fs::path with_suffix(const fs::path& path, const char* suffix) {
@@ -44,18 +104,7 @@ fs::path with_suffix(const fs::path& path, const char* suffix) {
   return p;
 }
 
-bool exists_no_follow(const fs::path& path) {
-  std::error_code error;
-  return fs::symlink_status(path, error).type() != fs::file_type::not_found;
-}
-
-// The folder may be replaced: empty, or it holds the marker.
-bool replaceable(const fs::path& dir) {
-  std::error_code error;
-  return fs::is_empty(dir, error) || exists_no_follow(dir / ResultsFolder::kMarker);
-}
-
-// The process id written into a lock file by its holder, or "" if unreadable.
+// The text of a lock file (its holder's process id), at most 31 characters.
 std::string lock_holder(int fd) {
   char text[32] = {};
   const ssize_t n = pread(fd, text, sizeof text - 1, 0);
@@ -73,6 +122,7 @@ ResultsFolder::ResultsFolder(const fs::path& out_dir, const std::string& command
       lock_path_(with_suffix(final_, ".lock")) {
   const std::string name = "--out " + out_dir.string();
   std::error_code error;
+  check_placement(final_, name);
   if (final_.has_parent_path()) {
     fs::create_directories(final_.parent_path(), error);
     if (error)
@@ -83,10 +133,11 @@ ResultsFolder::ResultsFolder(const fs::path& out_dir, const std::string& command
   // The lock: open (create) DIR.lock and take flock on it. A holder removes the file when it
   // ends, so the file locked must still be the one at the path (else retry on the new one).
   for (;;) {
-    const int fd = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    const int fd = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
     if (fd < 0)
-      throw ConfigError({name + ": cannot create the lock file " + quoted(lock_path_) + ": " +
-                         std::strerror(errno)});
+      throw ConfigError({name + ": cannot create the lock file " + quoted(lock_path_) + " (" +
+                         std::strerror(errno) + "): opshock writes DIR.lock and DIR.partial "
+                         "beside DIR, so the folder holding DIR must be writable"});
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
       const int flock_error = errno;
       const std::string holder = lock_holder(fd);
@@ -100,8 +151,16 @@ ResultsFolder::ResultsFolder(const fs::path& out_dir, const std::string& command
                                std::strerror(flock_error));
     }
     struct stat held {}, at_path {};
-    if (::fstat(fd, &held) == 0 && ::stat(lock_path_.c_str(), &at_path) == 0 &&
+    if (::fstat(fd, &held) == 0 && ::lstat(lock_path_.c_str(), &at_path) == 0 &&
         held.st_dev == at_path.st_dev && held.st_ino == at_path.st_ino) {
+      // A file of that name that opshock did not write is not taken over.
+      const std::string text = lock_holder(fd);
+      if (!S_ISREG(held.st_mode) ||
+          text.find_first_not_of("0123456789") != std::string::npos) {
+        ::close(fd);
+        throw ConfigError({name + ": " + quoted(lock_path_) + " exists and is not an opshock "
+                           "lock file; move it away or choose another --out"});
+      }
       const std::string pid = std::to_string(::getpid()) + "\n";
       if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) < 0) {
         const int write_error = errno;
@@ -116,6 +175,14 @@ ResultsFolder::ResultsFolder(const fs::path& out_dir, const std::string& command
   }
 
   try {
+    // A work folder left with nothing computed in it (a command stopped before it computed)
+    // is removed: this process holds the lock, so no other one writes it.
+    if (fs::is_directory(work_, error) && !fs::is_symlink(work_, error) &&
+        only_marker_and_config(work_))
+      fs::remove_all(work_, error);
+    if (exists_no_follow(work_) && !fs::is_directory(work_, error))
+      throw ConfigError({name + ": " + quoted(work_) + " exists and is not opshock's work "
+                         "folder; move it away or choose another --out"});
     if (exists_no_follow(work_))
       throw ConfigError({name + ": " + quoted(work_) +
                          " holds the results of an earlier opshock command into this folder "
@@ -149,73 +216,76 @@ ResultsFolder::ResultsFolder(const fs::path& out_dir, const std::string& command
 }
 
 ResultsFolder::~ResultsFolder() {
-  if (!published_) {
-    // Anything beyond the marker and config.toml is a result worth keeping.
-    bool results = false;
+  if (!done_) {
+    // An exception left the command. With nothing computed, the work folder goes; else its
+    // files are kept, in DIR if DIR held nothing before, else in DIR.failed: a failed command
+    // never replaces earlier results.
     std::error_code error;
-    for (const auto& entry : fs::directory_iterator(work_, error)) {
-      const std::string file = entry.path().filename().string();
-      if (file != kMarker && file != "config.toml") results = true;
-    }
-    if (results) {
+    if (only_marker_and_config(work_)) {
+      fs::remove_all(work_, error);
+    } else {
+      const bool earlier = exists_no_follow(final_) && !fs::is_empty(final_, error);
+      const fs::path target = earlier ? with_suffix(final_, ".failed") : final_;
       try {
-        publish();
-        std::cerr << "opshock: the files written before the error are in " << quoted(final_)
+        move_into_place(target);
+        std::cerr << "opshock: the files written before the error are in " << quoted(target)
+                  << (earlier ? " (" + quoted(final_) + " keeps the earlier results)" : "")
                   << "\n";
       } catch (const std::exception& e) {
         std::cerr << "opshock: " << e.what() << "\n";
       }
-    } else {
-      fs::remove_all(work_, error);
     }
   }
   release_lock();
 }
 
 void ResultsFolder::publish() {
-  if (published_) return;
-  std::error_code error;
-  if (exists_no_follow(final_)) {
-    if (fs::is_directory(final_, error) && !replaceable(final_))
-      throw std::runtime_error(quoted(final_) + " received files opshock did not write while "
-                               "the command worked, so it is not replaced: the results are in " +
-                               quoted(work_));
-    // One rename exchanges the folders; the earlier results are then at the work path.
-    if (::renameat2(AT_FDCWD, work_.c_str(), AT_FDCWD, final_.c_str(), RENAME_EXCHANGE) != 0) {
-      const int exchange_error = errno;
-      if (exchange_error != EINVAL && exchange_error != ENOSYS)
-        throw std::runtime_error("cannot move the results " + quoted(work_) + " to " +
-                                 quoted(final_) + ": " + std::strerror(exchange_error));
-      // A file system without the exchange: move the earlier folder aside, then this one in.
-      const fs::path earlier = with_suffix(final_, ".earlier");
-      fs::rename(final_, earlier, error);
-      if (!error) fs::rename(work_, final_, error);
-      if (error)
-        throw std::runtime_error("cannot move the results " + quoted(work_) + " to " +
-                                 quoted(final_) + ": " + error.message());
-      published_ = true;
-      fs::remove_all(earlier, error);
-    } else {
-      published_ = true;
-      fs::remove_all(work_, error);
-    }
-    if (error)
-      throw std::runtime_error("the earlier results that " + quoted(final_) +
-                               " held could not be removed: " + error.message());
-    return;
-  }
-  fs::rename(work_, final_, error);
-  if (error)
-    throw std::runtime_error("cannot move the results " + quoted(work_) + " to " +
-                             quoted(final_) + ": " + error.message());
+  if (done_) return;
+  move_into_place(final_);
   published_ = true;
 }
 
+void ResultsFolder::move_into_place(const fs::path& target) {
+  done_ = true;  // tried once: a failure is reported once, and the files stay in the work folder
+  std::error_code error;
+  if (exists_no_follow(target)) {
+    if (fs::is_directory(target, error) && !replaceable(target))
+      throw std::runtime_error(quoted(target) + " received files opshock did not write while "
+                               "the command worked, so it is not replaced: the results are in " +
+                               quoted(work_));
+    // One rename exchanges the folders; the earlier results are then at the work path.
+    if (::renameat2(AT_FDCWD, work_.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) != 0) {
+      const int exchange_error = errno;
+      if (exchange_error != EINVAL && exchange_error != ENOSYS)
+        throw std::runtime_error("cannot move the results " + quoted(work_) + " to " +
+                                 quoted(target) + ": " + std::strerror(exchange_error));
+      // A file system without the exchange: move the earlier folder aside, then this one in.
+      const fs::path earlier = with_suffix(target, ".earlier");
+      fs::rename(target, earlier, error);
+      if (!error) fs::rename(work_, target, error);
+      if (error)
+        throw std::runtime_error("cannot move the results " + quoted(work_) + " to " +
+                                 quoted(target) + ": " + error.message());
+      fs::remove_all(earlier, error);
+    } else {
+      fs::remove_all(work_, error);
+    }
+    if (error)
+      throw std::runtime_error("the earlier results that " + quoted(target) +
+                               " held could not be removed: " + error.message());
+    return;
+  }
+  fs::rename(work_, target, error);
+  if (error)
+    throw std::runtime_error("cannot move the results " + quoted(work_) + " to " +
+                             quoted(target) + ": " + error.message());
+}
+
 void ResultsFolder::discard() {
-  if (published_) return;
+  if (done_) return;
   std::error_code error;
   fs::remove_all(work_, error);
-  published_ = true;  // nothing left to publish
+  done_ = true;
 }
 
 void ResultsFolder::release_lock() noexcept {

@@ -8,10 +8,14 @@
 //   place as DIR (exchanged with an earlier DIR in one rename, then the earlier one removed):
 //   readers of DIR see the earlier results whole until the new ones are whole.
 // - DIR is replaced only if it is missing, an empty folder, or a folder opshock wrote (it holds
-//   the marker file .opshock-results): a folder with other files is never deleted.
-// - A DIR.partial left by a process that was killed (SIGKILL, power loss) holds that run's
-//   results up to its end; it is never deleted: the next command on DIR refuses to start
-//   until the user moves or removes it.
+//   the marker file .opshock-results): a folder with other files is never deleted. DIR may not
+//   be (or hold) the current folder, lie inside another results folder (except a sweep's work
+//   folder) or be a mount point; a symbolic link to a folder stands for that folder.
+// - A DIR.partial left by a process that was killed (SIGKILL) holds that run's results up to
+//   its end; it is never deleted: the next command on DIR refuses to start until the user
+//   moves or removes it. One with nothing computed in it (config.toml alone) is removed.
+// - A command that fails with an exception never replaces earlier results: its files go to
+//   DIR.failed when DIR held results.
 //
 // Refusals throw ConfigError (bad input, exit status 2) naming DIR and what to do; a failure of
 // the file system (cannot create, rename) throws std::runtime_error.
@@ -26,9 +30,9 @@ class ResultsFolder {
   // Locks DIR, checks that it may be replaced and creates the empty work folder (with the
   // marker). `command` names the writer in the marker ("run", "sweep", ...).
   ResultsFolder(const std::filesystem::path& out_dir, const std::string& command);
-  // Not published (an exception left the command): the work folder is published anyway if
-  // the command wrote anything beyond config.toml (its partial results are kept), else it is
-  // removed and an earlier DIR stays as it was. The lock is released.
+  // Neither published nor discarded (an exception left the command): a work folder with
+  // nothing beyond config.toml is removed; one with results is moved to DIR if DIR held nothing
+  // before, else to DIR.failed (an earlier DIR stays as it was). The lock is released.
   ~ResultsFolder();
   ResultsFolder(const ResultsFolder&) = delete;
   ResultsFolder& operator=(const ResultsFolder&) = delete;
@@ -50,12 +54,15 @@ class ResultsFolder {
 
  private:
   void release_lock() noexcept;
+  // Moves the work folder to `target`, replacing an earlier folder there as a whole.
+  void move_into_place(const std::filesystem::path& target);
 
   std::filesystem::path final_;
   std::filesystem::path work_;
   std::filesystem::path lock_path_;
   int lock_fd_ = -1;
   bool published_ = false;
+  bool done_ = false;  // published, discarded, or a move tried
 };
 
 }  // namespace opshock::cli

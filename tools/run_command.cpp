@@ -213,13 +213,9 @@ int run_run(const RunCommandOptions& o) {
   };
   const StopSignals signals;
   callbacks.stop = [] { return StopSignals::received() != 0; };
-  ShockRunResult r;
-  try {
-    r = run_shock(shock_case(config), shock_run_options(config), callbacks);
-  } catch (const MemoryLimitExceeded& refusal) {
-    folder->discard();
-    throw_grid_too_large(config, refusal);
-  }
+  ShockRunResult r = refusing_grids_too_large(config, *folder, [&] {
+    return run_shock(shock_case(config), shock_run_options(config), callbacks);
+  });
   if (!o.run.quiet && !r.completed) std::fprintf(stderr, "\n");
   const int stop_signal = StopSignals::received();
   if (r.interrupted)

@@ -10,6 +10,7 @@
 #include "core/config_error.hpp"
 #include "core/number_format.hpp"
 #include "core/output.hpp"
+#include "solvers/memory_limit.hpp"
 #include "tools/cli_options.hpp"
 #include "tools/command.hpp"
 #include "tools/plot.hpp"
@@ -389,7 +390,16 @@ int run_sweep(const SweepOptions& o) {
   }
   check_grid_memory(config);
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t jobs = std::min<std::size_t>(o.jobs > 0 ? o.jobs : cores, gs.size());
+  std::size_t jobs = std::min<std::size_t>(o.jobs > 0 ? o.jobs : cores, gs.size());
+  // Levels at a time share the memory: no more of them than fit in it together.
+  const double level_bytes = predicted_grid_lu_bytes(config.grid.nx, config.grid.ny);
+  const auto fitting = static_cast<std::size_t>(std::max(1.0, memory_limit().bytes / level_bytes));
+  if (jobs > fitting) {
+    std::cerr << "opshock sweep: " << fitting << " levels at a time, not " << jobs << ": each "
+              << "needs about " << memory_text(level_bytes) << " of the " << memory_text(memory_limit().bytes)
+              << " opshock may use (" << memory_limit().source << ")\n";
+    jobs = fitting;
+  }
 
   // The sweep's own results folder (written as DIR.partial, moved into place at the end), so an
   // earlier sweep's levels never stay beside this one's.
@@ -450,35 +460,47 @@ int run_sweep(const SweepOptions& o) {
   // and keeps its results), no level is started after it, and the sweep waits for them.
   const StopSignals signals;
   bool forwarded = false;
-  while (done < levels.size()) {
-    if (StopSignals::received() != 0) {
-      if (!forwarded) {
-        for (const auto& [child_pid, level] : running) kill(child_pid, StopSignals::received());
-        forwarded = true;
+  try {
+    while (done < levels.size()) {
+      if (StopSignals::received() != 0) {
+        if (!forwarded) {
+          for (const auto& [child_pid, level] : running) kill(child_pid, StopSignals::received());
+          forwarded = true;
+        }
+        if (running.empty()) break;
       }
-      if (running.empty()) break;
+      while (StopSignals::received() == 0 && running.size() < jobs && next < levels.size()) {
+        const std::size_t k = next++;
+        const pid_t pid = spawn_level(exe, config_file, levels[k]);
+        if (pid < 0) finish(k);
+        else running[pid] = k;
+      }
+      if (running.empty()) continue;
+      int status = 0;
+      const pid_t pid = waitpid(-1, &status, WNOHANG);
+      if (pid < 0 && errno != EINTR)
+        throw std::runtime_error(std::string("waiting for the level runs: ") + std::strerror(errno));
+      const auto child = pid > 0 ? running.find(pid) : running.end();
+      if (child == running.end()) {
+        show_progress(false);
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        continue;
+      }
+      const std::size_t k = child->second;
+      running.erase(child);
+      levels[k].wait_status = status;
+      finish(k);
     }
-    while (StopSignals::received() == 0 && running.size() < jobs && next < levels.size()) {
-      const std::size_t k = next++;
-      const pid_t pid = spawn_level(exe, config_file, levels[k]);
-      if (pid < 0) finish(k);
-      else running[pid] = k;
+  } catch (...) {
+    // Whatever failed here (writing sweep.csv, waiting), no level run may outlive the sweep
+    // and write into the folder it leaves: stop them, wait for them, then report.
+    for (const auto& [child_pid, level] : running) kill(child_pid, SIGTERM);
+    for (const auto& [child_pid, level] : running) {
+      int status = 0;
+      while (waitpid(child_pid, &status, 0) < 0 && errno == EINTR) {
+      }
     }
-    if (running.empty()) continue;
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, WNOHANG);
-    if (pid < 0 && errno != EINTR)
-      throw std::runtime_error(std::string("waiting for the level runs: ") + std::strerror(errno));
-    const auto child = pid > 0 ? running.find(pid) : running.end();
-    if (child == running.end()) {
-      show_progress(false);
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-      continue;
-    }
-    const std::size_t k = child->second;
-    running.erase(child);
-    levels[k].wait_status = status;
-    finish(k);
+    throw;
   }
   if (!o.run.quiet) std::fprintf(stderr, "\n");
   if (const int signal_number = StopSignals::received(); signal_number != 0) {
