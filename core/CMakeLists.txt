@@ -11,6 +11,7 @@ add_library(opshock_core
   config_schema.cpp
   config.cpp
   config_reader.cpp
+  input_file.cpp
   config_writer.cpp
   config_validation.cpp
   output.cpp

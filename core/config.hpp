@@ -168,7 +168,8 @@ Config default_config();
 // "section.key=value" in order (the value is TOML: 5400, "haversine", [1e-3, 3e-4]; a bare
 // word is taken as a string for string and choice keys), and validates the result.
 // A relative shock.table_file is made absolute: relative to the file's folder when the file
-// sets it, to the working directory when --set does. Throws ConfigError.
+// sets it, to the working directory when --set does. The file may hold at most
+// kConfigFile.max_bytes (core/input_file.hpp). Throws ConfigError.
 Config load_config(const std::optional<std::filesystem::path>& path,
                    const std::vector<std::string>& overrides = {});
 

@@ -5,6 +5,7 @@
 #include "core/config.hpp"
 #include "core/config_schema.hpp"
 #include "core/config_validation.hpp"
+#include "core/input_file.hpp"
 #include "core/number_format.hpp"
 
 #include <toml++/toml.h>
@@ -12,7 +13,7 @@
 #include <algorithm>
 #include <fstream>
 #include <optional>
-#include <sstream>
+#include <stdexcept>
 #include <utility>
 
 namespace opshock {
@@ -484,9 +485,13 @@ Config load_config(const std::optional<std::filesystem::path>& path,
     throw ConfigError({path->string() + ": cannot read the configuration file (" +
                        (fs::exists(*path) ? "not readable" : "no such file") + ")"});
   }
-  std::ostringstream text;
-  text << file.rdbuf();
-  return load(text.str(), path->string(), path->parent_path(), overrides);
+  std::string text;
+  try {
+    text = read_input_text(file, path->string(), kConfigFile);
+  } catch (const std::invalid_argument& error) {
+    throw ConfigError({error.what()});
+  }
+  return load(std::move(text), path->string(), path->parent_path(), overrides);
 }
 
 Config load_config_from_text(std::string_view toml_text, std::string_view source_name,

@@ -1,7 +1,7 @@
 #include "models/modal_import.hpp"
 
 #include "core/csv_fields.hpp"
-
+#include "core/input_file.hpp"
 #include "core/number_format.hpp"
 
 #include <array>
@@ -45,7 +45,8 @@ const std::vector<std::string>& suspension_modal_columns() {
   return columns;
 }
 
-SuspensionModalData parse_suspension_modal_csv(std::istream& in, const std::string& source) {
+SuspensionModalData parse_suspension_modal_csv(std::istream& file, const std::string& source) {
+  std::istringstream in(read_input_text(file, source, kModalFile));
   const Reporter report(source);
   const std::vector<std::string>& names = suspension_modal_columns();
   SuspensionModalData data;
@@ -106,7 +107,6 @@ SuspensionModalData parse_suspension_modal_csv(std::istream& in, const std::stri
                      format_shortest(mode.damping_ratio) + " is outside [0, 1)");
     data.modes.push_back(mode);
   }
-  if (in.bad()) report.fail("read error");
   if (!have_header) report.fail("empty: expected the header " + expected_header());
   if (data.modes.empty()) report.fail("no modes: the header (line " +
                                       std::to_string(header_line) + ") is not followed by a row");

@@ -50,7 +50,8 @@ struct SuspensionModalData {
 // The header row, in the order the writer uses.
 const std::vector<std::string>& suspension_modal_columns();
 
-// Reads and checks a file of the format above.
+// Reads and checks a file of the format above, of at most kModalFile.max_bytes
+// (core/input_file.hpp).
 SuspensionModalData read_suspension_modal_csv(const std::filesystem::path& path);
 // The same from a stream; `source` names it in messages and in the result.
 SuspensionModalData parse_suspension_modal_csv(std::istream& in, const std::string& source);

@@ -1,7 +1,7 @@
 #include "models/shock_pulse.hpp"
 
 #include "core/csv_fields.hpp"
-
+#include "core/input_file.hpp"
 #include "core/number_format.hpp"
 
 #include <algorithm>
@@ -92,13 +92,17 @@ ShockPulse ShockPulse::tabulated(std::vector<double> time_s, std::vector<double>
 }
 
 ShockPulse ShockPulse::from_csv(const std::filesystem::path& file) {
-  const std::string prefix = "shock table \"" + file.string() + "\": ";
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::invalid_argument(prefix + "cannot be opened for reading");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw std::invalid_argument(prefix + "read error");
-  std::istringstream text(buffer.str());
+  if (!in)
+    throw std::invalid_argument("shock table \"" + file.string() +
+                                "\": cannot be opened for reading");
+  return parse_csv(in, file.string());
+}
+
+ShockPulse ShockPulse::parse_csv(std::istream& in, const std::string& source) {
+  const std::string table = "shock table \"" + source + "\"";
+  const std::string prefix = table + ": ";
+  std::istringstream text(read_input_text(in, table, kShockTableFile));
 
   std::vector<std::string> names;  // the header's two column names
   std::vector<double> time_s, acceleration_G;
@@ -150,7 +154,7 @@ ShockPulse ShockPulse::from_csv(const std::filesystem::path& file) {
     return "row " + std::to_string(line_of_row[i]) + ", column " + std::to_string(column + 1) +
            " (" + names[static_cast<std::size_t>(column)] + ")";
   });
-  return tabulated(std::move(time_s), std::move(acceleration_G), file.string());
+  return tabulated(std::move(time_s), std::move(acceleration_G), source);
 }
 
 double ShockPulse::inside_m_per_s2(double t_s) const {

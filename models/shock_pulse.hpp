@@ -17,6 +17,7 @@
 #include "core/config_enums.hpp"
 
 #include <filesystem>
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -46,7 +47,10 @@ class ShockPulse {
   // (1-based and its header name) for: an unreadable file, a missing or numeric header, a
   // missing or extra column, a field that is not a number or not finite, fewer than 2 rows, a
   // negative first time, times not strictly increasing.
+  // The table's bytes are limited to kShockTableFile.max_bytes (core/input_file.hpp).
   static ShockPulse from_csv(const std::filesystem::path& file);
+  // The same from a stream; `source` names it in messages and in describe().
+  static ShockPulse parse_csv(std::istream& in, const std::string& source);
 
   // a(t) (m/s^2); 0 before the start and after the end.
   double acceleration_m_per_s2(double t_s) const;

@@ -30,6 +30,8 @@ opshock_add_test(test_roughness_flow SOURCES test_roughness_flow.cpp)
 opshock_add_test(test_slider_geometry SOURCES test_slider_geometry.cpp)
 opshock_add_test(test_reynolds SOURCES test_reynolds.cpp)
 opshock_add_test(test_config SOURCES test_config.cpp)
+# Input files read with a size limit: at and over the limit, /dev/zero, a huge sparse file.
+opshock_add_test(test_input_file SOURCES test_input_file.cpp)
 # The steady flying attitude of the default case; the skew x gram-load sweep and the finest
 # grid take minutes and carry the "long" label.
 opshock_add_test(test_flying_attitude SOURCES test_flying_attitude.cpp)
@@ -46,11 +48,11 @@ opshock_add_test(test_disk SOURCES test_disk.cpp)
 opshock_add_test(test_shock_and_modal_response SOURCES test_shock_and_modal_response.cpp)
 
 # The opshock command as a user runs it (tests/test_cli.sh): help, print-default re-read by
-# check-config from a file and from standard input, --set, exit status 2 on bad input, and
-# fly's result files.
+# check-config from a file and from standard input, --set, exit status 2 on bad input (also
+# input files over their size limit), and fly's result files.
 foreach(cli_case help default-via-file default-via-stdin set-overrides bad-key bad-value
                  bad-usage fly fly-fixed modes structure run run-interrupt plot-failure
-                 referenced-files write-errors)
+                 referenced-files input-limits write-errors)
   add_test(NAME cli_${cli_case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:opshock> ${cli_case}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli/${cli_case})

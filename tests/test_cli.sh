@@ -194,6 +194,27 @@ case $case_name in
     expect_status 2 "$opshock" run --shock-g '' --out empty --quiet
     expect_in err.txt "no shock level"
     ;;
+  input-limits)
+    # Input files are read with a size limit (core/input_file.hpp): /dev/zero, an endless
+    # standard input or a file larger than the limit is bad input naming the file and limit.
+    expect_status 2 "$opshock" check-config /dev/zero
+    expect_in err.txt "/dev/zero: larger than 1 MiB, the limit of a configuration file"
+    head -c 1048577 /dev/zero | "$opshock" check-config - > out.txt 2> err.txt
+    [ $? -eq 2 ] || { cat err.txt >&2; fail "check-config - of 1 MiB + 1 byte did not exit 2"; }
+    expect_in err.txt "<stdin>: larger than 1 MiB"
+    printf 'time_s,acceleration_G\n0,0\n1e-4,100\n2e-4,0\n' > big.csv
+    truncate -s 65M big.csv || fail "truncate failed"
+    expect_status 2 "$opshock" check-config --set shock.shape=tabulated \
+        --set shock.table_file=big.csv
+    expect_in err.txt "shock.table_file: shock table"
+    expect_in err.txt "big.csv\": larger than 64 MiB, the limit of a shock table"
+    expect_status 2 "$opshock" check-config --set suspension.modal_file=big.csv
+    expect_in err.txt "suspension.modal_file: "
+    expect_in err.txt "big.csv: larger than 64 MiB, the limit of a suspension modal file"
+    expect_status 2 "$opshock" fit --modes big.csv --out limitfit
+    expect_in err.txt "big.csv: larger than 64 MiB, the limit of a measured-modes file"
+    rm -f big.csv
+    ;;
   write-errors)
     # A write that fails is a failure naming what it could not write, never a silent exit 0;
     # an --out that cannot be written is bad input.

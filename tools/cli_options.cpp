@@ -1,11 +1,12 @@
 #include "tools/cli_options.hpp"
 
 #include "core/config_error.hpp"
+#include "core/input_file.hpp"
 #include "core/output.hpp"
 #include "solvers/analysis/case_setup.hpp"
 
 #include <iostream>
-#include <iterator>
+#include <stdexcept>
 
 namespace opshock::cli {
 
@@ -33,8 +34,12 @@ namespace {
 Config load_from_options(const ConfigOptions& options) {
   if (options.config_path.empty()) return opshock::load_config(std::nullopt, options.overrides);
   if (options.config_path == "-") {
-    const std::string text{std::istreambuf_iterator<char>(std::cin),
-                           std::istreambuf_iterator<char>()};
+    std::string text;
+    try {
+      text = read_input_text(std::cin, "<stdin>", kConfigFile);
+    } catch (const std::invalid_argument& error) {
+      throw ConfigError({error.what()});
+    }
     return load_config_from_text(text, "<stdin>", options.overrides);
   }
   return opshock::load_config(std::filesystem::path(options.config_path), options.overrides);

@@ -1,7 +1,7 @@
 #include "solvers/inverse/measured_modes.hpp"
 
 #include "core/csv_fields.hpp"
-
+#include "core/input_file.hpp"
 #include "core/number_format.hpp"
 
 #include <algorithm>
@@ -138,7 +138,8 @@ Eigen::RowVectorXd suspension_shape_point(const Suspension& suspension, const st
                               known_points());
 }
 
-MeasuredModes parse_measured_modes_csv(std::istream& in, const std::string& source) {
+MeasuredModes parse_measured_modes_csv(std::istream& file, const std::string& source) {
+  std::istringstream in(read_input_text(file, source, kMeasuredModesFile));
   const Reporter report(source);
   const std::vector<std::string>& points = suspension_shape_points();
   MeasuredModes data;
@@ -232,7 +233,6 @@ MeasuredModes parse_measured_modes_csv(std::istream& in, const std::string& sour
     }
     data.modes.push_back(mode);
   }
-  if (in.bad()) report.fail("read error");
   if (header.empty()) report.fail("empty: expected a header row with a frequency_Hz column");
   if (data.modes.empty())
     report.fail("no modes: the header (line " + std::to_string(header_line) +

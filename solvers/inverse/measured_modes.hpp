@@ -78,7 +78,8 @@ const std::vector<std::string>& suspension_shape_points();
 // throws std::invalid_argument for a name not in suspension_shape_points().
 Eigen::RowVectorXd suspension_shape_point(const Suspension& suspension, const std::string& point);
 
-// Reads and checks a file of the format above.
+// Reads and checks a file of the format above, of at most kMeasuredModesFile.max_bytes
+// (core/input_file.hpp).
 MeasuredModes read_measured_modes_csv(const std::filesystem::path& path);
 // The same from a stream; `source` names it in messages.
 MeasuredModes parse_measured_modes_csv(std::istream& in, const std::string& source);

@@ -1,0 +1,68 @@
+#include "core/input_file.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+#include <vector>
+
+namespace opshock {
+
+std::string describe_bytes(std::size_t bytes) {
+  constexpr std::size_t kMiB = std::size_t{1} << 20;
+  constexpr std::size_t kKiB = std::size_t{1} << 10;
+  if (bytes >= kMiB && bytes % kMiB == 0) return std::to_string(bytes / kMiB) + " MiB";
+  if (bytes >= kKiB && bytes % kKiB == 0) return std::to_string(bytes / kKiB) + " KiB";
+  return std::to_string(bytes) + " bytes";
+}
+
+namespace {
+
+[[noreturn]] void throw_too_large(const std::string& source, const InputFileKind& kind) {
+  throw std::invalid_argument(source + ": larger than " + describe_bytes(kind.max_bytes) +
+                              ", the limit of a " + std::string(kind.what) +
+                              " (a real one is far smaller: is it the right file?)");
+}
+
+// The bytes from the read position to the end of a seekable stream (a regular file), or -1.
+std::streamoff bytes_left(std::istream& in) {
+  std::streambuf* buffer = in.rdbuf();
+  if (buffer == nullptr) return -1;
+  const std::streampos here = buffer->pubseekoff(0, std::ios::cur, std::ios::in);
+  if (here == std::streampos(-1)) return -1;
+  const std::streampos end = buffer->pubseekoff(0, std::ios::end, std::ios::in);
+  buffer->pubseekpos(here, std::ios::in);
+  return end == std::streampos(-1) ? -1 : std::streamoff(end - here);
+}
+
+}  // namespace
+
+std::string read_input_text(std::istream& in, const std::string& source,
+                            const InputFileKind& kind) {
+  constexpr std::size_t kChunkBytes = std::size_t{64} << 10;
+  std::vector<char> chunk(kChunkBytes);
+  std::string text;
+  bool size_checked = false;
+  errno = 0;
+  // One byte past the limit tells a file of exactly max_bytes from a larger one.
+  while (in && text.size() <= kind.max_bytes) {
+    const std::size_t wanted = std::min(kChunkBytes, kind.max_bytes + 1 - text.size());
+    in.read(chunk.data(), static_cast<std::streamsize>(wanted));
+    text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+    // Once a first read succeeded (a directory fails it), a regular file known to be too large
+    // is refused unread; devices (/dev/zero: size 0), pipes and FIFOs are read to the limit.
+    if (!size_checked && in) {
+      size_checked = true;
+      const std::streamoff left = bytes_left(in);
+      if (left > 0 && static_cast<std::size_t>(left) > kind.max_bytes - text.size())
+        throw_too_large(source, kind);
+    }
+  }
+  if (in.bad())
+    throw std::invalid_argument(source + ": read error" +
+                                (errno != 0 ? " (" + std::string(std::strerror(errno)) + ")" : ""));
+  if (text.size() > kind.max_bytes) throw_too_large(source, kind);
+  return text;
+}
+
+}  // namespace opshock

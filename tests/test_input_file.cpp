@@ -1,0 +1,105 @@
+// Input files read with a size limit (core/input_file.hpp): streams and files up to the limit
+// read whole, one byte more refused naming the source, the kind and the limit, endless devices
+// stopped at the limit, a regular file too large refused unread, a directory a read error.
+
+#include "core/input_file.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace opshock {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr InputFileKind kTiny{"test table", 10};
+
+// The std::invalid_argument message of reading `in`, or "(read)".
+std::string error_of(std::istream& in, const InputFileKind& kind = kTiny) {
+  try {
+    read_input_text(in, "src", kind);
+  } catch (const std::invalid_argument& error) {
+    return error.what();
+  }
+  return "(read)";
+}
+
+TEST(InputFile, StreamsUpToTheLimitReadWhole) {
+  std::istringstream empty("");
+  EXPECT_EQ(read_input_text(empty, "src", kTiny), "");
+  std::istringstream full("0123456789");
+  EXPECT_EQ(read_input_text(full, "src", kTiny), "0123456789");
+  std::istringstream over("0123456789A");
+  EXPECT_EQ(error_of(over),
+            "src: larger than 10 bytes, the limit of a test table (a real one is far smaller: is "
+            "it the right file?)");
+}
+
+TEST(InputFile, LimitsReadInMessages) {
+  EXPECT_EQ(describe_bytes(std::size_t{1} << 20), "1 MiB");
+  EXPECT_EQ(describe_bytes(std::size_t{64} << 20), "64 MiB");
+  EXPECT_EQ(describe_bytes(2048), "2 KiB");
+  EXPECT_EQ(describe_bytes(1500), "1500 bytes");
+  EXPECT_EQ(kConfigFile.max_bytes, std::size_t{1} << 20);
+  EXPECT_EQ(kShockTableFile.max_bytes, std::size_t{64} << 20);
+}
+
+class InputFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           (std::string("opshock_test_input_file_") +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ignored;
+    fs::remove_all(dir_, ignored);
+  }
+  fs::path write(const std::string& name, const std::string& text) {
+    const fs::path path = dir_ / name;
+    std::ofstream(path, std::ios::binary) << text;
+    return path;
+  }
+  fs::path dir_;
+};
+
+TEST_F(InputFiles, FilesAtAndOverTheLimit) {
+  std::ifstream at(write("at.csv", "0123456789"), std::ios::binary);
+  EXPECT_EQ(read_input_text(at, "src", kTiny), "0123456789");
+  std::ifstream over(write("over.csv", "0123456789A"), std::ios::binary);
+  EXPECT_NE(error_of(over).find("larger than 10 bytes"), std::string::npos);
+}
+
+TEST_F(InputFiles, LargeRegularFileIsRefusedUnread) {
+  // A sparse file of 1 GiB: refused from its size, long before 1 GiB could be read.
+  const fs::path path = write("huge.csv", "time_s,acceleration_G\n");
+  fs::resize_file(path, std::uintmax_t{1} << 30);
+  std::ifstream in(path, std::ios::binary);
+  EXPECT_NE(error_of(in, kShockTableFile).find("src: larger than 64 MiB, the limit of a shock "
+                                               "table"),
+            std::string::npos);
+}
+
+TEST_F(InputFiles, EndlessDeviceStopsAtTheLimit) {
+  std::ifstream zero("/dev/zero", std::ios::binary);
+  if (!zero) GTEST_SKIP() << "no /dev/zero";
+  EXPECT_NE(error_of(zero, InputFileKind{"test table", 1 << 20}).find("larger than 1 MiB"),
+            std::string::npos);
+}
+
+TEST_F(InputFiles, DirectoryIsAReadError) {
+  std::ifstream in(dir_, std::ios::binary);
+  if (!in) GTEST_SKIP() << "this platform does not open a directory as a file";
+  EXPECT_NE(error_of(in).find("src: read error"), std::string::npos) << error_of(in);
+}
+
+}  // namespace
+}  // namespace opshock
