@@ -98,3 +98,20 @@ opshock_add_test(test_elastic_contact SOURCES test_elastic_contact.cpp)
 # A free rigid slider dropped flat, on an edge and on a corner: the configured restitution and
 # the peak force's convergence in the contact resolution (about a minute: long).
 opshock_add_test(test_slider_drop SOURCES test_slider_drop.cpp LABELS long)
+# Seeded random-mutation fuzzing of the input readers (tests/fuzz/fuzz_readers.cpp): one test
+# per reader, from its corpus tests/fuzz/corpus/TARGET, seed 1, bounded by an input count (the
+# Release build meets it in 5-15 s) and by 15 s (the sanitizer build meets that first).
+add_executable(fuzz_readers fuzz/fuzz_readers.cpp fuzz/fuzz_targets.cpp fuzz/mutator.cpp)
+target_link_libraries(fuzz_readers PRIVATE opshock_analysis opshock_inverse opshock_build_flags
+                      CLI11::CLI11)
+foreach(fuzz_run config:60000 shock_table:300000 modal_csv:300000 measured_modes:300000)
+  string(REPLACE ":" ";" fuzz_run "${fuzz_run}")
+  list(GET fuzz_run 0 fuzz_target)
+  list(GET fuzz_run 1 fuzz_inputs)
+  add_test(NAME fuzz_${fuzz_target}
+           COMMAND fuzz_readers ${fuzz_target}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${fuzz_target}
+                   --seed 1 --max-inputs ${fuzz_inputs} --max-seconds 15
+                   --findings-dir ${CMAKE_CURRENT_BINARY_DIR}/fuzz-findings)
+  set_tests_properties(fuzz_${fuzz_target} PROPERTIES LABELS fast TIMEOUT 120)
+endforeach()
