@@ -152,6 +152,18 @@ TEST(MeasuredModesCsv, ModeCharacters) {
   EXPECT_FALSE(parse_mode_character("first"));
 }
 
+// Ordinals above ten are written with their English suffix, so to_string reads back (the
+// fuzzer's finding: "21st bending" was written "21th bending", which parse_mode_character
+// rejects).
+TEST(MeasuredModesCsv, ModeCharactersReadBack) {
+  EXPECT_EQ(to_string(ModeCharacter{"bending", 21}), "21st bending");
+  EXPECT_EQ(to_string(ModeCharacter{"torsion", 112}), "112th torsion");
+  for (const int n : {1, 10, 11, 12, 13, 21, 22, 23, 24, 101, 111, 999999}) {
+    const ModeCharacter character{"flexure torsion", n};
+    EXPECT_EQ(parse_mode_character(to_string(character)), character) << to_string(character);
+  }
+}
+
 TEST(MeasuredModesCsv, BadFilesNameTheLineAndColumn) {
   EXPECT_MESSAGE(error_of(""), "modes.csv: empty");
   EXPECT_MESSAGE(error_of("frequency_Hz\n"), "no modes: the header (line 1)");

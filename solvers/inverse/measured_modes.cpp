@@ -31,20 +31,23 @@ std::vector<std::string> split_fields(const std::string& line) {
   return fields;
 }
 
+// The English suffix of ordinal n: "st" (1, 21, 101), "nd", "rd", "th" (4, 11, 12, 13, 111).
+const char* ordinal_suffix(int n) {
+  const int tens = n % 100, units = n % 10;
+  return (tens >= 11 && tens <= 13) ? "th"
+         : units == 1               ? "st"
+         : units == 2               ? "nd"
+         : units == 3               ? "rd"
+                                    : "th";
+}
+
 // "1st", "2nd", "23rd", "11th" -> the number; 0 if `word` is no such ordinal.
 int numeric_ordinal(const std::string& word) {
   std::size_t digits = 0;
   while (digits < word.size() && std::isdigit(static_cast<unsigned char>(word[digits]))) ++digits;
   if (digits == 0 || digits > 6 || word.size() != digits + 2) return 0;
   const int n = std::stoi(word.substr(0, digits));
-  const std::string suffix = word.substr(digits);
-  const int tens = n % 100, units = n % 10;
-  const char* expected = (tens >= 11 && tens <= 13) ? "th"
-                         : units == 1               ? "st"
-                         : units == 2               ? "nd"
-                         : units == 3               ? "rd"
-                                                    : "th";
-  return n >= 1 && suffix == expected ? n : 0;
+  return n >= 1 && word.substr(digits) == ordinal_suffix(n) ? n : 0;
 }
 
 using Reporter = CsvErrorReporter;
@@ -59,7 +62,8 @@ std::string known_points() {
 
 std::string to_string(const ModeCharacter& character) {
   const int n = character.ordinal;
-  const std::string ordinal = n >= 1 && n <= 10 ? kOrdinalWords[n - 1] : std::to_string(n) + "th";
+  const std::string ordinal =
+      n >= 1 && n <= 10 ? kOrdinalWords[n - 1] : std::to_string(n) + ordinal_suffix(n);
   return ordinal + " " + character.family;
 }
 
