@@ -153,6 +153,7 @@ MeasuredModes parse_measured_modes_csv(std::istream& file, const std::string& so
   std::vector<std::string> header;
   int header_line = 0;
   std::vector<std::string> character_text;  // per mode, the raw cell
+  std::map<double, int> line_of_frequency;  // finds a duplicate in log time, not by a scan
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -200,11 +201,11 @@ MeasuredModes parse_measured_modes_csv(std::istream& file, const std::string& so
     mode.frequency_Hz = report.finite_number(number, "frequency_Hz", fields[frequency_column]);
     if (!(mode.frequency_Hz > 0.0))
       report.fail_at(number, "frequency_Hz", format_shortest(mode.frequency_Hz) + " must be > 0");
-    for (const MeasuredMode& other : data.modes)
-      if (other.frequency_Hz == mode.frequency_Hz)
-        report.fail_at(number, "frequency_Hz",
-                       format_shortest(mode.frequency_Hz) + " Hz duplicates line " +
-                           std::to_string(other.line));
+    const auto [same, fresh] = line_of_frequency.emplace(mode.frequency_Hz, number);
+    if (!fresh)
+      report.fail_at(number, "frequency_Hz",
+                     format_shortest(mode.frequency_Hz) + " Hz duplicates line " +
+                         std::to_string(same->second));
     if (weight_column >= 0) {
       mode.weight = report.finite_number(number, "weight", fields[weight_column]);
       if (!(mode.weight > 0.0))
