@@ -35,7 +35,10 @@ std::string format_toml_float(double value) {
 bool parse_number(std::string_view text, double& value) {
   const char* first = text.data();
   const char* last = text.data() + text.size();
-  if (first != last && *first == '+') ++first;  // from_chars takes no leading '+'
+  if (first != last && *first == '+') {  // from_chars takes no leading '+'
+    ++first;
+    if (first != last && *first == '-') return false;  // "+-5": one sign only
+  }
   if (first == last) return false;
   const auto [end, error] = std::from_chars(first, last, value, std::chars_format::general);
   return error == std::errc() && end == last;

@@ -316,6 +316,8 @@ TEST_F(TabulatedPulse, RejectsEachClassOfBadFile) {
   }
   EXPECT_CONTAINS(rejection(header + "0,0\n1e-4,\n"), "row 3, column 2 (acceleration_G): empty");
   EXPECT_CONTAINS(rejection(header + "0,0\n1e-4,5 G\n"), "\"5 G\" is not a number");
+  // One sign only: "+-100" was read as -100 (the leading '+' skipped, from_chars took "-100").
+  EXPECT_CONTAINS(rejection(header + "0,0\n1e-4,+-100\n"), "\"+-100\" is not a number");
   {
     const std::string m = rejection("0,0\n1e-4,1\n");  // no header
     EXPECT_CONTAINS(m, "row 1, column 1");
