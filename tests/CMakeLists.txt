@@ -100,7 +100,8 @@ opshock_add_test(test_elastic_contact SOURCES test_elastic_contact.cpp)
 opshock_add_test(test_slider_drop SOURCES test_slider_drop.cpp LABELS long)
 # Seeded random-mutation fuzzing of the input readers (tests/fuzz/fuzz_readers.cpp): one test
 # per reader, from its corpus tests/fuzz/corpus/TARGET, seed 1, bounded by an input count (the
-# Release build meets it in 5-15 s) and by 15 s (the sanitizer build meets that first).
+# Release build meets it in 5-15 s on an idle core) and by 15 s, whichever comes first (the
+# sanitizer build and a loaded machine meet the time first): at most a minute per build.
 add_executable(fuzz_readers fuzz/fuzz_readers.cpp fuzz/fuzz_targets.cpp fuzz/mutator.cpp)
 target_link_libraries(fuzz_readers PRIVATE opshock_analysis opshock_inverse opshock_build_flags
                       CLI11::CLI11)
