@@ -30,6 +30,8 @@ opshock_add_test(test_roughness_flow SOURCES test_roughness_flow.cpp)
 opshock_add_test(test_slider_geometry SOURCES test_slider_geometry.cpp)
 opshock_add_test(test_reynolds SOURCES test_reynolds.cpp)
 opshock_add_test(test_config SOURCES test_config.cpp)
+# Input files read with a size limit: at and over the limit, /dev/zero, a huge sparse file.
+opshock_add_test(test_input_file SOURCES test_input_file.cpp)
 # The steady flying attitude of the default case; the skew x gram-load sweep and the finest
 # grid take minutes and carry the "long" label.
 opshock_add_test(test_flying_attitude SOURCES test_flying_attitude.cpp)
@@ -46,12 +48,12 @@ opshock_add_test(test_disk SOURCES test_disk.cpp)
 opshock_add_test(test_shock_and_modal_response SOURCES test_shock_and_modal_response.cpp)
 
 # The opshock command as a user runs it (tests/test_cli.sh): help, print-default re-read by
-# check-config from a file and from standard input, --set, exit status 2 on bad input, and
-# fly's result files.
+# check-config from a file and from standard input, --set, exit status 2 on bad input (also
+# input files over their size limit), and fly's result files.
 foreach(cli_case help default-via-file default-via-stdin set-overrides bad-key bad-value
                  bad-usage fly fly-fixed modes structure run run-interrupt plot-failure
-                 referenced-files write-errors results-folder full-disk memory-limit
-                 dense-table)
+                 referenced-files input-limits write-errors results-folder full-disk
+                 memory-limit dense-table)
   add_test(NAME cli_${cli_case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:opshock> ${cli_case}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli/${cli_case})
@@ -97,3 +99,21 @@ opshock_add_test(test_elastic_contact SOURCES test_elastic_contact.cpp)
 # A free rigid slider dropped flat, on an edge and on a corner: the configured restitution and
 # the peak force's convergence in the contact resolution (about a minute: long).
 opshock_add_test(test_slider_drop SOURCES test_slider_drop.cpp LABELS long)
+# Seeded random-mutation fuzzing of the input readers (tests/fuzz/fuzz_readers.cpp): one test
+# per reader, from its corpus tests/fuzz/corpus/TARGET, seed 1, bounded by an input count (the
+# Release build meets it in 5-15 s on an idle core) and by 15 s, whichever comes first (the
+# sanitizer build and a loaded machine meet the time first): at most a minute per build.
+add_executable(fuzz_readers fuzz/fuzz_readers.cpp fuzz/fuzz_targets.cpp fuzz/mutator.cpp)
+target_link_libraries(fuzz_readers PRIVATE opshock_analysis opshock_inverse opshock_build_flags
+                      CLI11::CLI11)
+foreach(fuzz_run config:60000 shock_table:300000 modal_csv:300000 measured_modes:300000)
+  string(REPLACE ":" ";" fuzz_run "${fuzz_run}")
+  list(GET fuzz_run 0 fuzz_target)
+  list(GET fuzz_run 1 fuzz_inputs)
+  add_test(NAME fuzz_${fuzz_target}
+           COMMAND fuzz_readers ${fuzz_target}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${fuzz_target}
+                   --seed 1 --max-inputs ${fuzz_inputs} --max-seconds 15
+                   --findings-dir ${CMAKE_CURRENT_BINARY_DIR}/fuzz-findings)
+  set_tests_properties(fuzz_${fuzz_target} PROPERTIES LABELS fast TIMEOUT 120)
+endforeach()

@@ -1,7 +1,7 @@
 #include "solvers/inverse/measured_modes.hpp"
 
 #include "core/csv_fields.hpp"
-
+#include "core/input_file.hpp"
 #include "core/number_format.hpp"
 
 #include <algorithm>
@@ -31,20 +31,23 @@ std::vector<std::string> split_fields(const std::string& line) {
   return fields;
 }
 
+// The English suffix of ordinal n: "st" (1, 21, 101), "nd", "rd", "th" (4, 11, 12, 13, 111).
+const char* ordinal_suffix(int n) {
+  const int tens = n % 100, units = n % 10;
+  return (tens >= 11 && tens <= 13) ? "th"
+         : units == 1               ? "st"
+         : units == 2               ? "nd"
+         : units == 3               ? "rd"
+                                    : "th";
+}
+
 // "1st", "2nd", "23rd", "11th" -> the number; 0 if `word` is no such ordinal.
 int numeric_ordinal(const std::string& word) {
   std::size_t digits = 0;
   while (digits < word.size() && std::isdigit(static_cast<unsigned char>(word[digits]))) ++digits;
   if (digits == 0 || digits > 6 || word.size() != digits + 2) return 0;
   const int n = std::stoi(word.substr(0, digits));
-  const std::string suffix = word.substr(digits);
-  const int tens = n % 100, units = n % 10;
-  const char* expected = (tens >= 11 && tens <= 13) ? "th"
-                         : units == 1               ? "st"
-                         : units == 2               ? "nd"
-                         : units == 3               ? "rd"
-                                                    : "th";
-  return n >= 1 && suffix == expected ? n : 0;
+  return n >= 1 && word.substr(digits) == ordinal_suffix(n) ? n : 0;
 }
 
 using Reporter = CsvErrorReporter;
@@ -59,7 +62,8 @@ std::string known_points() {
 
 std::string to_string(const ModeCharacter& character) {
   const int n = character.ordinal;
-  const std::string ordinal = n >= 1 && n <= 10 ? kOrdinalWords[n - 1] : std::to_string(n) + "th";
+  const std::string ordinal =
+      n >= 1 && n <= 10 ? kOrdinalWords[n - 1] : std::to_string(n) + ordinal_suffix(n);
   return ordinal + " " + character.family;
 }
 
@@ -138,7 +142,8 @@ Eigen::RowVectorXd suspension_shape_point(const Suspension& suspension, const st
                               known_points());
 }
 
-MeasuredModes parse_measured_modes_csv(std::istream& in, const std::string& source) {
+MeasuredModes parse_measured_modes_csv(std::istream& file, const std::string& source) {
+  std::istringstream in(read_input_text(file, source, kMeasuredModesFile));
   const Reporter report(source);
   const std::vector<std::string>& points = suspension_shape_points();
   MeasuredModes data;
@@ -148,6 +153,7 @@ MeasuredModes parse_measured_modes_csv(std::istream& in, const std::string& sour
   std::vector<std::string> header;
   int header_line = 0;
   std::vector<std::string> character_text;  // per mode, the raw cell
+  std::map<double, int> line_of_frequency;  // finds a duplicate in log time, not by a scan
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -195,11 +201,11 @@ MeasuredModes parse_measured_modes_csv(std::istream& in, const std::string& sour
     mode.frequency_Hz = report.finite_number(number, "frequency_Hz", fields[frequency_column]);
     if (!(mode.frequency_Hz > 0.0))
       report.fail_at(number, "frequency_Hz", format_shortest(mode.frequency_Hz) + " must be > 0");
-    for (const MeasuredMode& other : data.modes)
-      if (other.frequency_Hz == mode.frequency_Hz)
-        report.fail_at(number, "frequency_Hz",
-                       format_shortest(mode.frequency_Hz) + " Hz duplicates line " +
-                           std::to_string(other.line));
+    const auto [same, fresh] = line_of_frequency.emplace(mode.frequency_Hz, number);
+    if (!fresh)
+      report.fail_at(number, "frequency_Hz",
+                     format_shortest(mode.frequency_Hz) + " Hz duplicates line " +
+                         std::to_string(same->second));
     if (weight_column >= 0) {
       mode.weight = report.finite_number(number, "weight", fields[weight_column]);
       if (!(mode.weight > 0.0))
@@ -232,7 +238,6 @@ MeasuredModes parse_measured_modes_csv(std::istream& in, const std::string& sour
     }
     data.modes.push_back(mode);
   }
-  if (in.bad()) report.fail("read error");
   if (header.empty()) report.fail("empty: expected a header row with a frequency_Hz column");
   if (data.modes.empty())
     report.fail("no modes: the header (line " + std::to_string(header_line) +
