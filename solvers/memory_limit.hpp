@@ -11,8 +11,8 @@ namespace opshock {
 // The memory opshock may use: the environment variable OPSHOCK_MEMORY_LIMIT_MB when set (a
 // decimal number of MiB, at least 1, e.g. a batch job's allocation), else the smallest of the
 // machine's physical memory and the limits of this process's control groups and of their
-// parents (cgroup v2 memory.max, v1 memory.limit_in_bytes). Read once. A malformed OPSHOCK_MEMORY_LIMIT_MB throws
-// std::invalid_argument naming it.
+// parents (cgroup v2 memory.max, v1 memory.limit_in_bytes). Read once. A malformed
+// OPSHOCK_MEMORY_LIMIT_MB throws std::invalid_argument naming it.
 struct MemoryLimit {
   double bytes = 0.0;
   std::string source;  // "OPSHOCK_MEMORY_LIMIT_MB", "the control group's limit", ...

@@ -122,7 +122,8 @@ INSTANTIATE_TEST_SUITE_P(Backends, BothBackends,
 // on Reynolds-like grid matrices from 2 500 to 90 000 unknowns.
 TEST(Umfpack, MemoryEstimateBoundsTheFactorizationsPeak) {
   for (int m : {50, 100, 200, 300}) {
-    const std::unique_ptr<SparseLinearSolver> solver = make_linear_solver(LinearSolverKind::kUmfpack);
+    const std::unique_ptr<SparseLinearSolver> solver =
+        make_linear_solver(LinearSolverKind::kUmfpack);
     ASSERT_EQ(solver->factorize(grid_matrix(m, 0.1, 0.3)), FactorizationStatus::kSuccess);
     const double estimate = solver->stats().memory_estimate_bytes;
     const double peak = solver->stats().memory_peak_bytes;

@@ -24,7 +24,8 @@ std::string quoted(const std::string& s) {
 // an empty or cut file, and gnuplot does not always say so).
 bool whole_png(const std::filesystem::path& png) {
   static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  static constexpr unsigned char kEnd[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+  static constexpr unsigned char kEnd[12] = {0,   0,   0,    0,    'I',  'E',
+                                             'N', 'D', 0xae, 0x42, 0x60, 0x82};
   std::ifstream in(png, std::ios::binary);
   unsigned char head[8] = {}, tail[12] = {};
   if (!in.read(reinterpret_cast<char*>(head), sizeof head)) return false;

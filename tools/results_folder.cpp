@@ -14,6 +14,7 @@
 #include <cstring>
 #include <iostream>
 #include <stdexcept>
+#include <string_view>
 #include <system_error>
 
 namespace opshock::cli {
@@ -46,7 +47,8 @@ fs::path folder_path(const fs::path& out_dir) {
     if (!d.has_filename()) d = d.parent_path();
   }
   if (!d.has_filename() || d == d.root_path())
-    throw ConfigError({"--out " + out_dir.string() + ": the root folder cannot be a results folder"});
+    throw ConfigError(
+        {"--out " + out_dir.string() + ": the root folder cannot be a results folder"});
   // A symbolic link to a folder: the folder itself is the results folder (its work folder and
   // lock beside it, on its file system), not the link.
   std::error_code error;
@@ -85,7 +87,10 @@ void check_placement(const fs::path& dir, const std::string& name) {
   for (fs::path up = absolute.parent_path(); !up.empty() && up != up.root_path();
        up = up.parent_path()) {
     const std::string upper = up.filename().string();
-    const bool work_folder = upper.size() > 8 && upper.compare(upper.size() - 8, 8, ".partial") == 0;
+    const std::string_view suffix = ".partial";
+    const bool work_folder =
+        upper.size() > suffix.size() &&
+        upper.compare(upper.size() - suffix.size(), suffix.size(), suffix) == 0;
     if (!work_folder && exists_no_follow(up / ResultsFolder::kMarker))
       throw ConfigError({name + ": lies inside the results folder " + quoted(up) +
                          ", which the next opshock command on it replaces as a whole: choose a "

@@ -2,8 +2,9 @@
 // (solvers/analysis/shock_run.hpp). Writes DIR/history.csv (one row per accepted step, as the
 // run goes), DIR/summary.json and PNG plots of attitudes, fly heights and forces; a progress
 // line on stderr. The files are written into DIR.partial and moved into place as DIR when the
-// run ends (tools/results_folder.hpp). SIGINT or SIGTERM stops the run after its current step: the summary says
-// so (completed false, interrupted true) and the exit status is 128 + the signal's number.
+// run ends (tools/results_folder.hpp). SIGINT or SIGTERM stops the run after its current step:
+// the summary says so (completed false, interrupted true) and the exit status is 128 + the
+// signal's number.
 
 #include "core/output.hpp"
 #include "models/shock_pulse.hpp"

@@ -395,9 +395,10 @@ int run_sweep(const SweepOptions& o) {
   const double level_bytes = predicted_grid_lu_bytes(config.grid.nx, config.grid.ny);
   const auto fitting = static_cast<std::size_t>(std::max(1.0, memory_limit().bytes / level_bytes));
   if (jobs > fitting) {
-    std::cerr << "opshock sweep: " << fitting << " levels at a time, not " << jobs << ": each "
-              << "needs about " << memory_text(level_bytes) << " of the " << memory_text(memory_limit().bytes)
-              << " opshock may use (" << memory_limit().source << ")\n";
+    std::cerr << "opshock sweep: " << fitting << " levels at a time, not " << jobs
+              << ": each needs about " << memory_text(level_bytes) << " of the "
+              << memory_text(memory_limit().bytes) << " opshock may use ("
+              << memory_limit().source << ")\n";
     jobs = fitting;
   }
 
