@@ -571,6 +571,8 @@ case $case_name in
     [ "$(wc -l < failed/sweep.csv)" -eq 3 ] || fail "sweep.csv rows"
     expect_in failed/g+0/summary.json '"completed": true'
     expect_in failed/g+100000/summary.json '"completed": false'
+    log=$(sed -n 's/.*g+100000: stopped: .*(see \(.*\))$/\1/p' err.txt)
+    [ -f "$log" ] || fail "the failed level's log '$log' named on stderr does not exist"
     ;;
   *)
     fail "unknown case"

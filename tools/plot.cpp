@@ -45,7 +45,7 @@ void write_checked(const std::filesystem::path& path, const std::string& text) {
 void run_gnuplot(const std::string& script, const std::filesystem::path& png) {
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0)
     throw PlotUnavailable("gnuplot not found (install the Debian package gnuplot-nox); " +
-                          png.string() + " not written");
+                          png.filename().string() + " not written");
   const std::filesystem::path script_path = png.string() + ".gp";
   try {
     write_checked(script_path, script);
@@ -65,17 +65,17 @@ void run_gnuplot(const std::string& script, const std::filesystem::path& png) {
   }
   std::filesystem::remove(script_path);
   std::filesystem::remove(script_path.string() + ".log");
-  if (status != 0) throw std::runtime_error("gnuplot failed for " + png.string() + ": " + log);
+  if (status != 0) throw std::runtime_error("gnuplot failed: " + log);
   if (!whole_png(png))
-    throw std::runtime_error("gnuplot left no whole PNG file " + png.string() +
-                             " (a full disk?)" + (log.empty() ? "" : ": " + log));
+    throw std::runtime_error(std::string("gnuplot left no whole PNG file (a full disk?)") +
+                             (log.empty() ? "" : ": " + log));
 }
 
 // The header's column names, in order.
 std::vector<std::string> header_of(const std::filesystem::path& csv) {
   std::ifstream in(csv);
   std::string line;
-  if (!std::getline(in, line)) throw std::runtime_error("empty CSV file " + csv.string());
+  if (!std::getline(in, line)) throw std::runtime_error("empty CSV file " + csv.filename().string());
   std::vector<std::string> names;
   std::stringstream ss(line);
   std::string name;
@@ -87,7 +87,7 @@ int column_number(const std::vector<std::string>& header, const std::string& nam
                   const std::filesystem::path& csv) {
   for (std::size_t k = 0; k < header.size(); ++k)
     if (header[k] == name) return static_cast<int>(k) + 1;
-  throw std::runtime_error("plot: no column " + name + " in " + csv.string());
+  throw std::runtime_error("plot: no column " + name + " in " + csv.filename().string());
 }
 
 const char* kTerminal = "set terminal pngcairo size 1000,640 enhanced font 'Sans,11'\n";

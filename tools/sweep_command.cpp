@@ -232,11 +232,14 @@ struct LevelResult {
   bool ok = false;
   std::string status;     // "ok", "stopped: <why>", "failed: <why>"
   nlohmann::json summary;  // the level's summary.json, or null
+  fs::path log;            // the level run's output, relative to the sweep's folder
 };
 
 LevelResult collect(const Level& level) {
   LevelResult r;
   r.g = level.g;
+  r.log = level.log.filename() == "run.log" ? level.dir.filename() / "run.log"
+                                            : level.log.filename();
   const fs::path summary_path = level.dir / "summary.json";
   if (!level.spawn_error.empty()) {
     r.status = "failed: " + level.spawn_error;
@@ -524,7 +527,7 @@ int run_sweep(const SweepOptions& o) {
     for (const LevelResult& r : results)
       if (!r.ok)
         std::cerr << "  " << level_name(r.g) << ": " << r.status << " (see "
-                  << (folder->final() / level_name(r.g) / "run.log").string() << ")\n";
+                  << (folder->final() / r.log).string() << ")\n";
     return kExitFailure;
   }
   return kExitSuccess;
