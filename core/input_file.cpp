@@ -1,5 +1,7 @@
 #include "core/input_file.hpp"
 
+#include "core/number_format.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
@@ -8,13 +10,6 @@
 
 namespace opshock {
 
-std::string describe_bytes(std::size_t bytes) {
-  constexpr std::size_t kMiB = std::size_t{1} << 20;
-  constexpr std::size_t kKiB = std::size_t{1} << 10;
-  if (bytes >= kMiB && bytes % kMiB == 0) return std::to_string(bytes / kMiB) + " MiB";
-  if (bytes >= kKiB && bytes % kKiB == 0) return std::to_string(bytes / kKiB) + " KiB";
-  return std::to_string(bytes) + " bytes";
-}
 
 namespace {
 

@@ -33,7 +33,5 @@ inline constexpr InputFileKind kMeasuredModesFile{"measured-modes file", std::si
 // kind.max_bytes, and "SOURCE: read error (REASON)" when reading fails (badbit; a directory).
 std::string read_input_text(std::istream& in, const std::string& source, const InputFileKind& kind);
 
-// "1 MiB", "64 MiB", "1500 bytes": a byte count as it reads in messages.
-std::string describe_bytes(std::size_t bytes);
 
 }  // namespace opshock

@@ -3,6 +3,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 
 namespace opshock {
 namespace {
@@ -42,6 +43,23 @@ bool parse_number(std::string_view text, double& value) {
   if (first == last) return false;
   const auto [end, error] = std::from_chars(first, last, value, std::chars_format::general);
   return error == std::errc() && end == last;
+}
+
+std::string describe_bytes(std::size_t bytes) {
+  constexpr std::size_t kMiB = std::size_t{1} << 20;
+  constexpr std::size_t kKiB = std::size_t{1} << 10;
+  if (bytes >= kMiB && bytes % kMiB == 0) return std::to_string(bytes / kMiB) + " MiB";
+  if (bytes >= kKiB && bytes % kKiB == 0) return std::to_string(bytes / kKiB) + " KiB";
+  return std::to_string(bytes) + " bytes";
+}
+
+std::string describe_bytes_approximately(double bytes) {
+  char text[32];
+  constexpr double kMiB = 1024.0 * 1024.0, kGiB = 1024.0 * kMiB;
+  if (bytes >= kGiB) std::snprintf(text, sizeof text, "%.3g GiB", bytes / kGiB);
+  else if (bytes >= kMiB) std::snprintf(text, sizeof text, "%.3g MiB", bytes / kMiB);
+  else std::snprintf(text, sizeof text, "%.3g KiB", bytes / 1024.0);
+  return text;
 }
 
 }  // namespace opshock

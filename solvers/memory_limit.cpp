@@ -1,5 +1,7 @@
 #include "solvers/memory_limit.hpp"
 
+#include "core/number_format.hpp"
+
 #include <umfpack.h>
 #include <unistd.h>
 
@@ -133,20 +135,12 @@ const MemoryLimit& memory_limit() {
   return limit;
 }
 
-std::string memory_text(double bytes) {
-  char text[32];
-  constexpr double kMiB = 1024.0 * 1024.0, kGiB = 1024.0 * kMiB;
-  if (bytes >= kGiB) std::snprintf(text, sizeof text, "%.3g GiB", bytes / kGiB);
-  else if (bytes >= kMiB) std::snprintf(text, sizeof text, "%.3g MiB", bytes / kMiB);
-  else std::snprintf(text, sizeof text, "%.3g KiB", bytes / 1024.0);
-  return text;
-}
 
 MemoryLimitExceeded::MemoryLimitExceeded(double estimate_bytes, int unknowns,
                                          const std::string& basis)
     : std::runtime_error("the LU factorization of the " + std::to_string(unknowns) +
-                         "-unknown system needs about " + memory_text(estimate_bytes) + " (" +
-                         basis + "), more than the " + memory_text(memory_limit().bytes) +
+                         "-unknown system needs about " + describe_bytes_approximately(estimate_bytes) + " (" +
+                         basis + "), more than the " + describe_bytes_approximately(memory_limit().bytes) +
                          " opshock may use (" + memory_limit().source + ")"),
       estimate_bytes_(estimate_bytes),
       limit_bytes_(memory_limit().bytes),

@@ -47,7 +47,5 @@ double grid_lu_bytes(int nx, int ny);
 // 12 an entry (a value and a row index) and half as much again for the frontal work space.
 double lu_bytes_of_entries(double lu_entries, double unknowns);
 
-// "1.5 GiB", "320 MiB", "900 KiB" (three significant digits).
-std::string memory_text(double bytes);
 
 }  // namespace opshock

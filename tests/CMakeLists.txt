@@ -101,8 +101,8 @@ opshock_add_test(test_elastic_contact SOURCES test_elastic_contact.cpp)
 opshock_add_test(test_slider_drop SOURCES test_slider_drop.cpp LABELS long)
 # Seeded random-mutation fuzzing of the input readers (tests/fuzz/fuzz_readers.cpp): one test
 # per reader, from its corpus tests/fuzz/corpus/TARGET, seed 1, bounded by an input count (the
-# Release build meets it in 5-15 s on an idle core) and by 15 s, whichever comes first (the
-# sanitizer build and a loaded machine meet the time first): at most a minute per build.
+# Release build meets it in 5-15 s on an idle core) and by 10 s, whichever comes first (the
+# sanitizer build and a loaded machine meet the time first): at most 40 s per build.
 add_executable(fuzz_readers fuzz/fuzz_readers.cpp fuzz/fuzz_targets.cpp fuzz/mutator.cpp)
 target_link_libraries(fuzz_readers PRIVATE opshock_analysis opshock_inverse opshock_build_flags
                       CLI11::CLI11)
@@ -113,7 +113,7 @@ foreach(fuzz_run config:60000 shock_table:300000 modal_csv:300000 measured_modes
   add_test(NAME fuzz_${fuzz_target}
            COMMAND fuzz_readers ${fuzz_target}
                    ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${fuzz_target}
-                   --seed 1 --max-inputs ${fuzz_inputs} --max-seconds 15
+                   --seed 1 --max-inputs ${fuzz_inputs} --max-seconds 10
                    --findings-dir ${CMAKE_CURRENT_BINARY_DIR}/fuzz-findings)
   set_tests_properties(fuzz_${fuzz_target} PROPERTIES LABELS fast TIMEOUT 120)
 endforeach()

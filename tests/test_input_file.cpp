@@ -3,6 +3,8 @@
 // stopped at the limit, a regular file too large refused unread, a directory a read error.
 
 #include "core/input_file.hpp"
+#include "core/number_format.hpp"
+#include "support/temp_folder_test.hpp"
 
 #include <gtest/gtest.h>
 
@@ -50,25 +52,9 @@ TEST(InputFile, LimitsReadInMessages) {
   EXPECT_EQ(kShockTableFile.max_bytes, std::size_t{64} << 20);
 }
 
-class InputFiles : public ::testing::Test {
+class InputFiles : public test_support::TempFolderTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           (std::string("opshock_test_input_file_") +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
-  fs::path write(const std::string& name, const std::string& text) {
-    const fs::path path = dir_ / name;
-    std::ofstream(path, std::ios::binary) << text;
-    return path;
-  }
-  fs::path dir_;
+  InputFiles() : TempFolderTest("opshock_test_input_file_") {}
 };
 
 TEST_F(InputFiles, FilesAtAndOverTheLimit) {

@@ -9,6 +9,7 @@
 #include "solvers/analysis/case_setup.hpp"
 #include "solvers/analysis/modal_response.hpp"
 #include "support/sdof_half_sine.hpp"
+#include "support/temp_folder_test.hpp"
 
 #include <gtest/gtest.h>
 
@@ -227,24 +228,9 @@ TEST(ShockPulseShapes, DescribeAndBadArguments) {
 // ---------------------------------------------------------------------------------------
 // Tabulated pulses.
 
-class TabulatedPulse : public ::testing::Test {
+class TabulatedPulse : public test_support::TempFolderTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           (std::string("opshock_test_shock_") + info->test_suite_name() + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
-  fs::path write(const std::string& name, const std::string& text) {
-    const fs::path path = dir_ / name;
-    std::ofstream(path, std::ios::binary) << text;
-    return path;
-  }
+  TabulatedPulse() : TempFolderTest("opshock_test_shock_") {}
   // The message of from_csv on a file with `text`; fails the test when it loads.
   std::string rejection(const std::string& text) {
     const fs::path path = write("bad.csv", text);
@@ -258,7 +244,6 @@ class TabulatedPulse : public ::testing::Test {
     ADD_FAILURE() << "expected a rejection of:\n" << text;
     return {};
   }
-  fs::path dir_;
 };
 
 TEST_F(TabulatedPulse, ReadsAGoodFileAndInterpolatesLinearly) {

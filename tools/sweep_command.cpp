@@ -399,8 +399,8 @@ int run_sweep(const SweepOptions& o) {
   const auto fitting = static_cast<std::size_t>(std::max(1.0, memory_limit().bytes / level_bytes));
   if (jobs > fitting) {
     std::cerr << "opshock sweep: " << fitting << " levels at a time, not " << jobs
-              << ": each needs about " << memory_text(level_bytes) << " of the "
-              << memory_text(memory_limit().bytes) << " opshock may use ("
+              << ": each needs about " << describe_bytes_approximately(level_bytes) << " of the "
+              << describe_bytes_approximately(memory_limit().bytes) << " opshock may use ("
               << memory_limit().source << ")\n";
     jobs = fitting;
   }
