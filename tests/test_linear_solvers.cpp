@@ -146,10 +146,11 @@ TEST(Umfpack, GridMemoryPredictionMatchesTheSymbolicAnalysis) {
   EXPECT_NEAR(predicted, analysed, 0.1 * analysed);
 }
 
-TEST(Umfpack, RefusesAFactorizationLargerThanTheMemoryLimit) {
+// The limit is the machine's (the refusal itself is exercised by the CLI test memory-limit,
+// through OPSHOCK_MEMORY_LIMIT_MB): a small matrix's estimate lies below it, and the refusal's
+// message names the estimate and the limit's source.
+TEST(Umfpack, MemoryLimitExceededNamesTheEstimateAndTheLimitsSource) {
   const std::unique_ptr<SparseLinearSolver> solver = make_linear_solver(LinearSolverKind::kUmfpack);
-  // The limit is the machine's; a matrix whose factors surely exceed it cannot be built here,
-  // so the check is shown with the estimate of a small matrix against that limit.
   ASSERT_EQ(solver->factorize(grid_matrix(20, 0.1, 0.3)), FactorizationStatus::kSuccess);
   EXPECT_LT(solver->stats().memory_estimate_bytes, memory_limit().bytes);
   EXPECT_GT(memory_limit().bytes, 0.0);

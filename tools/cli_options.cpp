@@ -55,7 +55,7 @@ Config config_from_options(const ConfigOptions& options) {
   return config;
 }
 
-void check_grid_memory(const Config& config) {
+double check_grid_memory(const Config& config) {
   double limit = 0.0;
   try {
     limit = memory_limit().bytes;
@@ -67,6 +67,7 @@ void check_grid_memory(const Config& config) {
     throw_grid_too_large(config, MemoryLimitExceeded(
                                      predicted, config.grid.nx * config.grid.ny,
                                      "predicted from the symbolic analysis of the grid's pattern"));
+  return predicted;
 }
 
 void throw_grid_too_large(const Config& config, const MemoryLimitExceeded& refusal) {

@@ -36,8 +36,9 @@ Config config_from_options(const ConfigOptions& options);
 
 // Refuses (ConfigError, as throw_grid_too_large) a grid whose factorization is predicted to
 // need more memory than opshock may use (predicted_grid_lu_bytes, memory_limit()), before
-// anything of its size is built. A malformed OPSHOCK_MEMORY_LIMIT_MB is a ConfigError too.
-void check_grid_memory(const Config& config);
+// anything of its size is built; returns the prediction (bytes). A malformed
+// OPSHOCK_MEMORY_LIMIT_MB is a ConfigError too.
+double check_grid_memory(const Config& config);
 
 // A factorization refused for memory (MemoryLimitExceeded, from the symbolic analysis) as bad
 // input: a ConfigError naming the grid, the estimate and a grid that fits (both cell counts

@@ -247,7 +247,6 @@ ResultsFolder::~ResultsFolder() {
 void ResultsFolder::publish() {
   if (done_) return;
   move_into_place(final_);
-  published_ = true;
 }
 
 void ResultsFolder::move_into_place(const fs::path& target) {

@@ -44,7 +44,6 @@ class ResultsFolder {
   // Moves the work folder into place as DIR (replacing an earlier DIR as a whole). Throws
   // std::runtime_error when the file system refuses.
   void publish();
-  bool published() const { return published_; }
   // Removes the work folder: the command wrote nothing worth keeping (it was refused before it
   // computed). An earlier DIR stays as it was.
   void discard();
@@ -61,7 +60,6 @@ class ResultsFolder {
   std::filesystem::path work_;
   std::filesystem::path lock_path_;
   int lock_fd_ = -1;
-  bool published_ = false;
   bool done_ = false;  // published, discarded, or a move tried
 };
 

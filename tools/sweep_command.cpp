@@ -391,11 +391,10 @@ int run_sweep(const SweepOptions& o) {
     level_config.shock.amplitude_G = g;
     validate_config(level_config);
   }
-  check_grid_memory(config);
+  const double level_bytes = check_grid_memory(config);
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   std::size_t jobs = std::min<std::size_t>(o.jobs > 0 ? o.jobs : cores, gs.size());
   // Levels at a time share the memory: no more of them than fit in it together.
-  const double level_bytes = predicted_grid_lu_bytes(config.grid.nx, config.grid.ny);
   const auto fitting = static_cast<std::size_t>(std::max(1.0, memory_limit().bytes / level_bytes));
   if (jobs > fitting) {
     std::cerr << "opshock sweep: " << fitting << " levels at a time, not " << jobs
