@@ -33,20 +33,53 @@ struct AirConfig {
   bool shear_moments = false;  // include the shear stress's pitch and roll moments
 };
 
+// A point of a ramp's depth plane: the recess depth_m at (x_m, y_m), slider frame.
+struct DepthPoint {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double depth_m = 0.0;
+};
+inline bool operator==(const DepthPoint& a, const DepthPoint& b) {
+  return a.x_m == b.x_m && a.y_m == b.y_m && a.depth_m == b.depth_m;
+}
+
 // One recess level of the air-bearing surface: the region covered by its polygons lies
-// depth_m below the top (air-bearing) surface. Layers apply in order; a later layer overrides
-// an earlier one where they overlap.
+// depth_m below the top (air-bearing) surface, or, for a ramp, at the depth of the plane
+// through the three points of depth_plane. Layers apply in order; a later layer overrides an
+// earlier one where they overlap. An edge of a polygon may carry a sloped wall (walls): the
+// surface outside it falls along that wall profile instead of stepping down at once.
 struct SurfaceLayer {
   std::string name;  // free label ("cavity", "shallow step"), may be empty
-  double depth_m = 0.0;
+  double depth_m = 0.0;           // a constant step (when depth_plane is empty)
   std::vector<Polygon> polygons;  // slider frame: x in [0, length_m], y in [0, width_m]
+  std::vector<DepthPoint> depth_plane;  // empty, or three non-collinear points: a ramp
+  // Empty (every edge vertical), or one list per polygon with one entry per edge (edge i from
+  // vertex i to vertex i + 1): 0 a vertical edge, k >= 1 the wall profile slider.walls[k - 1].
+  std::vector<std::vector<int>> walls;
 };
 inline bool operator==(const SurfaceLayer& a, const SurfaceLayer& b) {
-  return a.name == b.name && a.depth_m == b.depth_m && a.polygons == b.polygons;
+  return a.name == b.name && a.depth_m == b.depth_m && a.depth_plane == b.depth_plane &&
+         a.polygons == b.polygons && a.walls == b.walls;
 }
 inline bool operator!=(const SurfaceLayer& a, const SurfaceLayer& b) { return !(a == b); }
 
+// A sloped wall outside a layer's edge: at distance distances_m[i] from the edge (outward,
+// increasing, the first >= 0) the surface lies depths_m[i] below the air-bearing surface,
+// linear in between; the wall never lifts the surface above what the layers give there, nor
+// above the layer it belongs to.
+struct WallProfile {
+  std::vector<double> distances_m;
+  std::vector<double> depths_m;
+};
+inline bool operator==(const WallProfile& a, const WallProfile& b) {
+  return a.distances_m == b.distances_m && a.depths_m == b.depths_m;
+}
+inline bool operator!=(const WallProfile& a, const WallProfile& b) { return !(a == b); }
+
 struct SliderConfig {
+  // A CML Air rail.dat design; when set it gives the size, layers, walls, taper, crown,
+  // camber, twist and points of interest (core/rail_file.hpp), which the file then must not.
+  std::string rail_file;
   double length_m = 0.0;  // leading edge (x = 0) to trailing edge (x = length_m)
   double width_m = 0.0;
   double thickness_m = 0.0;
@@ -54,9 +87,15 @@ struct SliderConfig {
   double crown_m = 0.0;            // profile 4 crown (x/L)(1 - x/L), > 0 convex
   double camber_m = 0.0;           // profile 4 camber (y/W)(1 - y/W), > 0 convex
   double twist_m = 0.0;            // profile 4 twist (x/L - 1/2)(y/W - 1/2)
+  // Leading-edge taper: recess taper_length_m * taper_angle_rad at x = 0 falling linearly to
+  // 0 at x = taper_length_m, where deeper than the layers; taper_length_m = 0: none.
+  double taper_length_m = 0.0;
+  double taper_angle_rad = 0.0;
   double edge_blend_radius_m = 0.0;  // radius of the rounded edges the contact sees
   Point2D nominal_point_m;         // where the nominal fly height is measured
+  std::vector<Point2D> points_of_interest_m;  // extra reported gaps (poi1_gap_m, ...)
   std::vector<SurfaceLayer> layers;
+  std::vector<WallProfile> walls;  // the profiles SurfaceLayer::walls names, 1-based
 };
 
 struct GridConfig {
