@@ -65,7 +65,7 @@ ContactSurface::ContactSurface(const SliderGeometry& slider, double blend_m, int
   }
 
   // Lowest sharp gap per cell: a half-cell raster (corners, edge midpoints, centres) clipped
-  // to the slider, and the polygon vertices.
+  // to the slider, for the profile,
   cell_min_gap_m_.assign(static_cast<std::size_t>(nx_ * ny_), std::numeric_limits<double>::infinity());
   const double half = 0.5 * cell_m_;
   for (int b = 0; b <= 2 * ny_; ++b) {
@@ -81,12 +81,14 @@ ContactSurface::ContactSurface(const SliderGeometry& slider, double blend_m, int
         }
     }
   }
-  for (const Segment& s : segments_) {
-    const int i = std::clamp(static_cast<int>(s.a.x() / cell_m_), 0, nx_ - 1);
-    const int j = std::clamp(static_cast<int>(s.a.y() / cell_m_), 0, ny_ - 1);
-    double& m = cell_min_gap_m_[static_cast<std::size_t>(i + nx_ * j)];
-    m = std::min(m, slider.geometric_gap_m(s.a.x(), s.a.y()));
-  }
+  // The exact lowest depth over each cell (ramps, tapers and walls have their lowest point
+  // at a corner of a piece of the cell, a polygon vertex among them).
+  for (int j = 0; j < ny_; ++j)
+    for (int i = 0; i < nx_; ++i) {
+      double& m = cell_min_gap_m_[static_cast<std::size_t>(i + nx_ * j)];
+      m = std::min(m, slider.min_geometric_gap_m(i * cell_m_, std::min((i + 1) * cell_m_, length_m_),
+                                                 j * cell_m_, std::min((j + 1) * cell_m_, width_m_)));
+    }
 }
 
 double ContactSurface::blend_drop_m(double x, double y) const {

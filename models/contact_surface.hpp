@@ -17,10 +17,9 @@
 // sphere: the contact there converges more slowly in the patch resolution). The gap at an attitude is gap_m(s, attitude, arms) (models/gap.hpp).
 //
 // Screening: a lattice of square screening cells covers the slider. Each cell keeps the lowest
-// SHARP surface gap (no blend: a lower bound of s) over its corners, edge midpoints, centre and
-// the polygon vertices inside it; where the recess depth is piecewise constant these include a
-// point of every region that reaches into the cell, so the minimum is exact for the depth (the
-// profile changes by ~1e-12 m over a cell). At an attitude the gap's lower bound over a cell is
+// SHARP surface gap (no blend: a lower bound of s): the lowest over its corners, edge midpoints
+// and centre, and SliderGeometry::min_geometric_gap_m of the cell, exact for the depth (steps,
+// ramps, tapers and walls; the profile changes by ~1e-12 m over a cell). At an attitude the gap's lower bound over a cell is
 // that minimum plus the attitude's plane at the cell centre minus |pitch| hx + |roll| hy (hx,
 // hy the half sides), exact for the plane. The cells whose bound is below a threshold, grouped
 // in 8-connected clusters, are where contact can act; each cluster's bounding box of cells is

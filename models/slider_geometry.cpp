@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -135,13 +136,10 @@ SliderGeometry::SliderGeometry(SliderGeometryParams p) : p_(std::move(p)) {
 
   for (std::size_t l = 0; l < p_.layers.size(); ++l) {
     AbsLayer& layer = p_.layers[l];
-    if (!std::isfinite(layer.depth_m) || layer.depth_m < 0.0) {
-      fail("layer " + std::to_string(l) + ": depth_m = " + num(layer.depth_m) +
-           " must be finite and >= 0");
-    }
-    if (layer.depth_m >= p_.thickness_m) {
-      fail("layer " + std::to_string(l) + ": depth_m = " + num(layer.depth_m) +
-           " m must be less than the slider thickness " + num(p_.thickness_m) + " m");
+    if (!std::isfinite(layer.depth_m) || !std::isfinite(layer.depth_slope_x) ||
+        !std::isfinite(layer.depth_slope_y)) {
+      fail("layer " + std::to_string(l) + ": depth_m = " + num(layer.depth_m) + ", slopes (" +
+           num(layer.depth_slope_x) + ", " + num(layer.depth_slope_y) + ") must be finite");
     }
     for (std::size_t k = 0; k < layer.polygons.size(); ++k) {
       AbsPolygon& poly = layer.polygons[k];
@@ -179,6 +177,14 @@ SliderGeometry::SliderGeometry(SliderGeometryParams p) : p_(std::move(p)) {
       if (std::abs(signed_area_m2(poly)) <= tol * tol) {
         fail(where(l, k) + " has zero area (its vertices are collinear)");
       }
+      for (std::size_t v = 0; v < n; ++v) {  // a plane's extremes over a polygon: at vertices
+        const double d = layer.depth_at(poly[v].x(), poly[v].y());
+        if (d < 0.0 || d >= p_.thickness_m) {
+          fail(where(l, k) + ", vertex " + std::to_string(v) + ": the depth there, " + num(d) +
+               " m, must be >= 0 and less than the slider thickness " + num(p_.thickness_m) +
+               " m");
+        }
+      }
       PolygonRef ref{static_cast<int>(l), static_cast<int>(k), L, 0.0, W, 0.0};
       for (const Eigen::Vector2d& q : poly) {
         ref.x_min = std::min(ref.x_min, q.x());
@@ -193,19 +199,42 @@ SliderGeometry::SliderGeometry(SliderGeometryParams p) : p_(std::move(p)) {
 }
 
 double SliderGeometry::recess_depth_m(double x_m, double y_m) const {
-  for (auto it = polygons_.rbegin(); it != polygons_.rend(); ++it) {
-    if (contains(polygon(*it), x_m, y_m)) return p_.layers[it->layer].depth_m;
+  double depth = 0.0;
+  int last_layer = -1;
+  for (const PolygonRef& ref : polygons_) {
+    if (ref.layer == last_layer) continue;  // the layer is applied once
+    if (!contains(polygon(ref), x_m, y_m)) continue;
+    const AbsLayer& layer = p_.layers[static_cast<std::size_t>(ref.layer)];
+    const double d = layer.depth_at(x_m, y_m);
+    switch (layer.rule) {
+      case LayerRule::kOverride: depth = d; break;
+      case LayerRule::kDeeper: depth = std::max(depth, d); break;
+      case LayerRule::kShallower: depth = std::min(depth, d); break;
+    }
+    last_layer = ref.layer;
   }
-  return 0.0;
+  return depth;
 }
 
-double SliderGeometry::depth_among(double x_m, double y_m,
-                                   const std::vector<int>& candidates) const {
-  for (auto it = candidates.rbegin(); it != candidates.rend(); ++it) {
-    const PolygonRef& ref = polygons_[*it];
-    if (contains(polygon(ref), x_m, y_m)) return p_.layers[ref.layer].depth_m;
+int SliderGeometry::layer_among(double x_m, double y_m, const std::vector<int>& candidates) const {
+  int winner = -1;
+  double depth = 0.0;
+  int last_layer = -1;
+  for (int idx : candidates) {
+    const PolygonRef& ref = polygons_[static_cast<std::size_t>(idx)];
+    if (ref.layer == last_layer || !contains(polygon(ref), x_m, y_m)) continue;
+    const AbsLayer& layer = p_.layers[static_cast<std::size_t>(ref.layer)];
+    const double d = layer.depth_at(x_m, y_m);
+    const bool wins = layer.rule == LayerRule::kOverride ||
+                      (layer.rule == LayerRule::kDeeper && d > depth) ||
+                      (layer.rule == LayerRule::kShallower && d < depth);
+    if (wins) {
+      winner = ref.layer;
+      depth = d;
+    }
+    last_layer = ref.layer;
   }
-  return 0.0;
+  return winner;
 }
 
 double SliderGeometry::profile_m(double x_m, double y_m) const {
@@ -219,26 +248,37 @@ double SliderGeometry::geometric_gap_m(double x_m, double y_m) const {
   return recess_depth_m(x_m, y_m) - profile_m(x_m, y_m);
 }
 
-double SliderGeometry::cell_average(double x0, double x1, double y0, double y1,
-                                    std::vector<int>& candidates) const {
+void SliderGeometry::pieces(double x0, double x1, double y0, double y1,
+                            std::vector<int>& candidates, std::vector<Piece>& out) const {
   const double tol = kAbsVertexTolerance_m;
+  out.clear();
   candidates.clear();
   for (int idx = 0; idx < static_cast<int>(polygons_.size()); ++idx) {
-    const PolygonRef& r = polygons_[idx];
+    const PolygonRef& r = polygons_[static_cast<std::size_t>(idx)];
     if (r.x_max >= x0 - tol && r.x_min <= x1 + tol && r.y_max >= y0 - tol && r.y_min <= y1 + tol) {
       candidates.push_back(idx);
     }
   }
-  if (candidates.empty()) return 0.0;
+  if (candidates.empty()) {
+    out.push_back({x0, x1, y0, y1, y0, y1, -1});
+    return;
+  }
 
-  // Edges that may bound a region inside the cell, and the slab breakpoints.
+  // Lines that may bound a piece inside the box, and the slab breakpoints.
   std::vector<Edge> edges;
   std::vector<double> breaks{x0, x1};
   auto add_break = [&](double x) {
     if (x > x0 && x < x1) breaks.push_back(x);
   };
+  auto add_line = [&](const Eigen::Vector2d& left, const Eigen::Vector2d& right) {
+    Edge e{left.x(), right.x(), left.y(), (right.y() - left.y()) / (right.x() - left.x())};
+    for (double yc : {y0, y1}) {  // crossings of the box's bottom and top
+      if ((left.y() - yc) * (right.y() - yc) < 0.0) add_break(left.x() + (yc - left.y()) / e.slope);
+    }
+    edges.push_back(e);
+  };
   for (int idx : candidates) {
-    const AbsPolygon& poly = polygon(polygons_[idx]);
+    const AbsPolygon& poly = polygon(polygons_[static_cast<std::size_t>(idx)]);
     const std::size_t n = poly.size();
     for (std::size_t v = 0; v < n; ++v) {
       const Eigen::Vector2d& a = poly[v];
@@ -249,19 +289,36 @@ double SliderGeometry::cell_average(double x0, double x1, double y0, double y1,
       add_break(a.x());
       add_break(b.x());
       if (a.x() == b.x()) continue;  // vertical: only its breakpoint matters
-      const Eigen::Vector2d& left = a.x() < b.x() ? a : b;
-      const Eigen::Vector2d& right = a.x() < b.x() ? b : a;
-      Edge e{left.x(), right.x(), left.y(), (right.y() - left.y()) / (right.x() - left.x())};
-      for (double yc : {y0, y1}) {  // crossings of the cell's bottom and top
-        if ((left.y() - yc) * (right.y() - yc) < 0.0) {
-          add_break(left.x() + (yc - left.y()) / e.slope);
-        }
+      add_line(a.x() < b.x() ? a : b, a.x() < b.x() ? b : a);
+    }
+  }
+  // Where a kDeeper or kShallower layer's plane equals another plane that may lie under it
+  // (an earlier candidate layer's, or depth 0), the depth has a kink.
+  std::vector<int> layers{-1};
+  for (int idx : candidates) {
+    const int layer = polygons_[static_cast<std::size_t>(idx)].layer;
+    if (layer != layers.back()) layers.push_back(layer);
+  }
+  for (std::size_t a = 1; a < layers.size(); ++a) {
+    const AbsLayer& la = p_.layers[static_cast<std::size_t>(layers[a])];
+    if (la.rule == LayerRule::kOverride) continue;
+    for (std::size_t b = 0; b < a; ++b) {
+      // (plane a - plane b)(x, y) = c + gx x + gy y = 0
+      const AbsLayer* lb = layers[b] < 0 ? nullptr : &p_.layers[static_cast<std::size_t>(layers[b])];
+      const double c = la.depth_m - (lb ? lb->depth_m : 0.0);
+      const double gx = la.depth_slope_x - (lb ? lb->depth_slope_x : 0.0);
+      const double gy = la.depth_slope_y - (lb ? lb->depth_slope_y : 0.0);
+      if (gy != 0.0) {
+        const auto y_at = [&](double x) { return -(c + gx * x) / gy; };
+        add_line({x0, y_at(x0)}, {x1, y_at(x1)});
+      } else if (gx != 0.0) {
+        add_break(-c / gx);
       }
-      edges.push_back(e);
     }
   }
   if (breaks.size() == 2 && edges.empty()) {
-    return depth_among(0.5 * (x0 + x1), 0.5 * (y0 + y1), candidates);
+    out.push_back({x0, x1, y0, y1, y0, y1, layer_among(0.5 * (x0 + x1), 0.5 * (y0 + y1), candidates)});
+    return;
   }
   for (std::size_t a = 0; a < edges.size(); ++a) {
     for (std::size_t b = a + 1; b < edges.size(); ++b) {
@@ -280,26 +337,33 @@ double SliderGeometry::cell_average(double x0, double x1, double y0, double y1,
   }
   std::sort(breaks.begin(), breaks.end());
 
-  double integral = 0.0;
-  std::vector<double> ys;
+  struct Line {
+    double at_xm, at_xa, at_xb;
+  };
+  std::vector<Line> lines;
   for (std::size_t s = 0; s + 1 < breaks.size(); ++s) {
     const double xa = breaks[s];
     const double xb = breaks[s + 1];
     if (!(xb > xa)) continue;
     const double xm = 0.5 * (xa + xb);
-    ys.assign({y0, y1});
+    lines.assign({{y0, y0, y0}, {y1, y1, y1}});
     for (const Edge& e : edges) {
-      if (e.x_lo <= xa && e.x_hi >= xb) ys.push_back(std::clamp(e.y(xm), y0, y1));
+      if (e.x_lo <= xa && e.x_hi >= xb) {
+        // Inside a slab a line is either within [y0, y1] throughout or clamped throughout.
+        lines.push_back({std::clamp(e.y(xm), y0, y1), std::clamp(e.y(xa), y0, y1),
+                         std::clamp(e.y(xb), y0, y1)});
+      }
     }
-    std::sort(ys.begin(), ys.end());
-    double column = 0.0;  // integral over y at xm; exact for the slab (trapezoids)
-    for (std::size_t r = 0; r + 1 < ys.size(); ++r) {
-      const double height = ys[r + 1] - ys[r];
-      if (height > 0.0) column += height * depth_among(xm, 0.5 * (ys[r] + ys[r + 1]), candidates);
+    std::sort(lines.begin(), lines.end(),
+              [](const Line& p, const Line& q) { return p.at_xm < q.at_xm; });
+    for (std::size_t r = 0; r + 1 < lines.size(); ++r) {
+      const Line& lo = lines[r];
+      const Line& hi = lines[r + 1];
+      if (!(hi.at_xm > lo.at_xm)) continue;
+      out.push_back({xa, xb, lo.at_xa, hi.at_xa, lo.at_xb, hi.at_xb,
+                     layer_among(xm, 0.5 * (lo.at_xm + hi.at_xm), candidates)});
     }
-    integral += (xb - xa) * column;
   }
-  return integral / ((x1 - x0) * (y1 - y0));
 }
 
 std::vector<double> SliderGeometry::cell_depths_m(const TensorGrid& grid) const {
@@ -317,13 +381,43 @@ std::vector<double> SliderGeometry::cell_depths_m(const TensorGrid& grid) const 
   check(grid.y, p_.width_m, "y");
   std::vector<double> depth(static_cast<std::size_t>(grid.cells()));
   std::vector<int> candidates;
+  std::vector<Piece> cut;
   for (int j = 0; j < grid.ny(); ++j) {
     for (int i = 0; i < grid.nx(); ++i) {
-      depth[grid.index(i, j)] = cell_average(grid.x.faces[i], grid.x.faces[i + 1], grid.y.faces[j],
-                                             grid.y.faces[j + 1], candidates);
+      const double x0 = grid.x.faces[i], x1 = grid.x.faces[i + 1];
+      const double y0 = grid.y.faces[j], y1 = grid.y.faces[j + 1];
+      pieces(x0, x1, y0, y1, candidates, cut);
+      // A piece's integral: its height times the plane at mid-height is quadratic in x, so
+      // Simpson's rule over the slab is exact.
+      double integral = 0.0;
+      for (const Piece& q : cut) {
+        const auto column = [&](double x, double lo, double hi) {
+          return (hi - lo) * plane_depth(q.layer, x, 0.5 * (lo + hi));
+        };
+        const double xm = 0.5 * (q.xa + q.xb);
+        integral += (q.xb - q.xa) / 6.0 *
+                    (column(q.xa, q.ya_lo, q.ya_hi) +
+                     4.0 * column(xm, 0.5 * (q.ya_lo + q.yb_lo), 0.5 * (q.ya_hi + q.yb_hi)) +
+                     column(q.xb, q.yb_lo, q.yb_hi));
+      }
+      depth[grid.index(i, j)] = integral / ((x1 - x0) * (y1 - y0));
     }
   }
   return depth;
+}
+
+double SliderGeometry::min_geometric_gap_m(double x0, double x1, double y0, double y1) const {
+  std::vector<int> candidates;
+  std::vector<Piece> cut;
+  pieces(x0, x1, y0, y1, candidates, cut);
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const Piece& q : cut) {
+    for (const auto& [x, y] : {std::pair{q.xa, q.ya_lo}, std::pair{q.xa, q.ya_hi},
+                               std::pair{q.xb, q.yb_lo}, std::pair{q.xb, q.yb_hi}}) {
+      lowest = std::min(lowest, plane_depth(q.layer, x, y) - profile_m(x, y));
+    }
+  }
+  return lowest;
 }
 
 std::vector<double> SliderGeometry::feature_x_m() const {

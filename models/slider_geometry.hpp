@@ -17,11 +17,27 @@ namespace opshock {
 // configuration type over Point2D) would clash in any file that includes both.
 using AbsPolygon = std::vector<Eigen::Vector2d>;
 
-// One recess level: the region covered by its polygons lies depth_m below the ABS's
-// reference (top) surface, away from the disk.
+// How a layer's depth combines with the depth the layers before it give, where it covers.
+enum class LayerRule {
+  kOverride,   // its depth replaces it (a step or a ramp)
+  kDeeper,     // the deeper of the two (a leading-edge taper)
+  kShallower,  // the shallower of the two (a sloped wall)
+};
+
+// One recess level: the region covered by its polygons lies
+//   depth(x, y) = depth_m + depth_slope_x x + depth_slope_y y
+// below the ABS's reference (top) surface, away from the disk, combined with the layers
+// before it by `rule`. A step has no slope (depth_m is its depth); a ramp's depth_m is its
+// plane's depth at the slider-frame origin.
 struct AbsLayer {
   double depth_m = 0.0;
   std::vector<AbsPolygon> polygons;
+  double depth_slope_x = 0.0;  // m per m
+  double depth_slope_y = 0.0;
+  LayerRule rule = LayerRule::kOverride;
+  double depth_at(double x_m, double y_m) const {
+    return depth_m + depth_slope_x * x_m + depth_slope_y * y_m;
+  }
 };
 
 struct SliderGeometryParams {
@@ -52,7 +68,8 @@ class SliderGeometry {
  public:
   // Validates (throws std::invalid_argument naming the layer, polygon and vertex at fault):
   // positive finite dimensions and density; |crown|, |camber|, |twist| <= thickness; each
-  // depth finite, >= 0 and < thickness; polygons as above; nominal point on the slider.
+  // layer's depth finite, >= 0 and < thickness at every vertex of its polygons (so over
+  // them); polygons as above; nominal point on the slider.
   explicit SliderGeometry(SliderGeometryParams p);
 
   // Rigid box about its centre: pitch about the y axis m (L^2 + t^2) / 12, roll about the x
@@ -67,8 +84,8 @@ class SliderGeometry {
   Eigen::Vector2d center_m() const { return {0.5 * p_.length_m, 0.5 * p_.width_m}; }
   Eigen::Vector2d nominal_point_m() const { return p_.nominal_point_m; }
 
-  // Recess depth at a point: the depth of the LAST layer one of whose polygons contains it
-  // (boundary inclusive), 0 where no layer does.
+  // Recess depth at a point: 0, then each layer one of whose polygons contains it (boundary
+  // inclusive) applied in order by its rule.
   double recess_depth_m(double x_m, double y_m) const;
 
   // Height of the ABS toward the disk above the reference plane:
@@ -81,12 +98,14 @@ class SliderGeometry {
 
   // Per-cell area average of the recess depth, indexed by grid.index(i, j); the grid must
   // span [0, L] x [0, W] (to 1e-12 relative). Exact up to round-off (relative error ~1e-14,
-  // override order included): inside each cell the edges of the polygons near it cut the cell
-  // into vertical slabs at every vertex, edge crossing and crossing of the cell's top and
-  // bottom; in a slab the edges are ordered, each region between consecutive (clamped) edges
-  // is a trapezoid whose depth is the point depth at its midpoint. A cell no edge enters is
-  // one region (the depth at its centre).
+  // the layer rules included): the cell is cut into pieces on each of which the depth is one
+  // layer's plane (pieces(), below), and each piece is integrated exactly.
   std::vector<double> cell_depths_m(const TensorGrid& grid) const;
+
+  // The lowest geometric gap (recess depth - profile) over the box [x0, x1] x [y0, y1]:
+  // exact for the depth (the minimum of a plane over a piece is at one of its corners), the
+  // profile evaluated at those corners (it changes by ~1e-12 m over a contact cell).
+  double min_geometric_gap_m(double x0_m, double x1_m, double y0_m, double y1_m) const;
 
   // Coordinates for grid snapping and clustering: every polygon vertex's x (resp. y), sorted,
   // duplicates (within the vertex tolerance) merged. They include the coordinate of every
@@ -102,11 +121,25 @@ class SliderGeometry {
     int polygon;
     double x_min, x_max, y_min, y_max;  // bounding box
   };
+  // A piece of a box on which the depth is one plane: between x = xa and xb, from the line
+  // through (xa, ya_lo), (xb, yb_lo) to the line through (xa, ya_hi), (xb, yb_hi).
+  struct Piece {
+    double xa, xb, ya_lo, ya_hi, yb_lo, yb_hi;
+    int layer;  // whose plane; -1: depth 0
+  };
   static double sq(double v) { return v * v; }
-  // Point depth among polygons_[candidates] (indices increasing = layer order).
-  double depth_among(double x_m, double y_m, const std::vector<int>& candidates) const;
-  double cell_average(double x0, double x1, double y0, double y1,
-                      std::vector<int>& candidates) const;
+  // The layer whose plane gives the depth at a point among polygons_[candidates] (indices
+  // increasing = layer order), -1 for depth 0.
+  int layer_among(double x_m, double y_m, const std::vector<int>& candidates) const;
+  double plane_depth(int layer, double x_m, double y_m) const {
+    return layer < 0 ? 0.0 : p_.layers[static_cast<std::size_t>(layer)].depth_at(x_m, y_m);
+  }
+  // The box cut into pieces: vertical slabs at every vertex, edge crossing and crossing of
+  // the box's top and bottom, of the polygon edges near it and, for a kDeeper or kShallower
+  // layer, of the lines where its plane equals another's; in a slab these lines are ordered
+  // and the depth between consecutive ones is one plane.
+  void pieces(double x0, double x1, double y0, double y1, std::vector<int>& candidates,
+              std::vector<Piece>& out) const;
   const AbsPolygon& polygon(const PolygonRef& ref) const {
     return p_.layers[ref.layer].polygons[ref.polygon];
   }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -296,6 +297,126 @@ TEST(SliderGeometry, CellAverageExactForADiagonalEdge) {
   }
 }
 
+// ---------------------------------------------------------------- ramps, tapers, walls
+// The reference: a convex region clipped by half-planes (Sutherland-Hodgman), integrated by
+// its area and centroid (a plane's integral over a polygon is its area times the plane at the
+// centroid): a computation independent of the slab decomposition.
+
+// Keeps the part of `poly` where a + b x + c y >= 0.
+AbsPolygon clip_half_plane(const AbsPolygon& poly, double a, double b, double c) {
+  AbsPolygon out;
+  const auto f = [&](const Eigen::Vector2d& q) { return a + b * q.x() + c * q.y(); };
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Eigen::Vector2d& p0 = poly[i];
+    const Eigen::Vector2d& p1 = poly[(i + 1) % poly.size()];
+    const double f0 = f(p0), f1 = f(p1);
+    if (f0 >= 0.0) out.push_back(p0);
+    if ((f0 >= 0.0) != (f1 >= 0.0)) out.push_back(p0 + (p1 - p0) * (f0 / (f0 - f1)));
+  }
+  return out;
+}
+
+AbsPolygon clip_to_box(AbsPolygon poly, double x0, double x1, double y0, double y1) {
+  poly = clip_half_plane(poly, -x0, 1.0, 0.0);
+  poly = clip_half_plane(poly, x1, -1.0, 0.0);
+  poly = clip_half_plane(poly, -y0, 0.0, 1.0);
+  return clip_half_plane(poly, y1, 0.0, -1.0);
+}
+
+// Integral of the plane d0 + gx x + gy y over a polygon (any orientation).
+double plane_integral(const AbsPolygon& poly, double d0, double gx, double gy) {
+  double twice_area = 0.0, cx = 0.0, cy = 0.0;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Eigen::Vector2d& p = poly[i];
+    const Eigen::Vector2d& q = poly[(i + 1) % poly.size()];
+    const double cross = p.x() * q.y() - q.x() * p.y();
+    twice_area += cross;
+    cx += (p.x() + q.x()) * cross;
+    cy += (p.y() + q.y()) * cross;
+  }
+  if (twice_area == 0.0) return 0.0;
+  cx /= 3.0 * twice_area;
+  cy /= 3.0 * twice_area;
+  return std::abs(0.5 * twice_area) * (d0 + gx * cx + gy * cy);
+}
+
+TEST(SliderGeometry, CellAverageOfARampIsExact) {
+  // A ramp on a triangle over a cavity: depth 0.2 um at the leading corner rising... a plane
+  // sloped in x and y; on a clustered grid whose cells the triangle's edges cut.
+  SliderGeometryParams p = box_params();
+  const AbsPolygon triangle{{0.1e-3, 0.05e-3}, {0.8e-3, 0.2e-3}, {0.3e-3, 0.65e-3}};
+  const double d0 = 0.9e-6, gx = -0.8e-3, gy = 0.3e-3;  // m, m/m
+  p.layers = {{kCavity_m, {rect(0.0, 0.0, kL, kW)}}, {d0, {triangle}, gx, gy}};
+  const SliderGeometry g(p);
+  EXPECT_NEAR(g.recess_depth_m(0.4e-3, 0.3e-3), d0 + gx * 0.4e-3 + gy * 0.3e-3, 1e-20);
+  TensorGrid grid;
+  grid.x = make_clustered_grid(kL, 23, {});
+  grid.y = make_clustered_grid(kW, 17, {});
+  const std::vector<double> d = g.cell_depths_m(grid);
+  int cut = 0;
+  for (int j = 0; j < grid.ny(); ++j) {
+    for (int i = 0; i < grid.nx(); ++i) {
+      const double x0 = grid.x.faces[i], x1 = grid.x.faces[i + 1];
+      const double y0 = grid.y.faces[j], y1 = grid.y.faces[j + 1];
+      const AbsPolygon in = clip_to_box(triangle, x0, x1, y0, y1);
+      const double in_area = in.size() < 3 ? 0.0 : plane_integral(in, 1.0, 0.0, 0.0);
+      const double ramp = in.size() < 3 ? 0.0 : plane_integral(in, d0, gx, gy);
+      const double exact = (ramp + kCavity_m * (grid.area(i, j) - in_area)) / grid.area(i, j);
+      EXPECT_NEAR(d[grid.index(i, j)], exact, kExactAverageTolerance * kCavity_m) << i << ", " << j;
+      if (in_area > 0.01 * grid.area(i, j) && in_area < 0.99 * grid.area(i, j)) ++cut;
+    }
+  }
+  EXPECT_GE(cut, 20);
+}
+
+TEST(SliderGeometry, DeeperAndShallowerRulesAreExactAtTheirKinks) {
+  // Over a step of depth D: a taper-like plane kept where deeper (its kink is the line where
+  // it equals D, inside cells), then a wall-like plane kept where shallower.
+  const double D = 0.5e-6;
+  const double t0 = 1.5e-6, tgx = -4e-3, tgy = 0.5e-3;  // deeper than D for small x
+  const double w0 = -0.2e-6, wgx = 1.2e-3, wgy = 1.0e-3;  // shallower than D near the origin
+  const AbsPolygon box = rect(0.0, 0.0, kL, kW);
+  for (const LayerRule rule : {LayerRule::kDeeper, LayerRule::kShallower}) {
+    const bool deeper = rule == LayerRule::kDeeper;
+    const double c0 = deeper ? t0 : w0, cgx = deeper ? tgx : wgx, cgy = deeper ? tgy : wgy;
+    // The plane must stay in [0, thickness) at the polygon's vertices: cover the region where
+    // it is >= 0 only (a quadrilateral, clipped by its zero line).
+    const AbsPolygon where = clip_half_plane(box, c0, cgx, cgy);
+    ASSERT_GE(where.size(), 3u);
+    SliderGeometryParams p = box_params();
+    p.layers = {{D, {box}}, {c0, {where}, cgx, cgy, rule}};
+    const SliderGeometry g(p);
+    TensorGrid grid;
+    grid.x = make_uniform_grid(kL, 13);
+    grid.y = make_uniform_grid(kW, 11);
+    const std::vector<double> d = g.cell_depths_m(grid);
+    int kinked = 0;
+    for (int j = 0; j < grid.ny(); ++j) {
+      for (int i = 0; i < grid.nx(); ++i) {
+        const double x0 = grid.x.faces[i], x1 = grid.x.faces[i + 1];
+        const double y0 = grid.y.faces[j], y1 = grid.y.faces[j + 1];
+        const AbsPolygon cell = clip_to_box(where, x0, x1, y0, y1);
+        // Where the plane wins: plane - D >= 0 (deeper) or D - plane >= 0 (shallower).
+        const double s = deeper ? 1.0 : -1.0;
+        const AbsPolygon wins = clip_half_plane(cell, s * (c0 - D), s * cgx, s * cgy);
+        const double win_area = wins.size() < 3 ? 0.0 : plane_integral(wins, 1.0, 0.0, 0.0);
+        const double plane = wins.size() < 3 ? 0.0 : plane_integral(wins, c0, cgx, cgy);
+        const double exact = (plane + D * (grid.area(i, j) - win_area)) / grid.area(i, j);
+        EXPECT_NEAR(d[grid.index(i, j)], exact, kExactAverageTolerance * D)
+            << (deeper ? "deeper " : "shallower ") << i << ", " << j;
+        if (win_area > 0.01 * grid.area(i, j) && win_area < 0.99 * grid.area(i, j)) ++kinked;
+        // The lowest gap over the cell: the plane's minimum over the cell's corners where
+        // it wins, D elsewhere (no profile here).
+        double lowest = std::numeric_limits<double>::infinity();
+        for (const Eigen::Vector2d& q : wins) lowest = std::min(lowest, c0 + cgx * q.x() + cgy * q.y());
+        if (win_area < grid.area(i, j) * (1.0 - 1e-12)) lowest = std::min(lowest, D);
+        EXPECT_NEAR(g.min_geometric_gap_m(x0, x1, y0, y1), lowest, 1e-12 * D) << i << ", " << j;
+      }
+    }
+    EXPECT_GE(kinked, 8) << (deeper ? "deeper" : "shallower");
+  }
+}
+
 TEST(SliderGeometry, CellAverageOfANonConvexKeyholePolygon) {
   // A square ring described by one keyhole polygon (its bridge edges overlap): the hole is
   // a quarter of the area, so the one-cell average is 3/4 of the depth.
@@ -462,7 +583,7 @@ TEST(SliderGeometry, RejectsInvalidParameters) {
   expect_invalid(with([](auto& p) { p.camber_m = -1e-3; }), "camber_m");
   expect_invalid(with([](auto& p) { p.twist_m = std::nan(""); }), "twist_m");
   expect_invalid(with([](auto& p) { p.layers[1].depth_m = -1e-6; }),
-                 "layer 1: depth_m = -1e-06 must be finite and >= 0");
+                 "layer 1, polygon 0, vertex 0: the depth there, -1e-06 m, must be >= 0");
   expect_invalid(with([](auto& p) { p.layers[2].depth_m = std::nan(""); }), "layer 2: depth_m");
   expect_invalid(with([](auto& p) { p.layers[0].depth_m = kT; }), "less than the slider thickness");
   expect_invalid(with([](auto& p) { p.layers[2].polygons[1].resize(2); }),
