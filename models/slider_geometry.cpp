@@ -436,6 +436,132 @@ std::vector<double> SliderGeometry::feature_y_m() const {
   return merged_sorted(std::move(ys), kAbsVertexTolerance_m);
 }
 
+AbsLayer taper_layer(double slider_length_m, double slider_width_m, double length_m,
+                     double angle_rad) {
+  if (!(length_m > 0.0 && length_m <= slider_length_m)) {
+    fail("the taper length " + num(length_m) + " m must be in (0, " + num(slider_length_m) +
+         "] m, the slider length");
+  }
+  if (!(angle_rad > 0.0 && angle_rad < 0.5 * M_PI)) {
+    fail("the taper angle " + num(angle_rad) + " rad must be in (0, pi/2)");
+  }
+  AbsLayer layer;
+  layer.rule = LayerRule::kDeeper;
+  layer.depth_m = length_m * angle_rad;  // the small-angle form: recess xt * ht at x = 0
+  layer.depth_slope_x = -angle_rad;
+  layer.polygons = {{{0.0, 0.0}, {length_m, 0.0}, {length_m, slider_width_m}, {0.0, slider_width_m}}};
+  return layer;
+}
+
+namespace {
+
+// Keeps the part of a polygon where a + b x + c y >= 0 (Sutherland-Hodgman, one plane).
+AbsPolygon clip(const AbsPolygon& poly, double a, double b, double c) {
+  AbsPolygon out;
+  const auto f = [&](const Eigen::Vector2d& q) { return a + b * q.x() + c * q.y(); };
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Eigen::Vector2d& p0 = poly[i];
+    const Eigen::Vector2d& p1 = poly[(i + 1) % poly.size()];
+    const double f0 = f(p0), f1 = f(p1);
+    if (f0 >= 0.0) out.push_back(p0);
+    if ((f0 >= 0.0) != (f1 >= 0.0)) out.push_back(p0 + (p1 - p0) * (f0 / (f0 - f1)));
+  }
+  AbsPolygon merged;  // without repeated vertices
+  for (const Eigen::Vector2d& q : out) {
+    if (merged.empty() || (q - merged.back()).norm() > kAbsVertexTolerance_m) merged.push_back(q);
+  }
+  while (merged.size() > 1 && (merged.front() - merged.back()).norm() <= kAbsVertexTolerance_m) {
+    merged.pop_back();
+  }
+  return merged;
+}
+
+// A corner sharper than this (1 + cos of the angle between the edges' normals) ends the walls
+// square to their edges instead of on the bisector: 60 degrees.
+constexpr double kMiterLimit = 0.5;
+
+}  // namespace
+
+std::vector<AbsLayer> wall_layers(const AbsPolygon& polygon, double step_depth_m,
+                                  const std::vector<const WallShape*>& walls,
+                                  double slider_length_m, double slider_width_m) {
+  const std::size_t n = polygon.size();
+  if (walls.size() != n) {
+    fail("wall_layers: " + std::to_string(walls.size()) + " walls for a polygon of " +
+         std::to_string(n) + " edges");
+  }
+  const double orientation_sign = signed_area_m2(polygon) > 0.0 ? 1.0 : -1.0;
+  std::vector<Eigen::Vector2d> normal(n);  // outward unit normal of edge e
+  for (std::size_t e = 0; e < n; ++e) {
+    const Eigen::Vector2d t = (polygon[(e + 1) % n] - polygon[e]).normalized();
+    normal[e] = orientation_sign * Eigen::Vector2d(t.y(), -t.x());
+  }
+  // Direction along which the offset lines of edge e end at vertex v (distance s -> s * dir).
+  const auto end_direction = [&](std::size_t e, std::size_t other) {
+    const double c = 1.0 + normal[e].dot(normal[other]);
+    return c < kMiterLimit ? normal[e] : Eigen::Vector2d((normal[e] + normal[other]) / c);
+  };
+  std::vector<AbsLayer> out;
+  for (std::size_t e = 0; e < n; ++e) {
+    const WallShape* wall = walls[e];
+    if (wall == nullptr) continue;
+    const std::vector<double>& s_in = wall->distances_m;
+    const std::vector<double>& r_in = wall->depths_m;
+    if (s_in.size() < 2 || s_in.size() != r_in.size()) {
+      fail("wall_layers: a wall profile needs at least two points, as many distances as depths");
+    }
+    // The profile from the edge, clamped to >= the step's depth (crossings inserted).
+    std::vector<double> s{0.0}, r{std::max(r_in[0], step_depth_m)};
+    const auto add = [&](double sv, double rv) {
+      s.push_back(sv);
+      r.push_back(rv);
+    };
+    double s_last = 0.0, r_last = r_in[0];
+    for (std::size_t k = 0; k < s_in.size(); ++k) {
+      if (!(s_in[k] >= 0.0) || (k > 0 && !(s_in[k] > s_in[k - 1]))) {
+        fail("wall_layers: wall distances must be >= 0 and increasing");
+      }
+      if ((r_last - step_depth_m) * (r_in[k] - step_depth_m) < 0.0) {
+        const double f = (step_depth_m - r_last) / (r_in[k] - r_last);
+        add(s_last + f * (s_in[k] - s_last), step_depth_m);
+      }
+      if (s_in[k] > s.back()) add(s_in[k], std::max(r_in[k], step_depth_m));
+      s_last = s_in[k];
+      r_last = r_in[k];
+    }
+    const Eigen::Vector2d& a = polygon[e];
+    const Eigen::Vector2d& b = polygon[(e + 1) % n];
+    const Eigen::Vector2d da = end_direction(e, (e + n - 1) % n);
+    const Eigen::Vector2d db = end_direction(e, (e + 1) % n);
+    const Eigen::Vector2d& nn = normal[e];
+    for (std::size_t k = 0; k + 1 < s.size(); ++k) {
+      const AbsPolygon quad{a + s[k] * da, b + s[k] * db, b + s[k + 1] * db, a + s[k + 1] * da};
+      // The strip folds over when its ends cross: the wall is wider than the corners allow.
+      if (cross_properly(quad[1], quad[2], quad[3], quad[0]) ||
+          (b - a).dot(quad[1] - quad[0]) <= 0.0 || (b - a).dot(quad[2] - quad[3]) <= 0.0) {
+        fail("the wall outside the edge from vertex " + std::to_string(e) + " to " +
+             std::to_string((e + 1) % n) + " reaches " + num(s[k + 1]) +
+             " m from it, more than the corners of that edge allow");
+      }
+      AbsPolygon piece = clip(quad, 0.0, 1.0, 0.0);
+      piece = clip(piece, slider_length_m, -1.0, 0.0);
+      piece = clip(piece, 0.0, 0.0, 1.0);
+      piece = clip(piece, slider_width_m, 0.0, -1.0);
+      if (piece.size() < 3 || std::abs(signed_area_m2(piece)) <= kAbsVertexTolerance_m * kAbsVertexTolerance_m) continue;
+      AbsLayer layer;
+      layer.rule = LayerRule::kShallower;
+      // depth = r_k + k (n . (p - a) - s_k), k the profile's slope
+      const double slope = (r[k + 1] - r[k]) / (s[k + 1] - s[k]);
+      layer.depth_m = r[k] + slope * (-nn.dot(a) - s[k]);
+      layer.depth_slope_x = slope * nn.x();
+      layer.depth_slope_y = slope * nn.y();
+      layer.polygons = {std::move(piece)};
+      out.push_back(std::move(layer));
+    }
+  }
+  return out;
+}
+
 TensorGrid make_abs_grid(const SliderGeometry& geometry, int nx, int ny,
                          const AbsGridOptions& options) {
   const double L = geometry.params().length_m;

@@ -149,6 +149,34 @@ class SliderGeometry {
   std::vector<PolygonRef> polygons_;  // every polygon, in layer order
 };
 
+// The leading-edge taper as a layer: recess length_m * angle_rad at x = 0 falling linearly to
+// 0 at x = length_m, across the whole width, kept where deeper than the layers before it.
+// Throws std::invalid_argument for a length outside (0, slider_length_m] or an angle outside
+// (0, pi/2).
+AbsLayer taper_layer(double slider_length_m, double slider_width_m, double length_m,
+                     double angle_rad);
+
+// A sloped wall's profile: at distance distances_m[i] outward from the edge (increasing, the
+// first >= 0) the recess is depths_m[i], linear in between; from the edge to the first
+// distance it is depths_m[0].
+struct WallShape {
+  std::vector<double> distances_m;
+  std::vector<double> depths_m;
+};
+
+// The walls outside the edges of a step polygon of depth step_depth_m, as layers kept where
+// shallower than what the layers before them give (so a wall only fills a deeper neighbour,
+// never lifts the surface above it). walls[e] is the wall of the edge from vertex e to e + 1,
+// nullptr for a vertical one. Each wall segment is the strip between the lines at its two
+// distances from the edge, ended at each vertex on the bisector of the corner (so the walls
+// of neighbouring edges meet without gap or overlap), or square to the edge where the corner
+// is sharper than 60 degrees; its depth is the profile clamped to >= step_depth_m, and it is
+// clipped to the slider [0, L] x [0, W]. Throws std::invalid_argument naming the edge where
+// a wall is wider than its corners allow (its strip would fold over).
+std::vector<AbsLayer> wall_layers(const AbsPolygon& polygon, double step_depth_m,
+                                  const std::vector<const WallShape*>& walls,
+                                  double slider_length_m, double slider_width_m);
+
 // Options of make_abs_grid. The geometry's interior feature coordinates (feature_x_m /
 // feature_y_m without the slider's own edges 0, L, W) are added to x.features / y.features.
 // Defaults: features at amplitude 3 in both directions (finest cells near a step ~1/4 of the

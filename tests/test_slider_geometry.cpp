@@ -417,6 +417,68 @@ TEST(SliderGeometry, DeeperAndShallowerRulesAreExactAtTheirKinks) {
   }
 }
 
+TEST(SliderGeometry, SlopedWallsAroundAStep) {
+  // A rectangular step of depth D on a cavity C, a linear wall of width w on every edge,
+  // D at the edge to C at w: mitred at the corners, so the strip of an edge of length l is a
+  // trapezoid l .. l + 2w, and the volume the walls fill is sum_edges (C - D)(l w / 2 + w^2 / 3).
+  const double D = 0.2e-6, C = 2.0e-6, w = 20e-6;
+  const double x0 = 0.3e-3, x1 = 0.6e-3, y0 = 0.2e-3, y1 = 0.45e-3;
+  const AbsPolygon step = rect(x0, y0, x1, y1);
+  const WallShape profile{{0.0, w}, {D, C}};
+  for (bool clockwise : {false, true}) {
+    AbsPolygon poly = step;
+    if (clockwise) std::reverse(poly.begin(), poly.end());
+    SliderGeometryParams p = box_params();
+    p.layers = {{C, {rect(0.0, 0.0, kL, kW)}}, {D, {poly}}};
+    const std::vector<const WallShape*> walls(4, &profile);
+    for (AbsLayer& l : wall_layers(poly, D, walls, kL, kW)) p.layers.push_back(std::move(l));
+    const SliderGeometry g(p);
+    // Across the middle of the leading edge, and on the corner's bisector.
+    for (double sd : {0.0, 0.25 * w, 0.5 * w, 0.9 * w, 1.5 * w}) {
+      const double expected = sd >= w ? C : D + (C - D) * sd / w;
+      EXPECT_NEAR(g.recess_depth_m(x0 - sd, 0.5 * (y0 + y1)), expected, 1e-12 * C) << sd;
+      EXPECT_NEAR(g.recess_depth_m(x1 + sd, y1 + sd), expected, 1e-12 * C) << sd;
+      // Off the bisector the nearer edge line decides (the mitre).
+      EXPECT_NEAR(g.recess_depth_m(x1 + 0.5 * sd, y1 + sd), expected, 1e-12 * C) << sd;
+    }
+    EXPECT_EQ(g.recess_depth_m(0.5 * (x0 + x1), 0.5 * (y0 + y1)), D);
+    TensorGrid grid;
+    grid.x = make_uniform_grid(kL, 37);
+    grid.y = make_uniform_grid(kW, 29);
+    const std::vector<double> d = g.cell_depths_m(grid);
+    double volume = 0.0;
+    for (int c = 0; c < grid.cells(); ++c) volume += d[c] * grid.area(c % grid.nx(), c / grid.nx());
+    const double lx = x1 - x0, ly = y1 - y0;
+    const double filled = (C - D) * (2.0 * (lx + ly) * w / 2.0 + 4.0 * w * w / 3.0);
+    const double exact = C * kL * kW - (C - D) * lx * ly - filled;
+    EXPECT_NEAR(volume, exact, 1e-12 * C * kL * kW) << (clockwise ? "clockwise" : "ccw");
+  }
+  // A profile that starts above the step is clamped to it: no lip above the step.
+  const WallShape lip{{0.0, w}, {0.0, C}};
+  SliderGeometryParams p = box_params();
+  p.layers = {{C, {rect(0.0, 0.0, kL, kW)}}, {D, {step}}};
+  for (AbsLayer& l : wall_layers(step, D, {&lip, nullptr, nullptr, nullptr}, kL, kW))
+    p.layers.push_back(std::move(l));
+  const SliderGeometry g(p);
+  const double xm = 0.5 * (x0 + x1);  // edge 0 runs along y = y0, outward is -y
+  EXPECT_EQ(g.recess_depth_m(xm, y0 - 0.05 * w), D);
+  EXPECT_NEAR(g.recess_depth_m(xm, y0 - 0.5 * w), 0.5 * C, 1e-12 * C);
+  EXPECT_EQ(g.recess_depth_m(x0 - 0.5 * w, 0.5 * (y0 + y1)), C);  // a vertical edge
+  // A wall wider than a notch's corners allow is refused: the bottom of a U notch 0.1 mm
+  // wide, its ends moving inward as the wall's distance grows.
+  const AbsPolygon u{{0.3e-3, 0.2e-3}, {0.6e-3, 0.2e-3}, {0.6e-3, 0.45e-3}, {0.5e-3, 0.45e-3},
+                     {0.5e-3, 0.3e-3},  {0.4e-3, 0.3e-3}, {0.4e-3, 0.45e-3}, {0.3e-3, 0.45e-3}};
+  const WallShape narrow{{0.0, 0.04e-3}, {D, C}};
+  const WallShape wide{{0.0, 0.06e-3}, {D, C}};
+  std::vector<const WallShape*> on_bottom(8, nullptr);
+  on_bottom[4] = &narrow;
+  EXPECT_EQ(wall_layers(u, D, on_bottom, kL, kW).size(), 1u);
+  on_bottom[4] = &wide;
+  expect_invalid([&] { wall_layers(u, D, on_bottom, kL, kW); },
+                 "the wall outside the edge from vertex 4 to 5 reaches 6e-05 m from it, more "
+                 "than the corners of that edge allow");
+}
+
 TEST(SliderGeometry, CellAverageOfANonConvexKeyholePolygon) {
   // A square ring described by one keyhole polygon (its bridge edges overlap): the hole is
   // a quarter of the area, so the one-cell average is 3/4 of the depth.
