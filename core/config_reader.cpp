@@ -14,6 +14,7 @@
 #include <fstream>
 #include <optional>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 namespace opshock {
@@ -316,8 +317,94 @@ class ConfigReader {
       }
       case ValueType::kLayers:
         return read_layers(spec, node, where);
+      case ValueType::kWalls:
+        return read_walls(spec, node, where);
+      case ValueType::kPoints: {
+        const toml::array* array = node.as_array();
+        if (array == nullptr) return type_error(spec, node, where);
+        std::vector<Point2D> points;
+        for (std::size_t i = 0; i < array->size(); ++i) {
+          const auto point = read_point(*array->get(i));
+          if (!point) {
+            problem(where + ": " + spec.name() + ": point " + std::to_string(i + 1) +
+                    ": expected [x, y], two numbers (m), got " + describe_node(*array->get(i)));
+            return std::nullopt;
+          }
+          points.push_back(*point);
+        }
+        return check_range(spec, std::move(points), where);
+      }
     }
     return std::nullopt;
+  }
+
+  // A list of numbers, or nullopt after recording the problem.
+  std::optional<std::vector<double>> read_numbers(const toml::node& node, const std::string& where,
+                                                  const std::string& what) {
+    const toml::array* array = node.as_array();
+    if (array == nullptr) {
+      problem(where + ": expected a list of numbers (" + what + "), got " + describe_node(node));
+      return std::nullopt;
+    }
+    std::vector<double> out;
+    for (std::size_t i = 0; i < array->size(); ++i) {
+      const auto number = read_number(*array->get(i));
+      if (!number) {
+        problem(where + ", entry " + std::to_string(i + 1) + ": expected a number (" + what +
+                "), got " + describe_node(*array->get(i)));
+        return std::nullopt;
+      }
+      out.push_back(*number);
+    }
+    return out;
+  }
+
+  // [[slider.walls]] tables: distances_m and depths_m required. Checked later.
+  std::optional<ConfigValue> read_walls(const KeySpec& spec, const toml::node& node,
+                                        const std::string& where) {
+    const toml::array* array = node.as_array();
+    if (array == nullptr) return type_error(spec, node, where);
+    std::vector<WallProfile> walls;
+    bool ok = true;
+    std::vector<std::string> known;
+    for (const LayerKeySpec& key : wall_keys()) known.emplace_back(key.key);
+    for (std::size_t w = 0; w < array->size(); ++w) {
+      const toml::node& element = *array->get(w);
+      const std::string wall_where =
+          location(element.source()) + ": " + spec.name() + ": wall " + std::to_string(w + 1);
+      const toml::table* table = element.as_table();
+      if (table == nullptr) {
+        problem(wall_where + ": expected a table with distances_m and depths_m, got " +
+                describe_node(element));
+        ok = false;
+        continue;
+      }
+      for (const auto& [key_pointer, value_pointer] : in_document_order(*table)) {
+        const toml::key& key = *key_pointer;
+        if (std::find(known.begin(), known.end(), key.str()) == known.end()) {
+          problem(wall_where + ": unknown key " + std::string(key.str()) + "; the keys are " +
+                  join(known));
+          ok = false;
+        }
+      }
+      WallProfile wall;
+      for (const auto& [key, field, what] :
+           {std::tuple{"distances_m", &WallProfile::distances_m, "distance from the edge, m"},
+            std::tuple{"depths_m", &WallProfile::depths_m, "recess, m"}}) {
+        const toml::node* value = table->get(key);
+        if (value == nullptr) {
+          problem(wall_where + ": missing " + key + " (" + what + ")");
+          ok = false;
+        } else if (auto numbers = read_numbers(*value, wall_where + ": " + key, what)) {
+          wall.*field = std::move(*numbers);
+        } else {
+          ok = false;
+        }
+      }
+      walls.push_back(std::move(wall));
+    }
+    if (!ok) return std::nullopt;
+    return ConfigValue{std::move(walls)};
   }
 
   static std::optional<Point2D> read_point(const toml::node& node) {
@@ -379,16 +466,60 @@ class ConfigReader {
         ok = false;
       }
     }
-    if (const toml::node* depth = table.get("depth_m")) {
+    const toml::node* depth = table.get("depth_m");
+    const toml::node* plane = table.get("depth_plane_m");
+    if (depth != nullptr && plane != nullptr) {
+      problem(where + ": both depth_m and depth_plane_m; a layer is a step (depth_m) or a ramp "
+                      "(depth_plane_m)");
+      ok = false;
+    } else if (depth != nullptr) {
       if (const auto number = read_number(*depth)) {
         layer.depth_m = *number;
       } else {
         problem(where + ": depth_m: expected a number (m), got " + describe_node(*depth));
         ok = false;
       }
+    } else if (plane != nullptr) {
+      const toml::array* points = plane->as_array();
+      bool plane_ok = points != nullptr && points->size() == 3;
+      for (std::size_t i = 0; plane_ok && i < 3; ++i) {
+        const toml::array* point = points->get(i)->as_array();
+        plane_ok = point != nullptr && point->size() == 3;
+        std::optional<double> v[3];
+        for (std::size_t c = 0; plane_ok && c < 3; ++c) {
+          v[c] = read_number(*point->get(c));
+          plane_ok = v[c].has_value();
+        }
+        if (plane_ok) layer.depth_plane.push_back({*v[0], *v[1], *v[2]});
+      }
+      if (!plane_ok) {
+        problem(where + ": depth_plane_m: expected three [x, y, depth] points (m), got " +
+                describe_node(*plane));
+        ok = false;
+      }
     } else {
-      problem(where + ": missing depth_m (recess depth, m)");
+      problem(where + ": missing depth_m (recess depth, m) or depth_plane_m (a ramp)");
       ok = false;
+    }
+    if (const toml::node* walls = table.get("walls")) {
+      const toml::array* lists = walls->as_array();
+      bool walls_ok = lists != nullptr;
+      for (std::size_t p = 0; walls_ok && p < lists->size(); ++p) {
+        const toml::array* entries = lists->get(p)->as_array();
+        walls_ok = entries != nullptr;
+        std::vector<int> per_edge;
+        for (std::size_t e = 0; walls_ok && e < entries->size(); ++e) {
+          const auto* index = entries->get(e)->as_integer();
+          walls_ok = index != nullptr && index->get() >= 0 && index->get() <= 1000000;
+          if (walls_ok) per_edge.push_back(static_cast<int>(index->get()));
+        }
+        if (walls_ok) layer.walls.push_back(std::move(per_edge));
+      }
+      if (!walls_ok) {
+        problem(where + ": walls: expected one list of wall indices (integers >= 0) per polygon, "
+                        "got " + describe_node(*walls));
+        ok = false;
+      }
     }
     const toml::node* polygons = table.get("polygons");
     if (polygons == nullptr) {

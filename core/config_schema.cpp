@@ -56,6 +56,8 @@ ConfigValue to_value(bool v) { return v; }
 ConfigValue to_value(const std::string& v) { return v; }
 ConfigValue to_value(const Point2D& v) { return v; }
 ConfigValue to_value(const std::vector<SurfaceLayer>& v) { return v; }
+ConfigValue to_value(const std::vector<WallProfile>& v) { return v; }
+ConfigValue to_value(const std::vector<Point2D>& v) { return v; }
 template <class Enum, class = decltype(EnumValues<Enum>::all)>
 ConfigValue to_value(Enum v) {
   return to_string(v);
@@ -70,6 +72,12 @@ void from_value(const ConfigValue& v, std::string& out) { out = std::get<std::st
 void from_value(const ConfigValue& v, Point2D& out) { out = std::get<Point2D>(v); }
 void from_value(const ConfigValue& v, std::vector<SurfaceLayer>& out) {
   out = std::get<std::vector<SurfaceLayer>>(v);
+}
+void from_value(const ConfigValue& v, std::vector<WallProfile>& out) {
+  out = std::get<std::vector<WallProfile>>(v);
+}
+void from_value(const ConfigValue& v, std::vector<Point2D>& out) {
+  out = std::get<std::vector<Point2D>>(v);
 }
 template <class Enum, class = decltype(EnumValues<Enum>::all)>
 void from_value(const ConfigValue& v, Enum& out) {
@@ -143,6 +151,16 @@ KeySpec layers(std::string_view s, std::string_view k, S Config::*sm,
                std::string_view doc) {
   return bind_key(s, k, sm, fm, ValueType::kLayers, std::move(def), kAnyNumber, doc);
 }
+template <class S>
+KeySpec walls(std::string_view s, std::string_view k, S Config::*sm,
+              std::vector<WallProfile> S::*fm, std::string_view doc) {
+  return bind_key(s, k, sm, fm, ValueType::kWalls, std::vector<WallProfile>{}, kAnyNumber, doc);
+}
+template <class S>
+KeySpec points(std::string_view s, std::string_view k, S Config::*sm,
+               std::vector<Point2D> S::*fm, std::string_view doc) {
+  return bind_key(s, k, sm, fm, ValueType::kPoints, std::vector<Point2D>{}, kAnyNumber, doc);
+}
 
 // ---------------------------------------------------------------------------------------
 // The registry: every key of the configuration, its default (the embedded default case of
@@ -175,6 +193,12 @@ std::vector<KeySpec> build_keys() {
               "the load point, a slider thickness above it"),
 
       // [slider]
+      path(OPSHOCK_FIELD(slider, rail_file), "",
+           "CML Air rail.dat design (the format of CML Air / Quick4): gives length_m, width_m, "
+           "thickness_m, crown_m, camber_m, twist_m, taper_length_m, taper_angle_rad, "
+           "points_of_interest_m, the layers and the walls, none of which may then be set; "
+           "\"\" for none; relative to this file's folder; `opshock import-rail` prints it as "
+           "TOML"),
       real(OPSHOCK_FIELD(slider, length_m), 0.85e-3, left_open(0.0, 10e-3),
            "slider length, leading edge (x = 0) to trailing edge (m)"),
       real(OPSHOCK_FIELD(slider, width_m), 0.70e-3, left_open(0.0, 10e-3),
@@ -189,6 +213,12 @@ std::vector<KeySpec> build_keys() {
            "camber, profile 4 camber (y/W)(1 - y/W), > 0 convex (m)"),
       real(OPSHOCK_FIELD(slider, twist_m), 0.0, closed(-1e-6, 1e-6),
            "twist, profile 4 twist (x/L - 1/2)(y/W - 1/2) (m)"),
+      real(OPSHOCK_FIELD(slider, taper_length_m), 0.0, closed(0.0, 10e-3),
+           "leading-edge taper length (m): the recess taper_length_m * taper_angle_rad at x = 0 "
+           "falls linearly to 0 at x = taper_length_m, where deeper than the layers; 0: no "
+           "taper"),
+      real(OPSHOCK_FIELD(slider, taper_angle_rad), 0.0, right_open(0.0, 0.5 * M_PI),
+           "leading-edge taper angle (rad); > 0 exactly when taper_length_m > 0"),
       // Blended (rounded) ABS edges: lapping and burnish round the slider's edges and corners
       // (Suk and Gillis, J. Tribol. 120, 1998); 5 um is our choice within the micrometre
       // range, not a measured value of a product.
@@ -198,9 +228,16 @@ std::vector<KeySpec> build_keys() {
       point(OPSHOCK_FIELD(slider, nominal_point_m), Point2D{0.85e-3, 0.35e-3},
             "[x, y] of the nominal fly-height point (read/write element) in the slider frame "
             "(m), on the slider; default the trailing-edge centre"),
+      points(OPSHOCK_FIELD(slider, points_of_interest_m),
+             "[[x, y], ...] points on the slider (m) whose gaps are reported besides the "
+             "nominal point's (steady.json, history.csv poi1_gap_m, ...)"),
       layers(OPSHOCK_FIELD(slider, layers), default_surface_layers(),
              "air-bearing surface: recess layers applied in order, a later layer overriding "
              "an earlier one where they overlap; area no layer covers is at depth 0"),
+      walls(OPSHOCK_FIELD(slider, walls),
+            "sloped-wall profiles, named by a layer's walls (1 the first): outside such an "
+            "edge the surface falls along the profile instead of stepping at once, mitred at "
+            "the corners, never above the layer itself nor above what the layers give there"),
 
       // [grid]
       integer(OPSHOCK_FIELD(grid, nx), 128, closed(8, 4096),
@@ -409,7 +446,12 @@ std::string KeySpec::allowed() const {
     case ValueType::kPoint:
       return "[x, y], two finite numbers (m)";
     case ValueType::kLayers:
-      return "an array of tables [[slider.layers]], each with depth_m and polygons";
+      return "an array of tables [[slider.layers]], each with depth_m (or depth_plane_m) and "
+             "polygons";
+    case ValueType::kWalls:
+      return "an array of tables [[slider.walls]], each with distances_m and depths_m";
+    case ValueType::kPoints:
+      return "a list of [x, y] points, finite numbers (m)";
   }
   return {};
 }
@@ -447,10 +489,34 @@ const std::vector<LayerKeySpec>& layer_keys() {
   static const std::vector<LayerKeySpec> keys = {
       {"name", "free label of the layer, e.g. \"cavity\" (optional)"},
       {"depth_m", "recess depth below the air-bearing surface (m); allowed: >= 0"},
+      {"depth_plane_m", "instead of depth_m, a ramp: [[x, y, depth], [x, y, depth], [x, y, "
+                        "depth]] (m), three non-collinear points of the plane the recess "
+                        "follows over the layer's polygons (>= 0 there)"},
       {"polygons", "regions at this depth: a list of polygons, each a list of >= 3 [x, y] "
                    "vertices (m) on the slider, not self-intersecting, the first vertex not "
                    "repeated at the end"},
+      {"walls", "sloped walls (optional, steps only): one list per polygon with one entry per "
+                "edge (edge i from vertex i to i + 1), 0 a vertical edge, k the k-th "
+                "[[slider.walls]] profile outside that edge"},
   };
+  return keys;
+}
+
+const std::vector<LayerKeySpec>& wall_keys() {
+  static const std::vector<LayerKeySpec> keys = {
+      {"distances_m", "distances outward from the edge (m), >= 0 and increasing, at least two"},
+      {"depths_m", "recess below the air-bearing surface at those distances (m), linear in "
+                   "between; the first also from the edge to the first distance"},
+  };
+  return keys;
+}
+
+const std::vector<std::string>& rail_file_keys() {
+  static const std::vector<std::string> keys = {
+      "slider.length_m",       "slider.width_m",        "slider.thickness_m",
+      "slider.crown_m",        "slider.camber_m",       "slider.twist_m",
+      "slider.taper_length_m", "slider.taper_angle_rad", "slider.points_of_interest_m",
+      "slider.layers",         "slider.walls"};
   return keys;
 }
 

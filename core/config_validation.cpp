@@ -57,9 +57,19 @@ std::string find_value_problem(const KeySpec& spec, const ConfigValue& value,
       }
       return {};
     }
+    case ValueType::kPoints: {
+      for (const Point2D& p : std::get<std::vector<Point2D>>(value)) {
+        if (!std::isfinite(p.x_m) || !std::isfinite(p.y_m)) {
+          return head + "[... " + point_text(p) + " ...] is not allowed; allowed: " +
+                 spec.allowed();
+        }
+      }
+      return {};
+    }
     case ValueType::kBoolean:
     case ValueType::kPath:
     case ValueType::kLayers:  // checked with the slider's size, in the cross-key checks
+    case ValueType::kWalls:
       return {};
   }
   return {};
@@ -79,10 +89,7 @@ class CrossChecks {
     points_on_slider();
     shock_table();
     time_steps();
-    const SliderConfig& slider = config_.slider;
-    for (std::string& problem :
-         find_layer_problems(slider.layers, slider.length_m, slider.width_m, slider.thickness_m,
-                             sources_)) {
+    for (std::string& problem : find_surface_problems(config_.slider, sources_)) {
       problems_.push_back(std::move(problem));
     }
     return std::move(problems_);
@@ -212,11 +219,76 @@ const std::string& ValueSources::of_element(const std::string& key, std::size_t 
   return found == by_key.end() ? of(key) : found->second;
 }
 
-std::vector<std::string> find_layer_problems(const std::vector<SurfaceLayer>& layers,
-                                             double length_m, double width_m, double thickness_m,
-                                             const ValueSources& sources) {
+std::optional<DepthPlaneCoefficients> depth_plane_coefficients(
+    const std::vector<DepthPoint>& points, double length_m, double width_m) {
+  if (points.size() != 3) return std::nullopt;
+  const DepthPoint& a = points[0];
+  const DepthPoint& b = points[1];
+  const DepthPoint& c = points[2];
+  const double ux = b.x_m - a.x_m, uy = b.y_m - a.y_m;
+  const double vx = c.x_m - a.x_m, vy = c.y_m - a.y_m;
+  const double det = ux * vy - uy * vx;  // twice the triangle's signed area
+  if (!std::isfinite(det) || !(std::abs(det) > 1e-9 * length_m * width_m)) return std::nullopt;
+  const double du = b.depth_m - a.depth_m, dv = c.depth_m - a.depth_m;
+  const double gx = (du * vy - dv * uy) / det;
+  const double gy = (dv * ux - du * vx) / det;
+  return DepthPlaneCoefficients{a.depth_m - gx * a.x_m - gy * a.y_m, gx, gy};
+}
+
+std::vector<std::string> find_surface_problems(const SliderConfig& slider,
+                                               const ValueSources& sources) {
+  const std::vector<SurfaceLayer>& layers = slider.layers;
+  const double length_m = slider.length_m, width_m = slider.width_m;
+  const double thickness_m = slider.thickness_m;
   const std::string key = "slider.layers";
   std::vector<std::string> problems;
+  const std::string rectangle = slider_rectangle_text(length_m, width_m);
+  for (std::size_t i = 0; i < slider.points_of_interest_m.size(); ++i) {
+    const Point2D& p = slider.points_of_interest_m[i];
+    if (!inside_slider(p, length_m, width_m)) {
+      problems.push_back(sources.of("slider.points_of_interest_m") +
+                         ": slider.points_of_interest_m: point " + std::to_string(i + 1) + " " +
+                         point_text(p) + " lies outside the slider " + rectangle);
+    }
+  }
+  const std::string taper_where = sources.of("slider.taper_length_m") + ": slider.taper_length_m";
+  if ((slider.taper_length_m > 0.0) != (slider.taper_angle_rad > 0.0)) {
+    problems.push_back(taper_where + " = " + format_shortest(slider.taper_length_m) +
+                       " and slider.taper_angle_rad = " + format_shortest(slider.taper_angle_rad) +
+                       " (" + sources.of("slider.taper_angle_rad") +
+                       "): a taper needs both > 0, no taper both 0");
+  } else if (slider.taper_length_m > length_m) {
+    problems.push_back(taper_where + " = " + format_shortest(slider.taper_length_m) +
+                       " is longer than slider.length_m = " + format_shortest(length_m));
+  } else if (!(slider.taper_length_m * slider.taper_angle_rad < thickness_m)) {
+    problems.push_back(taper_where + " * slider.taper_angle_rad = " +
+                       format_shortest(slider.taper_length_m * slider.taper_angle_rad) +
+                       " m, the taper's depth at the leading edge, must be less than "
+                       "slider.thickness_m = " + format_shortest(thickness_m));
+  }
+  for (std::size_t w = 0; w < slider.walls.size(); ++w) {
+    const WallProfile& wall = slider.walls[w];
+    const std::string where = sources.of_element("slider.walls", w) + ": slider.walls: wall " +
+                              std::to_string(w + 1);
+    if (wall.distances_m.size() < 2 || wall.distances_m.size() != wall.depths_m.size()) {
+      problems.push_back(where + ": has " + std::to_string(wall.distances_m.size()) +
+                         " distances and " + std::to_string(wall.depths_m.size()) +
+                         " depths; a profile needs as many of each, at least two");
+      continue;
+    }
+    for (std::size_t i = 0; i < wall.distances_m.size(); ++i) {
+      const double s = wall.distances_m[i], d = wall.depths_m[i];
+      if (!std::isfinite(s) || s < 0.0 || (i > 0 && !(s > wall.distances_m[i - 1]))) {
+        problems.push_back(where + ": distances_m[" + std::to_string(i + 1) + "] = " +
+                           format_shortest(s) + "; distances must be finite, >= 0 and increasing");
+      }
+      if (!std::isfinite(d) || d < 0.0 || !(d < thickness_m)) {
+        problems.push_back(where + ": depths_m[" + std::to_string(i + 1) + "] = " +
+                           format_shortest(d) + " must be >= 0 and less than slider.thickness_m = " +
+                           format_shortest(thickness_m));
+      }
+    }
+  }
   if (layers.empty()) {
     problems.push_back(sources.of(key) + ": " + key +
                        ": no layers; the surface needs at least one (start with one covering "
@@ -226,7 +298,18 @@ std::vector<std::string> find_layer_problems(const std::vector<SurfaceLayer>& la
   for (std::size_t l = 0; l < layers.size(); ++l) {
     const SurfaceLayer& layer = layers[l];
     const std::string where = sources.of_element(key, l) + ": " + key + ": " + layer_label(layers, l);
-    if (!depth_range.contains(layer.depth_m)) {
+    std::optional<DepthPlaneCoefficients> plane;
+    if (!layer.depth_plane.empty()) {
+      plane = depth_plane_coefficients(layer.depth_plane, length_m, width_m);
+      if (!plane) {
+        problems.push_back(where + ": depth_plane_m: the three points must not be collinear "
+                                   "(and be finite): they define the ramp's plane");
+      }
+      if (!layer.walls.empty()) {
+        problems.push_back(where + ": walls on a ramp (depth_plane_m) are not supported; only "
+                                   "a step's edges can carry sloped walls");
+      }
+    } else if (!depth_range.contains(layer.depth_m)) {
       problems.push_back(where + ": depth_m = " + format_shortest(layer.depth_m) +
                          " is out of range; allowed: a finite number " + depth_range.describe());
     } else if (!(layer.depth_m < thickness_m)) {
@@ -258,6 +341,38 @@ std::vector<std::string> find_layer_problems(const std::vector<SurfaceLayer>& la
       if (const auto defect = find_polygon_defect(polygon)) {
         problems.push_back(polygon_where + " " + defect_text(*defect, polygon));
       }
+      if (plane) {  // a plane's extremes over a polygon are at its vertices
+        for (std::size_t v = 0; v < polygon.size(); ++v) {
+          const double d = plane->at_origin_m + plane->slope_x * polygon[v].x_m +
+                           plane->slope_y * polygon[v].y_m;
+          if (d < 0.0 || !(d < thickness_m)) {
+            problems.push_back(polygon_where + ", " + vertex_label(polygon, v) +
+                               ": the ramp's depth there, " + format_shortest(d) +
+                               " m, must be >= 0 and less than slider.thickness_m = " +
+                               format_shortest(thickness_m));
+          }
+        }
+      }
+      if (p < layer.walls.size()) {
+        const std::vector<int>& per_edge = layer.walls[p];
+        if (per_edge.size() != polygon.size()) {
+          problems.push_back(polygon_where + ": walls lists " + std::to_string(per_edge.size()) +
+                             " edges; the polygon has " + std::to_string(polygon.size()));
+        }
+        for (std::size_t e = 0; e < per_edge.size(); ++e) {
+          if (per_edge[e] < 0 || per_edge[e] > static_cast<int>(slider.walls.size())) {
+            problems.push_back(polygon_where + ": walls names wall " +
+                               std::to_string(per_edge[e]) + " for edge " + std::to_string(e + 1) +
+                               "; slider.walls has " + std::to_string(slider.walls.size()) +
+                               " (0: a vertical edge)");
+          }
+        }
+      }
+    }
+    if (!layer.walls.empty() && layer.walls.size() != layer.polygons.size()) {
+      problems.push_back(where + ": walls has " + std::to_string(layer.walls.size()) +
+                         " lists; the layer has " + std::to_string(layer.polygons.size()) +
+                         " polygons (one list per polygon)");
     }
   }
   return problems;

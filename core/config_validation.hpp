@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -34,12 +35,20 @@ std::string find_value_problem(const KeySpec& spec, const ConfigValue& value,
 // valid. Checks between keys run only once every key is valid on its own.
 std::vector<std::string> find_config_problems(const Config& config, const ValueSources& sources);
 
-// The problems of surface layers on a slider of length_m x width_m x thickness_m (a layer is
-// shallower than the slider is thick), each prefixed with the source of its layer
-// (sources.of_element("slider.layers", i)). Layers, polygons and vertices are counted from 1
-// in the messages.
-std::vector<std::string> find_layer_problems(const std::vector<SurfaceLayer>& layers,
-                                             double length_m, double width_m, double thickness_m,
-                                             const ValueSources& sources);
+// The problems of the slider's surface: its layers (a layer is shallower than the slider is
+// thick, a ramp's plane through three non-collinear points, walls naming existing profiles and
+// on steps only), its wall profiles, its taper and its points of interest, each prefixed with
+// the source of its key or layer (sources.of_element("slider.layers", i)). Layers, polygons,
+// vertices and walls are counted from 1 in the messages.
+std::vector<std::string> find_surface_problems(const SliderConfig& slider,
+                                               const ValueSources& sources);
+
+// The plane depth(x, y) = at_origin + slope_x x + slope_y y through a ramp's three points;
+// nullopt when they are collinear (to 1e-9 of the triangle the slider's size spans).
+struct DepthPlaneCoefficients {
+  double at_origin_m, slope_x, slope_y;
+};
+std::optional<DepthPlaneCoefficients> depth_plane_coefficients(
+    const std::vector<DepthPoint>& points, double length_m, double width_m);
 
 }  // namespace opshock

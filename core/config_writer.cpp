@@ -55,7 +55,14 @@ std::string toml_scalar(const KeySpec& spec, const ConfigValue& value) {
     case ValueType::kPoint:
       return toml_point(std::get<Point2D>(value));
     case ValueType::kLayers:
+    case ValueType::kWalls:
       return {};  // written as [[section.key]] tables
+    case ValueType::kPoints: {
+      std::string text = "[";
+      const auto& points = std::get<std::vector<Point2D>>(value);
+      for (std::size_t i = 0; i < points.size(); ++i) text += (i ? ", " : "") + toml_point(points[i]);
+      return text + "]";
+    }
   }
   return {};
 }
@@ -115,7 +122,17 @@ void write_layers(std::ostream& out, const KeySpec& spec,
   for (const SurfaceLayer& layer : layers) {
     out << "\n[[" << spec.name() << "]]\n";
     if (!layer.name.empty()) out << "name = " << toml_string(layer.name) << "\n";
-    out << "depth_m = " << format_toml_float(layer.depth_m) << "\n";
+    if (layer.depth_plane.empty()) {
+      out << "depth_m = " << format_toml_float(layer.depth_m) << "\n";
+    } else {
+      out << "depth_plane_m = [";
+      for (std::size_t i = 0; i < layer.depth_plane.size(); ++i) {
+        const DepthPoint& q = layer.depth_plane[i];
+        out << (i == 0 ? "" : ", ") << "[" << format_toml_float(q.x_m) << ", "
+            << format_toml_float(q.y_m) << ", " << format_toml_float(q.depth_m) << "]";
+      }
+      out << "]\n";
+    }
     out << "polygons = [\n";
     for (const Polygon& polygon : layer.polygons) {
       out << "  [";
@@ -125,7 +142,47 @@ void write_layers(std::ostream& out, const KeySpec& spec,
       out << "],\n";
     }
     out << "]\n";
+    if (!layer.walls.empty()) {
+      out << "walls = [";
+      for (std::size_t p = 0; p < layer.walls.size(); ++p) {
+        out << (p == 0 ? "[" : ", [");
+        for (std::size_t e = 0; e < layer.walls[p].size(); ++e) {
+          out << (e == 0 ? "" : ", ") << layer.walls[p][e];
+        }
+        out << "]";
+      }
+      out << "]\n";
+    }
   }
+}
+
+std::string toml_numbers(const std::vector<double>& values) {
+  std::string text = "[";
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    text += (i == 0 ? "" : ", ") + format_toml_float(values[i]);
+  }
+  return text + "]";
+}
+
+void write_walls(std::ostream& out, const KeySpec& spec, const std::vector<WallProfile>& walls) {
+  out << "\n";
+  write_comment(out, std::string(spec.doc) + ". Keys of each [[" + spec.name() + "]] table:");
+  for (const LayerKeySpec& key : wall_keys()) {
+    write_comment(out, "  " + std::string(key.key) + ": " + std::string(key.doc));
+  }
+  if (walls.empty()) {
+    out << spec.key << " = []\n";
+    return;
+  }
+  for (const WallProfile& wall : walls) {
+    out << "\n[[" << spec.name() << "]]\n";
+    out << "distances_m = " << toml_numbers(wall.distances_m) << "\n";
+    out << "depths_m = " << toml_numbers(wall.depths_m) << "\n";
+  }
+}
+
+bool is_table_array(ValueType type) {
+  return type == ValueType::kLayers || type == ValueType::kWalls;
 }
 
 }  // namespace
@@ -145,13 +202,24 @@ std::string config_to_toml(const Config& config) {
     out << "[" << section.name << "]\n";
     // Plain keys first: after a [[section.key]] table, later keys would belong to that table.
     for (const KeySpec& spec : config_keys()) {
-      if (spec.section != section.name || spec.type == ValueType::kLayers) continue;
+      if (spec.section != section.name || is_table_array(spec.type)) continue;
       write_comment(out, std::string(spec.doc) + "; allowed: " + spec.allowed());
       out << spec.key << " = " << toml_scalar(spec, spec.get(config)) << "\n";
     }
-    for (const KeySpec& spec : config_keys()) {
-      if (spec.section != section.name || spec.type != ValueType::kLayers) continue;
-      write_layers(out, spec, std::get<std::vector<SurfaceLayer>>(spec.get(config)));
+    // Empty arrays of tables next, as `key = []`, then the tables (after which a plain key
+    // would belong to the last table).
+    for (const bool empty : {true, false}) {
+      for (const KeySpec& spec : config_keys()) {
+        if (spec.section != section.name || !is_table_array(spec.type)) continue;
+        const ConfigValue value = spec.get(config);
+        if (spec.type == ValueType::kLayers) {
+          const auto& layers = std::get<std::vector<SurfaceLayer>>(value);
+          if (layers.empty() == empty) write_layers(out, spec, layers);
+        } else {
+          const auto& walls = std::get<std::vector<WallProfile>>(value);
+          if (walls.empty() == empty) write_walls(out, spec, walls);
+        }
+      }
     }
   }
   return out.str();

@@ -129,6 +129,12 @@ TEST(ConfigRoundTrip, EveryKeyIsPrintedAfterItsDocAndAllowedValues) {
       EXPECT_CONTAINS(text, ("[[" + spec.name() + "]]"));
       continue;
     }
+    if (spec.type == ValueType::kWalls) {  // none by default: an empty array, documented
+      EXPECT_CONTAINS(text, ("# " + std::string(spec.doc) + ". Keys of each [[" + spec.name() +
+                             "]] table:"));
+      EXPECT_CONTAINS(text, ("\n" + std::string(spec.key) + " = []\n"));
+      continue;
+    }
     const std::string comment = "# " + std::string(spec.doc) + "; allowed: " + spec.allowed();
     EXPECT_CONTAINS(text, (comment + "\n" + std::string(spec.key) + " = "))
         << spec.name();
@@ -146,6 +152,74 @@ TEST(ConfigRoundTrip, NumbersThatNeedAllDigitsSurvive) {
   const Config reread = load_config_from_text(config_to_toml(config), "round trip");
   EXPECT_EQ(reread, config);
   EXPECT_EQ(reread.operating.rpm, 0.1 + 0.2);
+}
+
+TEST(ConfigRoundTrip, RampsWallsTaperAndPointsOfInterestSurvive) {
+  Config config = default_config();
+  SurfaceLayer ramp;
+  ramp.name = "ramp";
+  ramp.polygons = {{{0.1e-3, 0.1e-3}, {0.2e-3, 0.1e-3}, {0.15e-3, 0.3e-3}}};
+  ramp.depth_plane = {{0.1e-3, 0.1e-3, 0.5e-6}, {0.2e-3, 0.1e-3, 0.1e-6}, {0.15e-3, 0.3e-3, 0.3e-6}};
+  config.slider.layers.push_back(ramp);
+  config.slider.layers[2].walls = {{0, 1, 2, 1}, {1, 1, 1, 1}};
+  config.slider.walls = {{{0.0, 10e-6}, {0.0, 2.3e-6}}, {{0.0, 5e-6, 20e-6}, {0.0, 1e-6, 2.3e-6}}};
+  config.slider.taper_length_m = 0.1e-3;
+  config.slider.taper_angle_rad = 0.01;
+  config.slider.points_of_interest_m = {{0.8e-3, 0.3e-3}, {0.8e-3, 0.4e-3}};
+  const std::string text = config_to_toml(config);
+  const Config reread = load_config_from_text(text, "round trip");
+  EXPECT_EQ(reread, config) << text;
+  EXPECT_EQ(reread.slider.layers.back().depth_plane.size(), 3u);
+  EXPECT_EQ(reread.slider.walls.size(), 2u);
+  // And with no points of interest and no walls (the empty forms).
+  config.slider.walls.clear();
+  config.slider.layers[2].walls.clear();
+  config.slider.points_of_interest_m.clear();
+  EXPECT_EQ(load_config_from_text(config_to_toml(config), "round trip"), config);
+}
+
+TEST(ConfigValidation, RampsWallsAndTaperAreChecked) {
+  const auto problems_of = [](const std::string& toml) {
+    try {
+      load_config_from_text(toml, "test.toml");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string ramp_head =
+      "[[slider.layers]]\ndepth_m = 2e-6\npolygons = [[[0, 0], [0.85e-3, 0], [0.85e-3, 0.7e-3], "
+      "[0, 0.7e-3]]]\n[[slider.layers]]\npolygons = [[[1e-4, 1e-4], [2e-4, 1e-4], [2e-4, 2e-4]]]\n";
+  EXPECT_NE(problems_of("[slider]\n" + ramp_head +
+                        "depth_plane_m = [[0, 0, 1e-7], [1e-4, 1e-4, 1e-7], [2e-4, 2e-4, 1e-7]]\n")
+                .find("the three points must not be collinear"),
+            std::string::npos);
+  EXPECT_NE(problems_of("[slider]\n" + ramp_head +
+                        "depth_plane_m = [[0, 0, 1e-7], [1e-4, 0, -1e-6], [0, 1e-4, 1e-7]]\n")
+                .find("the ramp's depth there"),
+            std::string::npos);
+  EXPECT_NE(problems_of("[slider]\n" + ramp_head + "depth_m = 1e-7\ndepth_plane_m = [[0, 0, 1e-7], "
+                        "[1e-4, 0, 1e-7], [0, 1e-4, 1e-7]]\n")
+                .find("both depth_m and depth_plane_m"),
+            std::string::npos);
+  EXPECT_NE(problems_of("[slider]\n" + ramp_head + "depth_m = 1e-7\nwalls = [[0, 3, 0]]\n")
+                .find("walls names wall 3 for edge 2; slider.walls has 0"),
+            std::string::npos);
+  EXPECT_NE(problems_of("[slider]\n" + ramp_head + "depth_m = 1e-7\nwalls = [[0, 1]]\n")
+                .find("walls lists 2 edges; the polygon has 3"),
+            std::string::npos);
+  EXPECT_NE(problems_of("[slider]\n" + ramp_head + "depth_m = 1e-7\n[[slider.walls]]\n"
+                        "distances_m = [0, 1e-5, 1e-5]\ndepths_m = [1e-7, 1e-6, 2e-6]\n")
+                .find("distances must be finite, >= 0 and increasing"),
+            std::string::npos);
+  EXPECT_NE(problems_of("[slider]\ntaper_length_m = 1e-4\n").find("a taper needs both > 0"),
+            std::string::npos);
+  EXPECT_NE(problems_of("[slider]\ntaper_length_m = 2e-4\ntaper_angle_rad = 1.5\n")
+                .find("the taper's depth at the leading edge"),
+            std::string::npos);
+  EXPECT_NE(problems_of("[slider]\npoints_of_interest_m = [[0.8e-3, 0.3e-3], [0.9e-3, 0.3e-3]]\n")
+                .find("point 2 (0.0009, 0.0003) lies outside the slider"),
+            std::string::npos);
 }
 
 TEST(ConfigEquality, DiffersWhenAnyKeyDiffers) {
