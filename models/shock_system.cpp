@@ -334,6 +334,8 @@ ShockSystemOutputs ShockSystem::outputs(const std::vector<double>& memory,
   contact_loads(x, memory, o.contact, nullptr, nullptr);
   const Eigen::Vector2d np = reynolds_.slider().params().nominal_point_m;
   o.nominal_fly_height_m = reynolds_.gap_at_m(np.x(), np.y(), o.relative);
+  for (const Eigen::Vector2d& q : reynolds_.slider().params().points_of_interest_m)
+    o.poi_gap_m.push_back(reynolds_.gap_at_m(q.x(), q.y(), o.relative));
   // The lowest point: the contact surface's where it is near the disk (the points the contact
   // laws act on), the ABS's nodes elsewhere.
   o.min_gap = reynolds_.min_gap(o.relative);

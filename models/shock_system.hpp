@@ -55,6 +55,7 @@ struct ShockSystemOutputs {
   AirBearingLoads air;
   HeadDiskContact::Loads contact{};
   double nominal_fly_height_m = 0.0;
+  std::vector<double> poi_gap_m;  // at the slider's points of interest
   ReynoldsModel::MinGap min_gap{};
 };
 

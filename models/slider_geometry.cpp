@@ -133,6 +133,15 @@ SliderGeometry::SliderGeometry(SliderGeometryParams p) : p_(std::move(p)) {
   }
   nominal.x() = std::clamp(nominal.x(), 0.0, L);
   nominal.y() = std::clamp(nominal.y(), 0.0, W);
+  for (std::size_t k = 0; k < p_.points_of_interest_m.size(); ++k) {
+    Eigen::Vector2d& q = p_.points_of_interest_m[k];
+    if (!q.allFinite() || q.x() < -tol || q.x() > L + tol || q.y() < -tol || q.y() > W + tol) {
+      fail("point of interest " + std::to_string(k + 1) + " (" + num(q.x()) + ", " + num(q.y()) +
+           ") m must lie on the slider [0, " + num(L) + "] x [0, " + num(W) + "] m");
+    }
+    q.x() = std::clamp(q.x(), 0.0, L);
+    q.y() = std::clamp(q.y(), 0.0, W);
+  }
 
   for (std::size_t l = 0; l < p_.layers.size(); ++l) {
     AbsLayer& layer = p_.layers[l];

@@ -53,6 +53,8 @@ struct SliderGeometryParams {
   Eigen::Vector2d nominal_point_m =
       Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
   std::vector<AbsLayer> layers;  // applied in order; a later layer overrides where they overlap
+  // Points whose gaps are reported besides the nominal point's (on the slider).
+  std::vector<Eigen::Vector2d> points_of_interest_m;
 };
 
 // Polygon validity and containment, to the vertex tolerance kAbsVertexTolerance_m:

@@ -35,6 +35,13 @@ nlohmann::json steady_json(const SteadySolution& s, const ReynoldsModel& r, bool
   j["nominal_fly_height_nm"] = s.nominal_fly_height_m * 1e9;
   j["min_fly_height_nm"] = s.min_gap.gap_m * 1e9;
   j["min_fly_height_point_m"] = {s.min_gap.x_m, s.min_gap.y_m};
+  // The slider's points of interest (slider.points_of_interest_m), in their order.
+  nlohmann::json points = nlohmann::json::array();
+  const auto& where = r.slider().params().points_of_interest_m;
+  for (std::size_t k = 0; k < s.poi_gap_m.size(); ++k) {
+    points.push_back({{"point_m", {where[k].x(), where[k].y()}}, {"gap_nm", s.poi_gap_m[k] * 1e9}});
+  }
+  j["points_of_interest"] = points;
   j["z_center_nm"] = s.attitude.z_m * 1e9;
   j["pitch_urad"] = s.attitude.pitch_rad * 1e6;
   j["roll_urad"] = s.attitude.roll_rad * 1e6;

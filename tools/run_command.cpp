@@ -31,8 +31,10 @@ struct RunCommandOptions {
   std::optional<double> shock_g;
 };
 
-const std::vector<std::string>& history_columns() {
-  static const std::vector<std::string> columns{
+// The columns of history.csv; poi1_gap_m ... for the slider's points of interest follow
+// nominal_fly_height_m.
+std::vector<std::string> history_columns(std::size_t points_of_interest) {
+  std::vector<std::string> columns{
       "time_s",
       "shock_acceleration_G",
       "slider_z_m",
@@ -58,17 +60,25 @@ const std::vector<std::string>& history_columns() {
       "penetration_y_m",
       "step_s",
       "newton_iterations"};
+  const auto at = std::find(columns.begin(), columns.end(), "nominal_fly_height_m") + 1;
+  std::vector<std::string> poi;
+  for (std::size_t k = 0; k < points_of_interest; ++k) poi.push_back("poi" + std::to_string(k + 1) + "_gap_m");
+  columns.insert(at, poi.begin(), poi.end());
   return columns;
 }
 
 std::vector<double> history_values(const ShockHistoryRow& r) {
-  return {r.time_s, r.shock_m_per_s2 / kStandardGravity_m_per_s2, r.slider.z_m,
+  std::vector<double> values{r.time_s, r.shock_m_per_s2 / kStandardGravity_m_per_s2, r.slider.z_m,
           r.slider.pitch_rad, r.slider.roll_rad, r.plane.z_m, r.plane.pitch_rad,
           r.plane.roll_rad, r.relative.z_m, r.relative.pitch_rad, r.relative.roll_rad,
-          r.nominal_fly_height_m, r.min_fly_height_m, r.air_bearing_force_N,
+          r.nominal_fly_height_m};
+  values.insert(values.end(), r.poi_gap_m.begin(), r.poi_gap_m.end());
+  const std::vector<double> rest{r.min_fly_height_m, r.air_bearing_force_N,
           r.positive_force_N, r.negative_force_N, r.contact_force_N, r.impact_force_N,
           r.max_contact_pressure_Pa, r.contact_area_m2, r.max_penetration_m,
           r.penetration_point_m.x(), r.penetration_point_m.y(), r.step_s, static_cast<double>(r.newton_iterations)};
+  values.insert(values.end(), rest.begin(), rest.end());
+  return values;
 }
 
 nlohmann::json time_or_null(double t) { return std::isnan(t) ? nlohmann::json() : nlohmann::json(t); }
@@ -208,7 +218,8 @@ int run_run(const RunCommandOptions& o) {
     };
   // history.csv is written row by row as the run goes (each row flushed): a run that is
   // interrupted or killed leaves the rows up to its last step.
-  CsvWriter history(dir / "history.csv", history_columns());
+  CsvWriter history(dir / "history.csv",
+                    history_columns(config.slider.points_of_interest_m.size()));
   callbacks.on_row = [&history](const ShockHistoryRow& row) {
     history.write_row(history_values(row));
   };

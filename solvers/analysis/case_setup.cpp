@@ -2,6 +2,7 @@
 
 #include "core/config_error.hpp"
 #include "core/config_schema.hpp"
+#include "core/config_validation.hpp"
 #include "core/number_format.hpp"
 #include "models/modal_import.hpp"
 
@@ -21,15 +22,40 @@ SliderGeometryParams slider_geometry_params(const Config& config) {
   p.camber_m = s.camber_m;
   p.twist_m = s.twist_m;
   p.nominal_point_m = {s.nominal_point_m.x_m, s.nominal_point_m.y_m};
+  for (const Point2D& q : s.points_of_interest_m) p.points_of_interest_m.emplace_back(q.x_m, q.y_m);
+  std::vector<WallShape> walls;
+  for (const WallProfile& w : s.walls) walls.push_back({w.distances_m, w.depths_m});
   for (const SurfaceLayer& layer : s.layers) {
     AbsLayer l;
     l.depth_m = layer.depth_m;
+    if (!layer.depth_plane.empty()) {
+      const auto plane = depth_plane_coefficients(layer.depth_plane, s.length_m, s.width_m);
+      if (!plane) throw std::invalid_argument("slider_geometry_params: a collinear ramp plane");
+      l.depth_m = plane->at_origin_m;
+      l.depth_slope_x = plane->slope_x;
+      l.depth_slope_y = plane->slope_y;
+    }
     for (const Polygon& polygon : layer.polygons) {
       AbsPolygon q;
       for (const Point2D& v : polygon) q.emplace_back(v.x_m, v.y_m);
       l.polygons.push_back(std::move(q));
     }
+    // The layer's walls follow it: they fill what lies deeper around it, and a later layer
+    // overrides them like any earlier surface.
+    std::vector<AbsLayer> layer_walls;
+    for (std::size_t k = 0; k < layer.walls.size() && k < l.polygons.size(); ++k) {
+      std::vector<const WallShape*> per_edge;
+      for (int index : layer.walls[k]) {
+        per_edge.push_back(index == 0 ? nullptr : &walls.at(static_cast<std::size_t>(index - 1)));
+      }
+      for (AbsLayer& w : wall_layers(l.polygons[k], l.depth_m, per_edge, s.length_m, s.width_m))
+        layer_walls.push_back(std::move(w));
+    }
     p.layers.push_back(std::move(l));
+    for (AbsLayer& w : layer_walls) p.layers.push_back(std::move(w));
+  }
+  if (s.taper_length_m > 0.0) {
+    p.layers.push_back(taper_layer(s.length_m, s.width_m, s.taper_length_m, s.taper_angle_rad));
   }
   return p;
 }

@@ -28,6 +28,7 @@ ShockHistoryRow history_row(const ShockSystem& system, const ShockPulse& pulse, 
   row.plane = o.plane;
   row.relative = o.relative;
   row.nominal_fly_height_m = o.nominal_fly_height_m;
+  row.poi_gap_m = o.poi_gap_m;
   row.min_fly_height_m = o.min_gap.gap_m;
   row.air_bearing_force_N = o.air.force_N;
   row.positive_force_N = o.air.positive_force_N;

@@ -53,6 +53,7 @@ struct ShockHistoryRow {
   Attitude plane;     // the disk plane under the slider, absolute
   Attitude relative;  // slider minus plane
   double nominal_fly_height_m = 0.0;
+  std::vector<double> poi_gap_m;  // at the slider's points of interest, in their order
   double min_fly_height_m = 0.0;
   double air_bearing_force_N = 0.0;
   double positive_force_N = 0.0;

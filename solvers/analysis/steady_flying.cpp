@@ -49,6 +49,9 @@ void finish(const ReynoldsModel& reynolds, const HeadDiskContact* contact, const
   s.loads = reynolds.loads(full, at);
   const Eigen::Vector2d np = reynolds.slider().params().nominal_point_m;
   s.nominal_fly_height_m = reynolds.gap_at_m(np.x(), np.y(), a);
+  s.poi_gap_m.clear();
+  for (const Eigen::Vector2d& q : reynolds.slider().params().points_of_interest_m)
+    s.poi_gap_m.push_back(reynolds.gap_at_m(q.x(), q.y(), a));
   s.min_gap = reynolds.min_gap(a);
   // To (nominal fly height, pitch, roll): z = fh - g(np) + pitch (x_n - x_c) - roll (y_n - y_c).
   const Eigen::Vector2d c = reynolds.slider().center_m();

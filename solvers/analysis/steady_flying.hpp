@@ -35,6 +35,7 @@ struct SteadySolution {
   Eigen::VectorXd pressure;       // non-dimensional cell pressures P = p / p_a
   AirBearingLoads loads;
   double nominal_fly_height_m = 0.0;  // gap at the nominal point
+  std::vector<double> poi_gap_m;      // gaps at the slider's points of interest
   ReynoldsModel::MinGap min_gap{};
   // d(force, pitch moment, roll moment) / d(nominal fly height, pitch, roll), negated:
   // K(i, j) = -dL_i / dq_j, rows force [N], pitch moment [N m], roll moment [N m]; columns
