@@ -225,6 +225,8 @@ void validate_config(const Config& config);
 // values) that load_config reads back to an equal Config. print-default prints
 // config_to_toml(default_config()).
 std::string config_to_toml(const Config& config);
+// One section of it, "[section]" and its keys with their comments, without the file's head.
+std::string config_section_to_toml(const Config& config, std::string_view section);
 
 // Writes config_to_toml(config) to `path` atomically (e.g. DIR/config.toml of a run).
 void write_config_toml(const std::filesystem::path& path, const Config& config);

@@ -7,6 +7,7 @@
 #include "core/config_validation.hpp"
 #include "core/input_file.hpp"
 #include "core/number_format.hpp"
+#include "core/rail_file.hpp"
 
 #include <toml++/toml.h>
 
@@ -583,6 +584,38 @@ class ConfigReader {
   std::vector<std::string> layer_sources_;  // of the layers read last, for sources_
 };
 
+// slider.rail_file's design in place of the slider's size, layers, walls, taper, crown,
+// camber, twist and points of interest; the problems when the configuration also sets one of
+// those or the file is bad.
+std::vector<std::string> apply_rail_file(Config& config, ValueSources& sources) {
+  const std::string rail_key = "slider.rail_file";
+  const std::string& path = config.slider.rail_file;
+  std::vector<std::string> problems;
+  for (const std::string& key : rail_file_keys()) {
+    const auto set = sources.by_key.find(key);
+    if (set == sources.by_key.end()) continue;
+    problems.push_back(set->second + ": " + key + " is set, and so is " + rail_key + " = \"" +
+                       path + "\" (" + sources.of(rail_key) + "), which gives it; set one of "
+                       "them (`opshock import-rail` prints the design as TOML to edit)");
+  }
+  if (!problems.empty()) return problems;
+  RailDesign design;
+  try {
+    design = read_rail_file(path);
+  } catch (const RailFileError& error) {
+    return {sources.of(rail_key) + ": " + rail_key + ": " + error.what()};
+  }
+  // The nominal point's default is the trailing-edge centre, of this slider.
+  const bool move_nominal_point =
+      sources.by_key.find("slider.nominal_point_m") == sources.by_key.end();
+  apply_rail_design(std::move(design), config.slider, move_nominal_point);
+  for (const std::string& key : rail_file_keys()) sources.by_key[key] = path;
+  if (move_nominal_point) {
+    sources.by_key["slider.nominal_point_m"] = "default: the trailing-edge centre of " + path;
+  }
+  return problems;
+}
+
 Config load(const std::optional<std::string>& toml_text, const std::string& source_name,
             const fs::path& base_dir, const std::vector<std::string>& overrides) {
   Config config = default_config();
@@ -601,6 +634,9 @@ Config load(const std::optional<std::string>& toml_text, const std::string& sour
   }
   for (const std::string& assignment : overrides) reader.read_override(assignment);
   std::vector<std::string> problems = reader.take_problems();
+  if (problems.empty() && !config.slider.rail_file.empty()) {
+    problems = apply_rail_file(config, sources);
+  }
   if (problems.empty()) problems = find_config_problems(config, sources);
   if (!problems.empty()) throw ConfigError(std::move(problems));
   return config;

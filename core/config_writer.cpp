@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <sstream>
+#include <stdexcept>
 
 namespace opshock {
 namespace {
@@ -187,6 +188,37 @@ bool is_table_array(ValueType type) {
 
 }  // namespace
 
+namespace {
+
+void write_section(std::ostream& out, const Config& config, const SectionSpec& section) {
+  out << "\n";
+  write_comment(out, section.doc);
+  out << "[" << section.name << "]\n";
+  // Plain keys first: after a [[section.key]] table, later keys would belong to that table.
+  for (const KeySpec& spec : config_keys()) {
+    if (spec.section != section.name || is_table_array(spec.type)) continue;
+    write_comment(out, std::string(spec.doc) + "; allowed: " + spec.allowed());
+    out << spec.key << " = " << toml_scalar(spec, spec.get(config)) << "\n";
+  }
+  // Empty arrays of tables next, as `key = []`, then the tables (after which a plain key
+  // would belong to the last table).
+  for (const bool empty : {true, false}) {
+    for (const KeySpec& spec : config_keys()) {
+      if (spec.section != section.name || !is_table_array(spec.type)) continue;
+      const ConfigValue value = spec.get(config);
+      if (spec.type == ValueType::kLayers) {
+        const auto& layers = std::get<std::vector<SurfaceLayer>>(value);
+        if (layers.empty() == empty) write_layers(out, spec, layers);
+      } else {
+        const auto& walls = std::get<std::vector<WallProfile>>(value);
+        if (walls.empty() == empty) write_walls(out, spec, walls);
+      }
+    }
+  }
+}
+
+}  // namespace
+
 std::string config_to_toml(const Config& config) {
   std::ostringstream out;
   write_comment(out, "opshock configuration (TOML). SI units; every key carries its unit in its "
@@ -196,33 +228,18 @@ std::string config_to_toml(const Config& config) {
   write_comment(out, "(the embedded default case, a 1-inch drive with a femto slider). Override "
                      "any key with");
   write_comment(out, "--set section.key=value.");
-  for (const SectionSpec& section : config_sections()) {
-    out << "\n";
-    write_comment(out, section.doc);
-    out << "[" << section.name << "]\n";
-    // Plain keys first: after a [[section.key]] table, later keys would belong to that table.
-    for (const KeySpec& spec : config_keys()) {
-      if (spec.section != section.name || is_table_array(spec.type)) continue;
-      write_comment(out, std::string(spec.doc) + "; allowed: " + spec.allowed());
-      out << spec.key << " = " << toml_scalar(spec, spec.get(config)) << "\n";
-    }
-    // Empty arrays of tables next, as `key = []`, then the tables (after which a plain key
-    // would belong to the last table).
-    for (const bool empty : {true, false}) {
-      for (const KeySpec& spec : config_keys()) {
-        if (spec.section != section.name || !is_table_array(spec.type)) continue;
-        const ConfigValue value = spec.get(config);
-        if (spec.type == ValueType::kLayers) {
-          const auto& layers = std::get<std::vector<SurfaceLayer>>(value);
-          if (layers.empty() == empty) write_layers(out, spec, layers);
-        } else {
-          const auto& walls = std::get<std::vector<WallProfile>>(value);
-          if (walls.empty() == empty) write_walls(out, spec, walls);
-        }
-      }
-    }
-  }
+  for (const SectionSpec& section : config_sections()) write_section(out, config, section);
   return out.str();
+}
+
+std::string config_section_to_toml(const Config& config, std::string_view section) {
+  for (const SectionSpec& s : config_sections()) {
+    if (s.name != section) continue;
+    std::ostringstream out;
+    write_section(out, config, s);
+    return out.str();
+  }
+  throw std::invalid_argument("config_section_to_toml: no section " + std::string(section));
 }
 
 void write_config_toml(const std::filesystem::path& path, const Config& config) {

@@ -48,6 +48,25 @@ struct RailDesign {
   std::vector<Point2D> points_of_interest_m;
 };
 
+// The design in place of the slider's size, crown, camber, twist, taper, points of interest,
+// layers and walls; the nominal point becomes the trailing-edge centre when
+// move_nominal_point (the default nominal point's meaning). The rest of the slider (density,
+// edge blend) is kept.
+inline void apply_rail_design(RailDesign design, SliderConfig& s, bool move_nominal_point) {
+  s.length_m = design.length_m;
+  s.width_m = design.width_m;
+  s.thickness_m = design.thickness_m;
+  s.crown_m = design.crown_m;
+  s.camber_m = design.camber_m;
+  s.twist_m = design.twist_m;
+  s.taper_length_m = design.taper_length_m;
+  s.taper_angle_rad = design.taper_angle_rad;
+  s.points_of_interest_m = std::move(design.points_of_interest_m);
+  s.layers = std::move(design.layers);
+  s.walls = std::move(design.walls);
+  if (move_nominal_point) s.nominal_point_m = {s.length_m, 0.5 * s.width_m};
+}
+
 // A bad file: what() is "<file>:<line>: <what is wrong>" (line 1-based; the last line for a
 // truncated file).
 class RailFileError : public std::runtime_error {

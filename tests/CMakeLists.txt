@@ -29,6 +29,8 @@ opshock_add_test(test_flow_factor SOURCES test_flow_factor.cpp)
 opshock_add_test(test_roughness_flow SOURCES test_roughness_flow.cpp)
 opshock_add_test(test_slider_geometry SOURCES test_slider_geometry.cpp)
 opshock_add_test(test_reynolds SOURCES test_reynolds.cpp)
+# Ramps, a leading-edge taper and sloped walls against the 1-D incompressible slider.
+opshock_add_test(test_imported_surfaces SOURCES test_imported_surfaces.cpp)
 opshock_add_test(test_config SOURCES test_config.cpp)
 # Input files read with a size limit: at and over the limit, /dev/zero, a huge sparse file.
 opshock_add_test(test_input_file SOURCES test_input_file.cpp)

@@ -5,6 +5,7 @@ add_executable(opshock
   results_folder.cpp
   print_default_command.cpp
   check_config_command.cpp
+  import_rail_command.cpp
   fly_command.cpp
   modes_command.cpp
   structure_command.cpp

@@ -23,6 +23,7 @@ struct Command {
 
 Command add_print_default_command(CLI::App& parent);
 Command add_check_config_command(CLI::App& parent);
+Command add_import_rail_command(CLI::App& parent);
 Command add_fly_command(CLI::App& parent);
 Command add_modes_command(CLI::App& parent);
 Command add_structure_command(CLI::App& parent);

@@ -24,6 +24,7 @@ using opshock::cli::Command;
 constexpr Command (*kCommands[])(CLI::App&) = {
     opshock::cli::add_print_default_command,
     opshock::cli::add_check_config_command,
+    opshock::cli::add_import_rail_command,
     opshock::cli::add_fly_command,
     opshock::cli::add_modes_command,
     opshock::cli::add_structure_command,
