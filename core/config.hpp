@@ -52,10 +52,10 @@ struct SurfaceLayer {
   std::string name;  // free label ("cavity", "shallow step"), may be empty
   double depth_m = 0.0;           // a constant step (when depth_plane is empty)
   std::vector<Polygon> polygons;  // slider frame: x in [0, length_m], y in [0, width_m]
-  std::vector<DepthPoint> depth_plane;  // empty, or three non-collinear points: a ramp
+  std::vector<DepthPoint> depth_plane{};  // empty, or three non-collinear points: a ramp
   // Empty (every edge vertical), or one list per polygon with one entry per edge (edge i from
   // vertex i to vertex i + 1): 0 a vertical edge, k >= 1 the wall profile slider.walls[k - 1].
-  std::vector<std::vector<int>> walls;
+  std::vector<std::vector<int>> walls{};
 };
 inline bool operator==(const SurfaceLayer& a, const SurfaceLayer& b) {
   return a.name == b.name && a.depth_m == b.depth_m && a.depth_plane == b.depth_plane &&
