@@ -12,6 +12,7 @@ add_library(opshock_core
   config.cpp
   config_reader.cpp
   input_file.cpp
+  rail_file.cpp
   config_writer.cpp
   config_validation.cpp
   output.cpp

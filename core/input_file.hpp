@@ -21,6 +21,9 @@ struct InputFileKind {
 // - a configuration: the default case, every key with its comment, is about 14 kB; 1 MiB also
 //   holds a slider of 20 000 polygon vertices (~40 bytes each).
 inline constexpr InputFileKind kConfigFile{"configuration file", std::size_t{1} << 20};
+// - a CML Air rail.dat design: ~30-70 bytes a polygon vertex, so 1 MiB holds 15 000 or more
+//   vertices, far more than a real slider design has.
+inline constexpr InputFileKind kRailFile{"rail file", std::size_t{1} << 20};
 // - a CSV table (shock table, imported or measured modes): a 100 000-row shock table is ~4 MB,
 //   a modal file of 1000 modes ~0.1 MB; 64 MiB.
 inline constexpr InputFileKind kShockTableFile{"shock table", std::size_t{64} << 20};

@@ -32,6 +32,11 @@ opshock_add_test(test_reynolds SOURCES test_reynolds.cpp)
 opshock_add_test(test_config SOURCES test_config.cpp)
 # Input files read with a size limit: at and over the limit, /dev/zero, a huge sparse file.
 opshock_add_test(test_input_file SOURCES test_input_file.cpp)
+# The CML Air rail.dat reader: a full design, Fortran's free format, each kind of bad file with
+# its line, and the shipped example (tools/examples/femto_rail.dat) as the default slider.
+opshock_add_test(test_rail_file SOURCES test_rail_file.cpp)
+target_compile_definitions(test_rail_file PRIVATE
+                           OPSHOCK_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/tools/examples")
 # The steady flying attitude of the default case; the skew x gram-load sweep and the finest
 # grid take minutes and carry the "long" label.
 opshock_add_test(test_flying_attitude SOURCES test_flying_attitude.cpp)
