@@ -68,6 +68,44 @@ case $case_name in
     expect_status 2 "$opshock" check-config no-such-file.toml
     expect_in err.txt "no-such-file.toml"
     ;;
+  rail-file)
+    # The default slider as a CML Air rail.dat flies exactly as the default configuration:
+    # the same steady.json apart from its point of interest (the trailing-edge centre, whose
+    # gap is the nominal fly height).
+    examples=$(cd "$(dirname "$0")/../tools/examples" && pwd) || fail "no tools/examples"
+    expect_status 0 "$opshock" fly --set grid.nx=32 --set grid.ny=28 --out toml --quiet
+    expect_status 0 "$opshock" fly --set grid.nx=32 --set grid.ny=28 --out rail --quiet \
+        --set slider.rail_file="$examples/femto_rail.dat"
+    python3 - toml/steady.json rail/steady.json <<'PY' || fail "the rail file flies differently"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+poi = b.pop("points_of_interest")
+assert a.pop("points_of_interest") == [], "the default has no points of interest"
+assert a == b, {k: (a[k], b.get(k)) for k in a if a[k] != b.get(k)}
+assert len(poi) == 1 and abs(poi[0]["gap_nm"] - b["nominal_fly_height_nm"]) < 1e-9, poi
+PY
+    # import-rail prints the design as TOML, which is the same configuration.
+    expect_status 0 "$opshock" import-rail "$examples/femto_rail.dat"
+    cp out.txt imported.toml
+    expect_in imported.toml "[slider]"
+    expect_in imported.toml "[[slider.layers]]"
+    expect_status 0 "$opshock" check-config imported.toml
+    tail -n +2 out.txt > imported_effective.toml
+    expect_status 0 "$opshock" check-config --set slider.rail_file="$examples/femto_rail.dat"
+    tail -n +2 out.txt | sed '/^rail_file = /d' > rail_effective.toml
+    sed '/^rail_file = /d' imported_effective.toml | cmp -s - rail_effective.toml ||
+        fail "import-rail's TOML and the rail file give different configurations"
+    # A configuration that sets both is refused, naming both.
+    printf '[slider]\nrail_file = "%s"\nlength_m = 1e-3\n' "$examples/femto_rail.dat" > both.toml
+    expect_status 2 "$opshock" check-config both.toml
+    expect_in err.txt "both.toml:3:12: slider.length_m is set, and so is slider.rail_file"
+    # A bad file: its name, line and what is wrong.
+    head -n 12 "$examples/femto_rail.dat" > truncated.dat
+    expect_status 2 "$opshock" import-rail truncated.dat
+    expect_in err.txt "truncated.dat:"
+    expect_status 2 "$opshock" fly --set slider.rail_file=truncated.dat --out bad --quiet
+    expect_in err.txt "truncated.dat:"
+    ;;
   fly)
     # The flying attitude on a coarse grid: results, fields and a table.
     expect_status 0 "$opshock" fly --set grid.nx=32 --set grid.ny=28 --out flyout --quiet
