@@ -548,8 +548,8 @@ std::vector<AbsLayer> wall_layers(const AbsPolygon& polygon, double step_depth_m
       // The strip folds over when its ends cross: the wall is wider than the corners allow.
       if (cross_properly(quad[1], quad[2], quad[3], quad[0]) ||
           (b - a).dot(quad[1] - quad[0]) <= 0.0 || (b - a).dot(quad[2] - quad[3]) <= 0.0) {
-        fail("the wall outside the edge from vertex " + std::to_string(e) + " to " +
-             std::to_string((e + 1) % n) + " reaches " + num(s[k + 1]) +
+        fail("the wall outside the edge from vertex " + std::to_string(e + 1) + " to " +
+             std::to_string((e + 1) % n + 1) + " (counted from 1) reaches " + num(s[k + 1]) +
              " m from it, more than the corners of that edge allow");
       }
       AbsPolygon piece = clip(quad, 0.0, 1.0, 0.0);

@@ -76,14 +76,21 @@ case $case_name in
     expect_status 0 "$opshock" fly --set grid.nx=32 --set grid.ny=28 --out toml --quiet
     expect_status 0 "$opshock" fly --set grid.nx=32 --set grid.ny=28 --out rail --quiet \
         --set slider.rail_file="$examples/femto_rail.dat"
-    python3 - toml/steady.json rail/steady.json <<'PY' || fail "the rail file flies differently"
-import json, sys
-a, b = (json.load(open(f)) for f in sys.argv[1:3])
-poi = b.pop("points_of_interest")
-assert a.pop("points_of_interest") == [], "the default has no points of interest"
-assert a == b, {k: (a[k], b.get(k)) for k in a if a[k] != b.get(k)}
-assert len(poi) == 1 and abs(poi[0]["gap_nm"] - b["nominal_fly_height_nm"]) < 1e-9, poi
-PY
+    # steady.json without its points_of_interest (written with an indent of 2).
+    without_points() {
+      awk '/^  "points_of_interest": \[\],?$/ {next}
+           /^  "points_of_interest": \[$/ {skip=1; next}
+           skip && /^  \],?$/ {skip=0; next}
+           !skip' "$1"
+    }
+    expect_in toml/steady.json '"points_of_interest": [],'
+    without_points toml/steady.json > toml.json
+    without_points rail/steady.json > rail.json
+    cmp -s toml.json rail.json || { diff toml.json rail.json >&2; fail "the rail file flies differently"; }
+    nominal=$(sed -n 's/^  "nominal_fly_height_nm": \(.*\),$/\1/p' rail/steady.json)
+    [ -n "$nominal" ] || fail "no nominal_fly_height_nm"
+    [ "$(grep -c '"gap_nm"' rail/steady.json)" -eq 1 ] || fail "rail.dat has one point of interest"
+    expect_in rail/steady.json "\"gap_nm\": $nominal,"
     # import-rail prints the design as TOML, which is the same configuration.
     expect_status 0 "$opshock" import-rail "$examples/femto_rail.dat"
     cp out.txt imported.toml
@@ -105,6 +112,30 @@ PY
     expect_in err.txt "truncated.dat:"
     expect_status 2 "$opshock" fly --set slider.rail_file=truncated.dat --out bad --quiet
     expect_in err.txt "truncated.dat:"
+    # The example with a ramp, sloped walls and a taper flies; its two points of interest are
+    # reported.
+    expect_status 0 "$opshock" fly --set grid.nx=32 --set grid.ny=28 --out walled --quiet \
+        --set slider.rail_file="$examples/walled_rail.dat"
+    [ "$(grep -c '"gap_nm"' walled/steady.json)" -eq 2 ] || fail "walled_rail.dat: two points"
+    expect_in walled/steady.json "        0.0008,"
+    # A wall wider than the corners of its edge allow is bad input, found before any solve.
+    cat > wide.toml <<'TOML'
+[slider]
+[[slider.walls]]
+distances_m = [0.0, 0.2e-3]
+depths_m = [0.0, 2.3e-6]
+[[slider.layers]]
+depth_m = 2.3e-6
+polygons = [[[0, 0], [0.85e-3, 0], [0.85e-3, 0.7e-3], [0, 0.7e-3]]]
+[[slider.layers]]
+depth_m = 0.0
+polygons = [[[0.3e-3, 0.2e-3], [0.6e-3, 0.2e-3], [0.6e-3, 0.45e-3], [0.5e-3, 0.45e-3],
+             [0.5e-3, 0.3e-3], [0.4e-3, 0.3e-3], [0.4e-3, 0.45e-3], [0.3e-3, 0.45e-3]]]
+walls = [[0, 0, 0, 0, 1, 0, 0, 0]]
+TOML
+    expect_status 2 "$opshock" check-config wide.toml
+    expect_in err.txt "slider.layers: layer 2, polygon 1"
+    expect_in err.txt "more than the corners of that edge allow"
     ;;
   fly)
     # The flying attitude on a coarse grid: results, fields and a table.

@@ -475,8 +475,8 @@ TEST(SliderGeometry, SlopedWallsAroundAStep) {
   EXPECT_EQ(wall_layers(u, D, on_bottom, kL, kW).size(), 1u);
   on_bottom[4] = &wide;
   expect_invalid([&] { wall_layers(u, D, on_bottom, kL, kW); },
-                 "the wall outside the edge from vertex 4 to 5 reaches 6e-05 m from it, more "
-                 "than the corners of that edge allow");
+                 "the wall outside the edge from vertex 5 to 6 (counted from 1) reaches 6e-05 m "
+                 "from it, more than the corners of that edge allow");
 }
 
 TEST(SliderGeometry, CellAverageOfANonConvexKeyholePolygon) {

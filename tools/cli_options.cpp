@@ -52,6 +52,13 @@ Config load_from_options(const ConfigOptions& options) {
 Config config_from_options(const ConfigOptions& options) {
   Config config = load_from_options(options);
   check_referenced_files(config);
+  // The surface as the models build it: what only the built geometry can tell (a wall wider
+  // than its corners allow) is bad input too.
+  try {
+    const SliderGeometry slider(slider_geometry_params(config));
+  } catch (const std::invalid_argument& error) {
+    throw ConfigError({std::string("the slider's surface: ") + error.what()});
+  }
   return config;
 }
 

@@ -31,7 +31,8 @@ void add_config_options(CLI::App& command, ConfigOptions& options);
 void add_run_options(CLI::App& command, RunOptions& options);
 
 // The validated configuration of the options, its referenced files (shock table, imported
-// modes) read and checked too (check_referenced_files). Throws ConfigError.
+// modes) read and checked too (check_referenced_files), and its slider surface built once
+// (walls that fold over are found there). Throws ConfigError.
 Config config_from_options(const ConfigOptions& options);
 
 // Refuses (ConfigError, as throw_grid_too_large) a grid whose factorization is predicted to

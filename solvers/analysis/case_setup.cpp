@@ -48,8 +48,14 @@ SliderGeometryParams slider_geometry_params(const Config& config) {
       for (int index : layer.walls[k]) {
         per_edge.push_back(index == 0 ? nullptr : &walls.at(static_cast<std::size_t>(index - 1)));
       }
-      for (AbsLayer& w : wall_layers(l.polygons[k], l.depth_m, per_edge, s.length_m, s.width_m))
-        layer_walls.push_back(std::move(w));
+      try {
+        for (AbsLayer& w : wall_layers(l.polygons[k], l.depth_m, per_edge, s.length_m, s.width_m))
+          layer_walls.push_back(std::move(w));
+      } catch (const std::invalid_argument& error) {
+        const auto index = static_cast<std::size_t>(&layer - s.layers.data());
+        throw std::invalid_argument("slider.layers: layer " + std::to_string(index + 1) +
+                                    ", polygon " + std::to_string(k + 1) + ": " + error.what());
+      }
     }
     p.layers.push_back(std::move(l));
     for (AbsLayer& w : layer_walls) p.layers.push_back(std::move(w));
