@@ -5,6 +5,7 @@
 #include "core/rail_file.hpp"
 
 #include "core/config_schema.hpp"
+#include "core/config_validation.hpp"
 #include "core/input_file.hpp"
 #include "core/number_format.hpp"
 #include "core/polygon.hpp"
@@ -128,6 +129,12 @@ std::string describe_got(std::string_view text) {
 
 std::string quoted(std::string_view text) { return "'" + std::string(text) + "'"; }
 
+// The range the configuration allows slider.KEY (core/config_schema.cpp): what the reader
+// accepts, the configuration the design goes into must accept too.
+const NumberRange& slider_key_range(std::string_view key) {
+  return find_config_key("slider", key)->range;
+}
+
 std::string slider_rectangle_text(double length_m, double width_m) {
   return "[0, " + format_shortest(length_m) + "] x [0, " + format_shortest(width_m) + "] m";
 }
@@ -225,9 +232,10 @@ class ListDirectedText {
 // One rail's polygon as read, with the line of each vertex for messages.
 struct RailOutline {
   Polygon polygon;
-  std::vector<int> walls;  // per edge
-  std::vector<int> lines;  // per vertex
-  int header_line = 0;     // the npoints istep line
+  std::vector<int> walls;       // per edge
+  std::vector<int> lines;       // per vertex
+  std::vector<int> wall_lines;  // per edge: the line of its wall index
+  int header_line = 0;          // the npoints istep line
 };
 
 std::string edge_text(std::size_t edge, std::size_t vertices) {
@@ -285,12 +293,35 @@ class RailParser {
                                             "the slider thickness zl (m)"};
     const std::vector<Value> values = in_.read(3, spec(where, "the xl yl zl line (item 2)", names));
     double* const fields[] = {&design_.length_m, &design_.width_m, &design_.thickness_m};
+    const char* const keys[] = {"length_m", "width_m", "thickness_m"};
     for (std::size_t i = 0; i < 3; ++i) {
       *fields[i] = in_.real(values[i], where, names[i]);
       if (!(*fields[i] > 0.0)) {
         in_.fail(values[i].line, where + ": " + names[i] + " = " + std::string(values[i].text) +
                                      " must be positive");
       }
+      const NumberRange& range = slider_key_range(keys[i]);
+      if (!range.contains(*fields[i])) {
+        in_.fail(values[i].line, where + ": " + names[i] + " = " + std::string(values[i].text) +
+                                     " is out of range; slider." + keys[i] + " allows " +
+                                     range.describe() + " m");
+      }
+    }
+    // The base rectangle is a polygon of the slider geometry: its sides longer, its area
+    // larger than check_vertex_tolerance allows.
+    constexpr double tol = kSliderOutlineTolerance_m;
+    for (std::size_t i = 0; i < 2; ++i) {
+      if (!(*fields[i] > tol)) {
+        in_.fail(values[i].line, where + ": " + names[i] + " = " + std::string(values[i].text) +
+                                     " must be more than " + format_shortest(tol) +
+                                     " m, the distance within which vertices on the slider "
+                                     "are one");
+      }
+    }
+    if (!(design_.length_m * design_.width_m > tol * tol)) {
+      in_.fail(values[1].line, where + ": the slider's area xl * yl = " +
+                                   format_shortest(design_.length_m * design_.width_m) +
+                                   " m^2 must be more than (" + format_shortest(tol) + " m)^2");
     }
   }
 
@@ -339,7 +370,8 @@ class RailParser {
       layer.depth_m = depth(step[0], where, "the recess depth (m)");
     } else {
       check_ramp_vertices(where, outline);
-      layer.depth_plane = read_ramp_depths(where, outline.polygon);
+      refuse_ramp_walls(where, outline);
+      layer.depth_plane = read_ramp_depths(where, outline);
     }
     return layer;
   }
@@ -374,6 +406,7 @@ class RailParser {
       outline.polygon.push_back({*x_on, *y_on});
       outline.walls.push_back(wall);
       outline.lines.push_back(values[0].line);
+      outline.wall_lines.push_back(values[2].line);
     }
     return outline;
   }
@@ -383,8 +416,11 @@ class RailParser {
   void check_polygon(const std::string& rail, const RailOutline& outline) const {
     const Polygon& polygon = outline.polygon;
     const std::optional<PolygonDefect> defect = find_polygon_defect(polygon);
-    if (!defect) return;
     const std::size_t n = polygon.size();
+    if (!defect) {
+      check_vertex_tolerance(rail, outline);
+      return;
+    }
     using Kind = PolygonDefect::Kind;
     switch (defect->kind) {
       case Kind::kTooFewVertices:
@@ -417,6 +453,35 @@ class RailParser {
     }
   }
 
+  // What the slider geometry refuses besides find_polygon_defect's defects
+  // (models/slider_geometry.cpp, to kAbsVertexTolerance_m, the value of
+  // kSliderOutlineTolerance_m): a vertex within the tolerance of the next, an area within its
+  // square of zero. Computed as the geometry computes them.
+  void check_vertex_tolerance(const std::string& rail, const RailOutline& outline) const {
+    const Polygon& polygon = outline.polygon;
+    const std::size_t n = polygon.size();
+    constexpr double tol = kSliderOutlineTolerance_m;
+    for (std::size_t v = 0; v < n; ++v) {
+      const std::size_t next = (v + 1) % n;
+      const double dx = polygon[next].x_m - polygon[v].x_m;
+      const double dy = polygon[next].y_m - polygon[v].y_m;
+      if (std::sqrt(dx * dx + dy * dy) <= tol) {
+        const std::size_t later = next == 0 ? v : next;
+        const std::size_t other = next == 0 ? 0 : v;
+        in_.fail(outline.lines[later],
+                 rail + ", vertex " + std::to_string(later + 1) + " lies within " +
+                     format_shortest(tol) + " m of vertex " + std::to_string(other + 1) +
+                     " (on the slider, vertices that close are one; drop one of them)");
+      }
+    }
+    const double area = signed_area_m2(polygon);
+    if (std::abs(area) <= tol * tol) {
+      in_.fail(outline.header_line, rail + " has an area of " + format_shortest(std::abs(area)) +
+                                        " m^2, not more than (" + format_shortest(tol) +
+                                        " m)^2: zero on the slider");
+    }
+  }
+
   void check_ramp_vertices(const std::string& rail, const RailOutline& outline) const {
     const Point2D& a = outline.polygon[0];
     const Point2D& b = outline.polygon[1];
@@ -431,9 +496,40 @@ class RailParser {
                    " is a ramp (istep = 0) whose first three vertices are collinear; give "
                    "istep != 0 or reorder its vertices");
     }
+    // The configuration's test (depth_plane_coefficients): the triangle must also not be
+    // tiny against the slider, or its plane is too uncertain.
+    const std::vector<DepthPoint> flat = {{a.x_m, a.y_m, 0.0}, {b.x_m, b.y_m, 0.0},
+                                          {c.x_m, c.y_m, 0.0}};
+    if (!depth_plane_coefficients(flat, design_.length_m, design_.width_m)) {
+      in_.fail(outline.header_line,
+               rail + " is a ramp (istep = 0) whose first three vertices span a triangle of " +
+                   format_shortest(0.5 * std::abs(cross)) +
+                   " m^2, too small against the slider's " +
+                   format_shortest(design_.length_m * design_.width_m) +
+                   " m^2 to set the ramp's plane (at least 5e-10 of it); give istep != 0 or "
+                   "reorder its vertices");
+    }
   }
 
-  std::vector<DepthPoint> read_ramp_depths(const std::string& rail, const Polygon& polygon) {
+  // The configuration carries sloped walls on a step's edges only.
+  void refuse_ramp_walls(const std::string& rail, const RailOutline& outline) const {
+    const std::size_t n = outline.walls.size();
+    for (std::size_t e = 0; e < n; ++e) {
+      if (outline.walls[e] == 0) continue;
+      in_.fail(outline.wall_lines[e],
+               rail + ", vertex " + std::to_string(e + 1) + ": the wall index = " +
+                   std::to_string(outline.walls[e]) + " puts a sloped wall on " +
+                   edge_text(e, n) + " of a ramp (istep = 0); opshock models sloped walls on "
+                   "a step's edges only (give 0, or istep != 0)");
+    }
+  }
+
+  // The three depths, then the plane through them checked at every vertex as the
+  // configuration checks it (>= 0 and less than the thickness, computed as
+  // depth_plane_coefficients gives it): at the line of the depth of vertices 1-3, else of
+  // the vertex.
+  std::vector<DepthPoint> read_ramp_depths(const std::string& rail, const RailOutline& outline) {
+    const Polygon& polygon = outline.polygon;
     const std::vector<std::string> names = {"the recess depth at vertex 1 (m)",
                                             "the recess depth at vertex 2 (m)",
                                             "the recess depth at vertex 3 (m)"};
@@ -442,6 +538,23 @@ class RailParser {
     std::vector<DepthPoint> plane;
     for (std::size_t i = 0; i < 3; ++i) {
       plane.push_back({polygon[i].x_m, polygon[i].y_m, depth(values[i], rail, names[i])});
+    }
+    // Not collinear: check_ramp_vertices.
+    const DepthPlaneCoefficients c =
+        *depth_plane_coefficients(plane, design_.length_m, design_.width_m);
+    for (std::size_t v = 0; v < polygon.size(); ++v) {
+      const double d = c.at_origin_m + c.slope_x * polygon[v].x_m + c.slope_y * polygon[v].y_m;
+      if (d >= 0.0 && d < design_.thickness_m) continue;
+      // A depth the plane gives as 0 exactly may come out a round-off below it.
+      const bool round_off = d < 0.0 && d > -1e-15;
+      in_.fail(v < 3 ? values[v].line : outline.lines[v],
+               rail + ", vertex " + std::to_string(v + 1) + ": the ramp's depth there, " +
+                   format_shortest(d) + " m, must be at least 0 and less than " +
+                   thickness_text() +
+                   (round_off ? " (the plane through the depths at vertices 1-3, computed "
+                                "in double precision, falls a round-off below 0 there; make "
+                                "the ramp a little deeper)"
+                              : " (the plane through the depths at vertices 1-3)"));
     }
     return plane;
   }
@@ -491,6 +604,17 @@ class RailParser {
                      " must be greater than distance " + std::to_string(j) + " = " +
                      std::string(distances[j - 1].text) + " (the distances increase)");
       }
+      // Beyond the diagonal a wall has left the slider; there the slider geometry's
+      // clipping of its strips fails on round-off (a wall 1e308 m wide).
+      const double diagonal_m = std::hypot(design_.length_m, design_.width_m);
+      if (!(d <= diagonal_m)) {
+        in_.fail(distances[j].line, wall + ": " + distance_name(j) + " = " +
+                                        std::string(distances[j].text) +
+                                        " must not exceed the slider's diagonal "
+                                        "sqrt(xl^2 + yl^2) = " +
+                                        format_shortest(diagonal_m) +
+                                        " m (no point of the slider lies farther from an edge)");
+      }
       profile.distances_m.push_back(d);
     }
     const std::vector<Value> depths =
@@ -518,6 +642,18 @@ class RailParser {
       in_.fail(values[1].line, where + ": " + names[1] + " = " + std::string(values[1].text) +
                                    " must be at least 0 and less than pi/2");
     }
+    if ((length_m > 0.0) != (angle_rad > 0.0)) {
+      in_.fail(values[1].line, where + ": " + names[0] + " = " + std::string(values[0].text) +
+                                   " and " + names[1] + " = " + std::string(values[1].text) +
+                                   ": a taper needs both > 0, no taper both 0");
+    }
+    constexpr double tol = kSliderOutlineTolerance_m;
+    if (length_m > 0.0 && !(length_m > tol && length_m * design_.width_m > tol * tol)) {
+      in_.fail(values[0].line, where + ": " + names[0] + " = " + std::string(values[0].text) +
+                                   " is a taper too short to place on the slider (at most " +
+                                   format_shortest(tol) + " m, or xt * yl at most (" +
+                                   format_shortest(tol) + " m)^2); give 0 0 for no taper");
+    }
     if (!(length_m * angle_rad < design_.thickness_m)) {
       in_.fail(values[1].line, where + ": the taper's depth at the leading edge xt * ht = " +
                                    format_shortest(length_m * angle_rad) + " m must be less than " +
@@ -535,8 +671,15 @@ class RailParser {
     const std::vector<Value> values =
         in_.read(3, spec(where, "the crown camber twist line (item 7)", names));
     double* const fields[] = {&design_.crown_m, &design_.camber_m, &design_.twist_m};
+    const char* const keys[] = {"crown_m", "camber_m", "twist_m"};
     for (std::size_t i = 0; i < 3; ++i) {
       *fields[i] = in_.real(values[i], where, names[i]);
+      const NumberRange& range = slider_key_range(keys[i]);
+      if (!range.contains(*fields[i])) {
+        in_.fail(values[i].line, where + ": " + names[i] + " = " + std::string(values[i].text) +
+                                     " is out of range; slider." + keys[i] + " allows " +
+                                     range.describe() + " m");
+      }
       if (!(std::abs(*fields[i]) <= design_.thickness_m)) {
         in_.fail(values[i].line, where + ": " + names[i] + " = " + std::string(values[i].text) +
                                      " must not exceed " + thickness_text() + " in magnitude");

@@ -80,7 +80,15 @@ class RailFileError : public std::runtime_error {
 // self-intersecting, with zero area or leaving the slider, a wall index out of range, a ramp
 // through collinear vertices, negative depths, wall distances not increasing, x and y lines
 // of the points of interest of different lengths, a point of interest off the slider, or
-// anything after the points of interest.
+// anything after the points of interest. What it accepts, the configuration and the slider
+// geometry built from it accept (but for a wall wider than its corners allow, which only the
+// built geometry tells), so it also refuses: a size, crown, camber or twist outside the range
+// of its slider key (core/config_schema.cpp: sizes up to 10 mm, the profile within 1 um), a
+// taper with only one of xt and ht > 0, vertices within kSliderOutlineTolerance_m (1e-12 m)
+// of the next or an area within its square of 0 (the slider, a rail, the taper), a wall on a
+// ramp, a ramp whose first three vertices span too small a triangle or whose plane (as
+// depth_plane_coefficients computes it) is below 0 or as deep as the slider at any vertex,
+// and a wall reaching farther than the slider's diagonal.
 RailDesign read_rail_file(const std::filesystem::path& path);
 // The same from text; source_name stands for the file in messages.
 RailDesign parse_rail_text(std::string_view text, std::string_view source_name);

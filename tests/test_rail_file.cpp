@@ -40,8 +40,9 @@ namespace {
 #define EXPECT_CONTAINS(text, part) EXPECT_PRED_FORMAT2(contains, text, part)
 
 // A design with every item of the format: two step rails (a rectangle whose edges 2-3 and
-// 4-1 carry walls 1 and 2, a triangle at the air-bearing surface), a ramp with wall 1 on
-// edge 2-3, two wall profiles, a taper, crown, camber and twist, two points of interest.
+// 4-1 carry walls 1 and 2, a triangle at the air-bearing surface), a ramp (whose edges are
+// vertical: the configuration puts walls on steps only), two wall profiles, a taper, crown,
+// camber and twist, two points of interest.
 // Line numbers of the file are the index + 1.
 const std::vector<std::string> kFullLines = {
     "CML Air rail file",                     // 1
@@ -61,7 +62,7 @@ const std::vector<std::string> kFullLines = {
     "0.0",                                   // 15 depth
     "4 0",                                   // 16 rail 3: ramp
     "1.0e-3 0.3e-3 0",                       // 17
-    "1.25e-3 0.3e-3 1",                      // 18
+    "1.25e-3 0.3e-3 0",                      // 18
     "1.25e-3 0.7e-3 0",                      // 19
     "1.0e-3 0.7e-3 0",                       // 20
     "1.0e-6 0.5e-6 0.5e-6",                  // 21 depths at vertices 1-3
@@ -120,7 +121,7 @@ RailDesign expected_full_design() {
        0.0,
        {{{1.0e-3, 0.3e-3}, {1.25e-3, 0.3e-3}, {1.25e-3, 0.7e-3}, {1.0e-3, 0.7e-3}}},
        {{1.0e-3, 0.3e-3, 1.0e-6}, {1.25e-3, 0.3e-3, 0.5e-6}, {1.25e-3, 0.7e-3, 0.5e-6}},
-       {{0, 1, 0, 0}}},
+       {}},
   };
   d.walls = {{{0.0, 1.0e-6, 2.0e-6}, {0.1e-6, 0.5e-6, 1.0e-6}}, {{0.0, 5.0e-6}, {0.0, 0.2e-6}}};
   d.points_of_interest_m = {{1.25e-3, 0.5e-3}, {0.6e-3, 0.5e-3}};
@@ -195,7 +196,7 @@ TEST(RailFile, FortranFreeFormat) {
       "0.0",
       "4 0",
       "1.0e-3 0.3e-3 0",
-      "1.25e-3 0.3e-3 1",
+      "1.25e-3 0.3e-3 0",
       "1.25e-3 0.7e-3 0",
       "1.0e-3 0.7e-3 0",
       "1.0e-6",  // the ramp's depths continue on the next line
@@ -235,7 +236,7 @@ TEST(RailFile, FileEndingAfterItemSevenHasNoPointsOfInterest) {
 TEST(RailFile, VerticesWithinTheToleranceAreClampedOntoTheSlider) {
   // 5e-13 m past the trailing edge and below y = 0 (within kSliderOutlineTolerance_m).
   const RailDesign design =
-      parse_rail_text(full_with_line(18, "1.2500000005e-3 0.3e-3 1"), "design.dat");
+      parse_rail_text(full_with_line(18, "1.2500000005e-3 0.3e-3 0"), "design.dat");
   EXPECT_EQ(design.layers[3].polygons[0][1], (Point2D{1.25e-3, 0.3e-3}));
   EXPECT_EQ(design.layers[3].depth_plane[1].x_m, 1.25e-3);
   const RailDesign below = parse_rail_text(full_with_line(6, "0.0 -5e-13 0"), "design.dat");
@@ -370,9 +371,123 @@ TEST(RailFile, TaperAndProfileOutOfRangeAreRefused) {
   EXPECT_CONTAINS(parse_error(full_with_line(27, "1.0e-3 1.0 1.5e-6")),
                   "design.dat:27: taper and base recess (item 6): the taper's depth at the "
                   "leading edge xt * ht = 0.001 m must be less than the slider thickness");
+  // Within the configuration's range, but a slider thinner than the crown.
+  EXPECT_EQ(parse_error(join({"h1", "h2", "1e-3 1e-3 0.5e-6", "0 0", "0 0 0", "0 0.8e-6 0"})),
+            "design.dat:6: crown, camber, twist (item 7): the camber (m) = 0.8e-6 must not "
+            "exceed the slider thickness zl = 5e-07 m in magnitude");
+}
+
+// What the reader accepts, the configuration it goes into accepts (found by the rail_file
+// fuzz target, tests/fuzz): its ranges of slider.length_m, width_m, thickness_m (0, 10 mm]
+// and of crown_m, camber_m, twist_m [-1 um, 1 um], and a taper with both or neither of
+// xt and ht.
+TEST(RailFile, ValuesTheConfigurationRefusesAreRefused) {
+  EXPECT_EQ(parse_error(full_with_line(3, "20e-3 1.0e-3 0.3e-3")),
+            "design.dat:3: slider size (item 2): the slider length xl (m) = 20e-3 is out of "
+            "range; slider.length_m allows in (0, 0.01] m");
+  EXPECT_EQ(parse_error(full_with_line(3, "1.25e-3 1.0e-3 10.5e-3")),
+            "design.dat:3: slider size (item 2): the slider thickness zl (m) = 10.5e-3 is out "
+            "of range; slider.thickness_m allows in (0, 0.01] m");
+  EXPECT_EQ(parse_rail_text(full_with_line(3, "1.25e-3 10e-3 0.3e-3"), "design.dat").width_m,
+            10e-3);
   EXPECT_EQ(parse_error(full_with_line(28, "20e-9 3e-9 -4e-4")),
-            "design.dat:28: crown, camber, twist (item 7): the twist (m) = -4e-4 must not "
-            "exceed the slider thickness zl = 0.0003 m in magnitude");
+            "design.dat:28: crown, camber, twist (item 7): the twist (m) = -4e-4 is out of "
+            "range; slider.twist_m allows in [-1e-06, 1e-06] m");
+  EXPECT_EQ(parse_error(full_with_line(28, "1.5e-6 3e-9 -1e-9")),
+            "design.dat:28: crown, camber, twist (item 7): the crown (m) = 1.5e-6 is out of "
+            "range; slider.crown_m allows in [-1e-06, 1e-06] m");
+  EXPECT_EQ(parse_rail_text(full_with_line(28, "1e-6 -1e-6 1e-6"), "design.dat").camber_m, -1e-6);
+  EXPECT_EQ(parse_error(full_with_line(27, "0.1e-3 0 1.5e-6")),
+            "design.dat:27: taper and base recess (item 6): the taper length xt (m) = 0.1e-3 "
+            "and the taper angle ht (rad) = 0: a taper needs both > 0, no taper both 0");
+  EXPECT_CONTAINS(parse_error(full_with_line(27, "0.0 0.01 1.5e-6")),
+                  "design.dat:27: taper and base recess (item 6): the taper length xt (m) = 0.0 "
+                  "and the taper angle ht (rad) = 0.01: a taper needs both > 0");
+  const RailDesign no_taper = parse_rail_text(full_with_line(27, "0 0 1.5e-6"), "design.dat");
+  EXPECT_EQ(no_taper.taper_length_m, 0.0);
+  EXPECT_EQ(no_taper.taper_angle_rad, 0.0);
+}
+
+// The configuration puts sloped walls on a step's edges only.
+TEST(RailFile, WallOnARampIsRefused) {
+  EXPECT_EQ(parse_error(full_with_line(18, "1.25e-3 0.3e-3 1")),
+            "design.dat:18: rail 3, vertex 2: the wall index = 1 puts a sloped wall on edge 2-3 "
+            "of a ramp (istep = 0); opshock models sloped walls on a step's edges only (give 0, "
+            "or istep != 0)");
+  // As a step, the same edge carries the wall.
+  std::vector<std::string> lines = kFullLines;
+  lines[15] = "4 1";
+  lines[17] = "1.25e-3 0.3e-3 1";
+  const RailDesign step = parse_rail_text(join(lines), "design.dat");
+  EXPECT_EQ(step.layers[3].walls, (std::vector<std::vector<int>>{{0, 1, 0, 0}}));
+}
+
+// The ramp's plane as the configuration computes it (depth_plane_coefficients) is >= 0 and
+// shallower than the slider at every vertex, not only at the three whose depths are given.
+TEST(RailFile, RampDeeperThanTheSliderOrAboveItAtAnyVertexIsRefused) {
+  // Rail 3's plane through 0.2 um at (1.0, 0.3) mm, 0.5 um at (1.25, 0.3) mm and 0.1 um at
+  // (1.25, 0.7) mm is -0.2 um at vertex 4 (1.0, 0.7) mm.
+  EXPECT_CONTAINS(parse_error(full_with_line(21, "0.2e-6 0.5e-6 0.1e-6")),
+                  "design.dat:20: rail 3, vertex 4: the ramp's depth there, -2");
+  EXPECT_CONTAINS(parse_error(full_with_line(21, "0.2e-6 0.5e-6 0.1e-6")),
+                  " m, must be at least 0 and less than the slider thickness zl = 0.0003 m (the "
+                  "plane through the depths at vertices 1-3)");
+  // A ramp falling to 0 at vertices 2 and 3, where its plane computes a round-off below 0
+  // (-5.3e-23 m, which the configuration refuses): at the line of those depths.
+  const std::vector<std::string> ramp = {
+      "h1", "h2", "0.85e-3 0.70e-3 0.23e-3", "1 0", "4 0", "0.0 0.0 0", "0.25e-3 0.0 0",
+      "0.25e-3 0.70e-3 0", "0.0 0.70e-3 0", "0.3e-6 0 0", "0 0 2.3e-6", "0 0 0"};
+  EXPECT_CONTAINS(parse_error(join(ramp)),
+                  "design.dat:10: rail 1, vertex 2: the ramp's depth there, -5.29");
+  EXPECT_CONTAINS(parse_error(join(ramp)),
+                  "(the plane through the depths at vertices 1-3, computed in double precision, "
+                  "falls a round-off below 0 there; make the ramp a little deeper)");
+  std::vector<std::string> deeper = ramp;
+  deeper[9] = "0.3e-6 1e-15 1e-15";
+  EXPECT_EQ(parse_rail_text(join(deeper), "design.dat").layers[1].depth_plane[2].depth_m, 1e-15);
+}
+
+TEST(RailFile, RampThroughATinyTriangleIsRefused) {
+  // Rail 3's first three vertices 10 nm apart: a triangle of 5e-17 m^2, less than 5e-10 of
+  // the slider's 1.25e-6 m^2, which the configuration refuses as collinear.
+  std::vector<std::string> lines = kFullLines;
+  lines[16] = "1.0e-3 0.3e-3 0";
+  lines[17] = "1.00001e-3 0.3e-3 0";
+  lines[18] = "1.00001e-3 0.30001e-3 0";
+  lines[19] = "1.0e-3 0.7e-3 0";
+  EXPECT_CONTAINS(parse_error(join(lines)),
+                  "design.dat:16: rail 3 is a ramp (istep = 0) whose first three vertices span a "
+                  "triangle of 4.99999");  // 5e-17 m^2 but for the round-off of its vertices
+  EXPECT_CONTAINS(parse_error(join(lines)),
+                  "m^2, too small against the slider's 1.25e-06 m^2 to set the ramp's plane (at "
+                  "least 5e-10 of it); give istep != 0 or reorder its vertices");
+}
+
+// The slider geometry's vertex tolerance (1e-12 m, models/slider_geometry.hpp): vertices
+// closer are one, an area not above its square is zero; so for the slider and the taper.
+TEST(RailFile, OutlinesWithinTheVertexToleranceAreRefused) {
+  EXPECT_EQ(parse_error(full_with_line(13, "0.5000000005e-3 0.2e-3 0")),
+            "design.dat:13: rail 2, vertex 2 lies within 1e-12 m of vertex 1 (on the slider, "
+            "vertices that close are one; drop one of them)");
+  std::vector<std::string> closing = kFullLines;
+  closing[13] = "0.5e-3 0.2000000000005e-3 0";
+  EXPECT_EQ(parse_error(join(closing)),
+            "design.dat:14: rail 2, vertex 3 lies within 1e-12 m of vertex 1 (on the slider, "
+            "vertices that close are one; drop one of them)");
+  std::vector<std::string> sliver = kFullLines;
+  sliver[11] = "0.0 0.0 0";
+  sliver[12] = "1.0e-3 0.0 0";
+  sliver[13] = "0.5e-3 1e-21 0";
+  EXPECT_EQ(parse_error(join(sliver)),
+            "design.dat:11: rail 2 has an area of 5e-25 m^2, not more than (1e-12 m)^2: zero on "
+            "the slider");
+  EXPECT_EQ(parse_error(full_with_line(3, "1e-12 1.0e-3 0.3e-3")),
+            "design.dat:3: slider size (item 2): the slider length xl (m) = 1e-12 must be more "
+            "than 1e-12 m, the distance within which vertices on the slider are one");
+  EXPECT_EQ(parse_error(full_with_line(27, "1e-13 0.01 1.5e-6")),
+            "design.dat:27: taper and base recess (item 6): the taper length xt (m) = 1e-13 is "
+            "a taper too short to place on the slider (at most 1e-12 m, or xt * yl at most "
+            "(1e-12 m)^2); give 0 0 for no taper");
 }
 
 TEST(RailFile, SelfIntersectingPolygonIsRefused) {
@@ -414,7 +529,7 @@ TEST(RailFile, RampThroughCollinearVerticesIsRefused) {
   // Rail 3 a triangle with a fourth vertex on its first edge: vertices 1-3 on y = 0.3e-3.
   std::vector<std::string> lines = kFullLines;
   lines[16] = "1.0e-3 0.3e-3 0";
-  lines[17] = "1.125e-3 0.3e-3 1";
+  lines[17] = "1.125e-3 0.3e-3 0";
   lines[18] = "1.25e-3 0.3e-3 0";
   lines[19] = "1.125e-3 0.7e-3 0";
   EXPECT_EQ(parse_error(join(lines)),
@@ -441,6 +556,20 @@ TEST(RailFile, WallDistancesMustIncrease) {
             "2.0e-6 (the distances increase)");
   EXPECT_EQ(parse_error(full_with_line(25, "-1e-6 5.0e-6")),
             "design.dat:25: wall 2: distance 1 (m) = -1e-6 must be >= 0");
+}
+
+// A wall reaching beyond the slider, which the slider geometry cannot clip (found by the
+// rail_file fuzz target: 2147483648 m, 1e308 m).
+TEST(RailFile, WallWiderThanTheSliderIsRefused) {
+  const std::string wide = parse_error(full_with_line(23, "0.0 1.0e-6 2147483648"));
+  EXPECT_CONTAINS(wide,
+                  "design.dat:23: wall 1: distance 3 (m) = 2147483648 must not exceed the "
+                  "slider's diagonal sqrt(xl^2 + yl^2) = 0.00160078");  // 1.6007810593582 mm
+  EXPECT_CONTAINS(wide, " m (no point of the slider lies farther from an edge)");
+  EXPECT_EQ(parse_rail_text(full_with_line(23, "0.0 1.0e-6 1.6e-3"), "design.dat")
+                .walls[0]
+                .distances_m[2],
+            1.6e-3);
 }
 
 TEST(RailFile, PointsOfInterestCountMismatchIsRefused) {
