@@ -464,6 +464,19 @@ AbsLayer taper_layer(double slider_length_m, double slider_width_m, double lengt
 
 namespace {
 
+// The polygon without vertices repeating the one before (within kAbsVertexTolerance_m), the
+// last compared with the first.
+AbsPolygon without_repeats(const AbsPolygon& poly) {
+  AbsPolygon merged;
+  for (const Eigen::Vector2d& q : poly) {
+    if (merged.empty() || (q - merged.back()).norm() > kAbsVertexTolerance_m) merged.push_back(q);
+  }
+  while (merged.size() > 1 && (merged.front() - merged.back()).norm() <= kAbsVertexTolerance_m) {
+    merged.pop_back();
+  }
+  return merged;
+}
+
 // Keeps the part of a polygon where a + b x + c y >= 0 (Sutherland-Hodgman, one plane).
 AbsPolygon clip(const AbsPolygon& poly, double a, double b, double c) {
   AbsPolygon out;
@@ -475,14 +488,7 @@ AbsPolygon clip(const AbsPolygon& poly, double a, double b, double c) {
     if (f0 >= 0.0) out.push_back(p0);
     if ((f0 >= 0.0) != (f1 >= 0.0)) out.push_back(p0 + (p1 - p0) * (f0 / (f0 - f1)));
   }
-  AbsPolygon merged;  // without repeated vertices
-  for (const Eigen::Vector2d& q : out) {
-    if (merged.empty() || (q - merged.back()).norm() > kAbsVertexTolerance_m) merged.push_back(q);
-  }
-  while (merged.size() > 1 && (merged.front() - merged.back()).norm() <= kAbsVertexTolerance_m) {
-    merged.pop_back();
-  }
-  return merged;
+  return without_repeats(out);
 }
 
 // A corner sharper than this (1 + cos of the angle between the edges' normals) ends the walls
@@ -556,6 +562,13 @@ std::vector<AbsLayer> wall_layers(const AbsPolygon& polygon, double step_depth_m
       piece = clip(piece, slider_length_m, -1.0, 0.0);
       piece = clip(piece, 0.0, 0.0, 1.0);
       piece = clip(piece, slider_width_m, 0.0, -1.0);
+      // Onto the slider as the SliderGeometry constructor puts its vertices (the clipping
+      // leaves them there but for its round-off), which may bring two within the tolerance.
+      for (Eigen::Vector2d& q : piece) {
+        q.x() = std::clamp(q.x(), 0.0, slider_length_m);
+        q.y() = std::clamp(q.y(), 0.0, slider_width_m);
+      }
+      piece = without_repeats(piece);
       if (piece.size() < 3 || std::abs(signed_area_m2(piece)) <= kAbsVertexTolerance_m * kAbsVertexTolerance_m) continue;
       AbsLayer layer;
       layer.rule = LayerRule::kShallower;
@@ -564,6 +577,20 @@ std::vector<AbsLayer> wall_layers(const AbsPolygon& polygon, double step_depth_m
       layer.depth_m = r[k] + slope * (-nn.dot(a) - s[k]);
       layer.depth_slope_x = slope * nn.x();
       layer.depth_slope_y = slope * nn.y();
+      // Over the piece the plane lies within [r_k, r_k+1], >= the step's depth >= 0; the
+      // plane's form about the origin can put a vertex a round-off below (-8e-22 m where a
+      // profile starts at depth 0 on an oblique edge), which the vertex check refuses: raise
+      // it by that round-off.
+      const double lowest_allowed = std::min(r[k], r[k + 1]);
+      for (int attempt = 0; attempt < 8; ++attempt) {
+        double lowest = std::numeric_limits<double>::infinity();
+        for (const Eigen::Vector2d& q : piece)
+          lowest = std::min(lowest, layer.depth_at(q.x(), q.y()));
+        if (!(lowest < lowest_allowed)) break;
+        layer.depth_m =
+            std::max(layer.depth_m + (lowest_allowed - lowest),
+                     std::nextafter(layer.depth_m, std::numeric_limits<double>::infinity()));
+      }
       layer.polygons = {std::move(piece)};
       out.push_back(std::move(layer));
     }

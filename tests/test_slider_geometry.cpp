@@ -479,6 +479,42 @@ TEST(SliderGeometry, SlopedWallsAroundAStep) {
                  "from it, more than the corners of that edge allow");
 }
 
+TEST(SliderGeometry, WallFromDepthZeroOnAnObliqueEdgeBuilds) {
+  // A pad at the air-bearing surface whose oblique edge 2-3 carries a wall from depth 0 down
+  // to the cavity (found by the rail_file fuzz target): the wall's plane, written about the
+  // origin, put a vertex of its first strip a round-off below 0 (-8.5e-22 m), which the
+  // constructor refused; the walls are raised by that round-off, never below the step.
+  const double C = 2.3e-6;
+  const AbsPolygon pad{{0.05e-3, 0.03e-3}, {0.25e-3, 0.03e-3}, {0.55e-3, 0.08e-3},
+                       {0.05e-3, 0.67e-3}};
+  const WallShape wall{{0.0, 5e-6, 10e-6}, {0.0, 1.0e-6, C}};
+  SliderGeometryParams p = box_params();
+  p.layers = {{C, {rect(0.0, 0.0, kL, kW)}}, {0.0, {pad}}};
+  const std::vector<AbsLayer> walls =
+      wall_layers(pad, 0.0, {nullptr, &wall, nullptr, nullptr}, kL, kW);
+  ASSERT_EQ(walls.size(), 2u);
+  for (const AbsLayer& l : walls) {
+    for (const Eigen::Vector2d& q : l.polygons.front()) {
+      EXPECT_GE(l.depth_at(q.x(), q.y()), 0.0);
+      EXPECT_LT(l.depth_at(q.x(), q.y()), C * (1.0 + 1e-12));
+    }
+    p.layers.push_back(l);
+  }
+  const SliderGeometry g(p);
+  // Across the middle of the edge: the profile, 1 um at 5 um out, the cavity at 10 um.
+  const Eigen::Vector2d a(0.25e-3, 0.03e-3), b(0.55e-3, 0.08e-3);
+  const Eigen::Vector2d t = (b - a).normalized();
+  const Eigen::Vector2d out(t.y(), -t.x());  // the pad runs counter-clockwise: outward right
+  const Eigen::Vector2d m = 0.5 * (a + b);
+  for (double sd : {0.0, 2.5e-6, 5e-6, 7.5e-6, 12e-6}) {
+    const double expected = sd <= 5e-6    ? sd / 5e-6 * 1.0e-6
+                            : sd >= 10e-6 ? C
+                                          : 1.0e-6 + (C - 1.0e-6) * (sd - 5e-6) / 5e-6;
+    const Eigen::Vector2d q = m + sd * out;
+    EXPECT_NEAR(g.recess_depth_m(q.x(), q.y()), expected, 1e-12 * C) << sd;
+  }
+}
+
 TEST(SliderGeometry, CellAverageOfANonConvexKeyholePolygon) {
   // A square ring described by one keyhole polygon (its bridge edges overlap): the hole is
   // a quarter of the area, so the one-cell average is 3/4 of the depth.
