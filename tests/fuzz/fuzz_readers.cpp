@@ -286,9 +286,9 @@ int fuzz(const FuzzTarget& target, const FuzzOptions& options) {
     if (keep) {
       if (pool.size() < kMaxPool) {
         pool.push_back(input);
-      } else {  // replace a kept input, never a corpus entry
+      } else if (corpus.size() < kMaxPool) {  // replace a kept input, never a corpus entry
         pool[corpus.size() + mutator.index_below(kMaxPool - corpus.size())] = input;
-      }
+      }  // a corpus of kMaxPool entries or more: nothing is kept
     }
   }
   std::printf("fuzz %s (%s): seed %llu, %ld inputs in %.1f s (corpus %zu): %ld accepted, %ld "
