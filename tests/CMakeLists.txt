@@ -109,11 +109,12 @@ opshock_add_test(test_slider_drop SOURCES test_slider_drop.cpp LABELS long)
 # Seeded random-mutation fuzzing of the input readers (tests/fuzz/fuzz_readers.cpp): one test
 # per reader, from its corpus tests/fuzz/corpus/TARGET, seed 1, bounded by an input count (the
 # Release build meets it in 5-15 s on an idle core) and by 10 s, whichever comes first (the
-# sanitizer build and a loaded machine meet the time first): at most 40 s per build.
+# sanitizer build and a loaded machine meet the time first): at most 50 s per build.
 add_executable(fuzz_readers fuzz/fuzz_readers.cpp fuzz/fuzz_targets.cpp fuzz/mutator.cpp)
 target_link_libraries(fuzz_readers PRIVATE opshock_analysis opshock_inverse opshock_build_flags
                       CLI11::CLI11)
-foreach(fuzz_run config:60000 shock_table:300000 modal_csv:300000 measured_modes:300000)
+foreach(fuzz_run config:60000 shock_table:300000 modal_csv:300000 measured_modes:300000
+                 rail_file:80000)
   string(REPLACE ":" ";" fuzz_run "${fuzz_run}")
   list(GET fuzz_run 0 fuzz_target)
   list(GET fuzz_run 1 fuzz_inputs)

@@ -4,8 +4,11 @@
 #include "core/config_error.hpp"
 #include "core/config_schema.hpp"
 #include "core/number_format.hpp"
+#include "core/rail_file.hpp"
 #include "models/modal_import.hpp"
 #include "models/shock_pulse.hpp"
+#include "models/slider_geometry.hpp"
+#include "solvers/analysis/case_setup.hpp"
 #include "solvers/inverse/measured_modes.hpp"
 #include "tests/fuzz/mutator.hpp"
 
@@ -271,6 +274,63 @@ std::vector<std::string> measured_modes_dictionary() {
   return tokens;
 }
 
+// ----- rail_file: parse_rail_text, documented error RailFileError --------------------------
+
+// Accepted (rail_file.hpp): the design in the default configuration's slider
+// (apply_rail_design, as slider.rail_file puts it there) is a Config that validate_config
+// accepts, whose SliderGeometry builds (but for a wall wider than its corners allow, which
+// only the built geometry tells and the CLI refuses as bad input: config_from_options), and
+// that config_to_toml writes and load_config_from_text reads back equal: the reader accepts
+// nothing that the configuration then refuses.
+Outcome run_rail_file(const std::string& input) {
+  RailDesign design;
+  try {
+    design = parse_rail_text(input, kSource);
+  } catch (const RailFileError& error) {
+    return {Verdict::kRejected, error.what()};
+  }
+  Config config = default_config();
+  apply_rail_design(std::move(design), config.slider, true);
+  try {
+    validate_config(config);
+  } catch (const ConfigError& error) {
+    throw InvariantViolation(std::string("validate_config rejects the design: ") +
+                             error.what());
+  }
+  try {
+    const SliderGeometry slider(slider_geometry_params(config));
+  } catch (const std::invalid_argument& error) {
+    const std::string what = error.what();
+    if (what.find("more than the corners of that edge allow") == std::string::npos)
+      throw InvariantViolation("the slider geometry refuses the design: " + what);
+  }
+  const std::string written = config_to_toml(config);
+  Config reread;
+  try {
+    reread = load_config_from_text(written, "round trip");
+  } catch (const ConfigError& error) {
+    throw InvariantViolation(std::string("config_to_toml's text is rejected: ") + error.what());
+  }
+  require(reread == config, "config_to_toml's text reads back to a different Config");
+  return {};
+}
+
+std::vector<std::string> rail_file_dictionary() {
+  std::vector<std::string> tokens = common_tokens();
+  for (const char* t :
+       {" ", ", ", ",", "/", "3*0", "D", "d-6", "E", "+0", "0 ", "1 ", "2 ", "3 ", "4 ", "0\n",
+        "1\n", "0 0\n", "1 0\n", "0 1\n", "1 1\n", "2 1\n", "3 1\n", "4 0\n", "4 1\n",
+        "0.0 0.0 0\n", "0.0 0.0 1\n", "1e-3 0.0 0\n", "1e-3 1e-3 0\n", "0.0 1e-3 2\n",
+        "0.0 0.0 0.0\n", "0.0 1e-6\n", "0.0 5e-6 10e-6\n", "0.0 1e-6 2e-6\n",
+        "0.85e-3 0.70e-3 0.23e-3\n", "1e-3 1e-3 0.2e-3\n", "0.05e-3 0.01 2.3e-6\n",
+        "25e-9 2.5e-9 0.0\n", "0.85e-3\n", "0.35e-3\n", "0.85e-3", "0.70e-3", "0.23e-3",
+        "0.25e-3", "0.18e-6", "2.3e-6", "1e-6", "-1e-6", "1.000001e-6", "1D-6", "10e-3",
+        "1.0000001e-2", "1e-2", "1e-12", "2e-12", "5e-13", "-5e-13", "1e-15", "1e-20",
+        "1.5707963267948966", "1.5707963", "0.01", "1D-2", "0.3e-3", "3e-4", "1.25e-3"})
+    tokens.emplace_back(t);
+  return tokens;
+}
+
 }  // namespace
 
 const std::vector<FuzzTarget>& fuzz_targets() {
@@ -280,6 +340,7 @@ const std::vector<FuzzTarget>& fuzz_targets() {
       {"modal_csv", "parse_suspension_modal_csv", run_modal_csv, modal_csv_dictionary},
       {"measured_modes", "parse_measured_modes_csv", run_measured_modes,
        measured_modes_dictionary},
+      {"rail_file", "parse_rail_text", run_rail_file, rail_file_dictionary},
   };
   return targets;
 }

@@ -39,7 +39,8 @@ struct FuzzTarget {
 };
 
 // config (load_config_from_text), shock_table (ShockPulse::parse_csv), modal_csv
-// (parse_suspension_modal_csv), measured_modes (parse_measured_modes_csv).
+// (parse_suspension_modal_csv), measured_modes (parse_measured_modes_csv), rail_file
+// (parse_rail_text).
 const std::vector<FuzzTarget>& fuzz_targets();
 // The target named `name`, or nullptr.
 const FuzzTarget* find_fuzz_target(std::string_view name);
