@@ -169,8 +169,15 @@ TOML
     [ "$(wc -l < runout/history.csv)" -gt 10 ] || fail "history.csv has too few rows"
     expect_in runout/config.toml "amplitude_G = -150"
     # Without --quiet a progress line goes to standard error.
-    expect_status 0 "$opshock" run --set grid.nx=24 --set grid.ny=20 --set shock.duration_s=0.05e-3 --out runout2
+    expect_status 0 "$opshock" run --set grid.nx=24 --set grid.ny=20 --set shock.duration_s=0.05e-3 --out runout2 \
+        --set 'slider.points_of_interest_m=[[0.85e-3, 0.35e-3], [0.8e-3, 0.3e-3]]'
     expect_in err.txt "ETA"
+    # Points of interest: a gap column each after the nominal fly height; the first is the
+    # nominal point itself.
+    expect_in runout2/history.csv "nominal_fly_height_m,poi1_gap_m,poi2_gap_m,min_fly_height_m"
+    awk -F, 'NR > 1 && $12 != $13 { bad = 1 } NR > 1 && $14 == $12 { same = 1 }
+             END { exit bad || same }' runout2/history.csv ||
+        fail "poi1_gap_m is not the nominal fly height, or poi2_gap_m is"
     expect_status 2 "$opshock" run --shock-g 2e5 --out runbad --quiet
     expect_in err.txt "shock.amplitude_G"
     ;;

@@ -656,3 +656,67 @@ TEST(Contact, BadParametersAreRejectedNamingTheField) {
 
 }  // namespace
 }  // namespace opshock
+
+namespace opshock {
+namespace {
+
+TEST(ContactSurface, ScreeningBoundsHoldOnRampsTapersAndWalls) {
+  // A ramp, a taper and a walled pad: each screening cell's lowest depth
+  // (SliderGeometry::min_geometric_gap_m) is below the sharp surface everywhere in the cell
+  // (sampled on 25 x 25 points) and attained there up to the sampling (the planes' minima are
+  // at corners of the pieces); at an attitude the screening's lowest bound is below the
+  // surface's lowest gap (sampled on 401 x 401 points) and within the attitude's slack of it.
+  SliderGeometryParams p = slider_geometry_params(default_config());
+  p.crown_m = p.camber_m = 0.0;
+  AbsLayer ramp;
+  ramp.depth_m = 0.3e-6;
+  ramp.depth_slope_x = -0.4e-3;  // 0.3 um at x = 0 to 0.14 um at 0.4 mm
+  ramp.polygons = {{{0.0, 0.1e-3}, {0.4e-3, 0.05e-3}, {0.4e-3, 0.65e-3}, {0.0, 0.6e-3}}};
+  p.layers.push_back(ramp);
+  const AbsPolygon pad{{0.45e-3, 0.2e-3}, {0.6e-3, 0.2e-3}, {0.6e-3, 0.5e-3}, {0.45e-3, 0.5e-3}};
+  p.layers.push_back({0.0, {pad}});
+  const WallShape wall{{0.0, 15e-6}, {0.0, 2.3e-6}};
+  for (AbsLayer& l : wall_layers(pad, 0.0, {&wall, &wall, &wall, &wall}, p.length_m, p.width_m))
+    p.layers.push_back(std::move(l));
+  p.layers.push_back(taper_layer(p.length_m, p.width_m, 40e-6, 0.02));
+  const SliderGeometry slider(p);
+  const ContactSurface surface(slider, 0.0, 32, 8);
+  const double cell = surface.screening_cell_m();
+  double worst_gap = 0.0;
+  for (int j = 0; j < surface.screening_ny(); ++j) {
+    for (int i = 0; i < surface.screening_nx(); ++i) {
+      const double x0 = i * cell, x1 = std::min((i + 1) * cell, p.length_m);
+      const double y0 = j * cell, y1 = std::min((j + 1) * cell, p.width_m);
+      const double bound = slider.min_geometric_gap_m(x0, x1, y0, y1);
+      double sampled = std::numeric_limits<double>::infinity();
+      constexpr int kSamples = 24;
+      for (int b = 0; b <= kSamples; ++b)
+        for (int c = 0; c <= kSamples; ++c)
+          sampled = std::min(sampled, slider.geometric_gap_m(x0 + (x1 - x0) * c / kSamples,
+                                                             y0 + (y1 - y0) * b / kSamples));
+      EXPECT_LE(bound, sampled + 1e-18) << i << ", " << j;
+      worst_gap = std::max(worst_gap, sampled - bound);
+    }
+  }
+  // Sampling misses a corner by at most a sample spacing: the steepest slope here is the
+  // wall's, 2.3 um over 15 um, over 1/24 of a cell.
+  EXPECT_LT(worst_gap, 2.3e-6 / 15e-6 * cell / 24.0 * 1.5);
+  const Eigen::Vector2d center = slider.center_m();
+  for (const Attitude a : {Attitude{0.0, 0.0, 0.0}, Attitude{5e-9, 120e-6, 3e-6},
+                           Attitude{-2e-9, -80e-6, -10e-6}}) {
+    double lowest = std::numeric_limits<double>::infinity();
+    for (int b = 0; b <= 400; ++b)
+      for (int c = 0; c <= 400; ++c) {
+        const double x = p.length_m * c / 400.0, y = p.width_m * b / 400.0;
+        lowest = std::min(lowest, gap_m(slider.geometric_gap_m(x, y), a, x - center.x(),
+                                        y - center.y()));
+      }
+    const double bound = surface.lowest_bound_m(a);
+    EXPECT_LE(bound, lowest);
+    EXPECT_GE(bound, lowest - (std::abs(a.pitch_rad) + std::abs(a.roll_rad)) * cell -
+                         2.3e-6 / 15e-6 * p.length_m / 400.0);
+  }
+}
+
+}  // namespace
+}  // namespace opshock
