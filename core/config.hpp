@@ -224,6 +224,8 @@ void validate_config(const Config& config);
 // The configuration as a commented TOML file (every key preceded by its doc and allowed
 // values) that load_config reads back to an equal Config. print-default prints
 // config_to_toml(default_config()).
+// A slider.rail_file's design is written out as the slider's keys with rail_file = "", so the
+// text stands alone and reads back to the same Config but for rail_file.
 std::string config_to_toml(const Config& config);
 // One section of it, "[section]" and its keys with their comments, without the file's head.
 std::string config_section_to_toml(const Config& config, std::string_view section);

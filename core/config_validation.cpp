@@ -4,6 +4,7 @@
 #include "core/number_format.hpp"
 
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <system_error>
 
@@ -342,10 +343,14 @@ std::vector<std::string> find_surface_problems(const SliderConfig& slider,
         problems.push_back(polygon_where + " " + defect_text(*defect, polygon));
       }
       if (plane) {  // a plane's extremes over a polygon are at its vertices
+        // A depth of 0 given at a vertex comes back as -1e-23 m or so: round-off.
+        const double round_off = 64.0 * std::numeric_limits<double>::epsilon() *
+                                 (std::abs(plane->at_origin_m) + std::abs(plane->slope_x) * length_m +
+                                  std::abs(plane->slope_y) * width_m);
         for (std::size_t v = 0; v < polygon.size(); ++v) {
           const double d = plane->at_origin_m + plane->slope_x * polygon[v].x_m +
                            plane->slope_y * polygon[v].y_m;
-          if (d < 0.0 || !(d < thickness_m)) {
+          if (d < -round_off || !(d < thickness_m)) {
             problems.push_back(polygon_where + ", " + vertex_label(polygon, v) +
                                ": the ramp's depth there, " + format_shortest(d) +
                                " m, must be >= 0 and less than slider.thickness_m = " +

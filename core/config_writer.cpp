@@ -198,6 +198,13 @@ void write_section(std::ostream& out, const Config& config, const SectionSpec& s
   for (const KeySpec& spec : config_keys()) {
     if (spec.section != section.name || is_table_array(spec.type)) continue;
     write_comment(out, std::string(spec.doc) + "; allowed: " + spec.allowed());
+    if (&spec == find_config_key("slider", "rail_file") && !config.slider.rail_file.empty()) {
+      // The design is written out as the keys below, so the file stands alone (and reads
+      // back: a rail_file beside those keys would be refused).
+      write_comment(out, "The slider below was read from " + config.slider.rail_file + ".");
+      out << spec.key << " = \"\"\n";
+      continue;
+    }
     out << spec.key << " = " << toml_scalar(spec, spec.get(config)) << "\n";
   }
   // Empty arrays of tables next, as `key = []`, then the tables (after which a plain key

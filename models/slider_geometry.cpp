@@ -186,9 +186,14 @@ SliderGeometry::SliderGeometry(SliderGeometryParams p) : p_(std::move(p)) {
       if (std::abs(signed_area_m2(poly)) <= tol * tol) {
         fail(where(l, k) + " has zero area (its vertices are collinear)");
       }
-      for (std::size_t v = 0; v < n; ++v) {  // a plane's extremes over a polygon: at vertices
+      // A plane's extremes over a polygon are at its vertices; a plane through a depth of 0
+      // (a flush ramp, a wall from a flush pad) gives there -1e-21 m or so: round-off.
+      const double round_off = 64.0 * std::numeric_limits<double>::epsilon() *
+                               (std::abs(layer.depth_m) + std::abs(layer.depth_slope_x) * L +
+                                std::abs(layer.depth_slope_y) * W);
+      for (std::size_t v = 0; v < n; ++v) {
         const double d = layer.depth_at(poly[v].x(), poly[v].y());
-        if (d < 0.0 || d >= p_.thickness_m) {
+        if (d < -round_off || d >= p_.thickness_m) {
           fail(where(l, k) + ", vertex " + std::to_string(v) + ": the depth there, " + num(d) +
                " m, must be >= 0 and less than the slider thickness " + num(p_.thickness_m) +
                " m");
@@ -317,11 +322,15 @@ void SliderGeometry::pieces(double x0, double x1, double y0, double y1,
       const double c = la.depth_m - (lb ? lb->depth_m : 0.0);
       const double gx = la.depth_slope_x - (lb ? lb->depth_slope_x : 0.0);
       const double gy = la.depth_slope_y - (lb ? lb->depth_slope_y : 0.0);
-      if (gy != 0.0) {
+      if (std::abs(gy) * (y1 - y0) > std::abs(gx) * (x1 - x0)) {  // y(x) is well-conditioned
         const auto y_at = [&](double x) { return -(c + gx * x) / gy; };
         add_line({x0, y_at(x0)}, {x1, y_at(x1)});
-      } else if (gx != 0.0) {
-        add_break(-c / gx);
+      } else if (gx != 0.0) {  // steep (or vertical): from its crossings of the box's bottom, top
+        const double xa = -(c + gy * y0) / gx, xb = -(c + gy * y1) / gx;
+        add_break(xa);
+        add_break(xb);
+        if (xa != xb) add_line(xa < xb ? Eigen::Vector2d(xa, y0) : Eigen::Vector2d(xb, y1),
+                               xa < xb ? Eigen::Vector2d(xb, y1) : Eigen::Vector2d(xa, y0));
       }
     }
   }

@@ -32,6 +32,8 @@ opshock_add_test(test_reynolds SOURCES test_reynolds.cpp)
 # Ramps, a leading-edge taper and sloped walls against the 1-D incompressible slider.
 opshock_add_test(test_imported_surfaces SOURCES test_imported_surfaces.cpp)
 opshock_add_test(test_config SOURCES test_config.cpp)
+target_compile_definitions(test_config PRIVATE
+                           OPSHOCK_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/tools/examples")
 # Input files read with a size limit: at and over the limit, /dev/zero, a huge sparse file.
 opshock_add_test(test_input_file SOURCES test_input_file.cpp)
 # The CML Air rail.dat reader: a full design, Fortran's free format, each kind of bad file with

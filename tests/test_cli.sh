@@ -99,9 +99,14 @@ case $case_name in
     expect_status 0 "$opshock" check-config imported.toml
     tail -n +2 out.txt > imported_effective.toml
     expect_status 0 "$opshock" check-config --set slider.rail_file="$examples/femto_rail.dat"
-    tail -n +2 out.txt | sed '/^rail_file = /d' > rail_effective.toml
+    tail -n +2 out.txt | sed '/^rail_file = /d; /^# The slider below was read from /d' > rail_effective.toml
     sed '/^rail_file = /d' imported_effective.toml | cmp -s - rail_effective.toml ||
         fail "import-rail's TOML and the rail file give different configurations"
+    # The effective configuration of a rail file holds the design itself and reads back.
+    expect_in rail_effective.toml "[[slider.layers]]"
+    expect_status 0 "$opshock" check-config --set slider.rail_file="$examples/femto_rail.dat"
+    tail -n +2 out.txt > written.toml
+    expect_status 0 "$opshock" check-config written.toml
     # A configuration that sets both is refused, naming both.
     printf '[slider]\nrail_file = "%s"\nlength_m = 1e-3\n' "$examples/femto_rail.dat" > both.toml
     expect_status 2 "$opshock" check-config both.toml

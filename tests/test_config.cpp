@@ -6,6 +6,7 @@
 #include "core/number_format.hpp"
 #include "core/output.hpp"
 #include "core/polygon.hpp"
+#include "solvers/analysis/case_setup.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -176,6 +177,32 @@ TEST(ConfigRoundTrip, RampsWallsTaperAndPointsOfInterestSurvive) {
   config.slider.layers[2].walls.clear();
   config.slider.points_of_interest_m.clear();
   EXPECT_EQ(load_config_from_text(config_to_toml(config), "round trip"), config);
+}
+
+TEST(ConfigRoundTrip, ARailFilesDesignIsWrittenOutAndReadsBack) {
+  const std::string path = std::string(OPSHOCK_EXAMPLES_DIR) + "/walled_rail.dat";
+  const Config config =
+      load_config_from_text("[slider]\nrail_file = \"" + path + "\"\n", "rail.toml");
+  EXPECT_EQ(config.slider.walls.size(), 2u);
+  const std::string text = config_to_toml(config);
+  EXPECT_NE(text.find("# The slider below was read from " + path + ".\nrail_file = \"\"\n"),
+            std::string::npos);
+  Config reread = load_config_from_text(text, "written");
+  EXPECT_TRUE(reread.slider.rail_file.empty());
+  reread.slider.rail_file = config.slider.rail_file;
+  EXPECT_EQ(reread, config);
+}
+
+TEST(ConfigValidation, AFlushRampIsAccepted) {
+  // Depth 0 at two vertices: the plane through the points gives -1e-23 m there (round-off).
+  const Config config = load_config_from_text(
+      "[slider]\n[[slider.layers]]\ndepth_m = 2e-6\npolygons = [[[0, 0], [0.85e-3, 0], "
+      "[0.85e-3, 0.7e-3], [0, 0.7e-3]]]\n[[slider.layers]]\ndepth_plane_m = [[0.3e-3, 0.1e-3, "
+      "0.0], [0.4e-3, 0.2e-3, 0.0], [0.1e-3, 0.1e-3, 0.3e-6]]\npolygons = [[[0.1e-3, 0.1e-3], "
+      "[0.3e-3, 0.1e-3], [0.4e-3, 0.2e-3]]]\n",
+      "flush.toml");
+  EXPECT_EQ(config.slider.layers.size(), 2u);
+  EXPECT_NO_THROW(SliderGeometry{slider_geometry_params(config)});
 }
 
 TEST(ConfigValidation, RampsWallsAndTaperAreChecked) {

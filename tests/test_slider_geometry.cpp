@@ -417,6 +417,29 @@ TEST(SliderGeometry, DeeperAndShallowerRulesAreExactAtTheirKinks) {
   }
 }
 
+TEST(SliderGeometry, ANearlyVerticalKinkLineIsKept) {
+  // A kDeeper plane whose difference from the base has a subnormal y slope: its kink line
+  // x = const must still cut the cells (the y(x) form would overflow).
+  const double D = 0.5e-6;
+  SliderGeometryParams p = box_params();
+  AbsLayer deeper{1.5e-6, {rect(0.0, 0.0, 0.3e-3, kW)}, -4e-3, 5e-324, LayerRule::kDeeper};
+  p.layers = {{D, {rect(0.0, 0.0, kL, kW)}}, deeper};
+  const SliderGeometry g(p);
+  TensorGrid grid;
+  grid.x = make_uniform_grid(kL, 7);
+  grid.y = make_uniform_grid(kW, 3);
+  const std::vector<double> d = g.cell_depths_m(grid);
+  const double x_kink = (1.5e-6 - D) / 4e-3;  // 0.25 mm
+  for (int i = 0; i < grid.nx(); ++i) {
+    const double x0 = grid.x.faces[i], x1 = grid.x.faces[i + 1];
+    // The average over [x0, x1] of max(D, 1.5e-6 - 4e-3 x), piecewise exactly.
+    const double a = std::clamp(x_kink, x0, x1);
+    const double plane = (1.5e-6 * (a - x0) - 2e-3 * (a * a - x0 * x0));
+    const double exact = (plane + D * (x1 - a)) / (x1 - x0);
+    EXPECT_NEAR(d[grid.index(i, 1)], exact, kExactAverageTolerance * 1.5e-6) << i;
+  }
+}
+
 TEST(SliderGeometry, SlopedWallsAroundAStep) {
   // A rectangular step of depth D on a cavity C, a linear wall of width w on every edge,
   // D at the edge to C at w: mitred at the corners, so the strip of an edge of length l is a
@@ -464,6 +487,15 @@ TEST(SliderGeometry, SlopedWallsAroundAStep) {
   EXPECT_EQ(g.recess_depth_m(xm, y0 - 0.05 * w), D);
   EXPECT_NEAR(g.recess_depth_m(xm, y0 - 0.5 * w), 0.5 * C, 1e-12 * C);
   EXPECT_EQ(g.recess_depth_m(x0 - 0.5 * w, 0.5 * (y0 + y1)), C);  // a vertical edge
+  // Walls from a flush pad with slanted edges: their planes give -1e-21 m at some strip
+  // vertices (round-off), which is accepted.
+  const AbsPolygon slanted{{0.3e-3, 0.2e-3}, {0.6e-3, 0.21e-3}, {0.61e-3, 0.5e-3}, {0.29e-3, 0.49e-3}};
+  const WallShape flush{{0.0, 15e-6}, {0.0, 2.3e-6}};
+  SliderGeometryParams q = box_params();
+  q.layers = {{2.3e-6, {rect(0.0, 0.0, kL, kW)}}, {0.0, {slanted}}};
+  for (AbsLayer& l : wall_layers(slanted, 0.0, {&flush, &flush, &flush, &flush}, kL, kW))
+    q.layers.push_back(std::move(l));
+  EXPECT_NO_THROW(SliderGeometry{q});
   // A wall wider than a notch's corners allow is refused: the bottom of a U notch 0.1 mm
   // wide, its ends moving inward as the wall's distance grows.
   const AbsPolygon u{{0.3e-3, 0.2e-3}, {0.6e-3, 0.2e-3}, {0.6e-3, 0.45e-3}, {0.5e-3, 0.45e-3},
