@@ -15,6 +15,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <system_error>
 #include <utility>
@@ -539,22 +540,20 @@ class RailParser {
     for (std::size_t i = 0; i < 3; ++i) {
       plane.push_back({polygon[i].x_m, polygon[i].y_m, depth(values[i], rail, names[i])});
     }
-    // Not collinear: check_ramp_vertices.
+    // Not collinear: check_ramp_vertices. Below 0 by more than the round-off
+    // find_surface_problems allows (a depth of 0 comes back as -1e-23 m or so).
     const DepthPlaneCoefficients c =
         *depth_plane_coefficients(plane, design_.length_m, design_.width_m);
+    const double round_off = 64.0 * std::numeric_limits<double>::epsilon() *
+                             (std::abs(c.at_origin_m) + std::abs(c.slope_x) * design_.length_m +
+                              std::abs(c.slope_y) * design_.width_m);
     for (std::size_t v = 0; v < polygon.size(); ++v) {
       const double d = c.at_origin_m + c.slope_x * polygon[v].x_m + c.slope_y * polygon[v].y_m;
-      if (d >= 0.0 && d < design_.thickness_m) continue;
-      // A depth the plane gives as 0 exactly may come out a round-off below it.
-      const bool round_off = d < 0.0 && d > -1e-15;
+      if (d >= -round_off && d < design_.thickness_m) continue;
       in_.fail(v < 3 ? values[v].line : outline.lines[v],
                rail + ", vertex " + std::to_string(v + 1) + ": the ramp's depth there, " +
                    format_shortest(d) + " m, must be at least 0 and less than " +
-                   thickness_text() +
-                   (round_off ? " (the plane through the depths at vertices 1-3, computed "
-                                "in double precision, falls a round-off below 0 there; make "
-                                "the ramp a little deeper)"
-                              : " (the plane through the depths at vertices 1-3)"));
+                   thickness_text() + " (the plane through the depths at vertices 1-3)");
     }
     return plane;
   }

@@ -432,19 +432,12 @@ TEST(RailFile, RampDeeperThanTheSliderOrAboveItAtAnyVertexIsRefused) {
   EXPECT_CONTAINS(parse_error(full_with_line(21, "0.2e-6 0.5e-6 0.1e-6")),
                   " m, must be at least 0 and less than the slider thickness zl = 0.0003 m (the "
                   "plane through the depths at vertices 1-3)");
-  // A ramp falling to 0 at vertices 2 and 3, where its plane computes a round-off below 0
-  // (-5.3e-23 m, which the configuration refuses): at the line of those depths.
+  // A ramp falling to 0 at vertices 2 and 3, where its plane computes -5.3e-23 m: round-off,
+  // which the configuration accepts, and so does the reader.
   const std::vector<std::string> ramp = {
       "h1", "h2", "0.85e-3 0.70e-3 0.23e-3", "1 0", "4 0", "0.0 0.0 0", "0.25e-3 0.0 0",
       "0.25e-3 0.70e-3 0", "0.0 0.70e-3 0", "0.3e-6 0 0", "0 0 2.3e-6", "0 0 0"};
-  EXPECT_CONTAINS(parse_error(join(ramp)),
-                  "design.dat:10: rail 1, vertex 2: the ramp's depth there, -5.29");
-  EXPECT_CONTAINS(parse_error(join(ramp)),
-                  "(the plane through the depths at vertices 1-3, computed in double precision, "
-                  "falls a round-off below 0 there; make the ramp a little deeper)");
-  std::vector<std::string> deeper = ramp;
-  deeper[9] = "0.3e-6 1e-15 1e-15";
-  EXPECT_EQ(parse_rail_text(join(deeper), "design.dat").layers[1].depth_plane[2].depth_m, 1e-15);
+  EXPECT_EQ(parse_rail_text(join(ramp), "design.dat").layers[1].depth_plane[1].depth_m, 0.0);
 }
 
 TEST(RailFile, RampThroughATinyTriangleIsRefused) {
