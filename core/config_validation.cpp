@@ -220,6 +220,13 @@ const std::string& ValueSources::of_element(const std::string& key, std::size_t 
   return found == by_key.end() ? of(key) : found->second;
 }
 
+double depth_plane_round_off_m(const DepthPlaneCoefficients& plane, double length_m,
+                               double width_m) {
+  return 64.0 * std::numeric_limits<double>::epsilon() *
+         (std::abs(plane.at_origin_m) + std::abs(plane.slope_x) * length_m +
+          std::abs(plane.slope_y) * width_m);
+}
+
 std::optional<DepthPlaneCoefficients> depth_plane_coefficients(
     const std::vector<DepthPoint>& points, double length_m, double width_m) {
   if (points.size() != 3) return std::nullopt;
@@ -344,9 +351,7 @@ std::vector<std::string> find_surface_problems(const SliderConfig& slider,
       }
       if (plane) {  // a plane's extremes over a polygon are at its vertices
         // A depth of 0 given at a vertex comes back as -1e-23 m or so: round-off.
-        const double round_off = 64.0 * std::numeric_limits<double>::epsilon() *
-                                 (std::abs(plane->at_origin_m) + std::abs(plane->slope_x) * length_m +
-                                  std::abs(plane->slope_y) * width_m);
+        const double round_off = depth_plane_round_off_m(*plane, length_m, width_m);
         for (std::size_t v = 0; v < polygon.size(); ++v) {
           const double d = plane->at_origin_m + plane->slope_x * polygon[v].x_m +
                            plane->slope_y * polygon[v].y_m;

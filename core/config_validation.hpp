@@ -48,6 +48,10 @@ std::vector<std::string> find_surface_problems(const SliderConfig& slider,
 struct DepthPlaneCoefficients {
   double at_origin_m, slope_x, slope_y;
 };
+// The round-off of such a plane evaluated on a slider of length_m x width_m [m]: a depth the
+// points give as 0 comes back within this of 0 (-1e-23 m or so), and is taken as 0.
+double depth_plane_round_off_m(const DepthPlaneCoefficients& plane, double length_m,
+                               double width_m);
 std::optional<DepthPlaneCoefficients> depth_plane_coefficients(
     const std::vector<DepthPoint>& points, double length_m, double width_m);
 

@@ -544,9 +544,7 @@ class RailParser {
     // find_surface_problems allows (a depth of 0 comes back as -1e-23 m or so).
     const DepthPlaneCoefficients c =
         *depth_plane_coefficients(plane, design_.length_m, design_.width_m);
-    const double round_off = 64.0 * std::numeric_limits<double>::epsilon() *
-                             (std::abs(c.at_origin_m) + std::abs(c.slope_x) * design_.length_m +
-                              std::abs(c.slope_y) * design_.width_m);
+    const double round_off = depth_plane_round_off_m(c, design_.length_m, design_.width_m);
     for (std::size_t v = 0; v < polygon.size(); ++v) {
       const double d = c.at_origin_m + c.slope_x * polygon[v].x_m + c.slope_y * polygon[v].y_m;
       if (d >= -round_off && d < design_.thickness_m) continue;

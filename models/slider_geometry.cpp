@@ -1,5 +1,7 @@
 #include "models/slider_geometry.hpp"
 
+#include "core/config_validation.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -188,9 +190,8 @@ SliderGeometry::SliderGeometry(SliderGeometryParams p) : p_(std::move(p)) {
       }
       // A plane's extremes over a polygon are at its vertices; a plane through a depth of 0
       // (a flush ramp, a wall from a flush pad) gives there -1e-21 m or so: round-off.
-      const double round_off = 64.0 * std::numeric_limits<double>::epsilon() *
-                               (std::abs(layer.depth_m) + std::abs(layer.depth_slope_x) * L +
-                                std::abs(layer.depth_slope_y) * W);
+      const double round_off = depth_plane_round_off_m(
+          {layer.depth_m, layer.depth_slope_x, layer.depth_slope_y}, L, W);
       for (std::size_t v = 0; v < n; ++v) {
         const double d = layer.depth_at(poly[v].x(), poly[v].y());
         if (d < -round_off || d >= p_.thickness_m) {
