@@ -173,6 +173,11 @@ TOML
     done
     [ "$(wc -l < runout/history.csv)" -gt 10 ] || fail "history.csv has too few rows"
     expect_in runout/config.toml "amplitude_G = -150"
+    # Every plot is drawn, also the log-scale contact plot of a run without contact.
+    if command -v gnuplot > /dev/null; then
+      expect_in runout/summary.json '"warnings": []'
+      [ -s runout/contact.png ] || fail "a run without contact has no contact.png"
+    fi
     # Without --quiet a progress line goes to standard error.
     expect_status 0 "$opshock" run --set grid.nx=24 --set grid.ny=20 --set shock.duration_s=0.05e-3 --out runout2 \
         --set 'slider.points_of_interest_m=[[0.85e-3, 0.35e-3], [0.8e-3, 0.3e-3]]'

@@ -90,6 +90,27 @@ int column_number(const std::vector<std::string>& header, const std::string& nam
   throw std::runtime_error("plot: no column " + name + " in " + csv.filename().string());
 }
 
+// Whether any row of the csv has a positive value in one of the curves' y columns (their
+// factors are positive unit conversions).
+bool any_positive_value(const std::filesystem::path& csv, const std::vector<std::string>& header,
+                        const std::vector<Curve>& curves) {
+  std::vector<int> columns;
+  for (const Curve& c : curves) columns.push_back(column_number(header, c.y_column, csv) - 1);
+  std::ifstream in(csv);
+  std::string line, field;
+  std::getline(in, line);  // the header
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::stringstream ss(line);
+    while (std::getline(ss, field, ',')) fields.push_back(field);
+    for (int k : columns)
+      if (static_cast<std::size_t>(k) < fields.size() &&
+          std::strtod(fields[static_cast<std::size_t>(k)].c_str(), nullptr) > 0.0)
+        return true;
+  }
+  return false;
+}
+
 const char* kTerminal = "set terminal pngcairo size 1000,640 enhanced font 'Sans,11'\n";
 
 }  // namespace
@@ -102,7 +123,12 @@ void render(const LinePlot& p) {
     << "set title " << quoted(p.title) << "\nset xlabel " << quoted(p.x_label) << "\nset ylabel "
     << quoted(p.y_label) << "\n";
   if (p.x_max > 0.0) g << "set xrange [0:" << p.x_max << "]\n";
-  if (p.log_y) g << "set logscale y\nset format y \"%g\"\n";
+  if (p.log_y && any_positive_value(p.csv, header, p.curves)) {
+    g << "set logscale y\nset format y \"%g\"\n";
+  } else if (p.log_y) {
+    g << "set yrange [-1:1]\nset label 1 " << quoted(p.no_positive_values_note)
+      << " at graph 0.5, graph 0.6 center font 'Sans,16'\n";
+  }
   g << "plot ";
   for (std::size_t k = 0; k < p.curves.size(); ++k) {
     const Curve& c = p.curves[k];

@@ -32,6 +32,9 @@ struct LinePlot {
   std::vector<Curve> curves;
   double x_max = 0.0;   // > 0: the x axis ends there (plotted units)
   bool log_y = false;   // logarithmic y axis (spectra)
+  // A log_y plot none of whose values is positive (nothing to draw on a log axis) is drawn on a
+  // linear axis with this note in its middle (e.g. "no contact in this run").
+  std::string no_positive_values_note = "no positive values";
 };
 
 // A scalar field on a tensor grid of nodes: values[j * x.size() + i] at (x[i], y[j]); each

@@ -175,11 +175,11 @@ std::vector<std::string> plot_history(const std::filesystem::path& dir, bool qui
         curve("impact_force_N", "impact", 1e3)}},
       {csv, dir / "contact.png",
        "Elastic-plastic contact: peak pressure, contact area, largest penetration", t,
-       "GPa, um^2, nm (log scale)",
+       "GPa, um^2, nm",
        {curve("max_contact_pressure_Pa", "peak contact pressure (GPa)", 1e-9),
         curve("contact_area_m2", "contact area (um^2)", 1e12),
         curve("max_penetration_m", "penetration (nm)", 1e9)},
-       0.0, true},
+       0.0, true, "no elastic-plastic contact in this run"},
       {csv, dir / "shock.png", "Shock pulse", t, "acceleration (G)",
        {Curve{"time_s", "shock_acceleration_G", "shock", 1e3, 1.0}}},
   };
