@@ -1,12 +1,12 @@
-add_executable(bench_linear_solvers bench_linear_solvers.cpp)
+add_executable(bench_linear_solvers bench_linear_solvers.cpp benchmark_main.cpp)
 target_link_libraries(bench_linear_solvers PRIVATE opshock_solvers opshock_core
                       opshock_build_flags benchmark::benchmark)
 
-add_executable(bench_steady_flying bench_steady_flying.cpp)
+add_executable(bench_steady_flying bench_steady_flying.cpp benchmark_main.cpp)
 target_link_libraries(bench_steady_flying PRIVATE opshock_analysis opshock_core
                       opshock_build_flags benchmark::benchmark)
 
-add_executable(bench_shock_run bench_shock_run.cpp)
+add_executable(bench_shock_run bench_shock_run.cpp benchmark_main.cpp)
 target_link_libraries(bench_shock_run PRIVATE opshock_analysis opshock_core
                       opshock_build_flags benchmark::benchmark)
 

@@ -17,6 +17,7 @@
 #include "core/config.hpp"
 #include "models/head_disk_contact.hpp"
 #include "models/shock_system.hpp"
+#include "solvers/heap_reuse.hpp"
 #include "solvers/analysis/case_setup.hpp"
 #include "solvers/analysis/modal_structures.hpp"
 #include "solvers/analysis/shock_partition.hpp"
@@ -241,6 +242,7 @@ int bench_main(int argc, char** argv) {
 }  // namespace opshock
 
 int main(int argc, char** argv) {
+  opshock::keep_freed_heap_memory();  // as the opshock command does
   try {
     return opshock::bench_main(argc, argv);
   } catch (const std::exception& e) {

@@ -104,4 +104,4 @@ BENCHMARK(BM_Solve)->Apply(Sizes);
 }  // namespace
 }  // namespace opshock
 
-BENCHMARK_MAIN();
+// main(): bench/benchmark_main.cpp

@@ -68,4 +68,4 @@ BENCHMARK(BM_SteadyStart)->Unit(benchmark::kMillisecond)->Iterations(1);
 }  // namespace
 }  // namespace opshock
 
-BENCHMARK_MAIN();
+// main(): bench/benchmark_main.cpp

@@ -291,4 +291,4 @@ BENCHMARK(BM_SteadyFactorization)->Apply(GridsAndBorder)->UseManualTime();
 }  // namespace
 }  // namespace opshock
 
-BENCHMARK_MAIN();
+// main(): bench/benchmark_main.cpp

@@ -148,6 +148,11 @@ ReynoldsModel::ReynoldsModel(const SliderGeometry& slider, TensorGrid grid,
       load_gradient_(2, c) = pa * area * arm_y_m_[c];
       velocity_m_per_s_.push_back(disk_.velocity_m_per_s({xc, yc}, center_m_));
     }
+  // The nodes' geometric gaps, for min_gap at every recorded step (the geometry's point
+  // queries test every polygon).
+  node_geometric_gap_m_.reserve(grid_.x.faces.size() * grid_.y.faces.size());
+  for (double y : grid_.y.faces)
+    for (double xx : grid_.x.faces) node_geometric_gap_m_.push_back(slider_.geometric_gap_m(xx, y));
   lambda_x_east_.resize(static_cast<std::size_t>((nx + 1) * ny));
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i <= nx; ++i) {
@@ -440,9 +445,11 @@ double ReynoldsModel::gap_at_m(double x_m, double y_m, const Attitude& a) const 
 ReynoldsModel::MinGap ReynoldsModel::min_gap(const Attitude& a) const {
   const Eigen::Vector2d np = slider_.nominal_point_m();
   MinGap best{gap_at_m(np.x(), np.y(), a), np.x(), np.y()};
+  std::size_t k = 0;
   for (double y : grid_.y.faces)
     for (double xx : grid_.x.faces) {
-      const double g = gap_at_m(xx, y, a);
+      const double g =
+          gap_m(node_geometric_gap_m_[k++], a, xx - center_m_.x(), y - center_m_.y());
       if (g < best.gap_m) best = {g, xx, y};
     }
   return best;

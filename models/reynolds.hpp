@@ -171,6 +171,7 @@ class ReynoldsModel {
   double sigma_s_;
   Eigen::Vector2d center_m_;
   std::vector<double> geometric_gap_m_;  // per cell: area-averaged depth minus profile
+  std::vector<double> node_geometric_gap_m_;  // per grid node (x fastest): depth minus profile
   std::vector<double> arm_x_m_;          // x_cell - x_c
   std::vector<double> arm_y_m_;          // y_cell - y_c
   std::vector<double> lambda_x_east_;    // Lambda_x at the east face of cell (i, j), i = 0..nx

@@ -1,0 +1,20 @@
+#pragma once
+// Keeps freed heap memory in the process for reuse (glibc's malloc; elsewhere a no-op).
+//
+// Every Newton iteration of a time step that refactorizes allocates and frees UMFPACK's numeric
+// factorization (about 9 MB on the default 128 x 112 grid), and the steps allocate and free
+// vectors and matrices of the whole system. glibc maps blocks above its mmap threshold afresh
+// and returns them on free, and trims the heap's top when more than its trim threshold is free:
+// each factorization then starts with fresh pages, a page fault and the kernel's zeroing per
+// 4 KiB. With the thresholds raised the blocks are reused. Measured in one session on this
+// 2-core machine, the default +200 G run's first 1 ms: 8.65 s -> 7.3 s of wall time, and 12.0
+// s -> 7.5 s while the machine was loaded (the faults cost more under virtualization then).
+
+namespace opshock {
+
+// Raises glibc's mmap threshold to 32 MiB (its largest; larger blocks, such as the
+// factorization of a very fine grid, are still mapped) and its trim threshold to 256 MiB.
+// Returns false when the C library refused (or is not glibc). Call once, early in main().
+bool keep_freed_heap_memory();
+
+}  // namespace opshock
