@@ -1,5 +1,7 @@
 #include "solvers/heap_reuse.hpp"
 
+#include <cstdlib>  // defines __GLIBC__ (through <features.h>) under glibc
+
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
