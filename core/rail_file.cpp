@@ -205,6 +205,14 @@ class ListDirectedText {
     if (!std::isfinite(*number)) {
       fail(value.line, where + ": " + name + " is " + quoted(value.text) + ", not a finite number");
     }
+    // A subnormal value: the slider geometry's planes through it underflow, and their
+    // round-off tolerance with them (a wall depth of 4.9e-324 m gives -4.9e-324 m, refused).
+    if (*number != 0.0 && std::abs(*number) < std::numeric_limits<double>::min()) {
+      fail(value.line, where + ": " + name + " is " + quoted(value.text) +
+                           ", a subnormal number (nonzero but below " +
+                           format_shortest(std::numeric_limits<double>::min()) +
+                           " in magnitude), too small to compute with; write 0 instead");
+    }
     return *number;
   }
 

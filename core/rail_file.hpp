@@ -75,7 +75,7 @@ class RailFileError : public std::runtime_error {
 };
 
 // Reads and checks a design. Throws RailFileError for a file that cannot be read or is bad:
-// truncated, a non-number or non-finite number, a non-integer count, counts out of range,
+// truncated, a non-number, non-finite or subnormal number, a non-integer count, counts out of range,
 // a non-positive or non-finite size, a polygon with fewer than 3 vertices, a repeated vertex,
 // self-intersecting, with zero area or leaving the slider, a wall index out of range, a ramp
 // through collinear vertices, negative depths, wall distances not increasing, x and y lines

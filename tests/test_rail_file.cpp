@@ -316,6 +316,24 @@ TEST(RailFile, NonFiniteNumbersAreRefused) {
             "number");
 }
 
+// Found by the rail_file fuzz target: a wall depth of 4.9e-324 m, whose strip's plane
+// underflowed to a depth of -4.9e-324 m that the slider geometry refused.
+TEST(RailFile, SubnormalNumbersAreRefused) {
+  EXPECT_EQ(parse_error(full_with_line(24, "0.1e-6 4.9e-324 1.0e-6")),
+            "design.dat:24: wall 1: the depth at distance 2 (m) is '4.9e-324', a subnormal "
+            "number (nonzero but below 2.2250738585072014e-308 in magnitude), too small to "
+            "compute with; write 0 instead");
+  EXPECT_CONTAINS(parse_error(full_with_line(6, "0.0 -1e-310 0")),
+                  "design.dat:6: rail 1, vertex 1: the y coordinate (m) is '-1e-310', a "
+                  "subnormal number");
+  // The smallest normal number and zeros are read.
+  EXPECT_EQ(
+      parse_rail_text(full_with_line(24, "0.1e-6 2.2250738585072014e-308 -0.0"), "design.dat")
+          .walls[0]
+          .depths_m[1],
+      2.2250738585072014e-308);
+}
+
 TEST(RailFile, CountsMustBeIntegers) {
   EXPECT_EQ(parse_error(full_with_line(4, "3.5 2")),
             "design.dat:4: counts (item 3): expected the number of rails numRails (an integer), "
