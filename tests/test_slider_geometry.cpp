@@ -547,6 +547,41 @@ TEST(SliderGeometry, WallFromDepthZeroOnAnObliqueEdgeBuilds) {
   }
 }
 
+TEST(SliderGeometry, WallStripsAreClippedOntoTheSliderWithoutRepeatedVertices) {
+  // A slider 0.6 nm long with a walled pad across it (found by the rail_file fuzz target):
+  // a strip clipped at x = L kept a vertex a round-off off the slider, which the constructor
+  // clamps onto it, within 1e-12 m of its neighbour: "vertex 0 repeats vertex 5". The strips
+  // are now clamped and merged as they are made.
+  SliderGeometryParams p = box_params();
+  p.length_m = 6.176859466361827e-10;
+  p.width_m = 0.004736067637285533;
+  p.thickness_m = 2.052264678018156e-06;
+  const AbsPolygon pad{{4.3611939652846437e-10, 0.0031869166961719995},
+                       {2.7502445504501976e-10, 0.0031869169211967145},
+                       {4.361193965284644e-10, 0.0031869171462214295},
+                       {6.166859466361827e-10, 0.0031869169211967145}};
+  const WallShape first{{6.481824708609399e-07, 0.00036667517864336254},
+                        {9.294433380914612e-07, 1.5159539113410421e-06}};
+  const WallShape second{{3.4344329609535383e-06, 0.00015329002302032202,
+                          0.00038361160959700483, 0.002663528964407844},
+                         {0.0, 0.0, 1.4053172375412556e-06, 0.0}};
+  p.layers = {{2.673447821323891e-07, {rect(0.0, 0.0, p.length_m, p.width_m)}}, {0.0, {pad}}};
+  const std::vector<AbsLayer> walls =
+      wall_layers(pad, 0.0, {&first, &second, &second, &second}, p.length_m, p.width_m);
+  for (const AbsLayer& l : walls) {
+    const AbsPolygon& piece = l.polygons.front();
+    for (std::size_t v = 0; v < piece.size(); ++v) {
+      EXPECT_GE(piece[v].x(), 0.0);
+      EXPECT_LE(piece[v].x(), p.length_m);
+      EXPECT_GE(piece[v].y(), 0.0);
+      EXPECT_LE(piece[v].y(), p.width_m);
+      EXPECT_GT((piece[(v + 1) % piece.size()] - piece[v]).norm(), kAbsVertexTolerance_m);
+    }
+    p.layers.push_back(l);
+  }
+  EXPECT_NO_THROW(SliderGeometry{p});
+}
+
 TEST(SliderGeometry, CellAverageOfANonConvexKeyholePolygon) {
   // A square ring described by one keyhole polygon (its bridge edges overlap): the hole is
   // a quarter of the area, so the one-cell average is 3/4 of the depth.
