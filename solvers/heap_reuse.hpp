@@ -14,7 +14,8 @@ namespace opshock {
 
 // Raises glibc's mmap threshold to 32 MiB (its largest; larger blocks, such as the
 // factorization of a very fine grid, are still mapped) and its trim threshold to 256 MiB.
-// Returns false when the C library refused (or is not glibc). Call once, early in main().
+// Returns false when the C library refused (or is not glibc), as under AddressSanitizer, whose
+// allocator replaces glibc's. Call once, early in main().
 bool keep_freed_heap_memory();
 
 }  // namespace opshock

@@ -20,6 +20,15 @@
 #include <malloc.h>
 #endif
 
+// AddressSanitizer replaces glibc's allocator (and refuses its thresholds).
+#if defined(__SANITIZE_ADDRESS__)
+#define OPSHOCK_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define OPSHOCK_TEST_ASAN 1
+#endif
+#endif
+
 namespace opshock {
 namespace {
 
@@ -336,7 +345,10 @@ namespace {
 // where a freed one is reused by the next refactorization, instead of being mapped afresh (glibc
 // maps every block above 128 KiB until its dynamic threshold has risen past that size).
 TEST(HeapReuse, BlocksBelow32MiBComeFromTheHeap) {
-#if defined(__GLIBC__)
+#if defined(OPSHOCK_TEST_ASAN)
+  EXPECT_FALSE(keep_freed_heap_memory()) << "AddressSanitizer's allocator took glibc's thresholds";
+  GTEST_SKIP() << "the heap is AddressSanitizer's";
+#elif defined(__GLIBC__)
   ASSERT_TRUE(keep_freed_heap_memory());
   constexpr std::size_t kBytes = 30u << 20;
   const std::size_t mapped_before = mallinfo2().hblkhd;
