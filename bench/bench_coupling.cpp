@@ -242,7 +242,7 @@ int bench_main(int argc, char** argv) {
 }  // namespace opshock
 
 int main(int argc, char** argv) {
-  opshock::keep_freed_heap_memory();  // as the opshock command does
+  (void)opshock::keep_freed_heap_memory();  // as the opshock command does
   try {
     return opshock::bench_main(argc, argv);
   } catch (const std::exception& e) {

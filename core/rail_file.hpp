@@ -75,10 +75,10 @@ class RailFileError : public std::runtime_error {
 };
 
 // Reads and checks a design. Throws RailFileError for a file that cannot be read or is bad:
-// truncated, a non-number, non-finite or subnormal number, a non-integer count, counts out of range,
-// a non-positive or non-finite size, a polygon with fewer than 3 vertices, a repeated vertex,
-// self-intersecting, with zero area or leaving the slider, a wall index out of range, a ramp
-// through collinear vertices, negative depths, wall distances not increasing, x and y lines
+// truncated, a non-number, non-finite or subnormal number, a non-integer count, counts out of
+// range, a non-positive or non-finite size, a polygon with fewer than 3 vertices, a repeated
+// vertex, self-intersecting, with zero area or leaving the slider, a wall index out of range, a
+// ramp through collinear vertices, negative depths, wall distances not increasing, x and y lines
 // of the points of interest of different lengths, a point of interest off the slider, or
 // anything after the points of interest. What it accepts, the configuration and the slider
 // geometry built from it accept (but for a wall wider than its corners allow, which only the

@@ -7,8 +7,8 @@
 // and returns them on free, and trims the heap's top when more than its trim threshold is free:
 // each factorization then starts with fresh pages, a page fault and the kernel's zeroing per
 // 4 KiB. With the thresholds raised the blocks are reused. Measured in one session on this
-// 2-core machine, the default +200 G run's first 1 ms: 8.65 s -> 7.3 s of wall time, and 12.0
-// s -> 7.5 s while the machine was loaded (the faults cost more under virtualization then).
+// 2-core machine (README, Benchmarks): the default +200 G run (128 x 112 cells, 3 ms) took
+// 1.29 x less CPU time than with commit fc30b4f, the same history.
 
 namespace opshock {
 
