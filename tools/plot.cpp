@@ -1,5 +1,7 @@
 #include "tools/plot.hpp"
 
+#include "core/csv_fields.hpp"
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -97,12 +99,10 @@ bool any_positive_value(const std::filesystem::path& csv, const std::vector<std:
   std::vector<int> columns;
   for (const Curve& c : curves) columns.push_back(column_number(header, c.y_column, csv) - 1);
   std::ifstream in(csv);
-  std::string line, field;
+  std::string line;
   std::getline(in, line);  // the header
   while (std::getline(in, line)) {
-    std::vector<std::string> fields;
-    std::stringstream ss(line);
-    while (std::getline(ss, field, ',')) fields.push_back(field);
+    const std::vector<std::string> fields = split_csv_fields(line);
     for (int k : columns)
       if (static_cast<std::size_t>(k) < fields.size() &&
           std::strtod(fields[static_cast<std::size_t>(k)].c_str(), nullptr) > 0.0)
