@@ -12,8 +12,18 @@ add_executable(opshock
   fit_command.cpp
   run_command.cpp
   sweep_command.cpp
+  study_command.cpp
+  study_points.cpp
+  study_runner.cpp
+  study_cluster.cpp
   plot.cpp
 )
 target_compile_definitions(opshock PRIVATE OPSHOCK_VERSION="${PROJECT_VERSION}")
 target_link_libraries(opshock PRIVATE opshock_analysis opshock_inverse
                       opshock_build_flags CLI11::CLI11)
+
+# MPI (Debian: libopenmpi-dev) for studies over the ranks of mpirun/srun; on when CMake finds it.
+if(OPSHOCK_WITH_MPI)
+  target_link_libraries(opshock PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(opshock PRIVATE OPSHOCK_WITH_MPI)
+endif()

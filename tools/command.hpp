@@ -30,5 +30,6 @@ Command add_structure_command(CLI::App& parent);
 Command add_fit_command(CLI::App& parent);
 Command add_run_command(CLI::App& parent);
 Command add_sweep_command(CLI::App& parent);
+Command add_study_command(CLI::App& parent);
 
 }  // namespace opshock::cli

@@ -32,6 +32,7 @@ constexpr Command (*kCommands[])(CLI::App&) = {
     opshock::cli::add_fit_command,
     opshock::cli::add_run_command,
     opshock::cli::add_sweep_command,
+    opshock::cli::add_study_command,
 };
 
 // Standard output's last writes, checked: a full disk or a closed pipe is a failure, not a

@@ -3,6 +3,7 @@
 #include "core/csv_fields.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -191,6 +192,92 @@ void render(const MapPlot& p) {
 
 namespace {
 
+// The faces of tiles around ascending centres: midpoints, and half a spacing beyond the ends.
+std::vector<double> tile_faces(const std::vector<double>& c) {
+  if (c.size() < 2) throw std::runtime_error("a tile map needs at least two values a side");
+  std::vector<double> faces{c[0] - 0.5 * (c[1] - c[0])};
+  for (std::size_t k = 0; k + 1 < c.size(); ++k) faces.push_back(0.5 * (c[k] + c[k + 1]));
+  faces.push_back(c.back() + 0.5 * (c.back() - c[c.size() - 2]));
+  return faces;
+}
+
+bool same_category(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
+
+// Green (harmless) to dark red (severe), for n categories.
+std::string category_colour(std::size_t k, std::size_t n) {
+  static const char* kColours[] = {"#1a9850", "#a6d96a", "#fee08b", "#f46d43", "#a50026"};
+  return kColours[n < 2 ? 0 : std::min<std::size_t>(k * 4 / (n - 1), 4)];
+}
+
+}  // namespace
+
+void render(const TileMap& p) {
+  const std::size_t nx = p.x_values.size(), ny = p.y_values.size();
+  if (p.values.size() != nx * ny)
+    throw std::runtime_error("a tile map's values do not fill its grid");
+  const std::vector<double> xf = tile_faces(p.x_values), yf = tile_faces(p.y_values);
+  const bool categorical = !p.categories.empty();
+  const auto has_value = [&](double v) { return std::isfinite(v) && (!p.log_scale || v > 0.0); };
+  // Rows "x_low x_high y_low y_high value" of the tiles with and without a value, and the
+  // boundary segments "x y dx dy" on each tile's right and top faces.
+  std::ostringstream tiles, missing, lines;
+  for (std::ostringstream* out : {&tiles, &missing, &lines}) out->precision(17);
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i) {
+      const double v = p.values[j * nx + i];
+      std::ostringstream& out = has_value(v) ? tiles : missing;
+      out << xf[i] << ' ' << xf[i + 1] << ' ' << yf[j] << ' ' << yf[j + 1] << ' '
+          << (has_value(v) ? v : 0.0) << '\n';
+      if (!categorical) continue;
+      if (i + 1 < nx && !same_category(v, p.values[j * nx + i + 1]))
+        lines << xf[i + 1] << ' ' << yf[j] << " 0 " << yf[j + 1] - yf[j] << '\n';
+      if (j + 1 < ny && !same_category(v, p.values[(j + 1) * nx + i]))
+        lines << xf[i] << ' ' << yf[j + 1] << ' ' << xf[i + 1] - xf[i] << " 0\n";
+    }
+  std::ostringstream g;
+  g.precision(17);
+  g << kTerminal << "set output " << quoted(p.png.string()) << "\n"
+    << "set title " << quoted(p.title) << "\nset xlabel " << quoted(p.x_label) << "\nset ylabel "
+    << quoted(p.y_label) << "\nset cblabel " << quoted(p.value_label) << "\n"
+    << "set xrange [" << xf.front() << ":" << xf.back() << "]\nset yrange [" << yf.front()
+    << ":" << yf.back() << "]\nunset key\nset rmargin 24\n";
+  if (categorical) {
+    const std::size_t n = p.categories.size();
+    g << "set palette defined (";
+    for (std::size_t k = 0; k < n; ++k) g << (k ? ", " : "") << k << " '" << category_colour(k, n) << "'";
+    g << ")\nset palette maxcolors " << n << "\nset cbrange [-0.5:" << double(n) - 0.5
+      << "]\nset cbtics (";
+    for (std::size_t k = 0; k < n; ++k) g << (k ? ", " : "") << quoted(p.categories[k]) << " " << k;
+    g << ")\n";
+  } else {
+    g << "set palette rgbformulae 33,13,10\n" << (p.log_scale ? "set logscale cb\n" : "");
+  }
+  const auto block = [](const std::string& name, const std::string& data) {
+    return "$" + name + " << EOD\n" + data + "EOD\n";
+  };
+  g << block("tiles", tiles.str()) << block("missing", missing.str())
+    << block("lines", lines.str());
+  const char* box = "using (($1+$2)/2):(($3+$4)/2):1:2:3:4";
+  const char* centre = "using (($1+$2)/2):(($3+$4)/2) with points pt 7 ps 0.5 lc rgb 'black'";
+  std::vector<std::string> parts;
+  if (!tiles.str().empty()) {
+    parts.push_back(std::string("$tiles ") + box + ":5 with boxxyerror fs solid 1.0 noborder lc palette");
+    parts.push_back(std::string("$tiles ") + centre);
+  }
+  if (!missing.str().empty()) {
+    parts.push_back(std::string("$missing ") + box + " with boxxyerror fs solid 1.0 noborder lc rgb '#bbbbbb'");
+    parts.push_back(std::string("$missing ") + centre);
+  }
+  if (!lines.str().empty())
+    parts.push_back("$lines using 1:2:3:4 with vectors nohead lw 3 lc rgb 'black'");
+  g << "plot ";
+  for (std::size_t k = 0; k < parts.size(); ++k) g << (k ? ", " : "") << parts[k];
+  g << "\n";
+  run_gnuplot(g.str(), p.png);
+}
+
+namespace {
+
 template <class Plot>
 std::vector<std::string> render_each(const std::vector<Plot>& plots, const std::string& command,
                                      bool quiet) {
@@ -222,6 +309,10 @@ std::vector<std::string> render_all(const std::vector<LinePlot>& plots, const st
 }
 
 std::vector<std::string> render_all(const std::vector<MapPlot>& plots, const std::string& command,
+                                    bool quiet) {
+  return render_each(plots, command, quiet);
+}
+std::vector<std::string> render_all(const std::vector<TileMap>& plots, const std::string& command,
                                     bool quiet) {
   return render_each(plots, command, quiet);
 }

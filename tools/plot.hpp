@@ -56,10 +56,30 @@ struct MapPlot {
 MapPlot cell_map(std::vector<double> x_faces, std::vector<double> y_faces,
                  const std::vector<double>& cell_values);
 
+// Values at the points of a 2-D grid (a study of two keys), x_values[i] and y_values[j]
+// ascending and not necessarily evenly spaced: each point is drawn as a tile reaching halfway
+// to its neighbours (as far beyond the first and last points). values[j * nx + i]; NaN: the
+// point has no result (a grey tile). With `categories`, values are indices into them (a
+// discrete colour scale from first to last, e.g. outcomes from harmless to severe) and thick
+// lines mark the boundaries between tiles of different categories.
+struct TileMap {
+  std::filesystem::path png;
+  std::string title;
+  std::string x_label;
+  std::string y_label;
+  std::string value_label;
+  std::vector<double> x_values;
+  std::vector<double> y_values;
+  std::vector<double> values;
+  std::vector<std::string> categories;
+  bool log_scale = false;  // colour scale (values must then be positive; others drawn grey)
+};
+
 // Renders with gnuplot; throws PlotUnavailable when gnuplot cannot be run and
 // std::runtime_error when it fails.
 void render(const LinePlot& plot);
 void render(const MapPlot& plot);
+void render(const TileMap& plot);
 
 // Plots are a view of results that are already written: renders each plot on its own, and a
 // plot that cannot be drawn (gnuplot missing or failing, a CSV it cannot read) leaves no PNG
@@ -69,6 +89,8 @@ void render(const MapPlot& plot);
 std::vector<std::string> render_all(const std::vector<LinePlot>& plots, const std::string& command,
                                     bool quiet);
 std::vector<std::string> render_all(const std::vector<MapPlot>& plots, const std::string& command,
+                                    bool quiet);
+std::vector<std::string> render_all(const std::vector<TileMap>& plots, const std::string& command,
                                     bool quiet);
 
 }  // namespace opshock::plot

@@ -121,7 +121,7 @@ std::string lock_holder(int fd) {
 
 }  // namespace
 
-ResultsFolder::ResultsFolder(const fs::path& out_dir, const std::string& command)
+ResultsFolder::ResultsFolder(const fs::path& out_dir, const std::string& command, Mode mode)
     : final_(folder_path(out_dir)),
       work_(with_suffix(final_, ".partial")),
       lock_path_(with_suffix(final_, ".lock")) {
@@ -188,11 +188,24 @@ ResultsFolder::ResultsFolder(const fs::path& out_dir, const std::string& command
     if (exists_no_follow(work_) && !fs::is_directory(work_, error))
       throw ConfigError({name + ": " + quoted(work_) + " exists and is not opshock's work "
                          "folder; move it away or choose another --out"});
+    if (mode == Mode::kResume && exists_no_follow(work_) &&
+        exists_no_follow(work_ / kMarker)) {
+      earlier_ = work_;  // a killed command's: continued in place
+      done_ = true;      // until take_over_earlier(), nothing is moved
+      return;
+    }
     if (exists_no_follow(work_))
       throw ConfigError({name + ": " + quoted(work_) +
                          " holds the results of an earlier opshock command into this folder "
                          "that did not end (killed?); they are kept: move that folder away or "
-                         "remove it, then run again"});
+                         "remove it, then run again (a study's or sweep's: --resume continues "
+                         "it)"});
+    if (mode == Mode::kResume && fs::is_directory(final_, error) &&
+        exists_no_follow(final_ / kMarker)) {
+      earlier_ = final_;
+      done_ = true;
+      return;
+    }
     if (exists_no_follow(final_)) {
       if (!fs::is_directory(final_, error))
         throw ConfigError({name + ": " + quoted(final_) + " exists and is not a folder"});
@@ -242,6 +255,28 @@ ResultsFolder::~ResultsFolder() {
     }
   }
   release_lock();
+}
+
+bool ResultsFolder::in_use(const fs::path& out_dir, std::string& holder) {
+  const fs::path lock = with_suffix(folder_path(out_dir), ".lock");
+  const int fd = ::open(lock.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+  if (fd < 0) return false;
+  const bool held = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  if (held) holder = lock_holder(fd);
+  ::close(fd);
+  return held;
+}
+
+void ResultsFolder::take_over_earlier() {
+  if (earlier_.empty() || !done_) return;
+  if (earlier_ != work_) {
+    std::error_code error;
+    fs::rename(earlier_, work_, error);
+    if (error)
+      throw std::runtime_error("cannot move the earlier results " + quoted(earlier_) + " to " +
+                               quoted(work_) + " to continue them: " + error.message());
+  }
+  done_ = false;
 }
 
 void ResultsFolder::publish() {

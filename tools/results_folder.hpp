@@ -17,6 +17,9 @@
 // - A command that fails with an exception never replaces earlier results: its files go to
 //   DIR.failed when DIR held results.
 //
+// - A study resumed (Mode::kResume) continues the earlier study's folder instead: DIR.partial
+//   left by a killed study, else DIR; take_over_earlier() makes it the work folder.
+//
 // Refusals throw ConfigError (bad input, exit status 2) naming DIR and what to do; a failure of
 // the file system (cannot create, rename) throws std::runtime_error.
 
@@ -27,15 +30,29 @@ namespace opshock::cli {
 
 class ResultsFolder {
  public:
+  enum class Mode {
+    kStartAnew,  // an empty work folder
+    kResume,     // the earlier results, if any, become the work folder (take_over_earlier)
+  };
   // Locks DIR, checks that it may be replaced and creates the empty work folder (with the
-  // marker). `command` names the writer in the marker ("run", "sweep", ...).
-  ResultsFolder(const std::filesystem::path& out_dir, const std::string& command);
+  // marker). `command` names the writer in the marker ("run", "sweep", ...). With kResume and
+  // earlier results (earlier() not empty) no work folder is made yet: nothing is moved or
+  // removed until take_over_earlier().
+  ResultsFolder(const std::filesystem::path& out_dir, const std::string& command,
+                Mode mode = Mode::kStartAnew);
   // Neither published nor discarded (an exception left the command): a work folder with
   // nothing beyond config.toml is removed; one with results is moved to DIR if DIR held nothing
   // before, else to DIR.failed (an earlier DIR stays as it was). The lock is released.
   ~ResultsFolder();
   ResultsFolder(const ResultsFolder&) = delete;
   ResultsFolder& operator=(const ResultsFolder&) = delete;
+
+  // kResume: the folder holding the earlier results (DIR.partial of a killed command, else
+  // DIR), empty when there were none (then the work folder is new and empty).
+  const std::filesystem::path& earlier() const { return earlier_; }
+  // kResume: makes the earlier folder the work folder (DIR is moved to DIR.partial), whose
+  // files the command then continues. Throws std::runtime_error when the rename fails.
+  void take_over_earlier();
 
   // Where the command writes its files while it works (DIR.partial).
   const std::filesystem::path& work() const { return work_; }
@@ -48,6 +65,9 @@ class ResultsFolder {
   // computed). An earlier DIR stays as it was.
   void discard();
 
+  // Whether a process holds DIR's lock now (it is writing DIR); its pid in `holder` if known.
+  static bool in_use(const std::filesystem::path& out_dir, std::string& holder);
+
   // The marker file's name: a folder holding it was written by opshock and may be replaced.
   static constexpr const char* kMarker = ".opshock-results";
 
@@ -59,8 +79,9 @@ class ResultsFolder {
   std::filesystem::path final_;
   std::filesystem::path work_;
   std::filesystem::path lock_path_;
+  std::filesystem::path earlier_;
   int lock_fd_ = -1;
-  bool done_ = false;  // published, discarded, or a move tried
+  bool done_ = false;  // published, discarded, a move tried, or earlier results not taken over
 };
 
 }  // namespace opshock::cli

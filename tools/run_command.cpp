@@ -224,6 +224,7 @@ int run_run(const RunCommandOptions& o) {
     history.write_row(history_values(row));
   };
   const StopSignals signals;
+  stop_with_study();
   callbacks.stop = [] { return StopSignals::received() != 0; };
   ShockRunResult r = refusing_grids_too_large(config, *folder, [&] {
     return run_shock(shock_case(config), shock_run_options(config), callbacks);

@@ -5,8 +5,12 @@
 // its level runs and waiting for them).
 
 #include <signal.h>
+#include <sys/prctl.h>
+#include <unistd.h>
 
 #include <csignal>
+#include <cstdlib>
+#include <string>
 
 namespace opshock::cli {
 
@@ -38,6 +42,20 @@ class StopSignals {
  private:
   struct sigaction old_int_ {}, old_term_ {};
 };
+
+// The environment variable a study or sweep sets in every point run it starts: its own pid.
+inline constexpr char kStudyPidVariable[] = "OPSHOCK_STUDY_PID";
+
+// In a point run of a study (kStudyPidVariable set): the run gets SIGTERM when the study ends
+// without stopping it (killed), so no point run outlives its study and writes into a folder
+// no one watches. Call once StopSignals is installed (the run then stops after its current
+// step and keeps its results); raises SIGTERM at once when the study has already ended.
+inline void stop_with_study() {
+  const char* study = std::getenv(kStudyPidVariable);
+  if (study == nullptr) return;
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (std::to_string(getppid()) != study) raise(SIGTERM);
+}
 
 inline const char* signal_name(int signal_number) {
   return signal_number == SIGINT ? "SIGINT" : signal_number == SIGTERM ? "SIGTERM" : "a signal";

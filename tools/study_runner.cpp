@@ -1,0 +1,673 @@
+#include "tools/study_runner.hpp"
+
+#include "core/config_error.hpp"
+#include "core/csv_fields.hpp"
+#include "core/number_format.hpp"
+#include "core/output.hpp"
+#include "solvers/memory_limit.hpp"
+#include "tools/command.hpp"
+#include "tools/results_folder.hpp"
+#include "tools/stop_signals.hpp"
+#include "tools/study_cluster.hpp"
+#include "tools/summary_keys.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string_view>
+#include <thread>
+
+extern char** environ;
+
+namespace opshock::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+constexpr char kRecordFile[] = "study.json";
+
+fs::path this_executable() {
+  std::error_code error;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", error);
+  if (error)
+    throw std::runtime_error("cannot find the running opshock executable: " + error.message());
+  return exe;
+}
+
+// Where a point's run writes (its own --out) and its output while it runs (beside it; moved
+// into it as run.log when it ends).
+fs::path point_dir(const fs::path& study_dir, const StudyPoint& p) { return study_dir / p.name; }
+fs::path running_log(const fs::path& study_dir, const StudyPoint& p) {
+  return study_dir / (p.name + ".log");
+}
+
+// Starts `exe run CONFIG --out DIR --quiet ARGS...` with stdout and stderr to DIR.log and stdin
+// from /dev/null, in a process group of its own (a terminal's Ctrl-C reaches the study alone,
+// which forwards it once to every running point). Returns the pid, or -1 with `error` set.
+pid_t spawn_point(const fs::path& exe, const fs::path& study_dir, const StudyPoint& p,
+                  std::string& error) {
+  std::vector<std::string> args{exe.string(), "run", (study_dir / "config.toml").string(),
+                                "--out", point_dir(study_dir, p).string(), "--quiet"};
+  args.insert(args.end(), p.run_args.begin(), p.run_args.end());
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const fs::path log = running_log(study_dir, p);
+
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
+  // The environment, with the study's pid for stop_with_study (an earlier value replaced).
+  std::vector<std::string> variables;
+  const std::string prefix = std::string(kStudyPidVariable) + "=";
+  for (char** v = environ; *v != nullptr; ++v)
+    if (std::string_view(*v).rfind(prefix, 0) != 0) variables.emplace_back(*v);
+  variables.push_back(prefix + std::to_string(getpid()));
+  std::vector<char*> envp;
+  for (std::string& v : variables) envp.push_back(v.data());
+  envp.push_back(nullptr);
+  pid_t pid = -1;
+  const int failure =
+      posix_spawn(&pid, exe.c_str(), &actions, &attributes, argv.data(), envp.data());
+  posix_spawnattr_destroy(&attributes);
+  posix_spawn_file_actions_destroy(&actions);
+  if (failure != 0) {
+    error = "cannot start " + exe.string() + ": " + std::strerror(failure);
+    return -1;
+  }
+  return pid;
+}
+
+// The ended point's log joins its results folder (if its run made one).
+void file_log(const fs::path& study_dir, const StudyPoint& p) {
+  std::error_code error;
+  if (fs::is_directory(point_dir(study_dir, p), error))
+    fs::rename(running_log(study_dir, p), point_dir(study_dir, p) / "run.log", error);
+}
+
+// A CSV field of free text: no commas, quotes or line breaks (so every reader splits it right).
+std::string plain_field(std::string text) {
+  for (char& c : text) {
+    if (c == ',') c = ';';
+    if (c == '"') c = '\'';
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  return text;
+}
+
+// The last non-empty line of a point's log, for the status of a failed point.
+std::string last_log_line(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
+  const auto start = last.find_last_of('\r');  // a progress line's final state
+  return start == std::string::npos ? last : last.substr(start + 1);
+}
+
+std::optional<nlohmann::json> read_summary(const fs::path& file, std::string& error) {
+  if (!fs::exists(file)) return std::nullopt;
+  try {
+    std::ifstream in(file);
+    return nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    error = e.what();
+    return nlohmann::json();
+  }
+}
+
+// How point `index` ended, from its wait status (or the reason it did not start) and its
+// summary.json.
+PointResult collect(const fs::path& study_dir, const StudyPlan& plan, std::size_t index,
+                    int wait_status, const std::string& spawn_error) {
+  const StudyPoint& p = plan.points[index];
+  PointResult r;
+  r.index = index;
+  const bool filed = fs::exists(point_dir(study_dir, p) / "run.log");
+  const fs::path log = filed ? point_dir(study_dir, p) / "run.log" : running_log(study_dir, p);
+  r.log = filed ? fs::path(p.name) / "run.log" : fs::path(p.name + ".log");
+  if (!spawn_error.empty()) {
+    r.status = plain_field("failed: " + spawn_error);
+    return r;
+  }
+  const int ws = wait_status;
+  std::string exit_text;
+  if (WIFEXITED(ws)) exit_text = "exit status " + std::to_string(WEXITSTATUS(ws));
+  else if (WIFSIGNALED(ws)) exit_text = "killed by signal " + std::to_string(WTERMSIG(ws));
+  else exit_text = "wait status " + std::to_string(ws);
+
+  std::string unreadable;
+  r.summary = read_summary(point_dir(study_dir, p) / "summary.json", unreadable)
+                  .value_or(nlohmann::json());
+  if (!unreadable.empty()) {
+    r.summary = nullptr;
+    r.status = plain_field("failed: unreadable summary.json (" + unreadable + ")");
+    return r;
+  }
+  const bool exited_ok = WIFEXITED(ws) && WEXITSTATUS(ws) == kExitSuccess;
+  const bool completed = r.summary.is_object() && r.summary.value(summary_key::kCompleted, false);
+  const bool interrupted = r.summary.is_object() &&
+                           r.summary.value(summary_key::kInterrupted, false);
+  if (exited_ok && completed) {
+    r.ok = true;
+    r.status = "ok";
+  } else if (r.summary.is_object() && !completed &&
+             ((WIFEXITED(ws) && WEXITSTATUS(ws) == kExitFailure) || interrupted)) {
+    // The message's first line says why; later lines carry timings, which would make the
+    // CSV differ between identical studies.
+    const std::string message =
+        r.summary.value(summary_key::kMessage, std::string("(no message)"));
+    r.status = "stopped: " + message.substr(0, message.find('\n'));
+    // Extrema up to the stop are results; with no step taken (no steady state) there are none.
+    if (r.summary.value(summary_key::kSteps, 0) == 0) r.summary = nullptr;
+  } else {
+    r.summary = nullptr;  // whatever it holds is not this run's result
+    const std::string why = last_log_line(log);
+    r.status = "failed: " + exit_text + (why.empty() ? "" : " (" + why + ")");
+  }
+  r.status = plain_field(r.status);
+  return r;
+}
+
+// Whether a point's result is final: a resumed study does not run it again. A run stopped by a
+// signal is not (it did not end by itself), nor one that failed (a crash, a full disk).
+bool is_final(const PointResult& r) {
+  return r.ok || (r.status.rfind("stopped: ", 0) == 0 &&
+                  !(r.summary.is_object() && r.summary.value(summary_key::kInterrupted, false)) &&
+                  r.status.find("interrupted by") == std::string::npos);
+}
+
+void write_csv(const fs::path& file, const StudyPlan& plan, std::vector<PointResult> results) {
+  std::sort(results.begin(), results.end(),
+            [](const PointResult& a, const PointResult& b) { return a.index < b.index; });
+  std::string text;
+  for (const std::string& c : plan.leading_columns) text += c + ",";
+  text += "status";
+  if (plan.outcome_column) text += ",outcome";
+  for (const std::string& c : study_result_columns()) text += "," + c;
+  text += "\n";
+  for (const PointResult& r : results) {
+    std::string line;
+    for (const std::string& f : plan.points[r.index].fields) line += f + ",";
+    line += r.status;
+    if (plan.outcome_column) line += "," + point_outcome(r);
+    for (const std::string& c : study_result_columns()) line += "," + study_csv_value(r.summary, c);
+    text += line + "\n";
+  }
+  write_text_file_atomically(file, text);
+}
+
+// --- The record of the points, and resuming ---------------------------------------------------
+
+nlohmann::json record_of(const StudyPlan& plan) {
+  nlohmann::json points = nlohmann::json::array();
+  for (const StudyPoint& p : plan.points)
+    points.push_back({{"name", p.name}, {"run_args", p.run_args}, {"fields", p.fields}});
+  return {{"command", plan.command},
+          {"csv", plan.csv_name},
+          {"leading_columns", plan.leading_columns},
+          {"points", points}};
+}
+
+std::string file_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The status column of each row of an earlier CSV, by the row's leading fields.
+std::map<std::vector<std::string>, std::string> earlier_statuses(const fs::path& csv,
+                                                                 std::size_t leading) {
+  std::map<std::vector<std::string>, std::string> statuses;
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);  // the header
+  while (std::getline(in, line)) {
+    const std::vector<std::string> fields = split_csv_fields(line);
+    if (fields.size() <= leading) continue;
+    statuses[std::vector<std::string>(fields.begin(), fields.begin() + leading)] = fields[leading];
+  }
+  return statuses;
+}
+
+// Resuming: the earlier folder must hold an earlier run of this same study (else ConfigError).
+void check_resumable(const fs::path& earlier, const StudyPlan& plan,
+                     const std::string& new_config_toml) {
+  const std::string name = "--resume --out " + plan.run.out_dir;
+  const fs::path record_file = earlier / kRecordFile;
+  if (!fs::exists(record_file))
+    throw ConfigError({name + ": " + earlier.string() + " holds no " + std::string(kRecordFile) +
+                       ", so it is not the folder of an opshock study or sweep that could be "
+                       "resumed; run without --resume to replace it"});
+  nlohmann::json record;
+  try {
+    std::ifstream in(record_file);
+    record = nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    throw ConfigError({name + ": " + record_file.string() + " cannot be read: " + e.what()});
+  }
+  if (record != record_of(plan))
+    throw ConfigError({name + ": " + earlier.string() + " holds a study of other points (" +
+                       kRecordFile + "); resume it with the same --vary/--g, --samples and "
+                       "--seed, or run without --resume to start anew"});
+  if (file_text(earlier / "config.toml") != new_config_toml)
+    throw ConfigError({name + ": " + earlier.string() + "'s config.toml is another case than "
+                       "this command's; resume with the same CONFIG and --set, or run without "
+                       "--resume to start anew"});
+  for (const StudyPoint& p : plan.points) {
+    std::string holder;
+    if (ResultsFolder::in_use(point_dir(earlier, p), holder))
+      throw ConfigError({name + ": the point " + p.name + " is still being written by " +
+                         (holder.empty() ? std::string("another process") : "pid " + holder) +
+                         " (a run of the study that was stopped, which ends after its current "
+                         "step); resume once it has ended"});
+  }
+}
+
+// Resuming in the work folder `dir`: the results of the earlier study's final points; whatever
+// the others left is removed, so they run anew.
+std::vector<PointResult> keep_final_points(const fs::path& dir, const StudyPlan& plan) {
+  const auto statuses = earlier_statuses(dir / plan.csv_name, plan.leading_columns.size());
+  std::vector<PointResult> kept;
+  for (std::size_t k = 0; k < plan.points.size(); ++k) {
+    const StudyPoint& p = plan.points[k];
+    const auto row = statuses.find(p.fields);
+    std::string unreadable;
+    std::optional<nlohmann::json> summary;
+    if (row != statuses.end())
+      summary = read_summary(point_dir(dir, p) / "summary.json", unreadable);
+    if (summary && unreadable.empty() && fs::exists(point_dir(dir, p) / "run.log")) {
+      PointResult r;
+      r.index = k;
+      r.status = row->second;
+      r.ok = r.status == "ok";
+      r.summary = *summary;
+      if (r.status.rfind("stopped: ", 0) == 0 && r.summary.value(summary_key::kSteps, 0) == 0)
+        r.summary = nullptr;
+      r.log = fs::path(p.name) / "run.log";
+      if (is_final(r)) {
+        kept.push_back(std::move(r));
+        continue;
+      }
+    }
+    std::error_code error;  // what an unfinished point left: it runs anew
+    for (const char* suffix : {"", ".partial", ".lock", ".log", ".failed"}) {
+      fs::remove_all(dir / (p.name + suffix), error);
+      if (error)
+        throw std::runtime_error("cannot remove " + (dir / (p.name + suffix)).string() +
+                                 " to run that point again: " + error.message());
+    }
+  }
+  return kept;
+}
+
+std::string duration_text(double s) {
+  char text[32];
+  if (s < 60.0) std::snprintf(text, sizeof text, "%.0f s", s);
+  else if (s < 3600.0) std::snprintf(text, sizeof text, "%dm%02ds", int(s) / 60, int(s) % 60);
+  else std::snprintf(text, sizeof text, "%dh%02dm", int(s) / 3600, int(s) % 3600 / 60);
+  return text;
+}
+
+// The points running in this process: child pid -> point index.
+class LocalPoints {
+ public:
+  LocalPoints(fs::path exe, fs::path dir, const StudyPlan& plan)
+      : exe_(std::move(exe)), dir_(std::move(dir)), plan_(plan) {}
+  ~LocalPoints() { stop_and_wait(); }
+  LocalPoints(const LocalPoints&) = delete;
+  LocalPoints& operator=(const LocalPoints&) = delete;
+
+  std::size_t running() const { return running_.size(); }
+
+  // Starts point k; false (with `error`) when it could not start.
+  bool start(std::size_t k, std::string& error) {
+    const pid_t pid = spawn_point(exe_, dir_, plan_.points[k], error);
+    if (pid < 0) return false;
+    running_[pid] = k;
+    return true;
+  }
+
+  // A point that ended (its log filed), if one did; does not wait.
+  bool reap(std::size_t& k, int& wait_status) {
+    if (running_.empty()) return false;
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    if (pid < 0 && errno != EINTR && errno != ECHILD)
+      throw std::runtime_error(std::string("waiting for the point runs: ") +
+                               std::strerror(errno));
+    const auto child = pid > 0 ? running_.find(pid) : running_.end();
+    if (child == running_.end()) return false;
+    k = child->second;
+    running_.erase(child);
+    wait_status = status;
+    file_log(dir_, plan_.points[k]);
+    return true;
+  }
+
+  void forward(int signal_number) {
+    for (const auto& [pid, k] : running_) kill(pid, signal_number);
+  }
+
+  // No point run may outlive the study and write into the folder it leaves (after an error).
+  void stop_and_wait() noexcept {
+    for (const auto& [pid, k] : running_) kill(pid, SIGTERM);
+    for (const auto& [pid, k] : running_) {
+      int status = 0;
+      while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+      }
+    }
+    running_.clear();
+  }
+
+ private:
+  fs::path exe_;
+  fs::path dir_;
+  const StudyPlan& plan_;
+  std::map<pid_t, std::size_t> running_;
+};
+
+void pause_briefly() { std::this_thread::sleep_for(std::chrono::milliseconds(50)); }
+
+// A rank other than 0: asks rank 0 for a point whenever a slot is free, runs it, reports its
+// end; ends when rank 0 has no more points (or a stop signal came) and its points ended.
+int run_worker(StudyCluster& cluster, const StudyPlan& plan, std::size_t jobs) {
+  const ClusterMessage folder = cluster.receive();
+  if (folder.kind != ClusterMessage::kFolder)
+    throw std::runtime_error("MPI: rank " + std::to_string(cluster.rank()) +
+                             " expected the study's folder first");
+  if (folder.text.empty()) return kExitSuccess;  // rank 0 did not start the study; it reports
+  LocalPoints local(this_executable(), folder.text, plan);
+  const StopSignals signals;
+  bool asked = false, exhausted = false, forwarded = false;
+  for (;;) {
+    if (StopSignals::received() != 0 && !forwarded) {
+      local.forward(StopSignals::received());
+      forwarded = true;
+    }
+    const bool stopping = StopSignals::received() != 0 || forwarded;
+    if (!asked && !exhausted && !stopping && local.running() < jobs) {
+      cluster.send(0, cluster_message(cluster.rank(), ClusterMessage::kRequest));
+      asked = true;
+    }
+    bool busy = false;
+    ClusterMessage m;
+    if (cluster.poll(m)) {
+      busy = true;
+      if (m.kind == ClusterMessage::kAssign) {
+        asked = false;
+        if (m.point < 0) {
+          exhausted = true;
+        } else if (stopping) {
+          cluster.send(0, cluster_message(cluster.rank(), ClusterMessage::kDeclined, m.point));
+        } else {
+          std::string error;
+          const auto k = static_cast<std::size_t>(m.point);
+          if (!local.start(k, error))
+            cluster.send(0, cluster_message(cluster.rank(), ClusterMessage::kDone, m.point, 0, error));
+        }
+      } else if (m.kind == ClusterMessage::kStop && !forwarded) {
+        local.forward(m.wait_status);
+        forwarded = true;
+      }
+    }
+    std::size_t k = 0;
+    int status = 0;
+    if (local.reap(k, status)) {
+      busy = true;
+      cluster.send(0, cluster_message(cluster.rank(), ClusterMessage::kDone, static_cast<long>(k), status));
+    }
+    if (local.running() == 0 && !asked && (exhausted || stopping)) break;
+    if (!busy) pause_briefly();
+  }
+  cluster.send(0, cluster_message(cluster.rank(), ClusterMessage::kBye));
+  return kExitSuccess;
+}
+
+}  // namespace
+
+const std::vector<std::string>& study_result_columns() {
+  static const std::vector<std::string> columns{
+      summary_key::kMaxNominalFlyHeight_nm, summary_key::kMinNominalFlyHeight_nm,
+      summary_key::kMinFlyHeight_nm,        summary_key::kMaxAirBearingForce_N,
+      summary_key::kMinAirBearingForce_N,   summary_key::kMaxContactForce_N,
+      summary_key::kMaxImpactForce_N,       summary_key::kAirBearingBroke,
+      summary_key::kBreakTime_s,            summary_key::kFirstContactTime_s,
+      summary_key::kFirstImpactTime_s,      summary_key::kSteps,
+      summary_key::kRejectedSteps,          summary_key::kWallTime_s};
+  return columns;
+}
+
+std::string study_csv_value(const nlohmann::json& summary, const std::string& column) {
+  if (!summary.is_object() || !summary.contains(column)) return "";
+  const nlohmann::json& v = summary.at(column);
+  if (v.is_boolean()) return v.get<bool>() ? "1" : "0";
+  if (v.is_number()) return format_shortest(v.get<double>());
+  return "";  // null: no such event
+}
+
+std::string point_outcome(const PointResult& r) {
+  if (!r.ok || !r.summary.is_object()) return "";
+  const auto positive = [&](const char* key) {
+    return r.summary.contains(key) && r.summary.at(key).is_number() &&
+           r.summary.at(key).get<double>() > 0.0;
+  };
+  const bool broke = r.summary.value(summary_key::kAirBearingBroke, false);
+  const bool impact = positive(summary_key::kMaxImpactForce_N);
+  const auto& names = point_outcomes();
+  if (broke) return impact ? names[4] : names[3];
+  if (impact) return names[2];
+  return positive(summary_key::kMaxContactForce_N) ? names[1] : names[0];
+}
+
+int run_study_plan(const StudyPlan& plan) {
+  const std::unique_ptr<StudyCluster> cluster = StudyCluster::join_if_launched();
+  const int ranks = cluster ? cluster->size() : 1;
+  const std::string who = "opshock " + plan.command;
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  std::size_t jobs = plan.jobs > 0 ? plan.jobs : cluster ? 1 : cores;
+  if (!cluster) jobs = std::min(jobs, plan.points.size());
+  // Points at a time on this machine share its memory: no more of them than fit in it together.
+  if (plan.point_bytes > 0.0) {
+    const auto fitting =
+        static_cast<std::size_t>(std::max(1.0, memory_limit().bytes / plan.point_bytes));
+    if (jobs > fitting) {
+      if (!cluster || cluster->rank() == 0)
+        std::cerr << who << ": " << fitting << " " << plan.noun << " at a time, not " << jobs
+                  << ": each needs about " << describe_bytes_approximately(plan.point_bytes)
+                  << " of the " << describe_bytes_approximately(memory_limit().bytes)
+                  << " opshock may use (" << memory_limit().source << ")\n";
+      jobs = fitting;
+    }
+  }
+  if (cluster && cluster->rank() != 0) return run_worker(*cluster, plan, jobs);
+
+  // Rank 0, or the one process of a local study.
+  std::unique_ptr<ResultsFolder> folder;
+  std::vector<PointResult> results;
+  fs::path dir;
+  try {
+    folder = std::make_unique<ResultsFolder>(
+        fs::path(plan.run.out_dir), plan.command,
+        plan.resume ? ResultsFolder::Mode::kResume : ResultsFolder::Mode::kStartAnew);
+    dir = fs::absolute(folder->work());
+    const std::string config_toml = config_to_toml(plan.config);
+    if (!folder->earlier().empty()) {
+      check_resumable(folder->earlier(), plan, config_toml);
+      folder->take_over_earlier();
+      results = keep_final_points(dir, plan);
+    }
+    write_text_file_atomically(dir / "config.toml", config_toml);
+    write_text_file_atomically(dir / kRecordFile, record_of(plan).dump(2) + "\n");
+    write_csv(dir / plan.csv_name, plan, results);
+  } catch (...) {
+    if (cluster)
+      for (int r = 1; r < ranks; ++r) cluster->send(r, cluster_message(0, ClusterMessage::kFolder, -1, 0, ""));
+    throw;
+  }
+  if (cluster)
+    for (int r = 1; r < ranks; ++r)
+      cluster->send(r, cluster_message(0, ClusterMessage::kFolder, -1, 0, dir.string()));
+
+  std::vector<bool> ended(plan.points.size(), false);
+  for (const PointResult& r : results) ended[r.index] = true;
+  std::vector<std::size_t> queue;
+  for (std::size_t k = 0; k < plan.points.size(); ++k)
+    if (!ended[k]) queue.push_back(k);
+  const std::size_t already = results.size();
+  const std::size_t to_run = queue.size();
+  if (!plan.run.quiet) {
+    std::fprintf(stderr, "%s: %zu %s", who.c_str(), plan.points.size(), plan.noun.c_str());
+    if (plan.resume) std::fprintf(stderr, " (%zu ended before, %zu to run)", already, to_run);
+    if (cluster) std::fprintf(stderr, ", %d MPI ranks with %zu at a time each", ranks, jobs);
+    else std::fprintf(stderr, ", %zu at a time", jobs);
+    std::fprintf(stderr, ", in %s (moved to %s at the end)\n", folder->work().string().c_str(),
+                 folder->final().string().c_str());
+  }
+
+  const Clock::time_point start = Clock::now();
+  std::size_t next = 0, done = 0, failed = 0, remote_running = 0;
+  int workers_left = ranks - 1;
+  double last_shown = -1.0;
+  LocalPoints local(this_executable(), dir, plan);
+  const auto show_progress = [&](bool force) {
+    if (plan.run.quiet) return;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    if (!force && elapsed - last_shown < 1.0) return;
+    last_shown = elapsed;
+    std::string eta = "-";
+    if (done > 0 && done < to_run) eta = duration_text(elapsed / double(done) * double(to_run - done));
+    std::fprintf(stderr, "\r  %s: %zu/%zu %s done, %zu running, %zu failed, %s elapsed, ETA %s   ",
+                 plan.command.c_str(), already + done, plan.points.size(), plan.noun.c_str(),
+                 local.running() + remote_running, failed, duration_text(elapsed).c_str(),
+                 eta.c_str());
+  };
+  const auto finish = [&](std::size_t k, int wait_status, const std::string& spawn_error) {
+    results.push_back(collect(dir, plan, k, wait_status, spawn_error));
+    ++done;
+    if (!results.back().ok) ++failed;
+    write_csv(dir / plan.csv_name, plan, results);
+    show_progress(true);
+  };
+
+  const StopSignals signals;
+  int stop_signal = 0;
+  try {
+    for (;;) {
+      if (stop_signal == 0 && StopSignals::received() != 0) {
+        stop_signal = StopSignals::received();
+        local.forward(stop_signal);
+        if (cluster)
+          for (int r = 1; r < ranks; ++r)
+            cluster->send(r, cluster_message(0, ClusterMessage::kStop, -1, stop_signal));
+      }
+      bool busy = false;
+      while (stop_signal == 0 && local.running() < jobs && next < queue.size()) {
+        const std::size_t k = queue[next++];
+        std::string error;
+        if (!local.start(k, error)) finish(k, 0, error);
+        busy = true;
+      }
+      ClusterMessage m;
+      while (cluster && cluster->poll(m)) {
+        busy = true;
+        switch (m.kind) {
+          case ClusterMessage::kRequest:
+            if (stop_signal == 0 && next < queue.size()) {
+              cluster->send(m.source, cluster_message(0, ClusterMessage::kAssign, long(queue[next++])));
+              ++remote_running;
+            } else {
+              cluster->send(m.source, cluster_message(0, ClusterMessage::kAssign, -1));
+            }
+            break;
+          case ClusterMessage::kDone:
+            --remote_running;
+            finish(static_cast<std::size_t>(m.point), m.wait_status, m.text);
+            break;
+          case ClusterMessage::kDeclined:
+            --remote_running;
+            break;
+          case ClusterMessage::kBye:
+            --workers_left;
+            break;
+          default:
+            throw std::runtime_error("MPI: an unexpected study message from rank " +
+                                     std::to_string(m.source));
+        }
+      }
+      std::size_t k = 0;
+      int status = 0;
+      if (local.reap(k, status)) {
+        finish(k, status, "");
+        busy = true;
+      }
+      if (local.running() == 0 && remote_running == 0 && workers_left == 0 &&
+          (next == queue.size() || stop_signal != 0))
+        break;
+      if (!busy) {
+        show_progress(false);
+        pause_briefly();
+      }
+    }
+  } catch (const std::exception& e) {
+    local.stop_and_wait();
+    if (cluster) {
+      std::cerr << who << ": " << e.what() << "\n";
+      cluster->abort(kExitFailure);  // the other ranks stop their points as they end
+    }
+    throw;
+  }
+  if (!plan.run.quiet) std::fprintf(stderr, "\n");
+  if (stop_signal != 0) {
+    folder->publish();
+    std::cerr << who << ": interrupted by " << signal_name(stop_signal) << ": "
+              << results.size() << " of " << plan.points.size() << " " << plan.noun
+              << " ended or were stopped (those keep their results up to there), "
+              << plan.points.size() - results.size() << " not started; the CSV lists the "
+              << "ended ones, and --resume runs the stopped and the missing ones\n";
+    return 128 + stop_signal;
+  }
+
+  std::sort(results.begin(), results.end(),
+            [](const PointResult& a, const PointResult& b) { return a.index < b.index; });
+  if (plan.plot) plan.plot(dir, results);
+  folder->publish();
+  if (plan.print_table) plan.print_table(results);
+  const auto not_ok = std::count_if(results.begin(), results.end(),
+                                    [](const PointResult& r) { return !r.ok; });
+  if (not_ok > 0) {
+    std::cerr << who << ": " << not_ok << " of " << results.size() << " " << plan.noun
+              << " did not complete:\n";
+    for (const PointResult& r : results)
+      if (!r.ok)
+        std::cerr << "  " << plan.points[r.index].name << ": " << r.status << " (see "
+                  << (folder->final() / r.log).string() << ")\n";
+    return kExitFailure;
+  }
+  return kExitSuccess;
+}
+
+}  // namespace opshock::cli
