@@ -93,7 +93,13 @@ foreach(cli_case fit fit-bad-file)
   set_tests_properties(cli_${cli_case} PROPERTIES LABELS fast)
 endforeach()
 # opshock sweep: levels one and two at a time with the same results, bad --g, a stopped level.
-foreach(cli_case sweep sweep-bad-levels sweep-failed-level sweep-interrupt)
+# Parameter studies (tools/study_command.cpp), locally and, when built with MPI, over mpirun's
+# ranks.
+set(study_cases study study-resume study-bad-specs)
+if(OPSHOCK_WITH_MPI)
+  list(APPEND study_cases study-mpi)
+endif()
+foreach(cli_case sweep sweep-bad-levels sweep-failed-level sweep-interrupt ${study_cases})
   add_test(NAME cli_${cli_case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:opshock> ${cli_case}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli/${cli_case})

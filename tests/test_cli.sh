@@ -660,6 +660,166 @@ TOML
     log=$(sed -n 's/.*g+100000: stopped: .*(see \(.*\))$/\1/p' err.txt)
     [ -f "$log" ] || fail "the failed level's log '$log' named on stderr does not exist"
     ;;
+  study)
+    # A 2 x 2 grid of amplitude and width on a tiny grid, two at a time: each point's run in
+    # its folder named by its values, with those values; one study.csv row per point in grid
+    # order (the first key slowest); the failure map and the two maps for two keys.
+    tiny="--set grid.nx=24 --set grid.ny=20 --set shock.duration_s=0.3e-3"
+    expect_status 0 "$opshock" study $tiny --vary shock.amplitude_G=-200,200 \
+        --vary shock.width_s=0.2e-3:0.4e-3:0.2e-3 --jobs 2 --out two
+    expect_in err.txt "4/4 points done"
+    expect_in out.txt "flies clear"
+    expect_in two/study.csv "shock.amplitude_G,shock.width_s,status,outcome,max_nominal_fly_height_nm,"
+    [ "$(cut -d, -f1-4 two/study.csv | tr '\n' ' ')" = "shock.amplitude_G,shock.width_s,status,outcome -200,0.0002,ok,flies clear -200,0.0004,ok,flies clear 200,0.0002,ok,flies clear 200,0.0004,ok,flies clear " ] ||
+      fail "study.csv points: $(cut -d, -f1-4 two/study.csv | tr '\n' ' ')"
+    for point in amplitude_G-200_width_s+0.0002 amplitude_G+200_width_s+0.0004; do
+      expect_in two/$point/summary.json '"completed": true'
+      expect_in two/$point/run.log "opshock run"
+    done
+    expect_in two/amplitude_G+200_width_s+0.0004/config.toml "amplitude_G = 200.0"
+    expect_in two/amplitude_G+200_width_s+0.0004/config.toml "width_s = 0.0004"
+    expect_in two/amplitude_G-200_width_s+0.0002/config.toml "amplitude_G = -200.0"
+    # The same points one at a time: the same study.csv but for wall_time_s (the last column).
+    expect_status 0 "$opshock" study $tiny --vary shock.amplitude_G=-200,200 \
+        --vary shock.width_s=0.0002,0.0004 --jobs 1 --out one --quiet
+    sed 's/,[^,]*$//' one/study.csv > one.csv
+    sed 's/,[^,]*$//' two/study.csv > two.csv
+    cmp -s one.csv two.csv || { diff one.csv two.csv >&2; fail "study.csv differs between --jobs 1 and 2"; }
+    if command -v gnuplot > /dev/null 2>&1; then
+      for png in failure_map min_fly_height_map max_impact_force_map; do
+        [ -s two/$png.png ] || fail "no $png.png"
+      done
+    fi
+    # One key: plots over it. A Monte-Carlo sample: the same points for the same seed, others
+    # for another, each drawn value inside the distribution's interval.
+    expect_status 0 "$opshock" study $tiny --vary suspension.gram_load_N=0.02,0.03 --out gram --quiet
+    expect_in gram/study.csv "suspension.gram_load_N,status,outcome"
+    if command -v gnuplot > /dev/null 2>&1; then [ -s gram/fly_height.png ] || fail "no fly_height.png"; fi
+    expect_status 0 "$opshock" study $tiny --vary 'shock.amplitude_G=uniform(100,300)' \
+        --vary 'shock.width_s=normal(0.3e-3,0.02e-3)' --samples 3 --seed 7 --out mc1 --quiet
+    expect_status 0 "$opshock" study $tiny --vary 'shock.amplitude_G=uniform(100,300)' \
+        --vary 'shock.width_s=normal(0.3e-3,0.02e-3)' --samples 3 --seed 7 --out mc2 --quiet
+    expect_status 0 "$opshock" study $tiny --vary 'shock.amplitude_G=uniform(100,300)' \
+        --vary 'shock.width_s=normal(0.3e-3,0.02e-3)' --samples 3 --seed 8 --out mc3 --quiet
+    cut -d, -f1-3 mc1/study.csv > mc1.csv
+    cut -d, -f1-3 mc2/study.csv > mc2.csv
+    cut -d, -f1-3 mc3/study.csv > mc3.csv
+    cmp -s mc1.csv mc2.csv || fail "the same seed drew other points"
+    ! cmp -s mc1.csv mc3.csv || fail "another seed drew the same points"
+    [ "$(head -1 mc1.csv)" = "sample,shock.amplitude_G,shock.width_s" ] || fail "sample header: $(head -1 mc1.csv)"
+    awk -F, 'NR > 1 { if ($2 < 100 || $2 >= 300 || $3 < 0.0002 || $3 > 0.0004) bad = 1; n++ }
+             END { exit bad || n != 3 }' mc1.csv || fail "drawn points: $(cat mc1.csv)"
+    ls -d mc1/s0001_amplitude_G+* > /dev/null 2>&1 || fail "no sample folder s0001_amplitude_G+...: $(ls mc1)"
+    ;;
+  study-mpi)
+    # The same study under MPI with 2 and 3 ranks: the same study.csv as the local run but for
+    # wall_time_s, and no point run twice. OpenMPI refuses root unless told (CI runs as root).
+    export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+    tiny="--set grid.nx=24 --set grid.ny=20 --set shock.duration_s=0.3e-3"
+    vary="--vary shock.amplitude_G=-200,0,200 --vary shock.width_s=0.0002,0.0004"
+    expect_status 0 "$opshock" study $tiny $vary --jobs 2 --out local --quiet
+    for ranks in 2 3; do
+      expect_status 0 mpirun -n $ranks --oversubscribe "$opshock" study $tiny $vary --out mpi$ranks
+      expect_in err.txt "$ranks MPI ranks with 1 at a time each"
+      expect_in err.txt "6/6 points done"
+      sed 's/,[^,]*$//' local/study.csv > local.csv
+      sed 's/,[^,]*$//' mpi$ranks/study.csv > mpi.csv
+      cmp -s local.csv mpi.csv || { diff local.csv mpi.csv >&2; fail "study.csv differs under mpirun -n $ranks"; }
+      for point in mpi$ranks/amplitude_G*; do
+        [ "$(grep -c "opshock run" "$point/run.log")" -eq 1 ] || fail "$point/run.log: not one run"
+        cmp -s "$point/history.csv" "local/${point#mpi$ranks/}/history.csv" ||
+          fail "$point/history.csv differs from the local run's"
+      done
+    done
+    ;;
+  study-resume)
+    # A study killed mid-way (SIGTERM, then SIGKILL): --resume runs only the points without a
+    # final result (the ended ones keep their files untouched) and refuses another study's
+    # folder.
+    small="--set grid.nx=40 --set grid.ny=36 --set shock.duration_s=0.5e-3"
+    vary="--vary shock.amplitude_G=100,200,300,400"
+    for sig in TERM KILL; do
+      rm -rf st st.partial
+      "$opshock" study $small $vary --jobs 1 --out st --quiet > out.txt 2> err.txt &
+      pid=$!
+      tries=0
+      until [ -f st.partial/study.csv ] && [ "$(wc -l < st.partial/study.csv)" -ge 2 ] &&
+            [ -f st.partial/amplitude_G+200.partial/history.csv ]; do
+        tries=$((tries + 1))
+        [ "$tries" -lt 600 ] || { kill -KILL "$pid"; fail "the first point did not end in 60 s"; }
+        sleep 0.1
+      done
+      kill -$sig "$pid"
+      wait "$pid"
+      dir=st.partial
+      if [ $sig = TERM ]; then dir=st; fi
+      # The killed study's point run stops by itself (it got SIGTERM when its study died).
+      tries=0
+      while [ -e $dir/amplitude_G+200.lock ]; do
+        tries=$((tries + 1))
+        [ "$tries" -lt 600 ] || fail "the point run of the killed study did not stop in 60 s"
+        sleep 0.1
+      done
+      [ -d $dir/amplitude_G+100 ] || fail "SIG$sig: no ended point in $dir: $(ls $dir)"
+      ended=$(($(wc -l < $dir/study.csv) - 1))
+      kept=$(grep -c ',ok,' $dir/study.csv)
+      inode=$(ls -i $dir/amplitude_G+100/history.csv | cut -d' ' -f1)
+      expect_status 2 "$opshock" study $small --vary shock.amplitude_G=100,200 --jobs 1 --out st --resume
+      expect_in err.txt "holds a study of other points"
+      expect_status 2 "$opshock" study $small --set operating.rpm=5400 $vary --jobs 1 --out st --resume
+      expect_in err.txt "another case than this command's"
+      expect_status 0 "$opshock" study $small $vary --jobs 1 --out st --resume
+      expect_in err.txt "($kept ended before, $((4 - kept)) to run)"
+      [ "$(ls -i st/amplitude_G+100/history.csv | cut -d' ' -f1)" = "$inode" ] ||
+        fail "SIG$sig: the ended point amplitude_G+100 was run again"
+      [ "$(grep -c ',ok,' st/study.csv)" -eq 4 ] || fail "SIG$sig: after --resume: $(cat st/study.csv)"
+      [ "$(grep -c "opshock run" st/amplitude_G+400/run.log)" -eq 1 ] || fail "SIG$sig: point 400's log"
+      [ ! -e st.partial ] && [ ! -e st/amplitude_G+200.partial ] || fail "SIG$sig: work folders left"
+      [ "$ended" -ge 1 ] || fail "SIG$sig: no ended row before --resume"
+    done
+    # --resume of a folder that holds no study.
+    expect_status 0 "$opshock" modes --out plain-run
+    expect_status 2 "$opshock" study $small $vary --out plain-run --resume
+    expect_in err.txt "not the folder of an opshock study or sweep"
+    [ -d plain-run ] && [ ! -e plain-run.partial ] || fail "a refused --resume moved the folder"
+    ;;
+  study-bad-specs)
+    # Bad --vary, --samples or --seed: status 2, a message naming the spec, nothing run.
+    expect_status 2 "$opshock" study --vary shock.amplitud_G=1,2 --out bad
+    expect_in err.txt "--vary shock.amplitud_G=1,2: "
+    expect_in err.txt "did you mean shock.amplitude_G?"
+    expect_status 2 "$opshock" study --vary shock.shape=1,2 --out bad
+    expect_in err.txt "--vary shock.shape=1,2: shock.shape is not a number"
+    expect_status 2 "$opshock" study --vary shock.amplitude_G=100:0:10 --out bad
+    expect_in err.txt "--vary shock.amplitude_G=100:0:10: STEP 10 goes away from STOP 0"
+    expect_status 2 "$opshock" study --vary shock.amplitude_G= --out bad
+    expect_in err.txt "--vary shock.amplitude_G=: no values given"
+    expect_status 2 "$opshock" study --vary 'shock.width_s=normal(1e-3,1e-4)' --out bad
+    expect_in err.txt "a distribution needs --samples N"
+    expect_status 2 "$opshock" study --vary shock.width_s=1e-3,2e-3 --samples 4 --out bad
+    expect_in err.txt "--samples 4: shock.width_s=1e-3,2e-3: with --samples every --vary is a distribution"
+    expect_status 2 "$opshock" study --vary 'shock.width_s=normal(1e-3)' --samples 4 --out bad
+    expect_in err.txt "normal(...) takes two numbers"
+    expect_status 2 "$opshock" study --vary 'shock.width_s=uniform(2e-3,1e-3)' --samples 4 --out bad
+    expect_in err.txt "uniform(a,b) needs a < b"
+    expect_status 2 "$opshock" study --vary 'shock.width_s=normal(1e-4,1e-3)' --samples 50 --out bad
+    expect_in err.txt "is outside shock.width_s's allowed"
+    expect_in err.txt "draws are not clamped"
+    expect_status 2 "$opshock" study --vary grid.nx=24,24.5 --out bad
+    expect_in err.txt "--vary grid.nx=24,24.5: value 24.5 is not an integer"
+    expect_status 2 "$opshock" study --vary suspension.gram_load_N=-1,1 --out bad
+    expect_in err.txt "value -1 is outside suspension.gram_load_N's allowed"
+    expect_status 2 "$opshock" study --vary shock.amplitude_G=1,2 --vary shock.amplitude_G=3 --out bad
+    expect_in err.txt "shock.amplitude_G is varied twice"
+    expect_status 2 "$opshock" study --vary shock.amplitude_G=0:600:1 --vary shock.width_s=1e-3,2e-3 --out bad
+    expect_in err.txt "--vary: 1202 points, more than 1000"
+    expect_status 2 "$opshock" study --vary shock.amplitude_G=1,2 --seed 3 --out bad
+    expect_in err.txt "--seed is for --samples"
+    expect_status 2 "$opshock" study --vary shock.amplitude_G --out bad
+    expect_in err.txt "a variation is KEY=SPEC"
+    expect_status 2 "$opshock" study --out bad
+    [ ! -e bad ] && [ ! -e bad.partial ] || fail "a rejected study wrote its output folder"
+    ;;
   *)
     fail "unknown case"
     ;;

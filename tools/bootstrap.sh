@@ -17,7 +17,8 @@ jobs=${OPSHOCK_JOBS:-$(nproc)}
 # Every Debian package opshock builds, tests and plots with.
 packages=(build-essential cmake pkg-config libeigen3-dev libsuitesparse-dev
           coinor-libipopt-dev libgtest-dev libgmock-dev libbenchmark-dev
-          libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfftw3-dev gnuplot-nox)
+          libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfftw3-dev gnuplot-nox
+          libopenmpi-dev openmpi-bin)
 
 missing=()
 for p in "${packages[@]}"; do

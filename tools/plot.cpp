@@ -211,6 +211,16 @@ std::string category_colour(std::size_t k, std::size_t n) {
 
 }  // namespace
 
+std::string literal_text(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '_' || c == '^' || c == '{' || c == '}' || c == '@' || c == '&' || c == '~')
+      out += '\\';
+    out += c;
+  }
+  return out;
+}
+
 void render(const TileMap& p) {
   const std::size_t nx = p.x_values.size(), ny = p.y_values.size();
   if (p.values.size() != nx * ny)

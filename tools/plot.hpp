@@ -75,6 +75,10 @@ struct TileMap {
   bool log_scale = false;  // colour scale (values must then be positive; others drawn grey)
 };
 
+// `text` shown as it is in a plot's title or label (gnuplot's enhanced text would otherwise
+// take "_" in "shock.amplitude_G" for a subscript).
+std::string literal_text(const std::string& text);
+
 // Renders with gnuplot; throws PlotUnavailable when gnuplot cannot be run and
 // std::runtime_error when it fails.
 void render(const LinePlot& plot);

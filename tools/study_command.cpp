@@ -67,8 +67,8 @@ void plot_maps(const fs::path& dir, const std::vector<Variation>& vars,
     plot::TileMap m;
     m.png = dir / png;
     m.title = std::move(title);
-    m.x_label = vars[1].key;
-    m.y_label = vars[0].key;
+    m.x_label = plot::literal_text(vars[1].key);
+    m.y_label = plot::literal_text(vars[0].key);
     m.value_label = std::move(label);
     m.x_values = inner;
     m.y_values = outer;
@@ -91,16 +91,17 @@ void plot_lines(const fs::path& dir, const Variation& v, bool quiet) {
   const auto curve = [&](const char* column, const char* title, double factor) {
     return Curve{v.key, column, title, 1.0, factor};
   };
+  const std::string x = plot::literal_text(v.key);
   const std::vector<plot::LinePlot> plots{
-      {csv, dir / "fly_height.png", "Nominal and minimum fly height", v.key, "fly height (nm)",
+      {csv, dir / "fly_height.png", "Nominal and minimum fly height", x, "fly height (nm)",
        {curve(summary_key::kMaxNominalFlyHeight_nm, "max nominal", 1.0),
         curve(summary_key::kMinNominalFlyHeight_nm, "min nominal", 1.0),
         curve(summary_key::kMinFlyHeight_nm, "min (any point)", 1.0)}},
-      {csv, dir / "air_bearing_force.png", "Air-bearing force extrema (< 0: tension)", v.key,
+      {csv, dir / "air_bearing_force.png", "Air-bearing force extrema (< 0: tension)", x,
        "force (mN)",
        {curve(summary_key::kMaxAirBearingForce_N, "max", 1e3),
         curve(summary_key::kMinAirBearingForce_N, "min", 1e3)}},
-      {csv, dir / "contact_force.png", "Maximum contact and impact force", v.key, "force (mN)",
+      {csv, dir / "contact_force.png", "Maximum contact and impact force", x, "force (mN)",
        {curve(summary_key::kMaxContactForce_N, "asperity contact", 1e3),
         curve(summary_key::kMaxImpactForce_N, "impact", 1e3)}},
   };
