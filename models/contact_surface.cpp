@@ -89,6 +89,23 @@ ContactSurface::ContactSurface(const SliderGeometry& slider, double blend_m, int
       m = std::min(m, slider.min_geometric_gap_m(i * cell_m_, std::min((i + 1) * cell_m_, length_m_),
                                                  j * cell_m_, std::min((j + 1) * cell_m_, width_m_)));
     }
+  // The asperity lattice: each cell clipped to the slider, at its centre.
+  lattice_.resize(static_cast<std::size_t>(nx_ * ny_));
+  const Eigen::Vector2d center = slider.center_m();
+  for (int j = 0; j < ny_; ++j)
+    for (int i = 0; i < nx_; ++i) {
+      const double x0 = i * cell_m_, x1 = std::min((i + 1) * cell_m_, length_m_);
+      const double y0 = j * cell_m_, y1 = std::min((j + 1) * cell_m_, width_m_);
+      const double xc = 0.5 * (x0 + x1), yc = 0.5 * (y0 + y1);
+      lattice_[static_cast<std::size_t>(i + nx_ * j)] = {
+          surface_gap_m(xc, yc), xc - center.x(), yc - center.y(), (x1 - x0) * (y1 - y0)};
+    }
+}
+
+void ContactSurface::cells_below(const Attitude& a, double threshold, std::vector<int>& cells) const {
+  cells.clear();
+  for (int c = 0; c < nx_ * ny_; ++c)
+    if (cell_bound_m(c, a) < threshold) cells.push_back(c);
 }
 
 double ContactSurface::blend_drop_m(double x, double y) const {

@@ -25,6 +25,11 @@
 // in 8-connected clusters, are where contact can act; each cluster's bounding box of cells is
 // one contact patch of n x n elements. A patch changes only when a cell enters or leaves a
 // cluster, so on a settled contact the loads are smooth in the attitude.
+//
+// The asperity lattice: the screening cells themselves, each sampled at its centre. The
+// asperity pressure vanishes (C1) at its onset gap, and a cell's centre gap is at least its
+// lower bound, so summing over the cells below the onset is the midpoint rule over the whole
+// slider on a lattice that does not move: smooth in the attitude whatever the clusters do.
 
 #include "models/elastic_contact.hpp"
 #include "models/gap.hpp"
@@ -82,6 +87,17 @@ class ContactSurface {
   LowestCell lowest_cell(const Attitude& a) const;
   double lowest_bound_m(const Attitude& a) const { return lowest_cell(a).bound_m; }
 
+  // The asperity lattice: each screening cell (clipped to the slider) sampled at its centre,
+  // a fixed midpoint rule over the slider. The cells whose lower bound at attitude a is below
+  // threshold_m, by index i + nx j; every other cell's centre gap is at least threshold_m.
+  void cells_below(const Attitude& a, double threshold_m, std::vector<int>& cells) const;
+  struct LatticeCell {
+    double surface_gap_m;   // s at the centre
+    double arm_x_m, arm_y_m;  // the centre's arms from the slider centre
+    double area_m2;
+  };
+  const LatticeCell& lattice_cell(int c) const { return lattice_[static_cast<std::size_t>(c)]; }
+
   ContactPatchGeometry patch(const ScreeningCluster& cluster) const;
   // A patch over the box [x0, x1] x [y0, y1] (slider frame, m; `cluster` is kept as its
   // origin).
@@ -107,6 +123,7 @@ class ContactSurface {
   double length_m_, width_m_, cell_m_;
   int nx_ = 0, ny_ = 0;
   std::vector<double> cell_min_gap_m_;       // per cell, i + nx j
+  std::vector<LatticeCell> lattice_;         // per cell, i + nx j
   std::vector<Segment> segments_;            // every polygon edge
   std::vector<std::vector<int>> cell_segments_;  // per cell: segments within R of it
 };

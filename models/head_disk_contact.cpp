@@ -276,6 +276,7 @@ struct HeadDiskContact::PatchCache {
   static constexpr std::size_t kCapacity = 256;
   std::vector<std::unique_ptr<CachedPatch>> entries;
   std::uint64_t clock = 0;
+  std::vector<int> cells;  // the asperity lattice's cells below the onset (scratch)
 };
 
 HeadDiskContact::HeadDiskContact(const ContactParams& params, const ReynoldsModel& reynolds)
@@ -384,19 +385,21 @@ HeadDiskContact::Loads HeadDiskContact::evaluate(const Attitude& a, const Attitu
     }
     return h;
   };
-  for (const ScreeningCluster& k : near) {
-    CachedPatch& patch = cached(k);
-    const ContactPatchGeometry& g = patch.geometry;
-    const double area = g.grid.element_area_m2();
-    const Eigen::VectorXd h = gaps(g);
-    for (int e = 0; e < g.grid.size(); ++e) {
-      if (!(h[e] < onset)) continue;
-      const ContactLaw::Asperity p = law_.asperity_on_slider(h[e]);
-      const Eigen::Vector3d dh = patch.gap_gradient.row(e).transpose();
-      l.asperity += area * p.pressure_Pa * dh;
-      l.max_asperity_pressure_Pa = std::max(l.max_asperity_pressure_Pa, p.pressure_Pa);
-      if (d_attitude) *d_attitude += (area * p.dp_dgap_Pa_per_m) * dh * dh.transpose();
-    }
+  // The near patches' elements locate the lowest point; the asperity pressure acts on the
+  // fixed lattice of the screening cells (a cluster's patch moves and changes its elements
+  // when a cell joins it, and the pressure, steep in the gap, with them).
+  for (const ScreeningCluster& k : near) gaps(cached(k).geometry);
+  std::vector<int>& cells = cache_->cells;
+  surface_.cells_below(a, onset, cells);
+  for (int c : cells) {
+    const ContactSurface::LatticeCell& cell = surface_.lattice_cell(c);
+    const double h = gap_m(cell.surface_gap_m, a, cell.arm_x_m, cell.arm_y_m);
+    if (!(h < onset)) continue;
+    const ContactLaw::Asperity p = law_.asperity_on_slider(h);
+    const Eigen::Vector3d dh = gap_attitude_gradient(cell.arm_x_m, cell.arm_y_m);
+    l.asperity += cell.area_m2 * p.pressure_Pa * dh;
+    l.max_asperity_pressure_Pa = std::max(l.max_asperity_pressure_Pa, p.pressure_Pa);
+    if (d_attitude) *d_attitude += (cell.area_m2 * p.dp_dgap_Pa_per_m) * dh * dh.transpose();
   }
   const std::vector<ScreeningCluster> inside = surface_.clusters(a, 0.0);
   if (inside.empty()) {

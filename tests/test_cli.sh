@@ -679,20 +679,16 @@ TOML
     expect_in two/amplitude_G+200_width_s+0.0004/config.toml "amplitude_G = 200.0"
     expect_in two/amplitude_G+200_width_s+0.0004/config.toml "width_s = 0.0004"
     expect_in two/amplitude_G-200_width_s+0.0002/config.toml "amplitude_G = -200.0"
-    # The same points one at a time: the same study.csv but for wall_time_s (the last column).
-    expect_status 0 "$opshock" study $tiny --vary shock.amplitude_G=-200,200 \
-        --vary shock.width_s=0.0002,0.0004 --jobs 1 --out one --quiet
-    sed 's/,[^,]*$//' one/study.csv > one.csv
-    sed 's/,[^,]*$//' two/study.csv > two.csv
-    cmp -s one.csv two.csv || { diff one.csv two.csv >&2; fail "study.csv differs between --jobs 1 and 2"; }
     if command -v gnuplot > /dev/null 2>&1; then
       for png in failure_map min_fly_height_map max_impact_force_map; do
         [ -s two/$png.png ] || fail "no $png.png"
       done
     fi
     # One key: plots over it. A Monte-Carlo sample: the same points for the same seed, others
-    # for another, each drawn value inside the distribution's interval.
+    # for another, each drawn value inside the distribution's interval (short runs: only the
+    # points matter here).
     expect_status 0 "$opshock" study $tiny --vary suspension.gram_load_N=0.02,0.03 --out gram --quiet
+    tiny="--set grid.nx=24 --set grid.ny=20 --set shock.duration_s=0.05e-3"
     expect_in gram/study.csv "suspension.gram_load_N,status,outcome"
     if command -v gnuplot > /dev/null 2>&1; then [ -s gram/fly_height.png ] || fail "no fly_height.png"; fi
     expect_status 0 "$opshock" study $tiny --vary 'shock.amplitude_G=uniform(100,300)' \
@@ -712,16 +708,17 @@ TOML
     ls -d mc1/s0001_amplitude_G+* > /dev/null 2>&1 || fail "no sample folder s0001_amplitude_G+...: $(ls mc1)"
     ;;
   study-mpi)
-    # The same study under MPI with 2 and 3 ranks: the same study.csv as the local run but for
-    # wall_time_s, and no point run twice. OpenMPI refuses root unless told (CI runs as root).
+    # A 5 x 4 study of amplitude and width with --jobs 2 and under MPI with 2 and 3 ranks: the
+    # same study.csv but for wall_time_s, the same histories, and no point run twice. OpenMPI
+    # refuses root unless told (CI runs as root).
     export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-    tiny="--set grid.nx=24 --set grid.ny=20 --set shock.duration_s=0.3e-3"
-    vary="--vary shock.amplitude_G=-200,0,200 --vary shock.width_s=0.0002,0.0004"
+    tiny="--set grid.nx=24 --set grid.ny=20 --set shock.duration_s=0.15e-3"
+    vary="--vary shock.amplitude_G=-400:400:200 --vary shock.width_s=0.1e-3:0.25e-3:0.05e-3"
     expect_status 0 "$opshock" study $tiny $vary --jobs 2 --out local --quiet
     for ranks in 2 3; do
       expect_status 0 mpirun -n $ranks --oversubscribe "$opshock" study $tiny $vary --out mpi$ranks
       expect_in err.txt "$ranks MPI ranks with 1 at a time each"
-      expect_in err.txt "6/6 points done"
+      expect_in err.txt "20/20 points done"
       sed 's/,[^,]*$//' local/study.csv > local.csv
       sed 's/,[^,]*$//' mpi$ranks/study.csv > mpi.csv
       cmp -s local.csv mpi.csv || { diff local.csv mpi.csv >&2; fail "study.csv differs under mpirun -n $ranks"; }

@@ -263,8 +263,8 @@ TEST(Contact, LoadsAreTheSumsOverThePatchesWithTheSignsOfTheAirBearing) {
   ASSERT_GT(l.elements_in_contact, 0);
   EXPECT_TRUE(l.converged);
 
-  // Direct sum: the surface's own clusters and patches, an independent elastic solve on each,
-  // the asperity law on each element.
+  // Direct sum: an independent elastic solve on each of the model's impact patches, the
+  // asperity law on each screening cell.
   const Eigen::Vector2d centre = c.slider.center_m();
   Eigen::Vector3d asperity = Eigen::Vector3d::Zero(), impact = Eigen::Vector3d::Zero();
   double area = 0.0, deepest = 0.0;
@@ -281,13 +281,19 @@ TEST(Contact, LoadsAreTheSumsOverThePatchesWithTheSignsOfTheAirBearing) {
   const auto lever = [&](const Eigen::Vector2d& x) {
     return Eigen::Vector3d(1.0, -(x.x() - centre.x()), x.y() - centre.y());
   };
-  for (const ScreeningCluster& k : surface.clusters(a, contact.law().asperity_onset_gap_m())) {
-    const ContactPatchGeometry g = surface.patch(k);
-    const Eigen::VectorXd h = gaps(g);
-    for (int e = 0; e < g.grid.size(); ++e)
-      asperity += g.grid.element_area_m2() * contact.law().asperity_on_slider(h[e]).pressure_Pa *
-                  lever(g.element_center_m(e));
-  }
+  // The asperity pressure: the midpoint rule over every screening cell of the slider (clipped
+  // to it), screened or not.
+  const double cell = surface.screening_cell_m();
+  const double slider_length = c.slider.params().length_m, slider_width = c.slider.params().width_m;
+  for (int j = 0; j < surface.screening_ny(); ++j)
+    for (int i = 0; i < surface.screening_nx(); ++i) {
+      const double x0 = i * cell, x1 = std::min((i + 1) * cell, slider_length);
+      const double y0 = j * cell, y1 = std::min((j + 1) * cell, slider_width);
+      const Eigen::Vector2d x(0.5 * (x0 + x1), 0.5 * (y0 + y1));
+      const double h = surface.surface_gap_m(x.x(), x.y()) + a.z_m -
+                       a.pitch_rad * (x.x() - centre.x()) + a.roll_rad * (x.y() - centre.y());
+      asperity += (x1 - x0) * (y1 - y0) * contact.law().asperity_on_slider(h).pressure_Pa * lever(x);
+    }
   // The impact on the boxes the model refined to, each solved afresh; every interpenetrating
   // point of the surface (sampled on a 0.5 um raster over the trailing pad) lies in one.
   ASSERT_FALSE(l.impact_boxes_m.empty());
@@ -336,6 +342,41 @@ TEST(Contact, LoadsAreTheSumsOverThePatchesWithTheSignsOfTheAirBearing) {
 
 // Whatever the attitude, a slider whose contact surface is more than 1 nm inside the disk
 // carries an elastic contact force, and the lowest gap reported is the surface's.
+// A nearly flat slider coming down onto the summits (the attitude where a -800 G run on 64 x 56
+// cells stalled: the asperity force jumped by 14 % between two steps 17 ps apart when a cell
+// joined the cluster and its patch's elements moved): the asperity load is continuously
+// differentiable along the approach, each increment the trapezoid of its slopes.
+TEST(Contact, AsperityForceIsSmoothAsClustersGrow) {
+  const Config config = coarse_default();
+  const AirBearingCase c(air_bearing_params(config));
+  const HeadDiskContact contact(contact_params(config), c.reynolds);
+  const Attitude top = attitude_from_nominal(c.reynolds, 9.0e-9, 50.5e-6, -1.95e-6);
+  const double dz = 0.005e-9;
+  double largest = 0.0, worst = 0.0, previous_force = 0.0, previous_slope = 0.0;
+  int clusters_seen = -1, cluster_changes = 0;
+  for (int k = 0; k <= 400; ++k) {
+    Attitude a = top;
+    a.z_m -= k * dz;
+    Eigen::Matrix3d d;
+    const HeadDiskContact::Loads l = contact.loads(a, &d);
+    ASSERT_EQ(l.impact_force_N, 0.0) << "the scan reached interpenetration at step " << k;
+    const double slope = d(0, 0);  // d force / d z
+    if (k > 0) {
+      const double trapezoid = 0.5 * (slope + previous_slope) * (-dz);
+      worst = std::max(worst, std::abs(l.asperity_force_N - previous_force - trapezoid));
+    }
+    if (clusters_seen >= 0 && l.patches != clusters_seen) ++cluster_changes;
+    clusters_seen = l.patches;
+    largest = std::max(largest, l.asperity_force_N);
+    previous_force = l.asperity_force_N;
+    previous_slope = slope;
+  }
+  std::printf("asperity force up to %.4e N, %d changes of the cluster count, worst increment "
+              "error %.3e N\n", largest, cluster_changes, worst);
+  ASSERT_GT(largest, 1e-3);  // a load worth the name: about the gram load's tenth
+  EXPECT_LT(worst, 1e-5 * largest);
+}
+
 TEST(Contact, ASliderInsideTheDiskAlwaysFeelsAForce) {
   const Config config = coarse_default();
   const AirBearingCase c(air_bearing_params(config));
