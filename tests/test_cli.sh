@@ -712,11 +712,18 @@ TOML
     # same study.csv but for wall_time_s, the same histories, and no point run twice. OpenMPI
     # refuses root unless told (CI runs as root).
     export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+    # Under AddressSanitizer (the sanitizer stage of .ci/run) the ranks run without the leak
+    # check: OpenMPI 4.1 keeps about 120 kB at MPI_Finalize, allocated in components it has
+    # unloaded by then, so no suppression can name them (a bare MPI_Init/MPI_Finalize program
+    # reports the same). The address and undefined-behaviour checks stay on; the local study
+    # runs below keep the leak check.
+    mpi_asan="ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
     tiny="--set grid.nx=24 --set grid.ny=20 --set shock.duration_s=0.15e-3"
     vary="--vary shock.amplitude_G=-400:400:200 --vary shock.width_s=0.1e-3:0.25e-3:0.05e-3"
     expect_status 0 "$opshock" study $tiny $vary --jobs 2 --out local --quiet
     for ranks in 2 3; do
-      expect_status 0 mpirun -n $ranks --oversubscribe "$opshock" study $tiny $vary --out mpi$ranks
+      expect_status 0 env "$mpi_asan" mpirun -n $ranks --oversubscribe "$opshock" study $tiny $vary \
+          --out mpi$ranks
       expect_in err.txt "$ranks MPI ranks with 1 at a time each"
       expect_in err.txt "20/20 points done"
       sed 's/,[^,]*$//' local/study.csv > local.csv

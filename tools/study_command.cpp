@@ -35,7 +35,7 @@ struct StudyOptions {
   std::vector<std::string> vary;  // KEY=SPEC
   std::size_t samples = 0;        // 0: the full grid
   std::uint64_t seed = 1;
-  unsigned jobs = 0;
+  std::size_t jobs = 0;
   bool resume = false;
 };
 
@@ -227,15 +227,7 @@ Command add_study_command(CLI::App& parent) {
   CLI::Option* seed = command->add_option("--seed", options->seed,
                       "the seed of the --samples draws (the same points on every machine); "
                       "default 1");
-  command
-      ->add_option("--jobs", options->jobs,
-                   "points run at a time (processes); default: the number of cores, or 1 per "
-                   "rank under MPI")
-      ->check(CLI::PositiveNumber);
-  command->add_flag("--resume", options->resume,
-                    "continue the study in --out (interrupted or killed): run only the points "
-                    "without a final result, after checking that the case and the points are "
-                    "the same");
+  add_point_run_options(*command, options->jobs, options->resume, "study", "points");
   return {command, [options, seed] {
             if (options->samples == 0 && seed->count() > 0)
               throw ConfigError({"--seed is for --samples (a grid draws nothing)"});

@@ -469,6 +469,18 @@ std::string study_csv_value(const nlohmann::json& summary, const std::string& co
   return "";  // null: no such event
 }
 
+void add_point_run_options(CLI::App& app, std::size_t& jobs, bool& resume,
+                           const std::string& command, const std::string& noun) {
+  app.add_option("--jobs", jobs,
+                 noun + " run at a time (processes); default: the number of cores, or 1 per rank "
+                 "under MPI (mpirun -n N opshock " + command + " ...)")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--resume", resume,
+               "continue the " + command + " in --out (interrupted or killed): run only the " +
+                   noun + " without a final result, after checking that the case and the " +
+                   noun + " are the same");
+}
+
 std::string point_outcome(const PointResult& r) {
   if (!r.ok || !r.summary.is_object()) return "";
   const auto positive = [&](const char* key) {

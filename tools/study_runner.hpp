@@ -83,6 +83,11 @@ inline const std::vector<std::string>& point_outcomes() {
 }
 std::string point_outcome(const PointResult& result);
 
+// Adds --jobs and --resume (what StudyPlan::jobs and ::resume take) to a study-like command;
+// `command` names it ("study"), `noun` its points ("points").
+void add_point_run_options(CLI::App& app, std::size_t& jobs, bool& resume,
+                           const std::string& command, const std::string& noun);
+
 // Runs the plan (locally, or under MPI when launched by mpirun/srun) and returns the exit
 // status: 0 when every point completed, 1 when one did not, 128 + signal when interrupted.
 // Throws ConfigError for bad input (a folder that cannot be used, a resume of another study).

@@ -31,7 +31,7 @@ namespace fs = std::filesystem;
 struct SweepOptions {
   RunOptions run;
   std::string levels;  // START:STOP:STEP or a comma list, in G
-  unsigned jobs = 0;   // 0: the number of cores (1 per rank under MPI)
+  std::size_t jobs = 0;   // 0: the number of cores (1 per rank under MPI)
   bool resume = false;
 };
 
@@ -156,15 +156,7 @@ Command add_sweep_command(CLI::App& parent) {
                    "-800:600:100, or a list, e.g. -200,200,500")
       ->type_name("LEVELS")
       ->required();
-  command
-      ->add_option("--jobs", options->jobs,
-                   "levels run at a time (processes); default: the number of cores, or 1 per "
-                   "rank under MPI (mpirun -n N opshock sweep ...)")
-      ->check(CLI::PositiveNumber);
-  command->add_flag("--resume", options->resume,
-                    "continue the sweep in --out (interrupted or killed): run only the levels "
-                    "without a final result, after checking that the case and the levels are "
-                    "the same");
+  add_point_run_options(*command, options->jobs, options->resume, "sweep", "levels");
   return {command, [options] { return run_sweep(*options); }};
 }
 
