@@ -102,7 +102,8 @@ ContactSurface::ContactSurface(const SliderGeometry& slider, double blend_m, int
     }
 }
 
-void ContactSurface::cells_below(const Attitude& a, double threshold, std::vector<int>& cells) const {
+void ContactSurface::cells_below(const Attitude& a, double threshold,
+                                 std::vector<int>& cells) const {
   cells.clear();
   for (int c = 0; c < nx_ * ny_; ++c)
     if (cell_bound_m(c, a) < threshold) cells.push_back(c);

@@ -51,12 +51,12 @@
 // edge, roll moment raising y = W, about the slider centre. The asperity pressure
 // (ContactLaw::asperity_on_slider: saturating below the summits' mean plane) acts on the
 // screening cells below the asperity onset, each at its centre (ContactSurface's asperity
-// lattice: a midpoint rule that does not move with the clusters, so the asperity loads are C1 in
-// the attitude; GW is smooth in the gap), the elastic-plastic pressure on those of the patches of the cells
-// that can interpenetrate (lower bound < 0: a tighter box, finer elements), each refined up to
-// kMaxRefinements times to the box of its interpenetrating elements with one element of margin
-// while that is at most half as wide or long (a corner's contact of a fraction of a micrometre
-// gets elements of a few nanometres). Patches are
+// lattice: a midpoint rule that does not move with the clusters, so the asperity loads are C1
+// in the attitude; GW is smooth in the gap), the elastic-plastic pressure on the elements of
+// the patches of the cells that can interpenetrate (lower bound < 0: a tighter box, finer
+// elements), each refined up to kMaxRefinements times to the box of its interpenetrating
+// elements with one element of margin while that is at most half as wide or long (a corner's
+// contact of a fraction of a micrometre gets elements of a few nanometres). Patches are
 // elastically independent of each other (their interaction is neglected: they are apart by a
 // screening cell). The contact loads depend only on the relative attitude and its rate.
 //

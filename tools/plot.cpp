@@ -254,7 +254,8 @@ void render(const TileMap& p) {
   if (categorical) {
     const std::size_t n = p.categories.size();
     g << "set palette defined (";
-    for (std::size_t k = 0; k < n; ++k) g << (k ? ", " : "") << k << " '" << category_colour(k, n) << "'";
+    for (std::size_t k = 0; k < n; ++k)
+      g << (k ? ", " : "") << k << " '" << category_colour(k, n) << "'";
     g << ")\nset palette maxcolors " << n << "\nset cbrange [-0.5:" << double(n) - 0.5
       << "]\nset cbtics (";
     for (std::size_t k = 0; k < n; ++k) g << (k ? ", " : "") << quoted(p.categories[k]) << " " << k;
@@ -271,11 +272,13 @@ void render(const TileMap& p) {
   const char* centre = "using (($1+$2)/2):(($3+$4)/2) with points pt 7 ps 0.5 lc rgb 'black'";
   std::vector<std::string> parts;
   if (!tiles.str().empty()) {
-    parts.push_back(std::string("$tiles ") + box + ":5 with boxxyerror fs solid 1.0 noborder lc palette");
+    parts.push_back(std::string("$tiles ") + box +
+                    ":5 with boxxyerror fs solid 1.0 noborder lc palette");
     parts.push_back(std::string("$tiles ") + centre);
   }
   if (!missing.str().empty()) {
-    parts.push_back(std::string("$missing ") + box + " with boxxyerror fs solid 1.0 noborder lc rgb '#bbbbbb'");
+    parts.push_back(std::string("$missing ") + box +
+                    " with boxxyerror fs solid 1.0 noborder lc rgb '#bbbbbb'");
     parts.push_back(std::string("$missing ") + centre);
   }
   if (!lines.str().empty())

@@ -110,7 +110,8 @@ Variation parse_variation(const std::string& text) {
   v.key = text.substr(0, equals);
   const std::string spec = text.substr(equals + 1);
   const auto dot = v.key.find('.');
-  if (dot != std::string::npos) v.spec = find_config_key(v.key.substr(0, dot), v.key.substr(dot + 1));
+  if (dot != std::string::npos)
+    v.spec = find_config_key(v.key.substr(0, dot), v.key.substr(dot + 1));
   if (v.spec == nullptr) {
     // The configuration reader's message, with its suggestion of the nearest key.
     try {

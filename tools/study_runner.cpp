@@ -427,7 +427,8 @@ int run_worker(StudyCluster& cluster, const StudyPlan& plan, std::size_t jobs) {
           std::string error;
           const auto k = static_cast<std::size_t>(m.point);
           if (!local.start(k, error))
-            cluster.send(0, cluster_message(cluster.rank(), ClusterMessage::kDone, m.point, 0, error));
+            cluster.send(0, cluster_message(cluster.rank(), ClusterMessage::kDone, m.point, 0,
+                                            error));
         }
       } else if (m.kind == ClusterMessage::kStop && !forwarded) {
         local.forward(m.wait_status);
@@ -438,7 +439,8 @@ int run_worker(StudyCluster& cluster, const StudyPlan& plan, std::size_t jobs) {
     int status = 0;
     if (local.reap(k, status)) {
       busy = true;
-      cluster.send(0, cluster_message(cluster.rank(), ClusterMessage::kDone, static_cast<long>(k), status));
+      cluster.send(0, cluster_message(cluster.rank(), ClusterMessage::kDone,
+                                      static_cast<long>(k), status));
     }
     if (local.running() == 0 && !asked && (exhausted || stopping)) break;
     if (!busy) pause_briefly();
@@ -537,7 +539,8 @@ int run_study_plan(const StudyPlan& plan) {
     write_csv(dir / plan.csv_name, plan, results);
   } catch (...) {
     if (cluster)
-      for (int r = 1; r < ranks; ++r) cluster->send(r, cluster_message(0, ClusterMessage::kFolder, -1, 0, ""));
+      for (int r = 1; r < ranks; ++r)
+        cluster->send(r, cluster_message(0, ClusterMessage::kFolder, -1, 0, ""));
     throw;
   }
   if (cluster)
@@ -571,7 +574,8 @@ int run_study_plan(const StudyPlan& plan) {
     if (!force && elapsed - last_shown < 1.0) return;
     last_shown = elapsed;
     std::string eta = "-";
-    if (done > 0 && done < to_run) eta = duration_text(elapsed / double(done) * double(to_run - done));
+    if (done > 0 && done < to_run)
+      eta = duration_text(elapsed / double(done) * double(to_run - done));
     std::fprintf(stderr, "\r  %s: %zu/%zu %s done, %zu running, %zu failed, %s elapsed, ETA %s   ",
                  plan.command.c_str(), already + done, plan.points.size(), plan.noun.c_str(),
                  local.running() + remote_running, failed, duration_text(elapsed).c_str(),
@@ -609,7 +613,8 @@ int run_study_plan(const StudyPlan& plan) {
         switch (m.kind) {
           case ClusterMessage::kRequest:
             if (stop_signal == 0 && next < queue.size()) {
-              cluster->send(m.source, cluster_message(0, ClusterMessage::kAssign, long(queue[next++])));
+              cluster->send(m.source,
+                            cluster_message(0, ClusterMessage::kAssign, long(queue[next++])));
               ++remote_running;
             } else {
               cluster->send(m.source, cluster_message(0, ClusterMessage::kAssign, -1));

@@ -129,7 +129,8 @@ int run_sweep(const SweepOptions& o) {
   plan.point_bytes = check_grid_memory(plan.config);
   plan.leading_columns = {"shock_G"};
   for (double g : gs)
-    plan.points.push_back({level_name(g), {"--shock-g=" + format_shortest(g)}, {format_shortest(g)}});
+    plan.points.push_back(
+        {level_name(g), {"--shock-g=" + format_shortest(g)}, {format_shortest(g)}});
   plan.csv_name = "sweep.csv";
   plan.jobs = o.jobs;
   plan.resume = o.resume;
