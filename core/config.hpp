@@ -112,6 +112,8 @@ struct SuspensionConfig {
   double pitch_stiffness_Nm_per_rad = 0.0;
   double roll_stiffness_Nm_per_rad = 0.0;
   double dimple_stiffness_N_per_m = 0.0;
+  bool dimple_separation = false;  // unilateral dimple (models/suspension_contacts.hpp)
+  double dimple_restitution = 0.0;
   double modal_damping_ratio = 0.0;
   double mode_cutoff_Hz = 0.0;
   // Modal data imported from an external FE program (models/modal_import.hpp); empty: the

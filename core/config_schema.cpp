@@ -263,6 +263,14 @@ std::vector<KeySpec> build_keys() {
            "gimbal roll stiffness (N m/rad)"),
       real(OPSHOCK_FIELD(suspension, dimple_stiffness_N_per_m), 5e5, left_open(0.0, 1e10),
            "vertical stiffness of the dimple between load beam and flexure (N/m)"),
+      boolean(OPSHOCK_FIELD(suspension, dimple_separation), true,
+              "the dimple is a unilateral contact that carries the preload in compression and "
+              "opens when the flexure pulls harder (true), or the bilateral linear spring of "
+              "the modes that pulls as readily as it pushes (false)"),
+      real(OPSHOCK_FIELD(suspension, dimple_restitution), 1.0, closed(0.15, 1.0),
+           "coefficient of restitution of the dimple closing again after a separation, for "
+           "the slider against a rigid load beam (1); it sets the dimple's dashpot, which "
+           "acts while it is closed too; 1: no dashpot (the modes' damping only)"),
       real(OPSHOCK_FIELD(suspension, modal_damping_ratio), 0.02, right_open(0.0, 1.0),
            "damping ratio of every suspension mode (1)"),
       real(OPSHOCK_FIELD(suspension, mode_cutoff_Hz), 1e6, left_open(0.0, 1e7),

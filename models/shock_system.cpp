@@ -10,7 +10,7 @@ namespace opshock {
 
 namespace {
 
-ShockSystemLayout make_layout(int cells, int ns, int nd) {
+ShockSystemLayout make_layout(int cells, int ns, int nd, int nc) {
   StateLayout blocks;
   ShockSystemLayout l;
   l.pressure = blocks.add("pressure", cells);
@@ -18,6 +18,7 @@ ShockSystemLayout make_layout(int cells, int ns, int nd) {
   l.suspension_v = blocks.add("suspension_v", ns);
   l.disk_q = blocks.add("disk_q", nd);
   l.disk_v = blocks.add("disk_v", nd);
+  l.suspension_contacts = blocks.add("suspension_contacts", nc);
   l.slider = blocks.add("slider", 3);
   l.plane = blocks.add("plane", 3);
   l.rate = blocks.add("rate", 3);
@@ -44,15 +45,18 @@ Eigen::Matrix<double, 3, Eigen::Dynamic> point_rows(const ModalStructure& s,
 ShockSystem::ShockSystem(const ReynoldsModel& reynolds, const ModalStructure& suspension,
                          const ModalStructure& disk, const ShockPulse& pulse,
                          const Eigen::VectorXd& steady_pressure, const Attitude& s0,
-                         const HeadDiskContact* contact)
+                         const HeadDiskContact* contact,
+                         const SuspensionContacts* suspension_contacts)
     : reynolds_(reynolds),
       suspension_(suspension),
       disk_(disk),
       pulse_(pulse),
       contact_(contact),
+      suspension_contacts_(suspension_contacts),
+      contacts_(suspension_contacts ? suspension_contacts->size() : 0),
       p0_(steady_pressure),
       s0_(s0),
-      layout_(make_layout(reynolds.cells(), suspension.modes(), disk.modes())),
+      layout_(make_layout(reynolds.cells(), suspension.modes(), disk.modes(), contacts_)),
       suspension_points_(suspension.points()),
       disk_points_(disk.points()),
       slider_point_(point_indices(suspension, "slider_z", "slider_pitch", "slider_roll")),
@@ -68,6 +72,9 @@ ShockSystem::ShockSystem(const ReynoldsModel& reynolds, const ModalStructure& su
     throw std::invalid_argument("ShockSystem: the contact model is of another slider");
   if (p0_.size() != reynolds.cells())
     throw std::invalid_argument("ShockSystem: one steady pressure per cell expected");
+  for (int k = 0; k < contacts_; ++k)
+    if (suspension_contacts_->closure_row(k).size() != suspension.modes())
+      throw std::invalid_argument("ShockSystem: the suspension contacts are of another structure");
   // The steady loads (f = 0 at rest).
   static_loads_.setZero();
   Eigen::VectorXd x = initial_state();
@@ -86,6 +93,19 @@ void ShockSystem::visit_coupling(const LoadDerivatives* d, Visit&& visit) const 
     for (int k = 0; k < 3; ++k) visit(l.suspension_v + i, l.loads + k, -phi_slider_(k, i));
   for (int i = 0; i < nd; ++i)
     for (int k = 0; k < 3; ++k) visit(l.disk_v + i, l.loads + k, phi_plane_(k, i));
+  // The suspension's contacts: -h_k w_kp at the points puts dc_k/dq_i h_k into R_v,i.
+  for (int k = 0; k < contacts_; ++k) {
+    const Eigen::RowVectorXd& dc = suspension_contacts_->closure_row(k);
+    const int h = l.suspension_contacts + k;
+    for (int i = 0; i < ns; ++i) visit(l.suspension_v + i, h, dc[i]);
+    const SuspensionContacts::State* c =
+        d ? &d->suspension_contacts[static_cast<std::size_t>(k)] : nullptr;
+    visit(h, h, 1.0);
+    for (int i = 0; i < ns; ++i)
+      visit(h, l.suspension_q + i, c ? -c->d_extra_d_closure_N_per_m * dc[i] : 0.0);
+    for (int i = 0; i < ns; ++i)
+      visit(h, l.suspension_v + i, c ? -c->d_extra_d_rate_N_s_per_m * dc[i] : 0.0);
+  }
   for (int k = 0; k < 3; ++k) {
     visit(l.slider + k, l.slider + k, 1.0);
     for (int i = 0; i < ns; ++i) visit(l.slider + k, l.suspension_q + i, -phi_slider_(k, i));
@@ -140,6 +160,16 @@ Attitude ShockSystem::attitude_at(const Eigen::VectorXd& x, int offset) const {
   return {x[offset], x[offset + 1], x[offset + 2]};
 }
 
+std::vector<SuspensionContacts::State> ShockSystem::suspension_contact_states(
+    const Eigen::VectorXd& x) const {
+  std::vector<SuspensionContacts::State> states;
+  const int ns = suspension_.modes();
+  for (int k = 0; k < contacts_; ++k)
+    states.push_back(suspension_contacts_->state(k, x.segment(layout_.suspension_q, ns),
+                                                 x.segment(layout_.suspension_v, ns)));
+  return states;
+}
+
 void ShockSystem::contact_loads(const Eigen::VectorXd& x, const std::vector<double>& memory,
                                 HeadDiskContact::Loads& loads, Eigen::Matrix3d* d_attitude,
                                 Eigen::Matrix3d* d_rate) const {
@@ -179,6 +209,9 @@ void ShockSystem::evaluate(const TimeLevel& level, const Eigen::VectorXd& x,
     suspension_loads[slider_point_[static_cast<std::size_t>(k)]] = f[k];
     disk_loads[plane_point_[static_cast<std::size_t>(k)]] = -f[k];
   }
+  for (int k = 0; k < contacts_; ++k)
+    for (const auto& [point, weight] : suspension_contacts_->params(k).point_weights)
+      suspension_loads[point] -= weight * x[l.suspension_contacts + k];
   const ModalTimeTerm suspension_time{level.c0_per_s, &history_suspension};
   const ModalTimeTerm disk_time{level.c0_per_s, &history_disk};
   suspension_.evaluate(x, {l.suspension_q, l.suspension_v},
@@ -198,6 +231,10 @@ void ShockSystem::evaluate(const TimeLevel& level, const Eigen::VectorXd& x,
   residual.segment<3>(l.rate) =
       w - phi_slider_ * x.segment(l.suspension_v, ns) + phi_plane_ * x.segment(l.disk_v, nd);
   residual.segment<3>(l.relative) = r - s + d;
+  const std::vector<SuspensionContacts::State> contact_states = suspension_contact_states(x);
+  for (int k = 0; k < contacts_; ++k)
+    residual[l.suspension_contacts + k] =
+        x[l.suspension_contacts + k] - contact_states[static_cast<std::size_t>(k)].extra_load_N;
 
   // Load rows.
   AirBearingLoadJacobian dl;
@@ -213,7 +250,7 @@ void ShockSystem::evaluate(const TimeLevel& level, const Eigen::VectorXd& x,
   if (!jacobian) return;
   values.clear();
   values.reserve(static_cast<std::size_t>(coupling_block_.size()));
-  const LoadDerivatives derivatives{dl, dc_attitude, dc_rate};
+  const LoadDerivatives derivatives{dl, dc_attitude, dc_rate, contact_states};
   visit_coupling(&derivatives, [&](int, int, double value) { values.push_back(value); });
   coupling_block_.scatter_add(values, *jacobian);
 }
@@ -263,6 +300,7 @@ Eigen::VectorXd ShockSystem::unknown_scale() const {
   s[l.rate + 1] = s[l.rate + 2] = angle * rate;
   s[l.loads] = load;
   s[l.loads + 1] = s[l.loads + 2] = load * length;
+  for (int k = 0; k < contacts_; ++k) s[l.suspension_contacts + k] = load;
   return s;
 }
 
@@ -332,6 +370,7 @@ ShockSystemOutputs ShockSystem::outputs(const std::vector<double>& memory,
   o.relative_rate = attitude_at(x, layout_.rate);
   o.air = reynolds_.loads(x, {layout_.pressure, layout_.relative});
   contact_loads(x, memory, o.contact, nullptr, nullptr);
+  o.suspension_contacts = suspension_contact_states(x);
   const Eigen::Vector2d np = reynolds_.slider().params().nominal_point_m;
   o.nominal_fly_height_m = reynolds_.gap_at_m(np.x(), np.y(), o.relative);
   for (const Eigen::Vector2d& q : reynolds_.slider().params().points_of_interest_m)

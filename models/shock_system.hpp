@@ -9,6 +9,9 @@
 //   q_s, v_s Ns each      suspension modes (the slider is part of the suspension's structure:
 //                         its attitude is the modes' value at the slider points)
 //   q_d, v_d Nd each      disk modes (axisymmetric, with the disk plane under the slider)
+//   h        Nc           the suspension's contacts (dimple, limiters): the part of each
+//                         contact's force the linear modes do not carry (N,
+//                         models/suspension_contacts.hpp); none without contacts
 //   s        3            slider attitude (z_m, pitch_rad, roll_rad), absolute (disk frame)
 //   d        3            disk plane under the slider (z_m, pitch_rad, roll_rad), absolute
 //   w        3            relative rate d(s - d)/dt (m/s, rad/s)
@@ -16,10 +19,12 @@
 //   f        3            loads on the slider beyond the static preload (N, N m, N m)
 // Rows:
 //   Reynolds(P, r; d(PH)/dt)                                         = 0
-//   modal rows of the suspension with loads f at slider_z/pitch/roll = 0 (ModalStructure)
+//   modal rows of the suspension with loads f at slider_z/pitch/roll and -h_k w_kp at the
+//   contacts' points                                                 = 0 (ModalStructure)
 //   modal rows of the disk with loads -f at plane_z/pitch/roll       = 0 (the reaction)
 //   s - s0 - Phi_s q_s = 0,   d - Phi_d q_d = 0,   w - Phi_s v_s + Phi_d v_d = 0,
 //   r - s + d = 0,
+//   h_k - (N_k(c_k, dc_k/dt) - k_lin,k c_k - h_rest,k) = 0 for each suspension contact,
 //   f - (L_air(P, r) + L_contact(r, w) - L_static) = 0,
 // s0 the slider's steady flying attitude (the structures at rest, q = 0, under the preload)
 // and L_static the loads the steady air bearing and contact carry there: the steady solve made
@@ -36,6 +41,7 @@
 #include "models/modal_structure.hpp"
 #include "models/reynolds.hpp"
 #include "models/shock_pulse.hpp"
+#include "models/suspension_contacts.hpp"
 #include "models/steady_air_bearing_system.hpp"
 
 #include <Eigen/Core>
@@ -46,6 +52,7 @@ namespace opshock {
 
 struct ShockSystemLayout {
   int pressure = 0, suspension_q = 0, suspension_v = 0, disk_q = 0, disk_v = 0;
+  int suspension_contacts = 0;
   int slider = 0, plane = 0, rate = 0, relative = 0, loads = 0, size = 0;
 };
 
@@ -57,16 +64,20 @@ struct ShockSystemOutputs {
   double nominal_fly_height_m = 0.0;
   std::vector<double> poi_gap_m;  // at the slider's points of interest
   ReynoldsModel::MinGap min_gap{};
+  std::vector<SuspensionContacts::State> suspension_contacts;  // in the contacts' order
 };
 
 class ShockSystem final : public TransientSystem {
  public:
-  // `contact` may be null (no head-disk contact). Models are referenced, not copied.
+  // `contact` may be null (no head-disk contact), `suspension_contacts` too (the suspension's
+  // dimple then is the modes' linear spring, without limiters; it must be built on
+  // `suspension`'s points). Models are referenced, not copied.
   // steady_pressure (cells()) and steady_slider_attitude: the steady flying solution.
   ShockSystem(const ReynoldsModel& reynolds, const ModalStructure& suspension,
               const ModalStructure& disk, const ShockPulse& pulse,
               const Eigen::VectorXd& steady_pressure, const Attitude& steady_slider_attitude,
-              const HeadDiskContact* contact);
+              const HeadDiskContact* contact,
+              const SuspensionContacts* suspension_contacts = nullptr);
 
   const ShockSystemLayout& layout() const { return layout_; }
 
@@ -109,9 +120,11 @@ class ShockSystem final : public TransientSystem {
     const AirBearingLoadJacobian& air;
     const Eigen::Matrix3d& contact_attitude;
     const Eigen::Matrix3d& contact_rate;
+    const std::vector<SuspensionContacts::State>& suspension_contacts;
   };
 
   Attitude attitude_at(const Eigen::VectorXd& x, int offset) const;
+  std::vector<SuspensionContacts::State> suspension_contact_states(const Eigen::VectorXd& x) const;
   void contact_loads(const Eigen::VectorXd& x, const std::vector<double>& memory,
                      HeadDiskContact::Loads& loads, Eigen::Matrix3d* d_attitude,
                      Eigen::Matrix3d* d_rate) const;
@@ -128,6 +141,8 @@ class ShockSystem final : public TransientSystem {
   const ModalStructure& disk_;
   const ShockPulse& pulse_;
   const HeadDiskContact* contact_;
+  const SuspensionContacts* suspension_contacts_;
+  int contacts_ = 0;  // suspension contacts
   Eigen::VectorXd p0_;
   Attitude s0_;
   Eigen::Vector3d static_loads_;

@@ -69,6 +69,9 @@ foreach(cli_case help default-via-file default-via-stdin set-overrides bad-key b
   set_tests_properties(cli_${cli_case} PROPERTIES LABELS fast)
 endforeach()
 opshock_add_test(test_modal_structure SOURCES test_modal_structure.cpp)
+# The suspension's own contacts: the no-tension dashpot's restitution, the smooth ramp, a lumped
+# load beam and slider separating at the dimple against an independent integration.
+opshock_add_test(test_suspension_contacts SOURCES test_suspension_contacts.cpp)
 # Head-disk contact: Greenwood-Williamson pressure against an independent quadrature and closed
 # forms, slopes and load Jacobians against finite differences, Hunt-Crossley restitution of a
 # point mass at several speeds, the impact-speed memory, bad parameters.

@@ -208,6 +208,71 @@ TEST(ShockSystem, StepJacobianMatchesFiniteDifferences) {
   EXPECT_TRUE(r.passed()) << r.report();
 }
 
+// The suspension's contacts in the step: a dimple with a dashpot closed, inside its smoothing
+// and open, and a limiter at the slider's leading edge engaged while the dimple is open.
+TEST(ShockSystem, StepJacobianWithSuspensionContactsMatchesFiniteDifferences) {
+  const Config config = testing::small_shock_case(16, 14);
+  testing::ReferenceStepCase c(config);
+  SuspensionContactsParams params = suspension_contacts_params(config);
+  params.dimple_separation = true;
+  params.dimple_restitution = 0.5;
+  const SuspensionContactParams dimple = suspension_contacts(params, c.suspension).params(0);
+  const double x_limiter = -0.4e-3, y_limiter = 0.1e-3;
+  SuspensionContactParams limiter = dimple;
+  limiter.name = "limiter";
+  limiter.point_weights = {{c.suspension.point_index("dimple_z"), 1.0},
+                           {c.suspension.point_index("slider_z"), -1.0},
+                           {c.suspension.point_index("slider_pitch"), x_limiter},
+                           {c.suspension.point_index("slider_roll"), -y_limiter}};
+  limiter.stiffness_N_per_m = 2e4;
+  limiter.restitution = 0.7;
+  limiter.linear_stiffness_N_per_m = 0.0;
+  struct Case {
+    const char* what;
+    double dimple_closure_m, limiter_closure_m;
+  };
+  for (const Case& k : {Case{"dimple closed", 20e-9, -1e-6}, Case{"dimple at its kink", 0.03e-9, -1e-6},
+                        Case{"dimple open, limiter engaged", -40e-9, 3e-9}}) {
+    // The state first (its closures fix where the limiter's clearance puts it).
+    limiter.closure_at_rest_m = 0.0;
+    SuspensionContacts probe({dimple, limiter}, c.suspension.point_values());
+    Eigen::VectorXd x;
+    {
+      ShockSystem system(c.air_bearing.reynolds, c.suspension, c.disk, c.pulse,
+                         Eigen::VectorXd::Ones(c.air_bearing.reynolds.cells()),
+                         attitude_from_nominal(c.air_bearing.reynolds, 10e-9, 150e-6, 2e-6),
+                         &c.contact, &probe);
+      TransientStep step(system);
+      x = testing::perturbed_step_state(step, system, 7);
+      const ShockSystemLayout& l = system.layout();
+      const int ns = c.suspension.modes();
+      const Eigen::RowVectorXd row = probe.closure_row(0);
+      const double now = probe.state(0, x.segment(l.suspension_q, ns), x.segment(l.suspension_v, ns))
+                             .closure_m;
+      x.segment(l.suspension_q, ns) += (k.dimple_closure_m - now) * row.transpose() / row.squaredNorm();
+      limiter.closure_at_rest_m =
+          k.limiter_closure_m -
+          probe.state(1, x.segment(l.suspension_q, ns), x.segment(l.suspension_v, ns)).closure_m;
+    }
+    const SuspensionContacts contacts({dimple, limiter}, c.suspension.point_values());
+    ShockSystem system(c.air_bearing.reynolds, c.suspension, c.disk, c.pulse,
+                       Eigen::VectorXd::Ones(c.air_bearing.reynolds.cells()),
+                       attitude_from_nominal(c.air_bearing.reynolds, 10e-9, 150e-6, 2e-6),
+                       &c.contact, &contacts);
+    TransientStep step(system);
+    testing::perturbed_step_state(step, system, 7);  // the time level
+    const ShockSystemOutputs o = system.outputs(step.level().memory, x);
+    ASSERT_EQ(o.suspension_contacts.size(), 2u);
+    EXPECT_NEAR(o.suspension_contacts[0].closure_m, k.dimple_closure_m, 1e-15) << k.what;
+    EXPECT_NEAR(o.suspension_contacts[1].closure_m, k.limiter_closure_m, 1e-15) << k.what;
+    JacobianCheckOptions options;
+    options.relative_tolerance = 2e-5;
+    const JacobianCheckResult r = check_jacobian(step, x, options);
+    std::printf("step Jacobian FD check, %s: %s\n", k.what, r.report().c_str());
+    EXPECT_TRUE(r.passed()) << k.what << ": " << r.report();
+  }
+}
+
 TEST(ShockSystem, RestStateIsAnExactSolutionWithoutShock) {
   const Config config = testing::small_shock_case(32, 28);
   const AirBearingCase ab(air_bearing_params(config));

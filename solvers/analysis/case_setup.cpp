@@ -238,10 +238,22 @@ DiskStructureParams disk_structure_params(const Config& config) {
   return p;
 }
 
+SuspensionContactsParams suspension_contacts_params(const Config& config) {
+  const SuspensionConfig& s = config.suspension;
+  SuspensionContactsParams p;
+  p.dimple_separation = s.dimple_separation;
+  p.dimple_stiffness_N_per_m = s.dimple_stiffness_N_per_m;
+  p.dimple_restitution = s.dimple_restitution;
+  p.preload_N = s.gram_load_N;
+  p.slider_mass_kg = suspension_params(config).slider_mass_kg();
+  return p;
+}
+
 ShockCase shock_case(const Config& config) {
-  return {air_bearing_params(config),         suspension_statics(config),
-          contact_params(config),             suspension_model_params(config),
-          disk_structure_params(config),      shock_pulse(config)};
+  return {air_bearing_params(config),    suspension_statics(config),
+          contact_params(config),        suspension_model_params(config),
+          disk_structure_params(config), shock_pulse(config),
+          suspension_contacts_params(config)};
 }
 
 SteadyOptions steady_options(const Config& config) {

@@ -67,6 +67,10 @@ DiskStructureParams disk_structure_params(const Config& config);
 // amplitude_G and width_s are not applied to it). Throws std::invalid_argument for a bad table.
 ShockPulse shock_pulse(const Config& config);
 
+// The suspension's contacts: suspension.dimple_separation and dimple_restitution with the
+// dimple's stiffness, the gram load it carries and the slider's mass.
+SuspensionContactsParams suspension_contacts_params(const Config& config);
+
 // Everything the shock run builds its models from.
 ShockCase shock_case(const Config& config);
 

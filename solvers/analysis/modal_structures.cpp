@@ -37,4 +37,24 @@ ModalStructure disk_modal_structure(const DiskStructureParams& params) {
   return ModalStructure(modes, values, {"od_z", "plane_z", "plane_pitch", "plane_roll"});
 }
 
+SuspensionContacts suspension_contacts(const SuspensionContactsParams& params,
+                                       const ModalStructure& suspension) {
+  std::vector<SuspensionContactParams> contacts;
+  {
+    // c = preload / k + u_slider_z - u_dimple_z: the modes' dimple spring joins these two DOFs.
+    SuspensionContactParams dimple;
+    dimple.unilateral = params.dimple_separation;
+    dimple.name = "dimple";
+    dimple.point_weights = {{suspension.point_index("slider_z"), 1.0},
+                            {suspension.point_index("dimple_z"), -1.0}};
+    dimple.stiffness_N_per_m = params.dimple_stiffness_N_per_m;
+    dimple.closure_at_rest_m = params.preload_N / params.dimple_stiffness_N_per_m;
+    dimple.restitution = params.dimple_restitution;
+    dimple.effective_mass_kg = params.slider_mass_kg;
+    dimple.linear_stiffness_N_per_m = params.dimple_stiffness_N_per_m;
+    contacts.push_back(std::move(dimple));
+  }
+  return SuspensionContacts(std::move(contacts), suspension.point_values());
+}
+
 }  // namespace opshock

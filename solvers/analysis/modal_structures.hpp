@@ -7,7 +7,11 @@
 
 #include "models/annular_plate.hpp"
 #include "models/modal_structure.hpp"
+#include "models/suspension_contacts.hpp"
 #include "solvers/analysis/suspension_modes.hpp"
+
+#include <string>
+#include <vector>
 
 namespace opshock {
 
@@ -22,5 +26,20 @@ struct DiskStructureParams {
 
 ModalStructure suspension_modal_structure(const SuspensionModelParams& params);
 ModalStructure disk_modal_structure(const DiskStructureParams& params);
+
+// The suspension's contacts of a run (models/suspension_contacts.hpp).
+struct SuspensionContactsParams {
+  // The dimple: unilateral (separation) or the modes' bilateral spring (reported as a contact
+  // whose force may be negative).
+  bool dimple_separation = false;
+  double dimple_stiffness_N_per_m = 0.0;  // the modes' dimple spring (and the contact's)
+  double dimple_restitution = 1.0;
+  double preload_N = 0.0;       // the gram load the closed dimple carries at rest
+  double slider_mass_kg = 0.0;  // the contacts' effective mass (their restitution's body)
+};
+
+// The contacts on `suspension`'s points (slider_z, dimple_z, ...): the dimple first. Throws std::invalid_argument for a bad parameter.
+SuspensionContacts suspension_contacts(const SuspensionContactsParams& params,
+                                       const ModalStructure& suspension);
 
 }  // namespace opshock

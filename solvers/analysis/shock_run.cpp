@@ -39,6 +39,17 @@ ShockHistoryRow history_row(const ShockSystem& system, const ShockPulse& pulse, 
   row.contact_area_m2 = o.contact.contact_area_m2;
   row.max_penetration_m = o.contact.max_penetration_m;
   row.penetration_point_m = o.contact.penetration_point_m;
+  // The dimple first, then the limiters (suspension_contacts()).
+  for (std::size_t k = 0; k < o.suspension_contacts.size(); ++k) {
+    const SuspensionContacts::State& c = o.suspension_contacts[k];
+    if (k == 0) {
+      row.dimple_force_N = c.force_N;
+      row.dimple_separation_m = std::max(-c.closure_m, 0.0);
+    } else {
+      row.limiter_force_N.push_back(c.force_N);
+      row.limiter_gap_m.push_back(-c.closure_m);
+    }
+  }
   return row;
 }
 
@@ -84,6 +95,16 @@ std::string ShockRunSummary::report() const {
       broke_at.c_str());
   add("  first contact, impact       %10s, %s\n", when(first_contact_time_s).c_str(),
       when(first_impact_time_s).c_str());
+  if (std::isnan(first_dimple_separation_time_s)) {
+    add("  dimple separation                 none (min force %.4f mN)\n",
+        min_dimple_force_N * 1e3);
+  } else {
+    add("  dimple separation           %10s, opening up to %.3f um\n",
+        when(first_dimple_separation_time_s).c_str(), max_dimple_separation_m * 1e6);
+  }
+  if (!std::isnan(first_limiter_contact_time_s))
+    add("  first limiter contact       %10s, max force %.4f mN\n",
+        when(first_limiter_contact_time_s).c_str(), max_limiter_force_N * 1e3);
   return text;
 }
 
@@ -95,6 +116,7 @@ ShockRunSummary summarize_history(const std::vector<ShockHistoryRow>& history,
   s.max_nominal_fly_height_m = s.min_nominal_fly_height_m = history.front().nominal_fly_height_m;
   s.min_fly_height_m = history.front().min_fly_height_m;
   s.max_air_bearing_force_N = s.min_air_bearing_force_N = history.front().air_bearing_force_N;
+  s.min_dimple_force_N = history.front().dimple_force_N;
   for (const ShockHistoryRow& r : history) {
     s.max_nominal_fly_height_m = std::max(s.max_nominal_fly_height_m, r.nominal_fly_height_m);
     s.min_nominal_fly_height_m = std::min(s.min_nominal_fly_height_m, r.nominal_fly_height_m);
@@ -114,6 +136,15 @@ ShockRunSummary summarize_history(const std::vector<ShockHistoryRow>& history,
       s.first_contact_time_s = r.time_s;
     if (r.impact_force_N > 0.0 && std::isnan(s.first_impact_time_s))
       s.first_impact_time_s = r.time_s;
+    s.min_dimple_force_N = std::min(s.min_dimple_force_N, r.dimple_force_N);
+    s.max_dimple_separation_m = std::max(s.max_dimple_separation_m, r.dimple_separation_m);
+    if (r.dimple_separation_m > 0.0 && std::isnan(s.first_dimple_separation_time_s))
+      s.first_dimple_separation_time_s = r.time_s;
+    for (std::size_t k = 0; k < r.limiter_force_N.size(); ++k) {
+      s.max_limiter_force_N = std::max(s.max_limiter_force_N, r.limiter_force_N[k]);
+      if (r.limiter_gap_m[k] < 0.0 && std::isnan(s.first_limiter_contact_time_s))
+        s.first_limiter_contact_time_s = r.time_s;
+    }
     if (!s.air_bearing_broke && r.nominal_fly_height_m > kLiftOffFlyHeightRatio * steady_fh) {
       s.air_bearing_broke = true;
       s.break_time_s = r.time_s;
@@ -143,8 +174,10 @@ ShockRunResult run_shock(const ShockCase& shock_case, const ShockRunOptions& opt
   const ModalStructure suspension = suspension_modal_structure(shock_case.suspension);
   const ModalStructure disk = disk_modal_structure(shock_case.disk);
   const ShockPulse& pulse = shock_case.pulse;
+  const SuspensionContacts suspension_contacts_model =
+      suspension_contacts(shock_case.suspension_contacts, suspension);
   ShockSystem system(reynolds, suspension, disk, pulse, result.steady.pressure,
-                     result.steady.attitude, &contact);
+                     result.steady.attitude, &contact, &suspension_contacts_model);
   system.set_error_tolerance(options.displacement_tolerance_m);
   TransientStep step(system);  // the system at the integrator's time level
 

@@ -33,6 +33,7 @@ struct ShockCase {
   SuspensionModelParams suspension;
   DiskStructureParams disk;
   ShockPulse pulse;
+  SuspensionContactsParams suspension_contacts;
 };
 
 struct ShockRunOptions {
@@ -65,6 +66,14 @@ struct ShockHistoryRow {
   double max_penetration_m = 0.0;  // largest rigid interpenetration (the elastic approach)
   Eigen::Vector2d penetration_point_m = Eigen::Vector2d::Constant(
       std::numeric_limits<double>::quiet_NaN());  // where, slider frame; NaN: none
+  // The suspension's contacts (models/suspension_contacts.hpp): the dimple's compressive force
+  // (< 0 only for the bilateral dimple, suspension.dimple_separation = false, which then pulls)
+  // and its opening (0 while it touches; for the bilateral dimple the stretch it would open by).
+  double dimple_force_N = 0.0;
+  double dimple_separation_m = 0.0;
+  // Each limiter's force and remaining clearance (< 0: engaged), in the configuration's order.
+  std::vector<double> limiter_force_N;
+  std::vector<double> limiter_gap_m;
   double step_s = 0.0;
   int newton_iterations = 0;
 };
@@ -94,6 +103,11 @@ struct ShockRunSummary {
   double break_time_s = std::numeric_limits<double>::quiet_NaN();
   double first_contact_time_s = std::numeric_limits<double>::quiet_NaN();  // NaN: none
   double first_impact_time_s = std::numeric_limits<double>::quiet_NaN();
+  double min_dimple_force_N = 0.0;
+  double max_dimple_separation_m = 0.0;
+  double first_dimple_separation_time_s = std::numeric_limits<double>::quiet_NaN();  // NaN: none
+  double max_limiter_force_N = 0.0;  // the largest of every limiter's
+  double first_limiter_contact_time_s = std::numeric_limits<double>::quiet_NaN();
   Bdf2Summary integration;
   CouplingScheme coupling = CouplingScheme::kMonolithic;
   int partition_iterations = 0;  // over every step attempt; 0 when monolithic

@@ -1,0 +1,113 @@
+#include "models/structure_contact_system.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace opshock {
+
+StructureContactSystem::StructureContactSystem(const ModalStructure& structure,
+                                               const SuspensionContacts& contacts,
+                                               const ShockPulse& pulse,
+                                               double displacement_tolerance_m)
+    : structure_(structure),
+      contacts_(contacts),
+      pulse_(pulse),
+      modes_(structure.modes()),
+      tolerance_m_(displacement_tolerance_m) {
+  if (!(tolerance_m_ > 0.0 && std::isfinite(tolerance_m_)))
+    throw std::invalid_argument("StructureContactSystem: the tolerance must be positive");
+  for (int k = 0; k < contacts_.size(); ++k)
+    if (contacts_.closure_row(k).size() != modes_)
+      throw std::invalid_argument("StructureContactSystem: contacts of another structure");
+}
+
+void StructureContactSystem::declare_pattern(SparsityPatternBuilder& pattern) const {
+  for (const auto& [row, col] : structure_.jacobian_entries({0, modes_})) pattern.add(row, col);
+  for (int k = 0; k < contacts_.size(); ++k) {
+    const int h = contacts_offset() + k;
+    pattern.add(h, h);
+    for (int i = 0; i < modes_; ++i) {
+      pattern.add(modes_ + i, h);
+      pattern.add(h, i);
+      pattern.add(h, modes_ + i);
+    }
+  }
+}
+
+void StructureContactSystem::evaluate(const TimeLevel& level, const Eigen::VectorXd& x,
+                                      Eigen::VectorXd& residual, CscMatrix* jacobian) const {
+  const bool transient = level.c0_per_s != 0.0;
+  const ModalTimeTerm time{level.c0_per_s, &level.history_per_s};
+  Eigen::VectorXd loads = Eigen::VectorXd::Zero(structure_.points());
+  for (int k = 0; k < contacts_.size(); ++k)
+    for (const auto& [point, weight] : contacts_.params(k).point_weights)
+      loads[point] -= weight * x[contacts_offset() + k];
+  std::vector<double> values;
+  structure_.evaluate(x, {0, modes_}, transient ? &time : nullptr,
+                      pulse_.acceleration_m_per_s2(level.time_s), loads, residual,
+                      jacobian ? &values : nullptr);
+  if (jacobian) {
+    jacobian->set_zero();
+    const JacobianEntries entries = structure_.jacobian_entries({0, modes_});
+    for (std::size_t e = 0; e < entries.size(); ++e)
+      jacobian->values[static_cast<std::size_t>(
+          jacobian->required_slot(entries[e].first, entries[e].second))] += values[e];
+  }
+  for (int k = 0; k < contacts_.size(); ++k) {
+    const int h = contacts_offset() + k;
+    const SuspensionContacts::State c = contact_state(k, x);
+    residual[h] = x[h] - c.extra_load_N;
+    if (!jacobian) continue;
+    const Eigen::RowVectorXd& dc = contacts_.closure_row(k);
+    const auto add = [&](int row, int col, double value) {
+      jacobian->values[static_cast<std::size_t>(jacobian->required_slot(row, col))] += value;
+    };
+    add(h, h, 1.0);
+    for (int i = 0; i < modes_; ++i) {
+      add(modes_ + i, h, dc[i]);
+      add(h, i, -c.d_extra_d_closure_N_per_m * dc[i]);
+      add(h, modes_ + i, -c.d_extra_d_rate_N_s_per_m * dc[i]);
+    }
+  }
+}
+
+Eigen::VectorXd StructureContactSystem::unknown_scale() const {
+  Eigen::VectorXd s = Eigen::VectorXd::Ones(size());
+  for (int i = 0; i < modes_; ++i) {
+    const double phi = std::max(structure_.point_values().col(i).cwiseAbs().maxCoeff(), 1e-30);
+    s[i] = tolerance_m_ / phi;
+    s[modes_ + i] = std::max(structure_.mode(i).omega_rad_per_s, 1.0) * s[i];
+  }
+  for (int k = 0; k < contacts_.size(); ++k)
+    s[contacts_offset() + k] = contacts_.params(k).stiffness_N_per_m * tolerance_m_;
+  return s;
+}
+
+Eigen::VectorXd StructureContactSystem::residual_scale() const {
+  Eigen::VectorXd s = unknown_scale();
+  for (int i = 0; i < modes_; ++i) {
+    const double w = std::max(structure_.mode(i).omega_rad_per_s, 1.0);
+    s[modes_ + i] = w * s[modes_ + i];
+  }
+  return s;
+}
+
+Eigen::VectorXd StructureContactSystem::error_tolerance() const {
+  Eigen::VectorXd t = Eigen::VectorXd::Zero(size());
+  for (int i = 0; i < modes_; ++i)
+    t[i] = tolerance_m_ /
+           std::max(structure_.point_values().col(i).cwiseAbs().maxCoeff(), 1e-30);
+  return t;
+}
+
+Eigen::VectorXd StructureContactSystem::point_displacements(const Eigen::VectorXd& x) const {
+  return structure_.point_displacements(x, {0, modes_});
+}
+
+SuspensionContacts::State StructureContactSystem::contact_state(int k,
+                                                                const Eigen::VectorXd& x) const {
+  return contacts_.state(k, x.head(modes_), x.segment(modes_, modes_));
+}
+
+}  // namespace opshock

@@ -1,0 +1,298 @@
+// The suspension's own contacts (models/suspension_contacts.hpp, models/structure_contact_system.hpp):
+// the no-tension dashpot's restitution against an integrated impact, the smooth ramp, and a
+// lumped two-mass drive (load-beam tip on its spring, slider on the dimple and on an air-bearing
+// spring) through the modal rows, BDF2 and Newton against an independent integration of the
+// same masses in physical coordinates with the exact unilateral law and located events.
+
+#include "core/transient_system.hpp"
+#include "models/modal_structure.hpp"
+#include "models/shock_pulse.hpp"
+#include "models/structure_contact_system.hpp"
+#include "models/suspension_contacts.hpp"
+#include "solvers/analysis/modal_structures.hpp"
+#include "solvers/bdf2_integrator.hpp"
+#include "solvers/newton_solver.hpp"
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <vector>
+
+namespace opshock {
+namespace {
+
+constexpr double kG = 9.80665;
+
+// Classic RK4 on y' = f(t, y), with each step that crosses a sign change of event(t, y) cut
+// at the crossing (bisection of the step), so a law that is not smooth there keeps RK4's order.
+template <int N>
+struct EventRk4 {
+  using State = std::array<double, N>;
+  std::function<State(double, const State&)> f;
+  std::function<double(const State&)> event;
+
+  State step(double t, const State& y, double h) const {
+    const auto axpy = [](const State& a, double s, const State& b) {
+      State r;
+      for (int i = 0; i < N; ++i) r[i] = a[i] + s * b[i];
+      return r;
+    };
+    const State k1 = f(t, y), k2 = f(t + h / 2, axpy(y, h / 2, k1));
+    const State k3 = f(t + h / 2, axpy(y, h / 2, k2)), k4 = f(t + h, axpy(y, h, k3));
+    State r;
+    for (int i = 0; i < N; ++i) r[i] = y[i] + h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    return r;
+  }
+  // Advances (t, y) by h, landing on an event inside the step first; true if it did.
+  bool advance(double& t, State& y, double h) const {
+    const double e0 = event(y);
+    State y1 = step(t, y, h);
+    if ((e0 >= 0.0) == (event(y1) >= 0.0)) {
+      t += h;
+      y = y1;
+      return false;
+    }
+    double lo = 0.0, hi = h;
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      ((event(step(t, y, mid)) >= 0.0) == (e0 >= 0.0) ? lo : hi) = mid;
+    }
+    y = step(t, y, hi);
+    t += hi;
+    return true;
+  }
+};
+
+TEST(SuspensionContacts, RestitutionOfTheNoTensionDashpotMatchesAnIntegratedImpact) {
+  // A unit mass at 1 m/s onto k = 1 N/m with N = max(k x + d x', 0): rebound speed / 1 m/s.
+  for (const double e : {0.2, 0.5, 0.8, 0.95}) {
+    const double zeta = restitution_damping_ratio(e);
+    EXPECT_NEAR(no_tension_restitution(zeta), e, 1e-12);
+    const double d = 2.0 * zeta;
+    EventRk4<2> rk;
+    rk.f = [&](double, const std::array<double, 2>& y) {
+      return std::array<double, 2>{y[1], -std::max(y[0] + d * y[1], 0.0)};
+    };
+    rk.event = [&](const std::array<double, 2>& y) { return y[0] + d * y[1]; };
+    std::array<double, 2> y{0.0, 1.0};
+    double t = 0.0;
+    // The force starts at d x' > 0 and the contact ends where it returns to zero.
+    while (!rk.advance(t, y, 1e-4) && t < 10.0) {}
+    EXPECT_NEAR(-y[1], e, 1e-8) << "restitution " << e;
+  }
+  EXPECT_EQ(restitution_damping_ratio(1.0), 0.0);
+  EXPECT_THROW(restitution_damping_ratio(0.1), std::invalid_argument);  // below exp(-2)
+  EXPECT_THROW(restitution_damping_ratio(0.0), std::invalid_argument);
+  EXPECT_THROW(restitution_damping_ratio(1.5), std::invalid_argument);
+}
+
+TEST(SuspensionContacts, RampIsTheLinearLawAwayFromZeroWithAContinuousSlope) {
+  const double e = 1e-4;
+  double slope = 0.0;
+  EXPECT_EQ(contact_ramp(40 * e, e, &slope), 40 * e);
+  EXPECT_EQ(slope, 1.0);
+  EXPECT_LT(contact_ramp(-40 * e, e, &slope), 1e-17 * e);
+  EXPECT_LT(slope, 1e-17);
+  EXPECT_NEAR(contact_ramp(0.0, e, &slope), e * std::log(2.0), 1e-18);
+  EXPECT_EQ(slope, 0.5);
+  for (const double s : {-3 * e, -0.5 * e, 0.2 * e, 2 * e}) {
+    const double h = 1e-6 * e;
+    const double fd = (contact_ramp(s + h, e) - contact_ramp(s - h, e)) / (2 * h);
+    contact_ramp(s, e, &slope);
+    EXPECT_NEAR(slope, fd, 1e-7) << s / e;
+  }
+}
+
+// The lumped drive: the load-beam tip M on its spring K to the casing, the slider m on an
+// air-bearing spring k_a to the disk and on the dimple k_d with preload F_p between them;
+// displacements from the loaded equilibrium, the shock a body force +m a(t).
+struct LumpedDrive {
+  double M = 4e-6, m = 1.6e-6;
+  double K = 4e-6 * std::pow(2 * M_PI * 800.0, 2), k_air = 1e5;
+  double k_dimple = 5e5, preload = 15e-3, restitution = 0.5;
+  double amplitude_G = 400.0, width_s = 1e-3;
+  // Modal damping of the closed-dimple modes (the pulse's onset rings the slider's 100 kHz mode
+  // on the dimple; undamped, that ringing would decide the separation time to a few per cent).
+  double modal_damping_ratio = 0.02;
+
+  double damping() const {
+    return 2.0 * restitution_damping_ratio(restitution) * std::sqrt(k_dimple * m);
+  }
+  // The closed-dimple linear model's modes, points dimple_z (the tip) and slider_z.
+  Eigen::Matrix2d mass() const { return Eigen::Vector2d(M, m).asDiagonal(); }
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix2d> eigen() const {
+    Eigen::Matrix2d k;
+    k << K + k_dimple, -k_dimple, -k_dimple, k_dimple + k_air;
+    return Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix2d>(k, mass());
+  }
+  ModalStructure structure() const {
+    const auto eig = eigen();
+    std::vector<ModalStructureMode> modes;
+    for (int i = 0; i < 2; ++i) {
+      const Eigen::Vector2d phi = eig.eigenvectors().col(i);
+      modes.push_back({std::sqrt(eig.eigenvalues()[i]), modal_damping_ratio,
+                       phi.dot(mass() * Eigen::Vector2d(1, 1))});
+    }
+    return ModalStructure(modes, eig.eigenvectors(), {"dimple_z", "slider_z"});
+  }
+  // The physical damping matrix of that modal damping: M Phi diag(2 zeta omega) Phi' M.
+  Eigen::Matrix2d damping_matrix() const {
+    const auto eig = eigen();
+    const Eigen::Vector2d c = 2.0 * modal_damping_ratio * eig.eigenvalues().cwiseSqrt();
+    return mass() * eig.eigenvectors() * c.asDiagonal() * eig.eigenvectors().transpose() *
+           mass();
+  }
+  SuspensionContactsParams contacts(bool separation) const {
+    SuspensionContactsParams p;
+    p.dimple_separation = separation;
+    p.dimple_stiffness_N_per_m = k_dimple;
+    p.dimple_restitution = restitution;
+    p.preload_N = preload;
+    p.slider_mass_kg = m;
+    return p;
+  }
+};
+
+// The dimple's closure c (m) over time, with the slider's displacement.
+struct ClosureHistory {
+  std::vector<double> t, closure, slider;
+};
+
+// Intervals where c < 0 (open), from linear interpolation between samples.
+std::vector<std::pair<double, double>> open_intervals(const ClosureHistory& h) {
+  std::vector<std::pair<double, double>> open;
+  for (std::size_t i = 1; i < h.t.size(); ++i) {
+    const double c0 = h.closure[i - 1], c1 = h.closure[i];
+    if ((c0 < 0.0) == (c1 < 0.0)) continue;
+    const double at = h.t[i - 1] + (h.t[i] - h.t[i - 1]) * c0 / (c0 - c1);
+    if (c1 < 0.0) open.emplace_back(at, NAN);
+    else if (!open.empty()) open.back().second = at;
+  }
+  return open;
+}
+
+ClosureHistory reference_history(const LumpedDrive& d, double t_end) {
+  const double cd = d.damping(), c_rest = d.preload / d.k_dimple;
+  const Eigen::Matrix2d c = d.damping_matrix();
+  const ShockPulse pulse(ShockShape::kHalfSine, d.amplitude_G, d.width_s);
+  // y = (u_tip, u_slider, v_tip, v_slider); N = max(F_p + k_d (u_s - u_t) + d (v_s - v_t), 0).
+  EventRk4<4> rk;
+  const auto force_arg = [&](const std::array<double, 4>& y) {
+    return d.preload + d.k_dimple * (y[1] - y[0]) + cd * (y[3] - y[2]);
+  };
+  rk.f = [&](double t, const std::array<double, 4>& y) {
+    const double n = std::max(force_arg(y), 0.0) - d.preload;
+    const double a = pulse.acceleration_m_per_s2(t);
+    const Eigen::Vector2d damping = c * Eigen::Vector2d(y[2], y[3]);
+    return std::array<double, 4>{y[2], y[3], (-d.K * y[0] + n - damping[0]) / d.M + a,
+                                 (-d.k_air * y[1] - n - damping[1]) / d.m + a};
+  };
+  // Events: the force's kink, the closure's sign (the measured quantity), the pulse's end.
+  std::array<double, 4> y{0, 0, 0, 0};
+  double t = 0.0;
+  ClosureHistory h;
+  const auto record = [&] {
+    h.t.push_back(t);
+    h.closure.push_back(c_rest + y[1] - y[0]);
+    h.slider.push_back(y[1]);
+  };
+  record();
+  const double dt = 2e-8;
+  while (t < t_end - 1e-15) {
+    const double step = std::min(dt, t_end - t);
+    const double to_pulse_end = d.width_s - t;
+    rk.event = force_arg;
+    if (to_pulse_end > 1e-15 && to_pulse_end < step) {
+      rk.advance(t, y, to_pulse_end);
+    } else {
+      rk.advance(t, y, step);
+    }
+    record();
+  }
+  return h;
+}
+
+ClosureHistory opshock_history(const LumpedDrive& d, double t_end, double tolerance_m,
+                               int* steps = nullptr) {
+  const ModalStructure structure = d.structure();
+  const SuspensionContacts contacts = suspension_contacts(d.contacts(true), structure);
+  const ShockPulse pulse(ShockShape::kHalfSine, d.amplitude_G, d.width_s);
+  StructureContactSystem system(structure, contacts, pulse, tolerance_m);
+  TransientStep step(system);
+  NewtonSolver newton;
+  newton.bind(step);
+  Bdf2Options o;
+  o.initial_step_s = 1e-8;
+  o.max_step_s = 2e-6;
+  o.rtol = 1e-12;
+  Bdf2Integrator integrator(step, newton, o);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(system.size());
+  ClosureHistory h;
+  const auto record = [&](double t, const Eigen::VectorXd& state) {
+    h.t.push_back(t);
+    h.closure.push_back(system.contact_state(0, state).closure_m);
+    h.slider.push_back(system.point_displacements(state)[structure.point_index("slider_z")]);
+  };
+  record(0.0, x);
+  const Bdf2Summary s = integrator.integrate(
+      0.0, t_end, x, pulse.step_boundaries_s(),
+      [&](const Bdf2StepInfo& info, const Eigen::VectorXd& state) { record(info.time_s, state); },
+      nullptr);
+  EXPECT_TRUE(s.completed) << s.message;
+  if (steps) *steps = s.steps;
+  return h;
+}
+
+TEST(SuspensionContacts, LumpedDimpleSeparationAndFlightMatchAnIndependentIntegration) {
+  const LumpedDrive drive;
+  const double t_end = 0.9e-3;
+  const ClosureHistory ref = reference_history(drive, t_end);
+  int steps = 0;
+  // The step control at 1e-12 m, a millionth of the opening: at 1e-11 m the separation comes
+  // 1 % early (the error estimate lets the dashpot's transition through), at 1e-13 m it is
+  // within 0.3 % of the reference, the smoothing's own offset.
+  const ClosureHistory run = opshock_history(drive, t_end, 1e-12, &steps);
+  const auto ref_open = open_intervals(ref), run_open = open_intervals(run);
+  ASSERT_GE(ref_open.size(), 1u);
+  ASSERT_GE(run_open.size(), 1u);
+  // The first separation is the slider's long flight while the load beam swings away.
+  const auto [ref_sep, ref_close] = ref_open.front();
+  const auto [run_sep, run_close] = run_open.front();
+  ASSERT_TRUE(std::isfinite(ref_close) && std::isfinite(run_close));
+  const auto max_opening = [](const ClosureHistory& h, double from, double to) {
+    double opening = 0.0;
+    for (std::size_t i = 0; i < h.t.size(); ++i)
+      if (h.t[i] >= from && h.t[i] <= to) opening = std::max(opening, -h.closure[i]);
+    return opening;
+  };
+  const double ref_opening = max_opening(ref, ref_sep, ref_close);
+  const double run_opening = max_opening(run, run_sep, run_close);
+  std::printf("lumped dimple: separation %.5f / %.5f ms, closes %.5f / %.5f ms, opening "
+              "%.4f / %.4f um (reference / opshock, %d steps)\n",
+              ref_sep * 1e3, run_sep * 1e3, ref_close * 1e3, run_close * 1e3,
+              ref_opening * 1e6, run_opening * 1e6, steps);
+  EXPECT_GT(ref_close - ref_sep, 0.5 * drive.width_s * 0.5);  // a real flight, not a chatter
+  EXPECT_NEAR(run_sep, ref_sep, 0.01 * ref_sep);
+  EXPECT_NEAR(run_close - run_sep, ref_close - ref_sep, 0.01 * (ref_close - ref_sep));
+  EXPECT_NEAR(run_opening, ref_opening, 0.01 * ref_opening);
+  // The slider's flight: its displacement over the open interval, sampled on the reference's
+  // points, within 1 % of its range.
+  double range = 0.0, worst = 0.0;
+  for (std::size_t i = 0; i < ref.t.size(); ++i)
+    if (ref.t[i] >= ref_sep && ref.t[i] <= ref_close) range = std::max(range, std::abs(ref.slider[i]));
+  for (std::size_t i = 0, j = 1; i < ref.t.size(); ++i) {
+    if (ref.t[i] < ref_sep || ref.t[i] > ref_close) continue;
+    while (j + 1 < run.t.size() && run.t[j] < ref.t[i]) ++j;
+    const double w = (ref.t[i] - run.t[j - 1]) / (run.t[j] - run.t[j - 1]);
+    const double u = run.slider[j - 1] + w * (run.slider[j] - run.slider[j - 1]);
+    worst = std::max(worst, std::abs(u - ref.slider[i]));
+  }
+  EXPECT_LT(worst, 0.01 * range) << "slider's flight: worst " << worst << " m of " << range;
+}
+
+}  // namespace
+}  // namespace opshock
