@@ -161,7 +161,7 @@ TOML
     expect_status 0 "$opshock" run --shock-g -150 --set grid.nx=24 --set grid.ny=20 \
         --set shock.duration_s=0.2e-3 --out runout --quiet
     expect_in out.txt "opshock run: -150.0 G, completed"
-    expect_in runout/history.csv "time_s,shock_acceleration_G,slider_z_m,slider_pitch_rad,slider_roll_rad,disk_z_m,disk_pitch_rad,disk_roll_rad,relative_z_m,relative_pitch_rad,relative_roll_rad,nominal_fly_height_m,min_fly_height_m,air_bearing_force_N,positive_force_N,negative_force_N,contact_force_N,impact_force_N,max_contact_pressure_Pa,contact_area_m2,max_penetration_m,penetration_x_m,penetration_y_m,step_s,newton_iterations"
+    expect_in runout/history.csv "time_s,shock_acceleration_G,slider_z_m,slider_pitch_rad,slider_roll_rad,disk_z_m,disk_pitch_rad,disk_roll_rad,relative_z_m,relative_pitch_rad,relative_roll_rad,nominal_fly_height_m,min_fly_height_m,air_bearing_force_N,positive_force_N,negative_force_N,contact_force_N,impact_force_N,max_contact_pressure_Pa,contact_area_m2,max_penetration_m,penetration_x_m,penetration_y_m,dimple_force_N,dimple_separation_m,step_s,newton_iterations"
     for key in '"shock_g": -150' max_nominal_fly_height_nm min_nominal_fly_height_nm \
                min_fly_height_nm max_air_bearing_force_N min_air_bearing_force_N \
                max_contact_force_N max_impact_force_N max_contact_pressure_Pa \
@@ -197,7 +197,7 @@ TOML
     # summary with completed false and interrupted true, exit 128 + the signal's number, the
     # results moved into place (no work folder or lock left); after SIGKILL they stay in the
     # work folder DIR.partial.
-    columns=25
+    columns=27
     for plan in INT:60:130 TERM:300:143 KILL:150:137; do
       sig=${plan%%:*}; rest=${plan#*:}; rows=${rest%%:*}; want=${rest#*:}
       "$opshock" run --set grid.nx=40 --set grid.ny=36 --out "run$sig" --quiet \

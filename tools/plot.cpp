@@ -130,6 +130,13 @@ void render(const LinePlot& p) {
     g << "set yrange [-1:1]\nset label 1 " << quoted(p.no_positive_values_note)
       << " at graph 0.5, graph 0.6 center font 'Sans,16'\n";
   }
+  for (std::size_t k = 0; k < p.markers.size(); ++k) {
+    const auto& [x, label] = p.markers[k];
+    g << "set arrow " << k + 1 << " from " << x << ", graph 0 to " << x
+      << ", graph 1 nohead dashtype 2 linewidth 1.5 linecolor rgb 'gray30'\n"
+      << "set label " << k + 2 << " " << quoted(label) << " at " << x
+      << ", graph 0.97 right offset -0.5, 0 textcolor rgb 'gray30'\n";
+  }
   g << "plot ";
   for (std::size_t k = 0; k < p.curves.size(); ++k) {
     const Curve& c = p.curves[k];

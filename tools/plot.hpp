@@ -35,6 +35,8 @@ struct LinePlot {
   // A log_y plot none of whose values is positive (nothing to draw on a log axis) is drawn on a
   // linear axis with this note in its middle (e.g. "no contact in this run").
   std::string no_positive_values_note = "no positive values";
+  // Events marked as dashed vertical lines at x (plotted units), each with its label.
+  std::vector<std::pair<double, std::string>> markers = {};
 };
 
 // A scalar field on a tensor grid of nodes: values[j * x.size() + i] at (x[i], y[j]); each

@@ -58,6 +58,8 @@ std::vector<std::string> history_columns(std::size_t points_of_interest) {
       "max_penetration_m",
       "penetration_x_m",
       "penetration_y_m",
+      "dimple_force_N",
+      "dimple_separation_m",
       "step_s",
       "newton_iterations"};
   const auto at = std::find(columns.begin(), columns.end(), "nominal_fly_height_m") + 1;
@@ -76,7 +78,8 @@ std::vector<double> history_values(const ShockHistoryRow& r) {
   const std::vector<double> rest{r.min_fly_height_m, r.air_bearing_force_N,
           r.positive_force_N, r.negative_force_N, r.contact_force_N, r.impact_force_N,
           r.max_contact_pressure_Pa, r.contact_area_m2, r.max_penetration_m,
-          r.penetration_point_m.x(), r.penetration_point_m.y(), r.step_s, static_cast<double>(r.newton_iterations)};
+          r.penetration_point_m.x(), r.penetration_point_m.y(), r.dimple_force_N,
+          r.dimple_separation_m, r.step_s, static_cast<double>(r.newton_iterations)};
   values.insert(values.end(), rest.begin(), rest.end());
   return values;
 }
@@ -114,6 +117,9 @@ nlohmann::json summary_json(const ShockRunResult& r, const std::vector<std::stri
   j[summary_key::kBreakTime_s] = time_or_null(s.break_time_s);
   j[summary_key::kFirstContactTime_s] = time_or_null(s.first_contact_time_s);
   j[summary_key::kFirstImpactTime_s] = time_or_null(s.first_impact_time_s);
+  j[summary_key::kMinDimpleForce_N] = s.min_dimple_force_N;
+  j[summary_key::kMaxDimpleSeparation_m] = s.max_dimple_separation_m;
+  j[summary_key::kFirstDimpleSeparationTime_s] = time_or_null(s.first_dimple_separation_time_s);
   j[summary_key::kSteps] = s.integration.steps;
   j[summary_key::kRejectedSteps] = s.integration.rejected();
   j[summary_key::kRejectedStepsError] = s.integration.rejected_error;
@@ -139,13 +145,16 @@ nlohmann::json summary_json(const ShockRunResult& r, const std::vector<std::stri
           summary_key::kMinAirBearingForce_N, summary_key::kMaxContactForce_N,
           summary_key::kMaxImpactForce_N, summary_key::kMaxContactPressure_Pa,
           summary_key::kMaxContactArea_m2, summary_key::kMaxPenetration_nm,
-          summary_key::kAirBearingBroke})
+          summary_key::kAirBearingBroke, summary_key::kMinDimpleForce_N,
+          summary_key::kMaxDimpleSeparation_m})
       j[key] = nullptr;
   }
   return j;
 }
 
-std::vector<std::string> plot_history(const std::filesystem::path& dir, bool quiet) {
+// The attitude plots mark the first dimple separation, when there is one.
+std::vector<std::string> plot_history(const std::filesystem::path& dir,
+                                      const ShockRunSummary& summary, bool quiet) {
   using plot::Curve;
   using plot::LinePlot;
   const std::filesystem::path csv = dir / "history.csv";
@@ -153,7 +162,7 @@ std::vector<std::string> plot_history(const std::filesystem::path& dir, bool qui
   const auto curve = [](const char* column, const char* title, double factor) {
     return Curve{"time_s", column, title, 1e3, factor};
   };
-  const std::vector<LinePlot> plots{
+  std::vector<LinePlot> plots{
       {csv, dir / "absolute_z.png", "Absolute z: slider centre and disk plane", t, "z (nm)",
        {curve("slider_z_m", "slider", 1e9), curve("disk_z_m", "disk", 1e9)}},
       {csv, dir / "absolute_pitch.png", "Absolute pitch", t, "pitch (urad)",
@@ -180,9 +189,19 @@ std::vector<std::string> plot_history(const std::filesystem::path& dir, bool qui
         curve("contact_area_m2", "contact area (um^2)", 1e12),
         curve("max_penetration_m", "penetration (nm)", 1e9)},
        0.0, true, "no elastic-plastic contact in this run"},
+      {csv, dir / "dimple.png", "Dimple: compressive force and opening", t,
+       "force (mN), opening (nm)",
+       {curve("dimple_force_N", "force (mN)", 1e3),
+        curve("dimple_separation_m", "opening (nm)", 1e9)}},
       {csv, dir / "shock.png", "Shock pulse", t, "acceleration (G)",
        {Curve{"time_s", "shock_acceleration_G", "shock", 1e3, 1.0}}},
   };
+  if (!std::isnan(summary.first_dimple_separation_time_s))
+    for (LinePlot& p : plots)
+      if (p.png.filename().string().rfind("absolute_", 0) == 0 ||
+          p.png.filename() == "relative_attitude.png" || p.png.filename() == "dimple.png")
+        p.markers.emplace_back(summary.first_dimple_separation_time_s * 1e3,
+                               "dimple separates");
   return plot::render_all(plots, "run", quiet);
 }
 
@@ -247,7 +266,7 @@ int run_run(const RunCommandOptions& o) {
   write_json(dir / "summary.json", summary_json(r, {}));
   history.close();
   const std::vector<std::string> warnings =
-      r.history.size() > 1 ? plot_history(dir, o.run.quiet)
+      r.history.size() > 1 ? plot_history(dir, r.summary, o.run.quiet)
                            : std::vector<std::string>{"no time steps: no plot written"};
   if (!warnings.empty()) write_json(dir / "summary.json", summary_json(r, warnings));
   folder->publish();

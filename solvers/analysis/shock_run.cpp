@@ -99,8 +99,8 @@ std::string ShockRunSummary::report() const {
     add("  dimple separation                 none (min force %.4f mN)\n",
         min_dimple_force_N * 1e3);
   } else {
-    add("  dimple separation           %10s, opening up to %.3f um\n",
-        when(first_dimple_separation_time_s).c_str(), max_dimple_separation_m * 1e6);
+    add("  dimple separation           %10s, opening up to %.3f nm\n",
+        when(first_dimple_separation_time_s).c_str(), max_dimple_separation_m * 1e9);
   }
   if (!std::isnan(first_limiter_contact_time_s))
     add("  first limiter contact       %10s, max force %.4f mN\n",
