@@ -76,6 +76,23 @@ inline bool operator==(const WallProfile& a, const WallProfile& b) {
 }
 inline bool operator!=(const WallProfile& a, const WallProfile& b) { return !(a == b); }
 
+// One [[suspension.limiters]] table: a tab of the flexure (the slider's side) that catches on
+// the load beam when the flexure has hung `clearance_m` below it, at (x_m, y_m) from the slider
+// centre in the slider frame (x > 0 toward the trailing edge).
+struct LimiterConfig {
+  std::string name;
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double clearance_m = 0.0;
+  double stiffness_N_per_m = 0.0;
+  double restitution = 1.0;
+};
+inline bool operator==(const LimiterConfig& a, const LimiterConfig& b) {
+  return a.name == b.name && a.x_m == b.x_m && a.y_m == b.y_m && a.clearance_m == b.clearance_m &&
+         a.stiffness_N_per_m == b.stiffness_N_per_m && a.restitution == b.restitution;
+}
+inline bool operator!=(const LimiterConfig& a, const LimiterConfig& b) { return !(a == b); }
+
 struct SliderConfig {
   // A CML Air rail.dat design; when set it gives the size, layers, walls, taper, crown,
   // camber, twist and points of interest (core/rail_file.hpp), which the file then must not.
@@ -114,6 +131,7 @@ struct SuspensionConfig {
   double dimple_stiffness_N_per_m = 0.0;
   bool dimple_separation = false;  // unilateral dimple (models/suspension_contacts.hpp)
   double dimple_restitution = 0.0;
+  std::vector<LimiterConfig> limiters;  // none by default
   double modal_damping_ratio = 0.0;
   double mode_cutoff_Hz = 0.0;
   // Modal data imported from an external FE program (models/modal_import.hpp); empty: the

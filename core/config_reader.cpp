@@ -320,6 +320,8 @@ class ConfigReader {
         return read_layers(spec, node, where);
       case ValueType::kWalls:
         return read_walls(spec, node, where);
+      case ValueType::kLimiters:
+        return read_limiters(spec, node, where);
       case ValueType::kPoints: {
         const toml::array* array = node.as_array();
         if (array == nullptr) return type_error(spec, node, where);
@@ -358,6 +360,70 @@ class ConfigReader {
       out.push_back(*number);
     }
     return out;
+  }
+
+  // [[suspension.limiters]] tables: every key but restitution required. Ranges are checked
+  // later (config_validation.cpp).
+  std::optional<ConfigValue> read_limiters(const KeySpec& spec, const toml::node& node,
+                                           const std::string& where) {
+    const toml::array* array = node.as_array();
+    if (array == nullptr) return type_error(spec, node, where);
+    std::vector<LimiterConfig> limiters;
+    bool ok = true;
+    std::vector<std::string> known;
+    for (const LayerKeySpec& key : limiter_keys()) known.emplace_back(key.key);
+    for (std::size_t k = 0; k < array->size(); ++k) {
+      const toml::node& element = *array->get(k);
+      const std::string at =
+          location(element.source()) + ": " + spec.name() + ": limiter " + std::to_string(k + 1);
+      const toml::table* table = element.as_table();
+      if (table == nullptr) {
+        problem(at + ": expected a table, got " + describe_node(element));
+        ok = false;
+        continue;
+      }
+      for (const auto& [key_pointer, value_pointer] : in_document_order(*table)) {
+        const toml::key& key = *key_pointer;
+        if (std::find(known.begin(), known.end(), key.str()) == known.end()) {
+          problem(at + ": unknown key " + std::string(key.str()) + "; the keys are " +
+                  join(known));
+          ok = false;
+        }
+      }
+      LimiterConfig limiter;
+      if (const toml::node* name = table->get("name")) {
+        if (const auto* text = name->as_string()) {
+          limiter.name = text->get();
+        } else {
+          problem(at + ": name: expected a string, got " + describe_node(*name));
+          ok = false;
+        }
+      } else {
+        problem(at + ": missing name");
+        ok = false;
+      }
+      for (const auto& [key, field, required] :
+           {std::tuple{"x_m", &LimiterConfig::x_m, true}, std::tuple{"y_m", &LimiterConfig::y_m, true},
+            std::tuple{"clearance_m", &LimiterConfig::clearance_m, true},
+            std::tuple{"stiffness_N_per_m", &LimiterConfig::stiffness_N_per_m, true},
+            std::tuple{"restitution", &LimiterConfig::restitution, false}}) {
+        const toml::node* value = table->get(key);
+        if (value == nullptr) {
+          if (required) {
+            problem(at + ": missing " + key);
+            ok = false;
+          }
+        } else if (const auto number = read_number(*value)) {
+          limiter.*field = *number;
+        } else {
+          problem(at + ": " + key + ": expected a number, got " + describe_node(*value));
+          ok = false;
+        }
+      }
+      limiters.push_back(std::move(limiter));
+    }
+    if (!ok) return std::nullopt;
+    return ConfigValue{std::move(limiters)};
   }
 
   // [[slider.walls]] tables: distances_m and depths_m required. Checked later.

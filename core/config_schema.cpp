@@ -58,6 +58,7 @@ ConfigValue to_value(const Point2D& v) { return v; }
 ConfigValue to_value(const std::vector<SurfaceLayer>& v) { return v; }
 ConfigValue to_value(const std::vector<WallProfile>& v) { return v; }
 ConfigValue to_value(const std::vector<Point2D>& v) { return v; }
+ConfigValue to_value(const std::vector<LimiterConfig>& v) { return v; }
 template <class Enum, class = decltype(EnumValues<Enum>::all)>
 ConfigValue to_value(Enum v) {
   return to_string(v);
@@ -75,6 +76,9 @@ void from_value(const ConfigValue& v, std::vector<SurfaceLayer>& out) {
 }
 void from_value(const ConfigValue& v, std::vector<WallProfile>& out) {
   out = std::get<std::vector<WallProfile>>(v);
+}
+void from_value(const ConfigValue& v, std::vector<LimiterConfig>& out) {
+  out = std::get<std::vector<LimiterConfig>>(v);
 }
 void from_value(const ConfigValue& v, std::vector<Point2D>& out) {
   out = std::get<std::vector<Point2D>>(v);
@@ -155,6 +159,12 @@ template <class S>
 KeySpec walls(std::string_view s, std::string_view k, S Config::*sm,
               std::vector<WallProfile> S::*fm, std::string_view doc) {
   return bind_key(s, k, sm, fm, ValueType::kWalls, std::vector<WallProfile>{}, kAnyNumber, doc);
+}
+template <class S>
+KeySpec limiters(std::string_view s, std::string_view k, S Config::*sm,
+                 std::vector<LimiterConfig> S::*fm, std::string_view doc) {
+  return bind_key(s, k, sm, fm, ValueType::kLimiters, std::vector<LimiterConfig>{}, kAnyNumber,
+                  doc);
 }
 template <class S>
 KeySpec points(std::string_view s, std::string_view k, S Config::*sm,
@@ -271,6 +281,10 @@ std::vector<KeySpec> build_keys() {
            "coefficient of restitution of the dimple closing again after a separation, for "
            "the slider against a rigid load beam (1); it sets the dimple's dashpot, which "
            "acts while it is closed too; 1: no dashpot (the modes' damping only)"),
+      limiters(OPSHOCK_FIELD(suspension, limiters),
+               "limiters: tabs of the flexure that catch on the load beam when the flexure "
+               "hangs a clearance below it (the dimple open); none by default, as no published "
+               "femto-suspension data fix a clearance"),
       real(OPSHOCK_FIELD(suspension, modal_damping_ratio), 0.02, right_open(0.0, 1.0),
            "damping ratio of every suspension mode (1)"),
       real(OPSHOCK_FIELD(suspension, mode_cutoff_Hz), 1e6, left_open(0.0, 1e7),
@@ -460,6 +474,9 @@ std::string KeySpec::allowed() const {
       return "an array of tables [[slider.walls]], each with distances_m and depths_m";
     case ValueType::kPoints:
       return "a list of [x, y] points, finite numbers (m)";
+    case ValueType::kLimiters:
+      return "an array of tables [[suspension.limiters]], each with name, x_m, y_m, "
+             "clearance_m, stiffness_N_per_m and restitution";
   }
   return {};
 }
@@ -515,6 +532,22 @@ const std::vector<LayerKeySpec>& wall_keys() {
       {"distances_m", "distances outward from the edge (m), >= 0 and increasing, at least two"},
       {"depths_m", "recess below the air-bearing surface at those distances (m), linear in "
                    "between; the first also from the edge to the first distance"},
+  };
+  return keys;
+}
+
+const std::vector<LayerKeySpec>& limiter_keys() {
+  static const std::vector<LayerKeySpec> keys = {
+      {"name", "the limiter's name: letters, digits, '_' or '-' (history.csv's "
+               "limiter_NAME_force_N, the modal file's load_beam_z@NAME column)"},
+      {"x_m", "where it acts, from the slider centre, > 0 toward the trailing edge (m); "
+              "in [-0.01, 0.01]"},
+      {"y_m", "where it acts, from the slider centre across the width (m); in [-0.01, 0.01]"},
+      {"clearance_m", "how far the flexure hangs below the load beam there before it catches "
+                      "(m); in (0, 0.001]"},
+      {"stiffness_N_per_m", "contact stiffness (N/m); in (0, 1e10]"},
+      {"restitution", "coefficient of restitution, for the slider against a rigid load beam "
+                      "(1); in [0.15, 1]; optional, default 1"},
   };
   return keys;
 }

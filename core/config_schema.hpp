@@ -25,12 +25,13 @@ enum class ValueType {
   kLayers,   // array of tables: the air-bearing surface layers
   kWalls,    // array of tables: the sloped-wall profiles the layers' edges name
   kPoints,   // [[x, y], ...], metres in the slider frame
+  kLimiters,  // array of tables: the suspension's limiters
 };
 
 // A key's value in its file form: choices as their word, integers as int64.
 using ConfigValue =
     std::variant<double, std::int64_t, bool, std::string, Point2D, std::vector<SurfaceLayer>,
-                 std::vector<WallProfile>, std::vector<Point2D>>;
+                 std::vector<WallProfile>, std::vector<Point2D>, std::vector<LimiterConfig>>;
 
 // Allowed interval of a number: [min, max] with either end open; always finite.
 struct NumberRange {
@@ -79,6 +80,8 @@ struct LayerKeySpec {
 const std::vector<LayerKeySpec>& layer_keys();
 // The sub-keys of one [[slider.walls]] table.
 const std::vector<LayerKeySpec>& wall_keys();
+// The sub-keys of one [[suspension.limiters]] table.
+const std::vector<LayerKeySpec>& limiter_keys();
 // The keys a slider.rail_file gives (a configuration that also sets one is rejected).
 const std::vector<std::string>& rail_file_keys();
 // Allowed layer depths (m).

@@ -3,6 +3,8 @@
 #include "core/config_schema.hpp"
 #include "core/number_format.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <filesystem>
@@ -71,6 +73,7 @@ std::string find_value_problem(const KeySpec& spec, const ConfigValue& value,
     case ValueType::kPath:
     case ValueType::kLayers:  // checked with the slider's size, in the cross-key checks
     case ValueType::kWalls:
+    case ValueType::kLimiters:  // checked in the cross-key checks
       return {};
   }
   return {};
@@ -388,12 +391,50 @@ std::vector<std::string> find_surface_problems(const SliderConfig& slider,
   return problems;
 }
 
+namespace {
+
+// [[suspension.limiters]]: each entry's name (unique, a word of letters, digits, '_', '-')
+// and ranges.
+void find_limiter_problems(const std::vector<LimiterConfig>& limiters,
+                           const ValueSources& sources, std::vector<std::string>& problems) {
+  const std::string key = "suspension.limiters";
+  for (std::size_t k = 0; k < limiters.size(); ++k) {
+    const LimiterConfig& l = limiters[k];
+    const std::string where =
+        sources.of_element(key, k) + ": " + key + ": limiter " + std::to_string(k + 1);
+    const bool word =
+        !l.name.empty() && std::all_of(l.name.begin(), l.name.end(), [](char c) {
+          return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+        });
+    if (!word)
+      problems.push_back(where + ": name \"" + l.name +
+                         "\" must be a word of letters, digits, '_' or '-'");
+    for (std::size_t j = 0; j < k; ++j)
+      if (limiters[j].name == l.name)
+        problems.push_back(where + ": name \"" + l.name + "\" is already limiter " +
+                           std::to_string(j + 1) + "'s");
+    const auto check = [&](const char* field, double value, const NumberRange& range) {
+      if (!range.contains(value))
+        problems.push_back(where + ": " + field + " = " + format_shortest(value) +
+                           " is not allowed; allowed: " + range.describe());
+    };
+    check("x_m", l.x_m, NumberRange{-10e-3, 10e-3});
+    check("y_m", l.y_m, NumberRange{-10e-3, 10e-3});
+    check("clearance_m", l.clearance_m, NumberRange{0.0, 1e-3, true});
+    check("stiffness_N_per_m", l.stiffness_N_per_m, NumberRange{0.0, 1e10, true});
+    check("restitution", l.restitution, NumberRange{0.15, 1.0});
+  }
+}
+
+}  // namespace
+
 std::vector<std::string> find_config_problems(const Config& config, const ValueSources& sources) {
   std::vector<std::string> problems;
   for (const KeySpec& spec : config_keys()) {
     std::string problem = find_value_problem(spec, spec.get(config), sources.of(spec.name()));
     if (!problem.empty()) problems.push_back(std::move(problem));
   }
+  find_limiter_problems(config.suspension.limiters, sources, problems);
   if (!problems.empty()) return problems;
   return CrossChecks(config, sources).run();
 }

@@ -57,6 +57,7 @@ std::string toml_scalar(const KeySpec& spec, const ConfigValue& value) {
       return toml_point(std::get<Point2D>(value));
     case ValueType::kLayers:
     case ValueType::kWalls:
+    case ValueType::kLimiters:
       return {};  // written as [[section.key]] tables
     case ValueType::kPoints: {
       std::string text = "[";
@@ -182,8 +183,30 @@ void write_walls(std::ostream& out, const KeySpec& spec, const std::vector<WallP
   }
 }
 
+void write_limiters(std::ostream& out, const KeySpec& spec,
+                    const std::vector<LimiterConfig>& limiters) {
+  out << "\n";
+  write_comment(out, std::string(spec.doc) + ". Keys of each [[" + spec.name() + "]] table:");
+  for (const LayerKeySpec& key : limiter_keys())
+    write_comment(out, "  " + std::string(key.key) + ": " + std::string(key.doc));
+  if (limiters.empty()) {
+    out << spec.key << " = []\n";
+    return;
+  }
+  for (const LimiterConfig& l : limiters) {
+    out << "\n[[" << spec.name() << "]]\n";
+    out << "name = " << toml_string(l.name) << "\n";
+    out << "x_m = " << format_toml_float(l.x_m) << "\n";
+    out << "y_m = " << format_toml_float(l.y_m) << "\n";
+    out << "clearance_m = " << format_toml_float(l.clearance_m) << "\n";
+    out << "stiffness_N_per_m = " << format_toml_float(l.stiffness_N_per_m) << "\n";
+    out << "restitution = " << format_toml_float(l.restitution) << "\n";
+  }
+}
+
 bool is_table_array(ValueType type) {
-  return type == ValueType::kLayers || type == ValueType::kWalls;
+  return type == ValueType::kLayers || type == ValueType::kWalls ||
+         type == ValueType::kLimiters;
 }
 
 }  // namespace
@@ -216,6 +239,9 @@ void write_section(std::ostream& out, const Config& config, const SectionSpec& s
       if (spec.type == ValueType::kLayers) {
         const auto& layers = std::get<std::vector<SurfaceLayer>>(value);
         if (layers.empty() == empty) write_layers(out, spec, layers);
+      } else if (spec.type == ValueType::kLimiters) {
+        const auto& limiters = std::get<std::vector<LimiterConfig>>(value);
+        if (limiters.empty() == empty) write_limiters(out, spec, limiters);
       } else {
         const auto& walls = std::get<std::vector<WallProfile>>(value);
         if (walls.empty() == empty) write_walls(out, spec, walls);

@@ -35,7 +35,11 @@ std::string expected_header() {
 
 using Reporter = CsvErrorReporter;
 
+constexpr char kLoadBeamPrefix[] = "load_beam_z@";
+
 }  // namespace
+
+std::string load_beam_column(const std::string& name) { return kLoadBeamPrefix + name; }
 
 const std::vector<std::string>& suspension_modal_columns() {
   static const std::vector<std::string> columns = {
@@ -53,6 +57,7 @@ SuspensionModalData parse_suspension_modal_csv(std::istream& file, const std::st
   data.source = source;
   std::array<int, kColumns> position{};  // field position of each column
   position.fill(-1);
+  std::vector<int> load_beam_position;  // field position of each load_beam_z@ column
   bool have_header = false;
   std::size_t header_fields = 0;
   int header_line = 0;
@@ -69,10 +74,20 @@ SuspensionModalData parse_suspension_modal_csv(std::istream& file, const std::st
         int column = -1;
         for (int c = 0; c < kColumns; ++c)
           if (fields[f] == names[c]) column = c;
+        const std::string prefix = kLoadBeamPrefix;
+        if (column < 0 && fields[f].rfind(prefix, 0) == 0 && fields[f].size() > prefix.size()) {
+          const std::string name = fields[f].substr(prefix.size());
+          for (const std::string& seen : data.load_beam_points)
+            if (seen == name) report.fail_at(number, fields[f], "appears twice in the header");
+          data.load_beam_points.push_back(name);
+          load_beam_position.push_back(static_cast<int>(f));
+          continue;
+        }
         if (column < 0)
           report.fail("line " + std::to_string(number) + " (header), field " +
                       std::to_string(f + 1) + ": unknown column \"" + fields[f] +
-                      "\"; the header is " + expected_header());
+                      "\"; the header is " + expected_header() +
+                      ", and optionally load_beam_z@NAME columns");
         if (position[column] >= 0)
           report.fail_at(number, fields[f], "appears twice in the header");
         position[column] = static_cast<int>(f);
@@ -95,6 +110,10 @@ SuspensionModalData parse_suspension_modal_csv(std::istream& file, const std::st
     for (int c = 0; c < kColumns; ++c) {
       mode.*kFields[c] = report.finite_number(number, names[c], fields[position[c]]);
     }
+    for (std::size_t p = 0; p < load_beam_position.size(); ++p)
+      mode.load_beam_z.push_back(report.finite_number(
+          number, load_beam_column(data.load_beam_points[p]),
+          fields[static_cast<std::size_t>(load_beam_position[p])]));
     if (!(mode.frequency_Hz > 0.0))
       report.fail_at(number, "frequency_Hz", format_shortest(mode.frequency_Hz) + " must be > 0");
     if (!data.modes.empty() && !(mode.frequency_Hz > data.modes.back().frequency_Hz))
@@ -124,9 +143,12 @@ std::string suspension_modal_csv(const SuspensionModalData& data) {
   std::ostringstream out;
   out << "# suspension modes from " << data.source
       << "; mass-normalized shapes (1/sqrt(kg), 1/(sqrt(kg) m)), participation in sqrt(kg)\n";
-  out << expected_header() << "\n";
+  out << expected_header();
+  for (const std::string& name : data.load_beam_points) out << "," << load_beam_column(name);
+  out << "\n";
   for (const SuspensionModeData& mode : data.modes) {
     for (int c = 0; c < kColumns; ++c) out << (c ? "," : "") << format_shortest(mode.*kFields[c]);
+    for (const double z : mode.load_beam_z) out << "," << format_shortest(z);
     out << "\n";
   }
   return out.str();

@@ -10,7 +10,9 @@
 //   299.9,0.02,-820.0,-820.0,1.003e5,-608.3,-1.817e-3
 //   500.2,0.02,-1.133,-1.133,187.1,1.3995e6,6.547e-5
 //   ...
-// - The header names the seven columns, each once, in any order; no other columns.
+// - The header names the seven columns, each once, in any order, and optionally columns
+//   load_beam_z@NAME, the load beam's z (1/sqrt(kg)) where limiter NAME acts (the
+//   [[suspension.limiters]] of the configuration); no other columns.
 // - One row per mode, frequencies strictly ascending and > 0 (a clamped suspension has no
 //   rigid-body mode); damping ratio in [0, 1); every value a finite number.
 // - Shapes are mass-normalized (phi' M phi = 1 over the whole FE model): translations dimple_z,
@@ -40,12 +42,19 @@ struct SuspensionModeData {
   double slider_pitch = 0.0;
   double slider_roll = 0.0;
   double participation_z = 0.0;
+  // The load beam's z at the points SuspensionModalData::load_beam_points names (the limiters'
+  // load-beam side), in 1/sqrt(kg).
+  std::vector<double> load_beam_z;
 };
 
 struct SuspensionModalData {
   std::string source;  // the file it came from, or the model that computed it
   std::vector<SuspensionModeData> modes;  // ascending frequency
+  std::vector<std::string> load_beam_points;  // names of the load_beam_z values of each mode
 };
+
+// The optional column of a load-beam point, "load_beam_z@" + name (a limiter's name).
+std::string load_beam_column(const std::string& name);
 
 // The header row, in the order the writer uses.
 const std::vector<std::string>& suspension_modal_columns();

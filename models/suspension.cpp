@@ -234,6 +234,7 @@ Suspension::Suspension(SuspensionParams params) : params_(std::move(params)) {
   dofs_.slider_pitch = frame_.dof_index(built.slider_node, Dof::kRy);
   dofs_.slider_roll = frame_.dof_index(built.slider_node, Dof::kRx);
   dofs_.dimple_z = frame_.dof_index(built.dimple_node, Dof::kUz);
+  dimple_node_ = built.dimple_node;
   stiffness_ = frame_.stiffness();
   mass_ = frame_.mass();
   base_influence_ = frame_.rigid_translation(Eigen::Vector3d::UnitZ());
@@ -244,6 +245,44 @@ Suspension::Suspension(SuspensionParams params) : params_(std::move(params)) {
     unit.*(named.field) = 1.0;
     stiffness_derivatives_.emplace(named.name, build_frame(unit).frame.stiffness());
   }
+}
+
+Eigen::RowVectorXd Suspension::load_beam_z_weights(double x_m, double y_m) const {
+  if (!std::isfinite(x_m) || !std::isfinite(y_m))
+    throw std::invalid_argument("suspension: a load-beam point must be finite");
+  const double x_dimple = frame_.position_m(dimple_node_).x();
+  const double at = x_dimple + x_m;
+  if (at < 0.0)
+    throw std::invalid_argument("suspension: a load-beam point " + std::to_string(x_m * 1e3) +
+                                " mm from the slider centre lies behind the base plate, " +
+                                std::to_string(x_dimple * 1e3) + " mm from it");
+  Eigen::RowVectorXd w = Eigen::RowVectorXd::Zero(dofs());
+  const auto add = [&](int node, Dof dof, double value) {
+    const int i = frame_.dof_index(node, dof);
+    if (i >= 0) w[i] += value;  // the clamped base's DOFs are not in the model
+  };
+  if (at >= x_dimple) {
+    const double d = at - x_dimple;  // u_z - d r_y: r_y = -du_z/dx
+    add(dimple_node_, Dof::kUz, 1.0);
+    add(dimple_node_, Dof::kRy, -d);
+    add(dimple_node_, Dof::kRx, y_m);
+    return w;
+  }
+  int a = 0;
+  while (frame_.position_m(a + 1).x() <= at) ++a;
+  const int b = a + 1;
+  const double length = frame_.position_m(b).x() - frame_.position_m(a).x();
+  const double s = (at - frame_.position_m(a).x()) / length;
+  // Hermite shape functions of u(s) from u and du/dx = -r_y at both ends.
+  const double n1 = 1.0 - 3.0 * s * s + 2.0 * s * s * s, n2 = s - 2.0 * s * s + s * s * s;
+  const double n3 = 3.0 * s * s - 2.0 * s * s * s, n4 = -s * s + s * s * s;
+  add(a, Dof::kUz, n1);
+  add(a, Dof::kRy, -n2 * length);
+  add(b, Dof::kUz, n3);
+  add(b, Dof::kRy, -n4 * length);
+  add(a, Dof::kRx, (1.0 - s) * y_m);
+  add(b, Dof::kRx, s * y_m);
+  return w;
 }
 
 const Eigen::MatrixXd& Suspension::stiffness_derivative(const std::string& name) const {

@@ -132,6 +132,12 @@ class Suspension {
   const FrameModel& frame() const { return frame_; }
   int dofs() const { return static_cast<int>(stiffness_.rows()); }
   const SuspensionDofs& dof_indices() const { return dofs_; }
+  // The weights over the model's DOFs of the load beam's z at (x_m, y_m) from the slider centre
+  // (slider frame, x > 0 toward the trailing edge, along the suspension's +x): the beam's cubic
+  // Hermite deflection and linear twist along the element holding it (u_z + y r_x), a rigid
+  // extension of the flexure's end beyond the dimple. Throws std::invalid_argument for a point
+  // behind the base plate or not finite.
+  Eigen::RowVectorXd load_beam_z_weights(double x_m, double y_m) const;
 
   const Eigen::MatrixXd& stiffness() const { return stiffness_; }
   const Eigen::MatrixXd& mass() const { return mass_; }
@@ -160,6 +166,7 @@ class Suspension {
   SuspensionParams params_;
   FrameModel frame_;
   SuspensionDofs dofs_;
+  int dimple_node_ = -1;  // the structure's nodes 0 .. dimple_node_ lie along +x in order
   Eigen::MatrixXd stiffness_, mass_;
   std::map<std::string, Eigen::MatrixXd> stiffness_derivatives_;
   Eigen::VectorXd base_influence_;

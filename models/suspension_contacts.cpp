@@ -81,22 +81,22 @@ SuspensionContacts::State SuspensionContacts::state_at(int k, double closure,
   State s;
   s.closure_m = closure;
   s.closure_rate_m_per_s = rate;
-  // N = s + (ramp(s) - s), s = k c + d dc/dt; h takes N - k_lin c term by term, so a closed
-  // dimple's h (its dashpot) is not the rounding of a difference of two preloads.
-  double slope = 1.0, excess = 0.0;
+  // s = k c + d dc/dt and ramp(s) = max(s, 0) + tail. h = N - k_lin c is formed term by term,
+  // never as a difference of large forces: in contact h = tail + d dc/dt + (k - k_lin) c, so a
+  // closed dimple's h is its dashpot, not the rounding of two preloads' difference; apart,
+  // h = tail - k_lin c.
+  double slope = 1.0, tail = 0.0;
   const double linear_N = c.stiffness_N_per_m * closure + d * rate;
-  s.force_N = linear_N;
   if (c.unilateral) {
     const double width = c.stiffness_N_per_m * kSuspensionContactSmoothing_m;
     contact_ramp(linear_N, width, &slope);
-    // ramp(s) = max(s, 0) + tail, so ramp(s) - s = tail - min(s, 0), formed without the
-    // difference.
-    const double tail = width * std::log1p(std::exp(-std::abs(linear_N) / width));
-    s.force_N = std::max(linear_N, 0.0) + tail;
-    excess = tail - std::min(linear_N, 0.0);
+    tail = width * std::log1p(std::exp(-std::abs(linear_N) / width));
   }
-  s.extra_load_N = excess + d * rate +
-                   (c.stiffness_N_per_m - c.linear_stiffness_N_per_m) * closure -
+  const bool touching = !c.unilateral || linear_N >= 0.0;
+  s.force_N = (touching ? linear_N : 0.0) + tail;
+  s.extra_load_N = (touching ? tail + d * rate +
+                                   (c.stiffness_N_per_m - c.linear_stiffness_N_per_m) * closure
+                             : tail - c.linear_stiffness_N_per_m * closure) -
                    rest_extra_[index(k)];
   s.d_extra_d_closure_N_per_m = slope * c.stiffness_N_per_m - c.linear_stiffness_N_per_m;
   s.d_extra_d_rate_N_s_per_m = slope * d;

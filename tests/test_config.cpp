@@ -130,7 +130,8 @@ TEST(ConfigRoundTrip, EveryKeyIsPrintedAfterItsDocAndAllowedValues) {
       EXPECT_CONTAINS(text, ("[[" + spec.name() + "]]"));
       continue;
     }
-    if (spec.type == ValueType::kWalls) {  // none by default: an empty array, documented
+    if (spec.type == ValueType::kWalls ||
+        spec.type == ValueType::kLimiters) {  // none by default: an empty array, documented
       EXPECT_CONTAINS(text, ("# " + std::string(spec.doc) + ". Keys of each [[" + spec.name() +
                              "]] table:"));
       EXPECT_CONTAINS(text, ("\n" + std::string(spec.key) + " = []\n"));

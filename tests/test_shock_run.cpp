@@ -211,31 +211,23 @@ TEST(ShockSystem, StepJacobianMatchesFiniteDifferences) {
 // The suspension's contacts in the step: a dimple with a dashpot closed, inside its smoothing
 // and open, and a limiter at the slider's leading edge engaged while the dimple is open.
 TEST(ShockSystem, StepJacobianWithSuspensionContactsMatchesFiniteDifferences) {
-  const Config config = testing::small_shock_case(16, 14);
+  Config config = testing::small_shock_case(16, 14);
+  config.suspension.dimple_restitution = 0.5;
+  config.suspension.limiters = {{"tab", -0.4e-3, 0.1e-3, 50e-6, 2e4, 0.7}};
   testing::ReferenceStepCase c(config);
   SuspensionContactsParams params = suspension_contacts_params(config);
-  params.dimple_separation = true;
-  params.dimple_restitution = 0.5;
-  const SuspensionContactParams dimple = suspension_contacts(params, c.suspension).params(0);
-  const double x_limiter = -0.4e-3, y_limiter = 0.1e-3;
-  SuspensionContactParams limiter = dimple;
-  limiter.name = "limiter";
-  limiter.point_weights = {{c.suspension.point_index("dimple_z"), 1.0},
-                           {c.suspension.point_index("slider_z"), -1.0},
-                           {c.suspension.point_index("slider_pitch"), x_limiter},
-                           {c.suspension.point_index("slider_roll"), -y_limiter}};
-  limiter.stiffness_N_per_m = 2e4;
-  limiter.restitution = 0.7;
-  limiter.linear_stiffness_N_per_m = 0.0;
+  ASSERT_TRUE(params.dimple_separation);
   struct Case {
     const char* what;
     double dimple_closure_m, limiter_closure_m;
   };
   for (const Case& k : {Case{"dimple closed", 20e-9, -1e-6}, Case{"dimple at its kink", 0.03e-9, -1e-6},
                         Case{"dimple open, limiter engaged", -40e-9, 3e-9}}) {
-    // The state first (its closures fix where the limiter's clearance puts it).
-    limiter.closure_at_rest_m = 0.0;
-    SuspensionContacts probe({dimple, limiter}, c.suspension.point_values());
+    // The state first; the dimple's preload and the limiter's clearance then put their
+    // closures where the case wants them (moving the modes instead would make the closures
+    // small differences of micrometres, which the difference quotients cannot resolve).
+    const SuspensionContacts probe = suspension_contacts(params, c.suspension);
+    ASSERT_EQ(probe.size(), 2);
     Eigen::VectorXd x;
     {
       ShockSystem system(c.air_bearing.reynolds, c.suspension, c.disk, c.pulse,
@@ -246,15 +238,23 @@ TEST(ShockSystem, StepJacobianWithSuspensionContactsMatchesFiniteDifferences) {
       x = testing::perturbed_step_state(step, system, 7);
       const ShockSystemLayout& l = system.layout();
       const int ns = c.suspension.modes();
-      const Eigen::RowVectorXd row = probe.closure_row(0);
-      const double now = probe.state(0, x.segment(l.suspension_q, ns), x.segment(l.suspension_v, ns))
-                             .closure_m;
-      x.segment(l.suspension_q, ns) += (k.dimple_closure_m - now) * row.transpose() / row.squaredNorm();
-      limiter.closure_at_rest_m =
-          k.limiter_closure_m -
-          probe.state(1, x.segment(l.suspension_q, ns), x.segment(l.suspension_v, ns)).closure_m;
+      // Every suspension mode moved as in a shock, 0.3 um at its largest point (not a random
+      // fraction of a nanometre): a difference step relative to q then resolves the contacts'
+      // rows, whose tens of nanometres of closure a low mode changes by hundredths.
+      const Eigen::VectorXd scale = system.unknown_scale();
+      for (int i = 0; i < ns; ++i) {
+        const double sign = i % 2 ? -1.0 : 1.0;
+        x[l.suspension_q + i] = 300.0 * sign * scale[l.suspension_q + i];
+        x[l.suspension_v + i] = -300.0 * sign * scale[l.suspension_v + i];
+      }
+      const auto closure = [&](int contact) {
+        return probe.state(contact, x.segment(l.suspension_q, ns), x.segment(l.suspension_v, ns))
+            .closure_m;
+      };
+      params.preload_N += params.dimple_stiffness_N_per_m * (k.dimple_closure_m - closure(0));
+      params.limiters[0].clearance_m += closure(1) - k.limiter_closure_m;
     }
-    const SuspensionContacts contacts({dimple, limiter}, c.suspension.point_values());
+    const SuspensionContacts contacts = suspension_contacts(params, c.suspension);
     ShockSystem system(c.air_bearing.reynolds, c.suspension, c.disk, c.pulse,
                        Eigen::VectorXd::Ones(c.air_bearing.reynolds.cells()),
                        attitude_from_nominal(c.air_bearing.reynolds, 10e-9, 150e-6, 2e-6),

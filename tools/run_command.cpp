@@ -32,8 +32,10 @@ struct RunCommandOptions {
 };
 
 // The columns of history.csv; poi1_gap_m ... for the slider's points of interest follow
-// nominal_fly_height_m.
-std::vector<std::string> history_columns(std::size_t points_of_interest) {
+// nominal_fly_height_m, limiter_NAME_force_N and limiter_NAME_gap_m of each limiter the
+// dimple's columns.
+std::vector<std::string> history_columns(std::size_t points_of_interest,
+                                         const std::vector<LimiterConfig>& limiters) {
   std::vector<std::string> columns{
       "time_s",
       "shock_acceleration_G",
@@ -66,6 +68,13 @@ std::vector<std::string> history_columns(std::size_t points_of_interest) {
   std::vector<std::string> poi;
   for (std::size_t k = 0; k < points_of_interest; ++k) poi.push_back("poi" + std::to_string(k + 1) + "_gap_m");
   columns.insert(at, poi.begin(), poi.end());
+  std::vector<std::string> limiter_columns;
+  for (const LimiterConfig& l : limiters) {
+    limiter_columns.push_back("limiter_" + l.name + "_force_N");
+    limiter_columns.push_back("limiter_" + l.name + "_gap_m");
+  }
+  const auto after = std::find(columns.begin(), columns.end(), "dimple_separation_m") + 1;
+  columns.insert(after, limiter_columns.begin(), limiter_columns.end());
   return columns;
 }
 
@@ -79,8 +88,14 @@ std::vector<double> history_values(const ShockHistoryRow& r) {
           r.positive_force_N, r.negative_force_N, r.contact_force_N, r.impact_force_N,
           r.max_contact_pressure_Pa, r.contact_area_m2, r.max_penetration_m,
           r.penetration_point_m.x(), r.penetration_point_m.y(), r.dimple_force_N,
-          r.dimple_separation_m, r.step_s, static_cast<double>(r.newton_iterations)};
+          r.dimple_separation_m};
   values.insert(values.end(), rest.begin(), rest.end());
+  for (std::size_t k = 0; k < r.limiter_force_N.size(); ++k) {
+    values.push_back(r.limiter_force_N[k]);
+    values.push_back(r.limiter_gap_m[k]);
+  }
+  values.push_back(r.step_s);
+  values.push_back(static_cast<double>(r.newton_iterations));
   return values;
 }
 
@@ -120,6 +135,8 @@ nlohmann::json summary_json(const ShockRunResult& r, const std::vector<std::stri
   j[summary_key::kMinDimpleForce_N] = s.min_dimple_force_N;
   j[summary_key::kMaxDimpleSeparation_m] = s.max_dimple_separation_m;
   j[summary_key::kFirstDimpleSeparationTime_s] = time_or_null(s.first_dimple_separation_time_s);
+  j[summary_key::kMaxLimiterForce_N] = s.max_limiter_force_N;
+  j[summary_key::kFirstLimiterContactTime_s] = time_or_null(s.first_limiter_contact_time_s);
   j[summary_key::kSteps] = s.integration.steps;
   j[summary_key::kRejectedSteps] = s.integration.rejected();
   j[summary_key::kRejectedStepsError] = s.integration.rejected_error;
@@ -154,7 +171,8 @@ nlohmann::json summary_json(const ShockRunResult& r, const std::vector<std::stri
 
 // The attitude plots mark the first dimple separation, when there is one.
 std::vector<std::string> plot_history(const std::filesystem::path& dir,
-                                      const ShockRunSummary& summary, bool quiet) {
+                                      const ShockRunSummary& summary,
+                                      const std::vector<LimiterConfig>& limiters, bool quiet) {
   using plot::Curve;
   using plot::LinePlot;
   const std::filesystem::path csv = dir / "history.csv";
@@ -196,6 +214,12 @@ std::vector<std::string> plot_history(const std::filesystem::path& dir,
       {csv, dir / "shock.png", "Shock pulse", t, "acceleration (G)",
        {Curve{"time_s", "shock_acceleration_G", "shock", 1e3, 1.0}}},
   };
+  if (!limiters.empty()) {
+    LinePlot p{csv, dir / "limiters.png", "Limiters: contact force", t, "force (mN)", {}};
+    for (const LimiterConfig& l : limiters)
+      p.curves.push_back(Curve{"time_s", "limiter_" + l.name + "_force_N", l.name, 1e3, 1e3});
+    plots.push_back(std::move(p));
+  }
   if (!std::isnan(summary.first_dimple_separation_time_s))
     for (LinePlot& p : plots)
       if (p.png.filename().string().rfind("absolute_", 0) == 0 ||
@@ -238,7 +262,8 @@ int run_run(const RunCommandOptions& o) {
   // history.csv is written row by row as the run goes (each row flushed): a run that is
   // interrupted or killed leaves the rows up to its last step.
   CsvWriter history(dir / "history.csv",
-                    history_columns(config.slider.points_of_interest_m.size()));
+                    history_columns(config.slider.points_of_interest_m.size(),
+                                    config.suspension.limiters));
   callbacks.on_row = [&history](const ShockHistoryRow& row) {
     history.write_row(history_values(row));
   };
@@ -266,7 +291,7 @@ int run_run(const RunCommandOptions& o) {
   write_json(dir / "summary.json", summary_json(r, {}));
   history.close();
   const std::vector<std::string> warnings =
-      r.history.size() > 1 ? plot_history(dir, r.summary, o.run.quiet)
+      r.history.size() > 1 ? plot_history(dir, r.summary, config.suspension.limiters, o.run.quiet)
                            : std::vector<std::string>{"no time steps: no plot written"};
   if (!warnings.empty()) write_json(dir / "summary.json", summary_json(r, warnings));
   folder->publish();

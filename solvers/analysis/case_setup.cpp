@@ -224,6 +224,8 @@ SuspensionModelParams suspension_model_params(const Config& config) {
   p.modal_file = config.suspension.modal_file;
   p.built_in = suspension_params(config);
   p.modes = suspension_mode_options(config);
+  for (const LimiterConfig& l : config.suspension.limiters)
+    p.load_beam_points.push_back({l.name, l.x_m, l.y_m});
   return p;
 }
 
@@ -246,6 +248,9 @@ SuspensionContactsParams suspension_contacts_params(const Config& config) {
   p.dimple_restitution = s.dimple_restitution;
   p.preload_N = s.gram_load_N;
   p.slider_mass_kg = suspension_params(config).slider_mass_kg();
+  for (const LimiterConfig& l : s.limiters)
+    p.limiters.push_back(
+        {l.name, l.x_m, l.y_m, l.clearance_m, l.stiffness_N_per_m, l.restitution});
   return p;
 }
 
@@ -316,7 +321,7 @@ void check_referenced_files(const Config& config) {
   }
   if (!config.suspension.modal_file.empty()) {
     try {
-      read_suspension_modal_csv(config.suspension.modal_file);
+      suspension_modal_data(suspension_model_params(config));  // with the limiters' columns
     } catch (const std::invalid_argument& e) {
       problems.push_back(std::string("suspension.modal_file: ") + e.what());
     }

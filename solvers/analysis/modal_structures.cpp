@@ -10,13 +10,19 @@ namespace opshock {
 ModalStructure suspension_modal_structure(const SuspensionModelParams& params) {
   const SuspensionModalData data = suspension_modal_data(params);
   std::vector<ModalStructureMode> modes;
-  Eigen::MatrixXd values(4, static_cast<Eigen::Index>(data.modes.size()));
+  const Eigen::Index extra = static_cast<Eigen::Index>(data.load_beam_points.size());
+  Eigen::MatrixXd values(4 + extra, static_cast<Eigen::Index>(data.modes.size()));
   for (std::size_t k = 0; k < data.modes.size(); ++k) {
     const SuspensionModeData& m = data.modes[k];
+    const Eigen::Index col = static_cast<Eigen::Index>(k);
     modes.push_back({2.0 * M_PI * m.frequency_Hz, m.damping_ratio, m.participation_z});
-    values.col(static_cast<Eigen::Index>(k)) << m.slider_z, m.slider_pitch, m.slider_roll, m.dimple_z;
+    values.col(col).head(4) << m.slider_z, m.slider_pitch, m.slider_roll, m.dimple_z;
+    for (Eigen::Index p = 0; p < extra; ++p)
+      values(4 + p, col) = m.load_beam_z[static_cast<std::size_t>(p)];
   }
-  return ModalStructure(modes, values, {"slider_z", "slider_pitch", "slider_roll", "dimple_z"});
+  std::vector<std::string> names{"slider_z", "slider_pitch", "slider_roll", "dimple_z"};
+  for (const std::string& name : data.load_beam_points) names.push_back(load_beam_column(name));
+  return ModalStructure(modes, values, names);
 }
 
 ModalStructure disk_modal_structure(const DiskStructureParams& params) {
@@ -53,6 +59,21 @@ SuspensionContacts suspension_contacts(const SuspensionContactsParams& params,
     dimple.effective_mass_kg = params.slider_mass_kg;
     dimple.linear_stiffness_N_per_m = params.dimple_stiffness_N_per_m;
     contacts.push_back(std::move(dimple));
+  }
+  for (const SuspensionLimiter& l : params.limiters) {
+    // c = (u_load_beam - u_slider) - clearance at (x, y), u_slider = z - pitch x + roll y.
+    SuspensionContactParams limiter;
+    limiter.name = "limiter " + l.name;
+    limiter.point_weights = {{suspension.point_index(load_beam_column(l.name)), 1.0},
+                             {suspension.point_index("slider_z"), -1.0},
+                             {suspension.point_index("slider_pitch"), l.x_m},
+                             {suspension.point_index("slider_roll"), -l.y_m}};
+    limiter.closure_at_rest_m = -l.clearance_m;
+    limiter.stiffness_N_per_m = l.stiffness_N_per_m;
+    limiter.restitution = l.restitution;
+    limiter.effective_mass_kg = params.slider_mass_kg;
+    limiter.linear_stiffness_N_per_m = 0.0;
+    contacts.push_back(std::move(limiter));
   }
   return SuspensionContacts(std::move(contacts), suspension.point_values());
 }

@@ -3,6 +3,7 @@
 #include "core/number_format.hpp"
 #include "solvers/generalized_eigen.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -32,10 +33,16 @@ SuspensionModes compute_suspension_modes(const Suspension& suspension,
 }
 
 SuspensionModalData suspension_modal_data(const Suspension& suspension,
-                                          const SuspensionModes& modes) {
+                                          const SuspensionModes& modes,
+                                          const std::vector<LoadBeamPoint>& points) {
   const SuspensionDofs& dofs = suspension.dof_indices();
   SuspensionModalData data;
   data.source = "built-in suspension model";
+  std::vector<Eigen::RowVectorXd> weights;
+  for (const LoadBeamPoint& p : points) {
+    data.load_beam_points.push_back(p.name);
+    weights.push_back(suspension.load_beam_z_weights(p.x_m, p.y_m));
+  }
   for (int i = 0; i < modes.basis.modes(); ++i) {
     const auto shape = modes.basis.shapes.col(i);
     SuspensionModeData mode;
@@ -46,6 +53,7 @@ SuspensionModalData suspension_modal_data(const Suspension& suspension,
     mode.slider_pitch = shape[dofs.slider_pitch];
     mode.slider_roll = shape[dofs.slider_roll];
     mode.participation_z = modes.participation_z[i];
+    for (const Eigen::RowVectorXd& w : weights) mode.load_beam_z.push_back(w.dot(shape));
     data.modes.push_back(mode);
   }
   return data;
@@ -55,10 +63,32 @@ SuspensionModalData suspension_modal_data(const SuspensionModelParams& params) {
   const SuspensionModeOptions& options = params.modes;
   if (params.modal_file.empty()) {
     const Suspension suspension(params.built_in);
-    return suspension_modal_data(suspension, compute_suspension_modes(suspension, options));
+    return suspension_modal_data(suspension, compute_suspension_modes(suspension, options),
+                                 params.load_beam_points);
   }
   options.validate();
   SuspensionModalData data = read_suspension_modal_csv(params.modal_file);
+  // The columns in the configuration's order: each point's, and no column of another name.
+  std::vector<std::size_t> column_of;
+  for (const LoadBeamPoint& p : params.load_beam_points) {
+    const auto at = std::find(data.load_beam_points.begin(), data.load_beam_points.end(), p.name);
+    if (at == data.load_beam_points.end())
+      throw std::invalid_argument(params.modal_file + ": no column " + load_beam_column(p.name) +
+                                  ", the load beam's z where limiter \"" + p.name + "\" acts");
+    column_of.push_back(static_cast<std::size_t>(at - data.load_beam_points.begin()));
+  }
+  for (const std::string& name : data.load_beam_points)
+    if (std::none_of(params.load_beam_points.begin(), params.load_beam_points.end(),
+                     [&](const LoadBeamPoint& p) { return p.name == name; }))
+      throw std::invalid_argument(params.modal_file + ": column " + load_beam_column(name) +
+                                  " names no limiter of the configuration (suspension.limiters)");
+  for (SuspensionModeData& mode : data.modes) {
+    std::vector<double> ordered;
+    for (const std::size_t c : column_of) ordered.push_back(mode.load_beam_z[c]);
+    mode.load_beam_z = std::move(ordered);
+  }
+  data.load_beam_points.clear();
+  for (const LoadBeamPoint& p : params.load_beam_points) data.load_beam_points.push_back(p.name);
   std::size_t kept = 0;
   while (kept < data.modes.size() && data.modes[kept].frequency_Hz <= options.cutoff_Hz) ++kept;
   data.modes.resize(kept);

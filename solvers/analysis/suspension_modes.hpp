@@ -41,20 +41,34 @@ struct SuspensionModes {
 SuspensionModes compute_suspension_modes(const Suspension& suspension,
                                          const SuspensionModeOptions& options);
 
-// The kept modes seen from the slider: shape values at the dimple and slider DOFs and the
-// participation, source "built-in suspension model".
+// A point of the load beam the shock run needs (a limiter's load-beam side), by name, at
+// (x_m, y_m) from the slider centre (slider frame).
+struct LoadBeamPoint {
+  std::string name;
+  double x_m = 0.0;
+  double y_m = 0.0;
+};
+
+// The kept modes seen from the slider: shape values at the dimple and slider DOFs, at the load
+// beam's `points` (Suspension::load_beam_z_weights) and the participation, source "built-in
+// suspension model".
 SuspensionModalData suspension_modal_data(const Suspension& suspension,
-                                          const SuspensionModes& modes);
+                                          const SuspensionModes& modes,
+                                          const std::vector<LoadBeamPoint>& points = {});
 
 // Where the shock run's suspension modes come from.
 struct SuspensionModelParams {
   std::string modal_file;    // imported modes (models/modal_import.hpp); empty: the built-in model
   SuspensionParams built_in;  // the built-in model, used when modal_file is empty
   SuspensionModeOptions modes;
+  // Load-beam points the run needs: from the built-in model, or the modal file's
+  // load_beam_z@NAME columns (each required, and no other such column).
+  std::vector<LoadBeamPoint> load_beam_points;
 };
 
 // The suspension modes for the shock run: read from params.modal_file when it is set
-// (std::invalid_argument for a bad file), else computed from the built-in model; modes above
+// (std::invalid_argument for a bad file, or one without a column of params.load_beam_points or
+// with a load_beam_z@ column of no such point), else computed from the built-in model; modes above
 // params.modes.cutoff_Hz are dropped either way. The built-in model's modes get
 // params.modes.damping_ratio, imported ones keep the file's.
 SuspensionModalData suspension_modal_data(const SuspensionModelParams& params);
