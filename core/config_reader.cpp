@@ -403,7 +403,8 @@ class ConfigReader {
         ok = false;
       }
       for (const auto& [key, field, required] :
-           {std::tuple{"x_m", &LimiterConfig::x_m, true}, std::tuple{"y_m", &LimiterConfig::y_m, true},
+           {std::tuple{"x_m", &LimiterConfig::x_m, true},
+            std::tuple{"y_m", &LimiterConfig::y_m, true},
             std::tuple{"clearance_m", &LimiterConfig::clearance_m, true},
             std::tuple{"stiffness_N_per_m", &LimiterConfig::stiffness_N_per_m, true},
             std::tuple{"restitution", &LimiterConfig::restitution, false}}) {

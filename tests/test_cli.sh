@@ -172,6 +172,19 @@ TOML
       expect_in runout/summary.json "$key"
     done
     [ "$(wc -l < runout/history.csv)" -gt 10 ] || fail "history.csv has too few rows"
+    expect_in runout/summary.json '"first_dimple_separation_time_s": null'
+    # A limiter's columns, summary keys and plot.
+    printf '[[suspension.limiters]]\nname = "tongue"\nx_m = -0.4e-3\ny_m = 0.0\n' > limiter.toml
+    printf 'clearance_m = 50e-6\nstiffness_N_per_m = 1e5\n' >> limiter.toml
+    expect_status 0 "$opshock" run limiter.toml --shock-g 300 --set grid.nx=24 --set grid.ny=20 \
+        --set shock.duration_s=0.1e-3 --out limout --quiet
+    expect_in limout/history.csv "dimple_force_N,dimple_separation_m,limiter_tongue_force_N,limiter_tongue_gap_m,step_s"
+    expect_in limout/summary.json '"first_limiter_contact_time_s": null'
+    expect_in limout/summary.json '"max_limiter_force_N"'
+    if command -v gnuplot > /dev/null; then
+      [ -s limout/limiters.png ] || fail "a run with a limiter has no limiters.png"
+      [ -s limout/dimple.png ] || fail "a run has no dimple.png"
+    fi
     expect_in runout/config.toml "amplitude_G = -150"
     # Every plot is drawn, also the log-scale contact plot of a run without contact.
     if command -v gnuplot > /dev/null; then

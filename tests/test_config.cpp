@@ -302,6 +302,33 @@ TEST(ConfigFile, UnknownSectionSuggestsTheClosestSection) {
   EXPECT_CONTAINS(load_error("[xyz]\n"), ("the sections are operating, air, slider"));
 }
 
+TEST(ConfigRoundTrip, LimitersSurviveAndAreChecked) {
+  Config config = default_config();
+  config.suspension.limiters = {{"tongue", -0.4e-3, 0.0, 50e-6, 1e5, 0.5},
+                                {"lift-tab", 0.3e-3, 0.1e-3, 80e-6, 2e4, 1.0}};
+  const std::string text = config_to_toml(config);
+  EXPECT_EQ(load_config_from_text(text, "round trip"), config) << text;
+  const std::string table = "[[suspension.limiters]]\n";
+  const std::string tongue = table + "name = \"t\"\nx_m = 0.0\ny_m = 0.0\nclearance_m = 5e-5\n"
+                                     "stiffness_N_per_m = 1e5\n";
+  EXPECT_EQ(load_config_from_text(tongue, "case.toml").suspension.limiters[0].restitution, 1.0);
+  EXPECT_CONTAINS(load_error(tongue + "depth_m = 1\n"),
+                  "suspension.limiters: limiter 1: unknown key depth_m; the keys are name, x_m");
+  EXPECT_CONTAINS(load_error(table + "name = \"t\"\nx_m = 0.0\ny_m = 0.0\n"
+                                     "stiffness_N_per_m = 1e5\n"),
+                  "limiter 1: missing clearance_m");
+  EXPECT_CONTAINS(load_error(tongue + "restitution = \"high\"\n"),
+                  "limiter 1: restitution: expected a number, got string");
+  EXPECT_CONTAINS(load_error(tongue + tongue), "limiter 2: name \"t\" is already limiter 1's");
+  const std::string bad = table + "name = \"a b\"\nx_m = 0.02\ny_m = 0.0\nclearance_m = 0\n"
+                                  "stiffness_N_per_m = 1e5\nrestitution = 0.1\n";
+  const std::string message = load_error(bad);
+  EXPECT_CONTAINS(message, "name \"a b\" must be a word");
+  EXPECT_CONTAINS(message, "x_m = 0.02 is not allowed");
+  EXPECT_CONTAINS(message, "clearance_m = 0 is not allowed; allowed: in (0, 0.001]");
+  EXPECT_CONTAINS(message, "restitution = 0.1 is not allowed");
+}
+
 TEST(ConfigFile, WrongTypeNamesKeyValueAndExpectedType) {
   const std::string message = load_error("[operating]\nrpm = \"fast\"\n");
   EXPECT_CONTAINS(message, ("case.toml:2:7: operating.rpm: expected a finite number in "

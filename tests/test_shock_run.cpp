@@ -221,7 +221,8 @@ TEST(ShockSystem, StepJacobianWithSuspensionContactsMatchesFiniteDifferences) {
     const char* what;
     double dimple_closure_m, limiter_closure_m;
   };
-  for (const Case& k : {Case{"dimple closed", 20e-9, -1e-6}, Case{"dimple at its kink", 0.03e-9, -1e-6},
+  for (const Case& k : {Case{"dimple closed", 20e-9, -1e-6},
+                        Case{"dimple at its kink", 0.03e-9, -1e-6},
                         Case{"dimple open, limiter engaged", -40e-9, 3e-9}}) {
     // The state first; the dimple's preload and the limiter's clearance then put their
     // closures where the case wants them (moving the modes instead would make the closures

@@ -671,6 +671,84 @@ TEST_F(ModalCsv, ConfigTakesTheImportedFileOrTheBuiltInModel) {
   EXPECT_EQ(imported.modes[1].frequency_Hz, 510.0);
 }
 
+// The limiters' load-beam points: the FE's own DOFs at nodes and at the dimple, the cubic
+// Hermite deflection in between (exact for a cubic), the flexure's end carried on rigidly.
+TEST(Suspension, LoadBeamPointsInterpolateTheFrame) {
+  const Suspension suspension{suspension_params(default_config())};
+  const SuspensionDofs& d = suspension.dof_indices();
+  const FrameModel& frame = suspension.frame();
+  const Eigen::RowVectorXd at_dimple = suspension.load_beam_z_weights(0.0, 0.0);
+  EXPECT_EQ(at_dimple[d.dimple_z], 1.0);
+  EXPECT_EQ(at_dimple.cwiseAbs().sum(), 1.0);
+  // A cubic deflection u = a + b X + c X^2 + e X^3 with a twist linear in X, put on the DOFs.
+  const auto cubic = [](double x) { return 1e-6 * (0.3 + 2 * x + 40 * x * x - 900 * x * x * x); };
+  const auto slope = [](double x) { return 1e-6 * (2 + 80 * x - 2700 * x * x); };
+  const auto twist = [](double x) { return 1e-3 * (0.5 - 20 * x); };
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(suspension.dofs());
+  int dimple_node = -1;
+  for (int n = 0; n < frame.nodes(); ++n) {
+    const double x = frame.position_m(n).x();
+    if (frame.dof_index(n, Dof::kUz) == d.dimple_z) dimple_node = n;
+    if (frame.dof_index(n, Dof::kUz) < 0 || frame.dof_index(n, Dof::kUz) == d.slider_z) continue;
+    u[frame.dof_index(n, Dof::kUz)] = cubic(x);
+    u[frame.dof_index(n, Dof::kRy)] = -slope(x);  // r_y = -du/dx
+    u[frame.dof_index(n, Dof::kRx)] = twist(x);
+  }
+  ASSERT_GE(dimple_node, 0);
+  const double x_dimple = frame.position_m(dimple_node).x();
+  for (const double x : {-1.37e-3, -0.4e-3, -0.05e-3, -4.9e-3}) {
+    const double y = 0.2e-3, at = x_dimple + x;
+    EXPECT_NEAR(suspension.load_beam_z_weights(x, y).dot(u), cubic(at) + y * twist(at),
+                1e-12 * 1e-6) << x;
+  }
+  // Beyond the dimple: the end's tangent line and twist.
+  const double beyond = 0.3e-3;
+  EXPECT_NEAR(suspension.load_beam_z_weights(beyond, -0.1e-3).dot(u),
+              cubic(x_dimple) + beyond * slope(x_dimple) - 0.1e-3 * twist(x_dimple), 1e-18);
+  EXPECT_THROW(suspension.load_beam_z_weights(-x_dimple - 1e-6, 0.0), std::invalid_argument);
+  EXPECT_THROW(suspension.load_beam_z_weights(NAN, 0.0), std::invalid_argument);
+}
+
+// The modal file's load_beam_z@NAME columns: read, written back, required for each limiter of
+// the configuration and refused when no limiter has that name.
+TEST_F(ModalCsv, LoadBeamColumnsForTheLimiters) {
+  const std::string text = "frequency_Hz,load_beam_z@tab,damping_ratio,dimple_z,slider_z,"
+                           "slider_pitch,slider_roll,participation_z,load_beam_z@lift\n"
+                           "310,-7,0.03,1,2,3,4,5,8\n510,-9,0.01,1,2,3,4,5,10\n";
+  const fs::path path = write("fe.csv", text);
+  const SuspensionModalData data = read_suspension_modal_csv(path);
+  ASSERT_EQ(data.load_beam_points, (std::vector<std::string>{"tab", "lift"}));
+  EXPECT_EQ(data.modes[1].load_beam_z, (std::vector<double>{-9.0, 10.0}));
+  const SuspensionModalData reread =
+      read_suspension_modal_csv(write("again.csv", suspension_modal_csv(data)));
+  EXPECT_EQ(reread.load_beam_points, data.load_beam_points);
+  EXPECT_EQ(reread.modes[0].load_beam_z, data.modes[0].load_beam_z);
+  EXPECT_MESSAGE(error_of("frequency_Hz,damping_ratio,dimple_z,slider_z,slider_pitch,slider_roll,"
+                          "participation_z,load_beam_z@a,load_beam_z@a\n1,0,1,1,1,1,1,1,1\n"),
+                 "appears twice");
+
+  SuspensionModelParams params = suspension_model_params(default_config());
+  params.modal_file = path.string();
+  params.load_beam_points = {{"lift", 0.0, 0.0}, {"tab", -0.4e-3, 0.0}};
+  const SuspensionModalData ordered = suspension_modal_data(params);
+  EXPECT_EQ(ordered.load_beam_points, (std::vector<std::string>{"lift", "tab"}));
+  EXPECT_EQ(ordered.modes[0].load_beam_z, (std::vector<double>{8.0, -7.0}));
+  params.load_beam_points = {{"tab", -0.4e-3, 0.0}};
+  try {
+    suspension_modal_data(params);
+    ADD_FAILURE() << "a column of no limiter was taken";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_MESSAGE(e.what(), "load_beam_z@lift names no limiter");
+  }
+  params.load_beam_points = {{"tab", 0.0, 0.0}, {"lift", 0.0, 0.0}, {"rear", 0.0, 0.0}};
+  try {
+    suspension_modal_data(params);
+    ADD_FAILURE() << "a limiter without its column was taken";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_MESSAGE(e.what(), "no column load_beam_z@rear");
+  }
+}
+
 // The slider centre's response to the study's 200 G, 0.5 ms half-sine, mode by mode: z is the
 // first bending mode's (the study's figure 9), roll comes from the torsion-type modes (a
 // vertical shock rolls the suspension only through its asymmetry), pitch from bending modes.

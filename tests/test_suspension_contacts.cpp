@@ -1,10 +1,12 @@
-// The suspension's own contacts (models/suspension_contacts.hpp, models/structure_contact_system.hpp):
-// the no-tension dashpot's restitution against an integrated impact, the smooth ramp, and a
-// lumped two-mass drive (load-beam tip on its spring, slider on the dimple and on an air-bearing
-// spring) through the modal rows, BDF2 and Newton against an independent integration of the
-// same masses in physical coordinates with the exact unilateral law and located events.
+// The suspension's own contacts (models/suspension_contacts.hpp,
+// models/structure_contact_system.hpp): the no-tension dashpot's restitution against an
+// integrated impact, the smooth ramp, and a lumped two-mass drive (load-beam tip on its spring,
+// slider on the dimple and on an air-bearing spring, with and without a limiter) through the
+// modal rows, BDF2 and Newton against an independent integration of the same masses in
+// physical coordinates with the exact unilateral laws and located events.
 
 #include "core/transient_system.hpp"
+#include "models/modal_import.hpp"
 #include "models/modal_structure.hpp"
 #include "models/shock_pulse.hpp"
 #include "models/structure_contact_system.hpp"
@@ -16,10 +18,12 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <vector>
 
 namespace opshock {
@@ -118,6 +122,9 @@ struct LumpedDrive {
   // Modal damping of the closed-dimple modes (the pulse's onset rings the slider's 100 kHz mode
   // on the dimple; undamped, that ringing would decide the separation time to a few per cent).
   double modal_damping_ratio = 0.02;
+  // A limiter between tip and slider (none when its stiffness is 0): catches the slider once
+  // it hangs `clearance` below the tip (u_tip - u_slider > clearance).
+  double limiter_stiffness = 0.0, limiter_clearance = 0.6e-6, limiter_restitution = 0.5;
 
   double damping() const {
     return 2.0 * restitution_damping_ratio(restitution) * std::sqrt(k_dimple * m);
@@ -137,7 +144,13 @@ struct LumpedDrive {
       modes.push_back({std::sqrt(eig.eigenvalues()[i]), modal_damping_ratio,
                        phi.dot(mass() * Eigen::Vector2d(1, 1))});
     }
-    return ModalStructure(modes, eig.eigenvectors(), {"dimple_z", "slider_z"});
+    // The slider's attitude is not a DOF here (zero rows); the limiter acts at the tip.
+    Eigen::MatrixXd values = Eigen::MatrixXd::Zero(5, 2);
+    values.topRows(2) = eig.eigenvectors();
+    values.row(4) = values.row(0);
+    return ModalStructure(modes, values,
+                          {"dimple_z", "slider_z", "slider_pitch", "slider_roll",
+                           load_beam_column("tab")});
   }
   // The physical damping matrix of that modal damping: M Phi diag(2 zeta omega) Phi' M.
   Eigen::Matrix2d damping_matrix() const {
@@ -153,13 +166,16 @@ struct LumpedDrive {
     p.dimple_restitution = restitution;
     p.preload_N = preload;
     p.slider_mass_kg = m;
+    if (limiter_stiffness > 0.0)
+      p.limiters = {{"tab", 0.0, 0.0, limiter_clearance, limiter_stiffness, limiter_restitution}};
     return p;
   }
 };
 
-// The dimple's closure c (m) over time, with the slider's displacement.
+// The dimple's closure c (m) over time, with the slider's displacement and the limiter's
+// closure and force (0 without one).
 struct ClosureHistory {
-  std::vector<double> t, closure, slider;
+  std::vector<double> t, closure, slider, limiter_closure, limiter_force;
 };
 
 // Intervals where c < 0 (open), from linear interpolation between samples.
@@ -178,6 +194,14 @@ std::vector<std::pair<double, double>> open_intervals(const ClosureHistory& h) {
 ClosureHistory reference_history(const LumpedDrive& d, double t_end) {
   const double cd = d.damping(), c_rest = d.preload / d.k_dimple;
   const Eigen::Matrix2d c = d.damping_matrix();
+  const double dl = d.limiter_stiffness > 0.0
+                        ? 2.0 * restitution_damping_ratio(d.limiter_restitution) *
+                              std::sqrt(d.limiter_stiffness * d.m)
+                        : 0.0;
+  // The limiter: L = max(k_l c_l + d_l c_l', 0), c_l = u_tip - u_slider - clearance.
+  const auto limiter_arg = [&](const std::array<double, 4>& y) {
+    return d.limiter_stiffness * (y[0] - y[1] - d.limiter_clearance) + dl * (y[2] - y[3]);
+  };
   const ShockPulse pulse(ShockShape::kHalfSine, d.amplitude_G, d.width_s);
   // y = (u_tip, u_slider, v_tip, v_slider); N = max(F_p + k_d (u_s - u_t) + d (v_s - v_t), 0).
   EventRk4<4> rk;
@@ -186,10 +210,11 @@ ClosureHistory reference_history(const LumpedDrive& d, double t_end) {
   };
   rk.f = [&](double t, const std::array<double, 4>& y) {
     const double n = std::max(force_arg(y), 0.0) - d.preload;
+    const double l = d.limiter_stiffness > 0.0 ? std::max(limiter_arg(y), 0.0) : 0.0;
     const double a = pulse.acceleration_m_per_s2(t);
     const Eigen::Vector2d damping = c * Eigen::Vector2d(y[2], y[3]);
-    return std::array<double, 4>{y[2], y[3], (-d.K * y[0] + n - damping[0]) / d.M + a,
-                                 (-d.k_air * y[1] - n - damping[1]) / d.m + a};
+    return std::array<double, 4>{y[2], y[3], (-d.K * y[0] + n - l - damping[0]) / d.M + a,
+                                 (-d.k_air * y[1] - n + l - damping[1]) / d.m + a};
   };
   // Events: the force's kink, the closure's sign (the measured quantity), the pulse's end.
   std::array<double, 4> y{0, 0, 0, 0};
@@ -199,13 +224,18 @@ ClosureHistory reference_history(const LumpedDrive& d, double t_end) {
     h.t.push_back(t);
     h.closure.push_back(c_rest + y[1] - y[0]);
     h.slider.push_back(y[1]);
+    h.limiter_closure.push_back(y[0] - y[1] - d.limiter_clearance);
+    h.limiter_force.push_back(d.limiter_stiffness > 0.0 ? std::max(limiter_arg(y), 0.0) : 0.0);
   };
   record();
   const double dt = 2e-8;
   while (t < t_end - 1e-15) {
     const double step = std::min(dt, t_end - t);
     const double to_pulse_end = d.width_s - t;
-    rk.event = force_arg;
+    // Either law's kink: their product changes sign where one of them does.
+    rk.event = [&](const std::array<double, 4>& state) {
+      return d.limiter_stiffness > 0.0 ? force_arg(state) * limiter_arg(state) : force_arg(state);
+    };
     if (to_pulse_end > 1e-15 && to_pulse_end < step) {
       rk.advance(t, y, to_pulse_end);
     } else {
@@ -236,6 +266,9 @@ ClosureHistory opshock_history(const LumpedDrive& d, double t_end, double tolera
     h.t.push_back(t);
     h.closure.push_back(system.contact_state(0, state).closure_m);
     h.slider.push_back(system.point_displacements(state)[structure.point_index("slider_z")]);
+    const bool limiter = contacts.size() > 1;
+    h.limiter_closure.push_back(limiter ? system.contact_state(1, state).closure_m : 0.0);
+    h.limiter_force.push_back(limiter ? system.contact_state(1, state).force_N : 0.0);
   };
   record(0.0, x);
   const Bdf2Summary s = integrator.integrate(
@@ -292,6 +325,41 @@ TEST(SuspensionContacts, LumpedDimpleSeparationAndFlightMatchAnIndependentIntegr
     worst = std::max(worst, std::abs(u - ref.slider[i]));
   }
   EXPECT_LT(worst, 0.01 * range) << "slider's flight: worst " << worst << " m of " << range;
+}
+
+// The same drive with a limiter 0.6 um below the tip (1e4 N/m, e = 0.5): it catches the slider
+// during the flight, which ends sooner.
+TEST(SuspensionContacts, LumpedLimiterCatchMatchesAnIndependentIntegration) {
+  LumpedDrive drive;
+  drive.limiter_stiffness = 1e4;
+  const double t_end = 0.9e-3;
+  const ClosureHistory ref = reference_history(drive, t_end);
+  int steps = 0;
+  const ClosureHistory run = opshock_history(drive, t_end, 1e-12, &steps);
+  const auto first_catch = [](const ClosureHistory& h) {
+    for (std::size_t i = 1; i < h.t.size(); ++i)
+      if (h.limiter_closure[i - 1] < 0.0 && h.limiter_closure[i] >= 0.0)
+        return h.t[i - 1] + (h.t[i] - h.t[i - 1]) * h.limiter_closure[i - 1] /
+                                (h.limiter_closure[i - 1] - h.limiter_closure[i]);
+    return std::numeric_limits<double>::quiet_NaN();
+  };
+  const auto peak = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
+  const double ref_catch = first_catch(ref), run_catch = first_catch(run);
+  const auto ref_open = open_intervals(ref), run_open = open_intervals(run);
+  ASSERT_FALSE(ref_open.empty());
+  ASSERT_FALSE(run_open.empty());
+  const double ref_flight = ref_open.front().second - ref_open.front().first;
+  const double run_flight = run_open.front().second - run_open.front().first;
+  std::printf("lumped limiter: catches at %.5f / %.5f ms, peak force %.4f / %.4f mN, flight "
+              "%.5f / %.5f ms (reference / opshock, %d steps)\n",
+              ref_catch * 1e3, run_catch * 1e3, peak(ref.limiter_force) * 1e3,
+              peak(run.limiter_force) * 1e3, ref_flight * 1e3, run_flight * 1e3, steps);
+  ASSERT_TRUE(std::isfinite(ref_catch));
+  // The limiter shortens the flight of LumpedDimpleSeparation... (0.316 ms there).
+  EXPECT_LT(ref_flight, 0.9 * 0.3163e-3);
+  EXPECT_NEAR(run_catch, ref_catch, 0.01 * (ref_catch - ref_open.front().first));
+  EXPECT_NEAR(peak(run.limiter_force), peak(ref.limiter_force), 0.01 * peak(ref.limiter_force));
+  EXPECT_NEAR(run_flight, ref_flight, 0.01 * ref_flight);
 }
 
 }  // namespace

@@ -1,9 +1,10 @@
 #pragma once
 // The case's structures as modal structures ready for the coupled system: the suspension
 // (built-in model or imported modes, cut off, with their damping) with points slider_z,
-// slider_pitch, slider_roll, dimple_z and load_beam_z@NAME for each load-beam point; and the disk's axisymmetric modes (spinning, cut off,
-// damped) with points od_z (outer diameter) and the disk plane under the slider, plane_z,
-// plane_pitch, plane_roll, resolved through the skew angle.
+// slider_pitch, slider_roll, dimple_z and load_beam_z@NAME for each load-beam point; and the
+// disk's axisymmetric modes (spinning, cut off, damped) with points od_z (outer diameter) and
+// the disk plane under the slider, plane_z, plane_pitch, plane_roll, resolved through the skew
+// angle.
 
 #include "models/annular_plate.hpp"
 #include "models/modal_structure.hpp"
