@@ -4,7 +4,9 @@
 #include "core/input_file.hpp"
 #include "core/number_format.hpp"
 
+#include <algorithm>
 #include <array>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -75,7 +77,13 @@ SuspensionModalData parse_suspension_modal_csv(std::istream& file, const std::st
         for (int c = 0; c < kColumns; ++c)
           if (fields[f] == names[c]) column = c;
         const std::string prefix = kLoadBeamPrefix;
-        if (column < 0 && fields[f].rfind(prefix, 0) == 0 && fields[f].size() > prefix.size()) {
+        const auto is_word = [](const std::string& name) {
+          return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+            return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+          });
+        };
+        if (column < 0 && fields[f].rfind(prefix, 0) == 0 &&
+            is_word(fields[f].substr(prefix.size()))) {
           const std::string name = fields[f].substr(prefix.size());
           for (const std::string& seen : data.load_beam_points)
             if (seen == name) report.fail_at(number, fields[f], "appears twice in the header");

@@ -11,8 +11,8 @@
 //   500.2,0.02,-1.133,-1.133,187.1,1.3995e6,6.547e-5
 //   ...
 // - The header names the seven columns, each once, in any order, and optionally columns
-//   load_beam_z@NAME, the load beam's z (1/sqrt(kg)) where limiter NAME acts (the
-//   [[suspension.limiters]] of the configuration); no other columns.
+//   load_beam_z@NAME (NAME letters, digits, '_' or '-'), the load beam's z (1/sqrt(kg)) where
+//   limiter NAME acts (the [[suspension.limiters]] of the configuration); no other columns.
 // - One row per mode, frequencies strictly ascending and > 0 (a clamped suspension has no
 //   rigid-body mode); damping ratio in [0, 1); every value a finite number.
 // - Shapes are mass-normalized (phi' M phi = 1 over the whole FE model): translations dimple_z,

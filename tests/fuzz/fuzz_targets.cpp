@@ -157,6 +157,10 @@ void check_modal(const SuspensionModalData& data) {
                                mode.slider_z, mode.slider_pitch, mode.slider_roll,
                                mode.participation_z})
       require(std::isfinite(value), "mode " + std::to_string(m) + ": value " + number(value));
+    require(mode.load_beam_z.size() == data.load_beam_points.size(),
+            "mode " + std::to_string(m) + ": one load-beam value per load_beam_z@ column");
+    for (const double value : mode.load_beam_z)
+      require(std::isfinite(value), "mode " + std::to_string(m) + ": value " + number(value));
     require(mode.frequency_Hz > 0.0, "frequency " + number(mode.frequency_Hz));
     require(m == 0 || mode.frequency_Hz > data.modes[m - 1].frequency_Hz,
             "frequencies do not ascend at mode " + std::to_string(m));
@@ -172,13 +176,15 @@ void check_modal(const SuspensionModalData& data) {
                              error.what());
   }
   require(reread.modes.size() == data.modes.size(), "the written file has another mode count");
+  require(reread.load_beam_points == data.load_beam_points,
+          "the written file has other load_beam_z@ columns");
   for (std::size_t m = 0; m < data.modes.size(); ++m) {
     const SuspensionModeData& a = data.modes[m];
     const SuspensionModeData& b = reread.modes[m];
     require(a.frequency_Hz == b.frequency_Hz && a.damping_ratio == b.damping_ratio &&
                 a.dimple_z == b.dimple_z && a.slider_z == b.slider_z &&
                 a.slider_pitch == b.slider_pitch && a.slider_roll == b.slider_roll &&
-                a.participation_z == b.participation_z,
+                a.participation_z == b.participation_z && a.load_beam_z == b.load_beam_z,
             "mode " + std::to_string(m) + " reads back different");
   }
 }
