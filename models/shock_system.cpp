@@ -72,9 +72,13 @@ ShockSystem::ShockSystem(const ReynoldsModel& reynolds, const ModalStructure& su
     throw std::invalid_argument("ShockSystem: the contact model is of another slider");
   if (p0_.size() != reynolds.cells())
     throw std::invalid_argument("ShockSystem: one steady pressure per cell expected");
-  for (int k = 0; k < contacts_; ++k)
-    if (suspension_contacts_->closure_row(k).size() != suspension.modes())
+  for (int k = 0; k < contacts_; ++k) {
+    bool ours = suspension_contacts_->closure_row(k).size() == suspension.modes();
+    for (const auto& [point, weight] : suspension_contacts_->params(k).point_weights)
+      ours = ours && point >= 0 && point < suspension.points();
+    if (!ours)
       throw std::invalid_argument("ShockSystem: the suspension contacts are of another structure");
+  }
   // The steady loads (f = 0 at rest).
   static_loads_.setZero();
   Eigen::VectorXd x = initial_state();

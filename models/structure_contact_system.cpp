@@ -17,9 +17,13 @@ StructureContactSystem::StructureContactSystem(const ModalStructure& structure,
       tolerance_m_(displacement_tolerance_m) {
   if (!(tolerance_m_ > 0.0 && std::isfinite(tolerance_m_)))
     throw std::invalid_argument("StructureContactSystem: the tolerance must be positive");
-  for (int k = 0; k < contacts_.size(); ++k)
-    if (contacts_.closure_row(k).size() != modes_)
+  for (int k = 0; k < contacts_.size(); ++k) {
+    bool ours = contacts_.closure_row(k).size() == modes_;
+    for (const auto& [point, weight] : contacts_.params(k).point_weights)
+      ours = ours && point >= 0 && point < structure_.points();
+    if (!ours)
       throw std::invalid_argument("StructureContactSystem: contacts of another structure");
+  }
 }
 
 void StructureContactSystem::declare_pattern(SparsityPatternBuilder& pattern) const {

@@ -23,9 +23,9 @@ double restitution_damping_ratio(double restitution) {
   if (restitution == 1.0) return 0.0;
   if (restitution < no_tension_restitution(kMaxZeta))
     throw std::invalid_argument(
-        "restitution_damping_ratio: a spring-dashpot contact that cannot pull rebounds with at "
-        "least exp(-2) = 0.135 of its impact speed; " + std::to_string(restitution) +
-        " is below what it reaches");
+        "restitution_damping_ratio: an under-damped spring-dashpot contact that cannot pull "
+        "(damping ratio <= 0.999) rebounds with at least 0.1355 of its impact speed; " +
+        std::to_string(restitution) + " is below that");
   // The restitution falls monotonically with zeta: bisection to rounding.
   double lo = 0.0, hi = kMaxZeta;
   for (int i = 0; i < 200 && hi - lo > 1e-15; ++i) {
@@ -66,8 +66,13 @@ SuspensionContacts::SuspensionContacts(std::vector<SuspensionContactParams> cont
       row += weight * point_values.row(point);
     }
     closure_rows_.push_back(row);
-    damping_.push_back(2.0 * restitution_damping_ratio(c.restitution) *
-                       std::sqrt(c.stiffness_N_per_m * c.effective_mass_kg));
+    double zeta = 0.0;
+    try {
+      zeta = restitution_damping_ratio(c.restitution);
+    } catch (const std::invalid_argument& e) {
+      fail(e.what());
+    }
+    damping_.push_back(2.0 * zeta * std::sqrt(c.stiffness_N_per_m * c.effective_mass_kg));
   }
   rest_extra_.assign(contacts_.size(), 0.0);
   for (int k = 0; k < size(); ++k)

@@ -23,7 +23,8 @@
 // The dimple is already in the modes as a linear spring of its stiffness (the FE models the
 // loaded equilibrium with the dimple closed), so a contact carries a linear part k_lin c that the
 // modes hold; the step system takes the rest, h = N - k_lin c - h_rest, as an unknown load of the
-// contact (h_rest its value at rest, ~1e-16 N, so the rest state stays an exact solution), and
+// contact (h_rest its value at rest, 0 to rounding on the default case, so the rest state stays
+// an exact solution), and
 // puts -h w_p on the structure's points. A closed dimple therefore adds nothing but its dashpot
 // to the linear model; an open one takes its spring and its preload off the structure.
 
@@ -54,9 +55,11 @@ struct SuspensionContactParams {
 };
 
 // Damping ratio zeta of a spring-dashpot contact that cannot pull, d = 2 zeta sqrt(k m), whose
-// rebound speed over impact speed is `restitution` (in (0, 1]; 0 for 1).
+// rebound speed over impact speed is `restitution` (0 for 1). Under-damped contacts only
+// (zeta <= 0.999): they rebound with at least 0.1355 of the impact speed (exp(-2) as zeta ->
+// 1); std::invalid_argument below that, outside (0, 1] or for NaN.
 double restitution_damping_ratio(double restitution);
-// The restitution of that contact at damping ratio zeta in [0, 1/sqrt(2)).
+// The restitution of that contact at damping ratio zeta in [0, 1).
 double no_tension_restitution(double damping_ratio);
 
 // softplus ramp(s) of width e and its derivative.
@@ -64,8 +67,9 @@ double contact_ramp(double s_N, double width_N, double* d_ramp = nullptr);
 
 class SuspensionContacts {
  public:
-  // `points`: the modal structure's point count; point_values (points x modes): its mode values.
-  // Throws std::invalid_argument for a bad parameter or a point index out of range.
+  // point_values (points x modes): the modal structure's mode values at its points, which the
+  // contacts' point_weights index. Throws std::invalid_argument for a bad parameter or a point
+  // index out of range.
   SuspensionContacts(std::vector<SuspensionContactParams> contacts,
                      const Eigen::MatrixXd& point_values);
 

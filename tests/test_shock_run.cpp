@@ -209,7 +209,9 @@ TEST(ShockSystem, StepJacobianMatchesFiniteDifferences) {
 }
 
 // The suspension's contacts in the step: a dimple with a dashpot closed, inside its smoothing
-// and open, and a limiter at the slider's leading edge engaged while the dimple is open.
+// and open, and a limiter at the slider's leading edge engaged while the dimple is open. Without
+// the head-disk contact, whose rows StepJacobianMatchesFiniteDifferences checks (it would
+// triple this test's time under the sanitizers).
 TEST(ShockSystem, StepJacobianWithSuspensionContactsMatchesFiniteDifferences) {
   Config config = testing::small_shock_case(16, 14);
   config.suspension.dimple_restitution = 0.5;
@@ -234,7 +236,7 @@ TEST(ShockSystem, StepJacobianWithSuspensionContactsMatchesFiniteDifferences) {
       ShockSystem system(c.air_bearing.reynolds, c.suspension, c.disk, c.pulse,
                          Eigen::VectorXd::Ones(c.air_bearing.reynolds.cells()),
                          attitude_from_nominal(c.air_bearing.reynolds, 10e-9, 150e-6, 2e-6),
-                         &c.contact, &probe);
+                         nullptr, &probe);
       TransientStep step(system);
       x = testing::perturbed_step_state(step, system, 7);
       const ShockSystemLayout& l = system.layout();
@@ -259,7 +261,7 @@ TEST(ShockSystem, StepJacobianWithSuspensionContactsMatchesFiniteDifferences) {
     ShockSystem system(c.air_bearing.reynolds, c.suspension, c.disk, c.pulse,
                        Eigen::VectorXd::Ones(c.air_bearing.reynolds.cells()),
                        attitude_from_nominal(c.air_bearing.reynolds, 10e-9, 150e-6, 2e-6),
-                       &c.contact, &contacts);
+                       nullptr, &contacts);
     TransientStep step(system);
     testing::perturbed_step_state(step, system, 7);  // the time level
     const ShockSystemOutputs o = system.outputs(step.level().memory, x);

@@ -327,6 +327,32 @@ TEST(SuspensionContacts, LumpedDimpleSeparationAndFlightMatchAnIndependentIntegr
   EXPECT_LT(worst, 0.01 * range) << "slider's flight: worst " << worst << " m of " << range;
 }
 
+// Modes whose dimple never deforms (an FE with a rigid dimple) cannot open it: refused, unless
+// the dimple is the bilateral spring; contacts of another structure are refused by the step.
+TEST(SuspensionContacts, RigidDimpleAndForeignContactsAreRefused) {
+  const LumpedDrive drive;
+  const ModalStructure lumped = drive.structure();
+  Eigen::MatrixXd values = lumped.point_values();
+  values.row(1) = values.row(0);  // slider_z = dimple_z in every mode
+  std::vector<ModalStructureMode> modes;
+  for (int i = 0; i < lumped.modes(); ++i) modes.push_back(lumped.mode(i));
+  const ModalStructure rigid(modes, values,
+                             {"dimple_z", "slider_z", "slider_pitch", "slider_roll",
+                              load_beam_column("tab")});
+  try {
+    suspension_contacts(drive.contacts(true), rigid);
+    ADD_FAILURE() << "a rigid dimple was taken as one that can open";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("the FE model's dimple is rigid"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(suspension_contacts(drive.contacts(false), rigid));
+  const ModalStructure one_point({modes[0]}, Eigen::MatrixXd::Ones(2, 1), {"dimple_z", "slider_z"});
+  const SuspensionContacts contacts = suspension_contacts(drive.contacts(true), lumped);
+  const ShockPulse pulse(ShockShape::kHalfSine, 1.0, 1e-3);
+  EXPECT_THROW(StructureContactSystem(one_point, contacts, pulse, 1e-12), std::invalid_argument);
+}
+
 // The same drive with a limiter 0.6 um below the tip (1e4 N/m, e = 0.5): it catches the slider
 // during the flight, which ends sooner.
 TEST(SuspensionContacts, LumpedLimiterCatchMatchesAnIndependentIntegration) {

@@ -32,8 +32,8 @@ struct RunCommandOptions {
 };
 
 // The columns of history.csv; poi1_gap_m ... for the slider's points of interest follow
-// nominal_fly_height_m, limiter_NAME_force_N and limiter_NAME_gap_m of each limiter the
-// dimple's columns.
+// nominal_fly_height_m, and limiter_NAME_force_N, limiter_NAME_gap_m of each limiter follow
+// the dimple's columns.
 std::vector<std::string> history_columns(std::size_t points_of_interest,
                                          const std::vector<LimiterConfig>& limiters) {
   std::vector<std::string> columns{
@@ -163,7 +163,7 @@ nlohmann::json summary_json(const ShockRunResult& r, const std::vector<std::stri
           summary_key::kMaxImpactForce_N, summary_key::kMaxContactPressure_Pa,
           summary_key::kMaxContactArea_m2, summary_key::kMaxPenetration_nm,
           summary_key::kAirBearingBroke, summary_key::kMinDimpleForce_N,
-          summary_key::kMaxDimpleSeparation_m})
+          summary_key::kMaxDimpleSeparation_m, summary_key::kMaxLimiterForce_N})
       j[key] = nullptr;
   }
   return j;
@@ -171,7 +171,7 @@ nlohmann::json summary_json(const ShockRunResult& r, const std::vector<std::stri
 
 // The attitude plots mark the first dimple separation, when there is one.
 std::vector<std::string> plot_history(const std::filesystem::path& dir,
-                                      const ShockRunSummary& summary,
+                                      const ShockRunSummary& summary, bool dimple_unilateral,
                                       const std::vector<LimiterConfig>& limiters, bool quiet) {
   using plot::Curve;
   using plot::LinePlot;
@@ -225,7 +225,8 @@ std::vector<std::string> plot_history(const std::filesystem::path& dir,
       if (p.png.filename().string().rfind("absolute_", 0) == 0 ||
           p.png.filename() == "relative_attitude.png" || p.png.filename() == "dimple.png")
         p.markers.emplace_back(summary.first_dimple_separation_time_s * 1e3,
-                               "dimple separates");
+                               dimple_unilateral ? "dimple separates"
+                                                 : "bilateral dimple in tension");
   return plot::render_all(plots, "run", quiet);
 }
 
@@ -291,7 +292,8 @@ int run_run(const RunCommandOptions& o) {
   write_json(dir / "summary.json", summary_json(r, {}));
   history.close();
   const std::vector<std::string> warnings =
-      r.history.size() > 1 ? plot_history(dir, r.summary, config.suspension.limiters, o.run.quiet)
+      r.history.size() > 1 ? plot_history(dir, r.summary, config.suspension.dimple_separation,
+                                             config.suspension.limiters, o.run.quiet)
                            : std::vector<std::string>{"no time steps: no plot written"};
   if (!warnings.empty()) write_json(dir / "summary.json", summary_json(r, warnings));
   folder->publish();

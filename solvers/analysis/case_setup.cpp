@@ -326,6 +326,17 @@ void check_referenced_files(const Config& config) {
       problems.push_back(std::string("suspension.modal_file: ") + e.what());
     }
   }
+  // The suspension's contacts on its modes: limiters where the built-in model has a load beam,
+  // a dimple the modes deform.
+  if (problems.empty()) {
+    try {
+      suspension_contacts(suspension_contacts_params(config),
+                          suspension_modal_structure(suspension_model_params(config)));
+    } catch (const std::invalid_argument& e) {
+      problems.push_back(std::string("suspension.limiters, suspension.dimple_separation: ") +
+                         e.what());
+    }
+  }
   if (!problems.empty()) throw ConfigError(std::move(problems));
 }
 

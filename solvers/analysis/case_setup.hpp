@@ -78,7 +78,8 @@ ShockCase shock_case(const Config& config);
 // table (shape "tabulated": a valid table, its accelerations within shock.amplitude_G's range,
 // a pulse that starts before the run ends) and the imported suspension modes
 // (suspension.modal_file). Throws ConfigError listing every problem, each naming its key and
-// the file's own message (line and column).
+// the file's own message (line and column). Also builds the suspension's contacts on its modes
+// (a limiter behind the base plate, a rigid dimple in imported modes are refused here).
 void check_referenced_files(const Config& config);
 
 // ----- The solvers' options --------------------------------------------------------------

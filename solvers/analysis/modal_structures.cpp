@@ -55,7 +55,8 @@ SuspensionContacts suspension_contacts(const SuspensionContactsParams& params,
                             {suspension.point_index("dimple_z"), -1.0}};
     dimple.stiffness_N_per_m = params.dimple_stiffness_N_per_m;
     dimple.closure_at_rest_m = params.preload_N / params.dimple_stiffness_N_per_m;
-    dimple.restitution = params.dimple_restitution;
+    // The bilateral dimple is the former model: the modes' spring and nothing else.
+    dimple.restitution = params.dimple_separation ? params.dimple_restitution : 1.0;
     dimple.effective_mass_kg = params.slider_mass_kg;
     dimple.linear_stiffness_N_per_m = params.dimple_stiffness_N_per_m;
     contacts.push_back(std::move(dimple));
@@ -75,7 +76,20 @@ SuspensionContacts suspension_contacts(const SuspensionContactsParams& params,
     limiter.linear_stiffness_N_per_m = 0.0;
     contacts.push_back(std::move(limiter));
   }
-  return SuspensionContacts(std::move(contacts), suspension.point_values());
+  SuspensionContacts built(std::move(contacts), suspension.point_values());
+  // Modes that never deform the dimple (an FE model whose dimple is rigid, dimple_z = slider_z
+  // in every mode) cannot open it: refuse rather than let it silently stay shut.
+  const Eigen::RowVectorXd& dimple_row = built.closure_row(0);
+  const double scale = suspension.point_values().row(suspension.point_index("slider_z"))
+                           .cwiseAbs()
+                           .maxCoeff();
+  if (params.dimple_separation && !(dimple_row.cwiseAbs().maxCoeff() > 1e-9 * scale))
+    throw std::invalid_argument(
+        "suspension: the modes do not deform the dimple (dimple_z equals slider_z in every "
+        "mode: the FE model's dimple is rigid), so it cannot separate; export the modes with "
+        "the dimple as a spring of suspension.dimple_stiffness_N_per_m, or set "
+        "suspension.dimple_separation = false");
+  return built;
 }
 
 }  // namespace opshock

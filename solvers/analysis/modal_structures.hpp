@@ -41,7 +41,7 @@ struct SuspensionLimiter {
 // The suspension's contacts of a run (models/suspension_contacts.hpp).
 struct SuspensionContactsParams {
   // The dimple: unilateral (separation) or the modes' bilateral spring (reported as a contact
-  // whose force may be negative).
+  // whose force may be negative; no dashpot, whatever dimple_restitution says).
   bool dimple_separation = false;
   double dimple_stiffness_N_per_m = 0.0;  // the modes' dimple spring (and the contact's)
   double dimple_restitution = 1.0;
@@ -53,7 +53,9 @@ struct SuspensionContactsParams {
 };
 
 // The contacts on `suspension`'s points (slider_z, dimple_z, ...): the dimple first, then the
-// limiters in their order. Throws std::invalid_argument for a bad parameter.
+// limiters in their order. The modes must carry the dimple as a spring of
+// params.dimple_stiffness_N_per_m (imported modes: the external FE's dimple stiffness), which
+// the unilateral dimple takes off when it opens; modes with a rigid dimple are refused. Throws std::invalid_argument for a bad parameter.
 SuspensionContacts suspension_contacts(const SuspensionContactsParams& params,
                                        const ModalStructure& suspension);
 

@@ -98,9 +98,13 @@ std::string ShockRunSummary::report() const {
   if (std::isnan(first_dimple_separation_time_s)) {
     add("  dimple separation                 none (min force %.4f mN)\n",
         min_dimple_force_N * 1e3);
-  } else {
+  } else if (dimple_unilateral) {
     add("  dimple separation           %10s, opening up to %.3f nm\n",
         when(first_dimple_separation_time_s).c_str(), max_dimple_separation_m * 1e9);
+  } else {
+    add("  bilateral dimple in tension %10s, stretched up to %.3f nm, %.4f mN\n",
+        when(first_dimple_separation_time_s).c_str(), max_dimple_separation_m * 1e9,
+        -min_dimple_force_N * 1e3);
   }
   if (!std::isnan(first_limiter_contact_time_s))
     add("  first limiter contact       %10s, max force %.4f mN\n",
@@ -220,6 +224,7 @@ ShockRunResult run_shock(const ShockCase& shock_case, const ShockRunOptions& opt
   result.summary = summarize_history(result.history, result.steady.nominal_fly_height_m);
   result.summary.shock_G = pulse.amplitude_G();
   result.summary.steady_pitch_rad = result.steady.attitude.pitch_rad;
+  result.summary.dimple_unilateral = shock_case.suspension_contacts.dimple_separation;
   result.summary.integration = integration;
   result.summary.coupling = options.coupling;
   result.summary.partition_iterations = integration.partition_iterations;

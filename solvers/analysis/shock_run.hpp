@@ -108,6 +108,8 @@ struct ShockRunSummary {
   double first_dimple_separation_time_s = std::numeric_limits<double>::quiet_NaN();  // NaN: none
   double max_limiter_force_N = 0.0;  // the largest of every limiter's
   double first_limiter_contact_time_s = std::numeric_limits<double>::quiet_NaN();
+  // false: the bilateral dimple, whose "separation" is where its spring is stretched.
+  bool dimple_unilateral = true;
   Bdf2Summary integration;
   CouplingScheme coupling = CouplingScheme::kMonolithic;
   int partition_iterations = 0;  // over every step attempt; 0 when monolithic

@@ -41,7 +41,11 @@ SuspensionModalData suspension_modal_data(const Suspension& suspension,
   std::vector<Eigen::RowVectorXd> weights;
   for (const LoadBeamPoint& p : points) {
     data.load_beam_points.push_back(p.name);
-    weights.push_back(suspension.load_beam_z_weights(p.x_m, p.y_m));
+    try {
+      weights.push_back(suspension.load_beam_z_weights(p.x_m, p.y_m));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("limiter \"" + p.name + "\": " + e.what());
+    }
   }
   for (int i = 0; i < modes.basis.modes(); ++i) {
     const auto shape = modes.basis.shapes.col(i);
