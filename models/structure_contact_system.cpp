@@ -5,6 +5,25 @@
 #include <stdexcept>
 
 namespace opshock {
+namespace {
+
+// Per contact k (unknown h = 2 modes + k): its row's h, then R_v,i's h column, its row's q_i
+// and v_i, mode by mode; evaluate() writes the values in this order.
+JacobianEntries contact_entries(int contacts, int modes) {
+  JacobianEntries entries;
+  for (int k = 0; k < contacts; ++k) {
+    const int h = 2 * modes + k;
+    entries.emplace_back(h, h);
+    for (int i = 0; i < modes; ++i) {
+      entries.emplace_back(modes + i, h);
+      entries.emplace_back(h, i);
+      entries.emplace_back(h, modes + i);
+    }
+  }
+  return entries;
+}
+
+}  // namespace
 
 StructureContactSystem::StructureContactSystem(const ModalStructure& structure,
                                                const SuspensionContacts& contacts,
@@ -14,7 +33,9 @@ StructureContactSystem::StructureContactSystem(const ModalStructure& structure,
       contacts_(contacts),
       pulse_(pulse),
       modes_(structure.modes()),
-      tolerance_m_(displacement_tolerance_m) {
+      tolerance_m_(displacement_tolerance_m),
+      structure_block_(structure.jacobian_entries({0, modes_})),
+      contact_block_(contact_entries(contacts.size(), modes_)) {
   if (!(tolerance_m_ > 0.0 && std::isfinite(tolerance_m_)))
     throw std::invalid_argument("StructureContactSystem: the tolerance must be positive");
   for (int k = 0; k < contacts_.size(); ++k) {
@@ -27,16 +48,13 @@ StructureContactSystem::StructureContactSystem(const ModalStructure& structure,
 }
 
 void StructureContactSystem::declare_pattern(SparsityPatternBuilder& pattern) const {
-  for (const auto& [row, col] : structure_.jacobian_entries({0, modes_})) pattern.add(row, col);
-  for (int k = 0; k < contacts_.size(); ++k) {
-    const int h = contacts_offset() + k;
-    pattern.add(h, h);
-    for (int i = 0; i < modes_; ++i) {
-      pattern.add(modes_ + i, h);
-      pattern.add(h, i);
-      pattern.add(h, modes_ + i);
-    }
-  }
+  structure_block_.declare(pattern);
+  contact_block_.declare(pattern);
+}
+
+void StructureContactSystem::bind_jacobian(const CscMatrix& jacobian) {
+  structure_block_.bind(jacobian);
+  contact_block_.bind(jacobian);
 }
 
 void StructureContactSystem::evaluate(const TimeLevel& level, const Eigen::VectorXd& x,
@@ -53,27 +71,24 @@ void StructureContactSystem::evaluate(const TimeLevel& level, const Eigen::Vecto
                       jacobian ? &values : nullptr);
   if (jacobian) {
     jacobian->set_zero();
-    const JacobianEntries entries = structure_.jacobian_entries({0, modes_});
-    for (std::size_t e = 0; e < entries.size(); ++e)
-      jacobian->values[static_cast<std::size_t>(
-          jacobian->required_slot(entries[e].first, entries[e].second))] += values[e];
+    structure_block_.scatter_add(values, *jacobian);
+    values.clear();
   }
+  // The values in contact_block_'s order.
   for (int k = 0; k < contacts_.size(); ++k) {
     const int h = contacts_offset() + k;
     const SuspensionContacts::State c = contact_state(k, x);
     residual[h] = x[h] - c.extra_load_N;
     if (!jacobian) continue;
     const Eigen::RowVectorXd& dc = contacts_.closure_row(k);
-    const auto add = [&](int row, int col, double value) {
-      jacobian->values[static_cast<std::size_t>(jacobian->required_slot(row, col))] += value;
-    };
-    add(h, h, 1.0);
+    values.push_back(1.0);
     for (int i = 0; i < modes_; ++i) {
-      add(modes_ + i, h, dc[i]);
-      add(h, i, -c.d_extra_d_closure_N_per_m * dc[i]);
-      add(h, modes_ + i, -c.d_extra_d_rate_N_s_per_m * dc[i]);
+      values.push_back(dc[i]);
+      values.push_back(-c.d_extra_d_closure_N_per_m * dc[i]);
+      values.push_back(-c.d_extra_d_rate_N_s_per_m * dc[i]);
     }
   }
+  if (jacobian) contact_block_.scatter_add(values, *jacobian);
 }
 
 Eigen::VectorXd StructureContactSystem::unknown_scale() const {

@@ -9,6 +9,7 @@
 // is part of its linear model. Used to check the contact laws and their coupling to the modes
 // on lumped structures against independent integrations.
 
+#include "core/jacobian_block.hpp"
 #include "core/transient_system.hpp"
 #include "models/modal_structure.hpp"
 #include "models/shock_pulse.hpp"
@@ -27,6 +28,7 @@ class StructureContactSystem final : public TransientSystem {
 
   int size() const override { return 2 * modes_ + contacts_.size(); }
   void declare_pattern(SparsityPatternBuilder& pattern) const override;
+  void bind_jacobian(const CscMatrix& jacobian) override;
   void evaluate(const TimeLevel& level, const Eigen::VectorXd& x, Eigen::VectorXd& residual,
                 CscMatrix* jacobian) const override;
   Eigen::VectorXd unknown_scale() const override;
@@ -47,6 +49,9 @@ class StructureContactSystem final : public TransientSystem {
   const ShockPulse& pulse_;
   int modes_ = 0;
   double tolerance_m_ = 0.0;
+  // The modal rows' own entries and the contacts' (contact_entries in the .cpp), bound to the
+  // matrix once per pattern.
+  JacobianBlock structure_block_, contact_block_;
 };
 
 }  // namespace opshock
