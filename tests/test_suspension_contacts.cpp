@@ -381,8 +381,10 @@ TEST(SuspensionContacts, LumpedLimiterCatchMatchesAnIndependentIntegration) {
               ref_catch * 1e3, run_catch * 1e3, peak(ref.limiter_force) * 1e3,
               peak(run.limiter_force) * 1e3, ref_flight * 1e3, run_flight * 1e3, steps);
   ASSERT_TRUE(std::isfinite(ref_catch));
-  // The limiter shortens the flight of LumpedDimpleSeparation... (0.316 ms there).
-  EXPECT_LT(ref_flight, 0.9 * 0.3163e-3);
+  // The limiter shortens the flight the same drive has without it.
+  const auto free_open = open_intervals(reference_history(LumpedDrive{}, t_end));
+  ASSERT_FALSE(free_open.empty());
+  EXPECT_LT(ref_flight, 0.9 * (free_open.front().second - free_open.front().first));
   EXPECT_NEAR(run_catch, ref_catch, 0.01 * (ref_catch - ref_open.front().first));
   EXPECT_NEAR(peak(run.limiter_force), peak(ref.limiter_force), 0.01 * peak(ref.limiter_force));
   EXPECT_NEAR(run_flight, ref_flight, 0.01 * ref_flight);
