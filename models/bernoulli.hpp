@@ -29,4 +29,20 @@ inline BernoulliValue bernoulli(double z) {
   return {z / em1, (em1 - z * std::exp(z)) / (em1 * em1)};
 }
 
+// B(z) and B(-z) with their derivatives B'(z), B'(-z) from one exponential: B(-a) = B(a) + a and
+// B'(-a) = -(B'(a) + 1), evaluated at a = |z| >= 0, where both are sums of positive terms (no
+// cancellation). An exponentially fitted flux needs both.
+struct BernoulliPair {
+  BernoulliValue plus;   // at z
+  BernoulliValue minus;  // at -z
+};
+
+inline BernoulliPair bernoulli_pair(double z) {
+  const double a = std::abs(z);
+  const BernoulliValue at_a = bernoulli(a);
+  const BernoulliValue at_minus_a{at_a.b + a, -(at_a.db_dz + 1.0)};
+  if (z >= 0.0) return {at_a, at_minus_a};
+  return {at_minus_a, at_a};
+}
+
 }  // namespace opshock

@@ -50,7 +50,9 @@ struct HalfCell {
 HalfCell half_cell(const Side& side, double lambda) {
   const double e = side.d / side.distance;
   const double s = lambda * side.h * side.distance / side.d;
-  const BernoulliValue bp = bernoulli(s), bm = bernoulli(-s);
+  const BernoulliPair pair = bernoulli_pair(s);
+  const BernoulliValue& bp = pair.plus;
+  const BernoulliValue& bm = pair.minus;
   return {e * bm.b, e * bp.b, bp.b * bm.b / side.distance, -lambda * bm.db_dz * side.dh,
           lambda * bp.db_dz * side.dh};
 }

@@ -207,6 +207,11 @@ Bdf2Summary Bdf2Integrator::integrate(double t0, double t_end, Eigen::VectorXd& 
     summary.newton_iterations += newton.iterations;
     summary.factorizations += newton.factorizations;
     summary.linear_solves += newton.linear_solves;
+    summary.krylov_iterations += newton.krylov_iterations;
+    summary.assembly_time_s += newton.assembly_time_s;
+    summary.factorization_time_s += newton.factorization_time_s;
+    summary.solve_time_s += newton.solve_time_s;
+    summary.newton_time_s += newton.total_time_s;
     summary.partition_iterations += solved.partition_iterations;
 
     // A rejected step is retried at step * factor, unless that is below the smallest step.

@@ -66,6 +66,13 @@ struct Bdf2Summary {
   int newton_iterations = 0;  // every attempt's, summed over sub-solves when partitioned
   int factorizations = 0;
   int linear_solves = 0;
+  int krylov_iterations = 0;  // GMRES iterations (= preconditioner applications), every attempt's
+  // Every attempt's Newton time (s): residual and Jacobian evaluations, numeric factorizations,
+  // direct solves and preconditioner applications, and the whole of the Newton solves.
+  double assembly_time_s = 0.0;
+  double factorization_time_s = 0.0;
+  double solve_time_s = 0.0;
+  double newton_time_s = 0.0;
   int partition_iterations = 0;  // every attempt's; 0 for monolithic steps
   std::string last_newton_failure;  // the message of the last failed Newton solve, if any
   bool stopped_on_request = false;  // ended by the StopRequest before the final time

@@ -52,11 +52,14 @@ void accumulate(const NewtonSummary& sub, NewtonSummary& total) {
   total.jacobian_evaluations += sub.jacobian_evaluations;
   total.factorizations += sub.factorizations;
   total.linear_solves += sub.linear_solves;
+  total.krylov_solves += sub.krylov_solves;
+  total.krylov_iterations += sub.krylov_iterations;
   total.backtracks += sub.backtracks;
   total.assembly_time_s += sub.assembly_time_s;
   total.analysis_time_s += sub.analysis_time_s;
   total.factorization_time_s += sub.factorization_time_s;
   total.solve_time_s += sub.solve_time_s;
+  total.krylov_time_s += sub.krylov_time_s;
 }
 
 }  // namespace

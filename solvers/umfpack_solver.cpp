@@ -6,9 +6,30 @@
 #include <umfpack.h>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 namespace opshock {
+
+namespace {
+
+// sum over e in [begin, end) of value[e] y[index[e]], in four independent partial sums: one sum
+// is a chain of dependent additions, latency-bound, and a row of L or U holds tens of entries.
+inline double sparse_dot(int begin, int end, const int* index, const double* value,
+                         const double* y) {
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  int e = begin;
+  for (; e + 4 <= end; e += 4) {
+    s0 += value[e] * y[index[e]];
+    s1 += value[e + 1] * y[index[e + 1]];
+    s2 += value[e + 2] * y[index[e + 2]];
+    s3 += value[e + 3] * y[index[e + 3]];
+  }
+  for (; e < end; ++e) s0 += value[e] * y[index[e]];
+  return (s0 + s1) + (s2 + s3);
+}
+
+}  // namespace
 
 UmfpackSolver::UmfpackSolver() : control_(UMFPACK_CONTROL) {
   umfpack_di_defaults(control_.data());
@@ -30,6 +51,76 @@ void UmfpackSolver::free_symbolic() {
 void UmfpackSolver::free_numeric() {
   if (numeric_) umfpack_di_free_numeric(&numeric_);
   numeric_ = nullptr;
+  lu_.ready = false;
+}
+
+bool UmfpackSolver::extract_factors() {
+  int lnz = 0, unz = 0, n_row = 0, n_col = 0, nz_udiag = 0;
+  if (umfpack_di_get_lunz(&lnz, &unz, &n_row, &n_col, &nz_udiag, numeric_) != UMFPACK_OK ||
+      n_row != n_col)
+    return false;
+  const auto n = static_cast<std::size_t>(n_row);
+  raw_l_ptr_.resize(n + 1);
+  raw_l_col_.resize(static_cast<std::size_t>(lnz));
+  raw_l_val_.resize(static_cast<std::size_t>(lnz));
+  raw_u_ptr_.resize(n + 1);
+  raw_u_row_.resize(static_cast<std::size_t>(unz));
+  raw_u_val_.resize(static_cast<std::size_t>(unz));
+  lu_.p.resize(n);
+  lu_.q.resize(n);
+  lu_.rs.resize(n);
+  lu_.u_inverse_diagonal.resize(n);
+  int recip = 0;
+  if (umfpack_di_get_numeric(raw_l_ptr_.data(), raw_l_col_.data(), raw_l_val_.data(),
+                             raw_u_ptr_.data(), raw_u_row_.data(), raw_u_val_.data(),
+                             lu_.p.data(), lu_.q.data(), lu_.u_inverse_diagonal.data(), &recip,
+                             lu_.rs.data(), numeric_) != UMFPACK_OK)
+    return false;
+  lu_.recip = recip != 0;
+  // Drop the diagonals: L's are ones, U's are kept inverted.
+  const auto strip = [n](const std::vector<int>& ptr, const std::vector<int>& index,
+                         const std::vector<double>& value, std::vector<int>& out_ptr,
+                         std::vector<int>& out_index, std::vector<double>& out_value) {
+    out_ptr.resize(n + 1);
+    out_index.clear();
+    out_value.clear();
+    out_ptr[0] = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int e = ptr[i]; e < ptr[i + 1]; ++e)
+        if (static_cast<std::size_t>(index[static_cast<std::size_t>(e)]) != i) {
+          out_index.push_back(index[static_cast<std::size_t>(e)]);
+          out_value.push_back(value[static_cast<std::size_t>(e)]);
+        }
+      out_ptr[i + 1] = static_cast<int>(out_index.size());
+    }
+  };
+  strip(raw_l_ptr_, raw_l_col_, raw_l_val_, lu_.l_ptr, lu_.l_col, lu_.l_val);
+  // U by rows (the transpose of its column form), without the diagonal.
+  lu_.u_ptr.assign(n + 1, 0);
+  for (std::size_t j = 0; j < n; ++j)
+    for (int e = raw_u_ptr_[j]; e < raw_u_ptr_[j + 1]; ++e) {
+      const int i = raw_u_row_[static_cast<std::size_t>(e)];
+      if (static_cast<std::size_t>(i) != j) ++lu_.u_ptr[static_cast<std::size_t>(i) + 1];
+    }
+  for (std::size_t i = 0; i < n; ++i) lu_.u_ptr[i + 1] += lu_.u_ptr[i];
+  lu_.u_row.resize(static_cast<std::size_t>(lu_.u_ptr[n]));
+  lu_.u_val.resize(static_cast<std::size_t>(lu_.u_ptr[n]));
+  next_slot_.assign(lu_.u_ptr.begin(), lu_.u_ptr.end() - 1);
+  for (std::size_t j = 0; j < n; ++j)
+    for (int e = raw_u_ptr_[j]; e < raw_u_ptr_[j + 1]; ++e) {
+      const auto i = static_cast<std::size_t>(raw_u_row_[static_cast<std::size_t>(e)]);
+      if (i == j) continue;
+      const auto slot = static_cast<std::size_t>(next_slot_[i]++);
+      lu_.u_row[slot] = static_cast<int>(j);
+      lu_.u_val[slot] = raw_u_val_[static_cast<std::size_t>(e)];
+    }
+  for (std::size_t k = 0; k < n; ++k) {
+    const double d = lu_.u_inverse_diagonal[k];
+    if (!(d != 0.0) || !std::isfinite(d)) return false;
+    lu_.u_inverse_diagonal[k] = 1.0 / d;
+  }
+  lu_.ready = true;
+  return true;
 }
 
 // The factorization's memory from the symbolic analysis, before the numeric factorization
@@ -101,32 +192,54 @@ FactorizationStatus UmfpackSolver::factorize(const CscMatrix& a) {
     last_error_ = "UMFPACK numeric factorization failed, status " + std::to_string(status);
     return FactorizationStatus::kFailure;
   }
+  {
+    ScopedTimer timer(stats_.factorization_time_s);
+    const bool copied = extract_factors();
+    if (numeric_) umfpack_di_free_numeric(&numeric_);
+    numeric_ = nullptr;
+    if (!copied) {
+      lu_.ready = false;
+      last_error_ = "UMFPACK: the factors could not be copied out of the Numeric object";
+      return FactorizationStatus::kFailure;
+    }
+  }
   return FactorizationStatus::kSuccess;
 }
 
 bool UmfpackSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
-  if (!numeric_) {
+  if (!lu_.ready) {
     last_error_ = "UMFPACK: solve without a successful factorization";
     return false;
   }
-  if (b.size() != analysed_pattern_.rows) {
+  const auto n = static_cast<Eigen::Index>(lu_.p.size());
+  if (b.size() != n) {
     last_error_ = "UMFPACK: right-hand side has the wrong size";
     return false;
   }
-  x.resize(b.size());
   ScopedTimer timer(stats_.solve_time_s);
-  double info[UMFPACK_INFO];
-  // With IRSTEP = 0 UMFPACK does not read the matrix values; it still wants the arrays.
-  static_assert(sizeof(int) == 4, "UMFPACK di interface expects 32-bit int");
-  const int status =
-      umfpack_di_solve(UMFPACK_A, analysed_pattern_.col_ptr.data(),
-                       analysed_pattern_.row_index.data(), nullptr, x.data(), b.data(), numeric_,
-                       control_.data(), info);
+  // y = P R b, then L y' = y forward (by rows), then U z = y' backward (by columns), x = Q z.
+  work_.resize(static_cast<std::size_t>(n));
+  double* y = work_.data();
+  const int* p = lu_.p.data();
+  const double* rs = lu_.rs.data();
+  if (lu_.recip)
+    for (Eigen::Index k = 0; k < n; ++k) y[k] = b[p[k]] * rs[p[k]];
+  else
+    for (Eigen::Index k = 0; k < n; ++k) y[k] = b[p[k]] / rs[p[k]];
+  const int* lp = lu_.l_ptr.data();
+  const int* lj = lu_.l_col.data();
+  const double* lx = lu_.l_val.data();
+  for (Eigen::Index i = 0; i < n; ++i) y[i] -= sparse_dot(lp[i], lp[i + 1], lj, lx, y);
+  const int* up = lu_.u_ptr.data();
+  const int* ui = lu_.u_row.data();
+  const double* ux = lu_.u_val.data();
+  const double* inverse_diagonal = lu_.u_inverse_diagonal.data();
+  for (Eigen::Index i = n - 1; i >= 0; --i)
+    y[i] = (y[i] - sparse_dot(up[i], up[i + 1], ui, ux, y)) * inverse_diagonal[i];
+  x.resize(n);
+  const int* q = lu_.q.data();
+  for (Eigen::Index k = 0; k < n; ++k) x[q[k]] = y[k];
   ++stats_.solves;
-  if (status != UMFPACK_OK) {
-    last_error_ = "UMFPACK solve failed, status " + std::to_string(status);
-    return false;
-  }
   return true;
 }
 

@@ -1,5 +1,10 @@
 #pragma once
-// UMFPACK (unsymmetric multifrontal LU) behind SparseLinearSolver.
+// UMFPACK (unsymmetric multifrontal LU) behind SparseLinearSolver. The factors are copied out
+// of UMFPACK's Numeric object after each factorization (P R A Q = L U, both by rows)
+// and the solves are two plain sparse triangular sweeps over them, row by row: UMFPACK's own solve walks
+// its frontal-matrix storage and took about 2.7 ns an entry of L and U on the shock step's
+// Jacobian, the sweeps about a third of that (bench_linear_solvers, "solve"). The Numeric object
+// is freed once its factors are copied.
 
 #include "solvers/linear_solver.hpp"
 
@@ -24,11 +29,28 @@ class UmfpackSolver final : public SparseLinearSolver {
   // analysis) would need more than memory_limit().
   void check_memory(const CscMatrix& a, const double* info);
   void free_numeric();
+  // Copies the factors of numeric_ into lu_ and frees numeric_; false if UMFPACK refuses.
+  bool extract_factors();
+
+  // P R A Q = L U: L unit lower triangular and U upper triangular, both by rows and without
+  // their diagonals (kept inverted apart), row p[k] of A the k-th pivot row, column
+  // q[k] the k-th pivot column, R the row scaling (multiply by rs, or divide when !recip).
+  struct Factors {
+    std::vector<int> l_ptr, l_col, u_ptr, u_row, p, q;
+    std::vector<double> l_val, u_val, u_inverse_diagonal, rs;
+    bool recip = false;
+    bool ready = false;
+  };
 
   std::vector<double> control_;
   void* symbolic_ = nullptr;
   void* numeric_ = nullptr;
   CscMatrix analysed_pattern_;  // pattern of the symbolic analysis (values unused)
+  Factors lu_;
+  std::vector<int> raw_l_ptr_, raw_l_col_, raw_u_ptr_, raw_u_row_;  // get_numeric's output
+  std::vector<double> raw_l_val_, raw_u_val_;
+  std::vector<int> next_slot_;  // transposing U
+  std::vector<double> work_;
 };
 
 }  // namespace opshock

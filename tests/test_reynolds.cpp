@@ -4,6 +4,7 @@
 // the bearing numbers of a flying slider.
 
 #include "core/jacobian_check.hpp"
+#include "models/bernoulli.hpp"
 #include "models/reynolds.hpp"
 #include "models/steady_air_bearing_system.hpp"
 #include "solvers/analysis/case_setup.hpp"
@@ -48,6 +49,42 @@ double max_error_vs_shooting(const PlaneCase& c, const std::vector<double>& ref)
 }
 
 double inverse_knudsen_per_PH() { return testing::plane_inverse_knudsen_per_PH(); }
+
+// B(z) = z / (e^z - 1) and B'(z) in long double from the definition, multiplied through by e^-z
+// for z > 0 (no overflow), the independent reference of the face fluxes' Bernoulli functions.
+long double bernoulli_reference(long double z) {
+  return z > 0 ? z * std::exp(-z) / -std::expm1(-z) : z / std::expm1(z);
+}
+long double bernoulli_derivative_reference(long double z) {
+  if (z > 0) {
+    const long double e = std::exp(-z), em1 = -std::expm1(-z);
+    return e * (em1 - z) / (em1 * em1);
+  }
+  const long double em1 = std::expm1(z);
+  return (em1 - z * std::exp(z)) / (em1 * em1);
+}
+
+TEST(Reynolds, BernoulliPairMatchesTheDefinitionOnBothSides) {
+  // From the Taylor branch (|z| < 1e-3) to the magnitudes of a flying slider's faces (1e5) and
+  // of a penetrated, floored gap (1e14), where B(-|z|) underflows to zero.
+  for (double z : {-1e14, -700.0, -50.0, -3.0, -1.0, -2e-3, -9e-4, -1e-8, 0.0, 1e-8, 9e-4, 2e-3,
+                   1.0, 3.0, 50.0, 700.0, 1e5, 1e14}) {
+    const BernoulliPair pair = bernoulli_pair(z);
+    for (const auto& [value, at] : {std::pair{pair.plus, z}, std::pair{pair.minus, -z}}) {
+      const long double ref_b = at == 0.0 ? 1.0L : bernoulli_reference(at);
+      const long double ref_db = at == 0.0 ? -0.5L : bernoulli_derivative_reference(at);
+      // Near z = 0 the definition itself loses digits in long double (1e-8: about 1e-11); the
+      // derivative's formula cancels like 1 / |z| just above the Taylor branch.
+      const double tol = std::abs(at) < 1e-3 ? 1e-10 : 1e-14;
+      const double tol_db = std::abs(at) < 1e-3 ? 1e-10 : std::max(1e-14, 1e-15 / std::abs(at));
+      EXPECT_LE(std::abs(value.b - ref_b), tol * std::abs(ref_b) + 1e-300)
+          << "B(" << at << ") = " << value.b << ", reference " << static_cast<double>(ref_b);
+      EXPECT_LE(std::abs(value.db_dz - ref_db), tol_db * std::abs(ref_db) + 1e-300)
+          << "B'(" << at << ") = " << value.db_dz << ", reference "
+          << static_cast<double>(ref_db);
+    }
+  }
+}
 
 TEST(Reynolds, IncompressibleLimitMatchesTheClosedFormPlaneSlider) {
   // At Lambda = 1e-3 the compressible solution is 1 + Lambda p_inc + O(Lambda^2).

@@ -145,6 +145,11 @@ nlohmann::json summary_json(const ShockRunResult& r, const std::vector<std::stri
   j[summary_key::kNewtonIterations] = s.integration.newton_iterations;
   j[summary_key::kFactorizations] = s.integration.factorizations;
   j[summary_key::kLinearSolves] = s.integration.linear_solves;
+  j[summary_key::kGmresIterations] = s.integration.krylov_iterations;
+  j[summary_key::kAssemblyTime_s] = s.integration.assembly_time_s;
+  j[summary_key::kFactorizationTime_s] = s.integration.factorization_time_s;
+  j[summary_key::kSolveTime_s] = s.integration.solve_time_s;
+  j[summary_key::kNewtonTime_s] = s.integration.newton_time_s;
   j[summary_key::kCoupling] = to_string(s.coupling);
   j[summary_key::kPartitionIterations] = s.partition_iterations;
   j[summary_key::kSteadyNewtonIterations] = s.steady_newton_iterations;
