@@ -20,9 +20,17 @@ inline BernoulliValue bernoulli(double z) {
   }
   // B'(z) = (e^z - 1 - z e^z) / (e^z - 1)^2, written with expm1 on the side where the
   // exponential does not overflow (for z > 0 multiplied through by e^-2z).
+  // One transcendental call: below ln 2 the complement e^-z = 1 - (1 - e^-z) >= 1/2 of expm1 is
+  // exact to rounding, above it 1 - e^-z >= 1/2 of exp is.
   if (z > 0.0) {
-    const double e = std::exp(-z);
-    const double em1 = -std::expm1(-z);  // 1 - e^-z
+    double e, em1;  // e^-z, 1 - e^-z
+    if (z < M_LN2) {
+      em1 = -std::expm1(-z);
+      e = 1.0 - em1;
+    } else {
+      e = std::exp(-z);
+      em1 = 1.0 - e;
+    }
     return {z * e / em1, e * (em1 - z) / (em1 * em1)};
   }
   const double em1 = std::expm1(z);  // e^z - 1 < 0

@@ -109,7 +109,7 @@ double five_point_lu_entries(int nx, int ny) {
 }  // namespace
 
 double lu_bytes_of_entries(double lu_entries, double unknowns) {
-  return 1.5 * 12.0 * (lu_entries + unknowns);
+  return 30.0 * (lu_entries + unknowns);
 }
 
 double grid_lu_bytes(int nx, int ny) {

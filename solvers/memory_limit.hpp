@@ -43,8 +43,11 @@ double predicted_grid_lu_bytes(int nx, int ny);
 // The same from the symbolic analysis of the whole nx x ny grid's pattern (any size).
 double grid_lu_bytes(int nx, int ny);
 
-// The bytes a factorization with `lu_entries` entries in L and U of `unknowns` unknowns takes:
-// 12 an entry (a value and a row index) and half as much again for the frontal work space.
+// The bytes a factorization with `lu_entries` entries in L and U of `unknowns` unknowns takes at
+// its peak: 12 an entry (a value and a row index) in UMFPACK's factors and 18 in the copies
+// UmfpackSolver solves with (L once, U as UMFPACK gives it and by rows), made while UMFPACK's
+// are still held; more than UMFPACK's frontal work space during the factorization (half as
+// much again as its factors).
 double lu_bytes_of_entries(double lu_entries, double unknowns);
 
 

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <type_traits>
 
 namespace opshock {
 
@@ -60,9 +61,9 @@ bool UmfpackSolver::extract_factors() {
       n_row != n_col)
     return false;
   const auto n = static_cast<std::size_t>(n_row);
-  raw_l_ptr_.resize(n + 1);
-  raw_l_col_.resize(static_cast<std::size_t>(lnz));
-  raw_l_val_.resize(static_cast<std::size_t>(lnz));
+  lu_.l_ptr.resize(n + 1);
+  lu_.l_col.resize(static_cast<std::size_t>(lnz));
+  lu_.l_val.resize(static_cast<std::size_t>(lnz));
   raw_u_ptr_.resize(n + 1);
   raw_u_row_.resize(static_cast<std::size_t>(unz));
   raw_u_val_.resize(static_cast<std::size_t>(unz));
@@ -71,30 +72,19 @@ bool UmfpackSolver::extract_factors() {
   lu_.rs.resize(n);
   lu_.u_inverse_diagonal.resize(n);
   int recip = 0;
-  if (umfpack_di_get_numeric(raw_l_ptr_.data(), raw_l_col_.data(), raw_l_val_.data(),
+  if (umfpack_di_get_numeric(lu_.l_ptr.data(), lu_.l_col.data(), lu_.l_val.data(),
                              raw_u_ptr_.data(), raw_u_row_.data(), raw_u_val_.data(),
                              lu_.p.data(), lu_.q.data(), lu_.u_inverse_diagonal.data(), &recip,
                              lu_.rs.data(), numeric_) != UMFPACK_OK)
     return false;
   lu_.recip = recip != 0;
-  // Drop the diagonals: L's are ones, U's are kept inverted.
-  const auto strip = [n](const std::vector<int>& ptr, const std::vector<int>& index,
-                         const std::vector<double>& value, std::vector<int>& out_ptr,
-                         std::vector<int>& out_index, std::vector<double>& out_value) {
-    out_ptr.resize(n + 1);
-    out_index.clear();
-    out_value.clear();
-    out_ptr[0] = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      for (int e = ptr[i]; e < ptr[i + 1]; ++e)
-        if (static_cast<std::size_t>(index[static_cast<std::size_t>(e)]) != i) {
-          out_index.push_back(index[static_cast<std::size_t>(e)]);
-          out_value.push_back(value[static_cast<std::size_t>(e)]);
-        }
-      out_ptr[i + 1] = static_cast<int>(out_index.size());
-    }
-  };
-  strip(raw_l_ptr_, raw_l_col_, raw_l_val_, lu_.l_ptr, lu_.l_col, lu_.l_val);
+  // L by rows as UMFPACK gives it, each row's diagonal (one) its last entry: the sweep stops
+  // before it.
+  for (std::size_t i = 0; i < n; ++i) {
+    const int last = lu_.l_ptr[i + 1] - 1;
+    if (last < lu_.l_ptr[i] || lu_.l_col[static_cast<std::size_t>(last)] != static_cast<int>(i))
+      return false;
+  }
   // U by rows (the transpose of its column form), without the diagonal.
   lu_.u_ptr.assign(n + 1, 0);
   for (std::size_t j = 0; j < n; ++j)
@@ -123,12 +113,21 @@ bool UmfpackSolver::extract_factors() {
   return true;
 }
 
+double UmfpackSolver::copy_bytes() const {
+  const auto bytes = [](const auto& v) {
+    return static_cast<double>(v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type));
+  };
+  return bytes(lu_.l_ptr) + bytes(lu_.l_col) + bytes(lu_.l_val) + bytes(lu_.u_ptr) +
+         bytes(lu_.u_row) + bytes(lu_.u_val) + bytes(lu_.u_inverse_diagonal) + bytes(lu_.p) +
+         bytes(lu_.q) + bytes(lu_.rs) + bytes(raw_u_ptr_) + bytes(raw_u_row_) +
+         bytes(raw_u_val_) + bytes(next_slot_);
+}
+
 // The factorization's memory from the symbolic analysis, before the numeric factorization
 // allocates it. With the symmetric strategy (UMFPACK's choice for the structurally symmetric
-// Reynolds Jacobian) the factors hold Info[UMFPACK_SYMMETRIC_LUNZ] entries (AMD on A + A'); 12
-// bytes an entry (a value and a row index) and half as much again for the frontal work space
-// bound what UMFPACK reports after the factorization (measured on 64 x 56 to 512 x 448 cells:
-// 9-11 bytes an entry at its peak). Its own peak estimate assumes unsymmetric pivoting and was
+// Reynolds Jacobian) the factors hold Info[UMFPACK_SYMMETRIC_LUNZ] entries (AMD on A + A');
+// lu_bytes_of_entries counts UMFPACK's factors, its frontal work space and the copies solved
+// with (UMFPACK reported 9-11 bytes an entry at its own peak on 64 x 56 to 512 x 448 cells). Its own peak estimate assumes unsymmetric pivoting and was
 // 10-30 times the actual peak there, so it is used only with the unsymmetric strategy.
 void UmfpackSolver::check_memory(const CscMatrix& a, const double* info) {
   const bool symmetric = info[UMFPACK_STRATEGY_USED] == UMFPACK_STRATEGY_SYMMETRIC;
@@ -180,8 +179,9 @@ FactorizationStatus UmfpackSolver::factorize(const CscMatrix& a) {
                                 &numeric_, control_.data(), info);
     ++stats_.factorizations;
   }
-  stats_.memory_peak_bytes =
-      std::max(stats_.memory_peak_bytes, info[UMFPACK_PEAK_MEMORY] * info[UMFPACK_SIZE_OF_UNIT]);
+  const double unit_bytes = info[UMFPACK_SIZE_OF_UNIT];
+  stats_.memory_peak_bytes = std::max(stats_.memory_peak_bytes, info[UMFPACK_PEAK_MEMORY] * unit_bytes);
+  const double numeric_bytes = info[UMFPACK_NUMERIC_SIZE] * unit_bytes;
   if (status == UMFPACK_WARNING_singular_matrix) {
     free_numeric();
     last_error_ = "UMFPACK: matrix is singular";
@@ -195,6 +195,8 @@ FactorizationStatus UmfpackSolver::factorize(const CscMatrix& a) {
   {
     ScopedTimer timer(stats_.factorization_time_s);
     const bool copied = extract_factors();
+    // UMFPACK's factors and their copies are held together until it frees its own.
+    if (copied) stats_.memory_peak_bytes = std::max(stats_.memory_peak_bytes, numeric_bytes + copy_bytes());
     if (numeric_) umfpack_di_free_numeric(&numeric_);
     numeric_ = nullptr;
     if (!copied) {
@@ -229,7 +231,7 @@ bool UmfpackSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   const int* lp = lu_.l_ptr.data();
   const int* lj = lu_.l_col.data();
   const double* lx = lu_.l_val.data();
-  for (Eigen::Index i = 0; i < n; ++i) y[i] -= sparse_dot(lp[i], lp[i + 1], lj, lx, y);
+  for (Eigen::Index i = 0; i < n; ++i) y[i] -= sparse_dot(lp[i], lp[i + 1] - 1, lj, lx, y);
   const int* up = lu_.u_ptr.data();
   const int* ui = lu_.u_row.data();
   const double* ux = lu_.u_val.data();

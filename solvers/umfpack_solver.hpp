@@ -31,9 +31,10 @@ class UmfpackSolver final : public SparseLinearSolver {
   void free_numeric();
   // Copies the factors of numeric_ into lu_ and frees numeric_; false if UMFPACK refuses.
   bool extract_factors();
+  double copy_bytes() const;  // held by the copies of the factors and their work arrays
 
-  // P R A Q = L U: L unit lower triangular and U upper triangular, both by rows and without
-  // their diagonals (kept inverted apart), row p[k] of A the k-th pivot row, column
+  // P R A Q = L U: L unit lower triangular by rows, each row's diagonal its last entry, and U
+  // upper triangular by rows without its diagonal (kept inverted apart), row p[k] of A the k-th pivot row, column
   // q[k] the k-th pivot column, R the row scaling (multiply by rs, or divide when !recip).
   struct Factors {
     std::vector<int> l_ptr, l_col, u_ptr, u_row, p, q;
@@ -47,8 +48,8 @@ class UmfpackSolver final : public SparseLinearSolver {
   void* numeric_ = nullptr;
   CscMatrix analysed_pattern_;  // pattern of the symbolic analysis (values unused)
   Factors lu_;
-  std::vector<int> raw_l_ptr_, raw_l_col_, raw_u_ptr_, raw_u_row_;  // get_numeric's output
-  std::vector<double> raw_l_val_, raw_u_val_;
+  std::vector<int> raw_u_ptr_, raw_u_row_;  // U by columns, as get_numeric gives it
+  std::vector<double> raw_u_val_;
   std::vector<int> next_slot_;  // transposing U
   std::vector<double> work_;
 };

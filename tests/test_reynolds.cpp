@@ -67,8 +67,9 @@ long double bernoulli_derivative_reference(long double z) {
 TEST(Reynolds, BernoulliPairMatchesTheDefinitionOnBothSides) {
   // From the Taylor branch (|z| < 1e-3) to the magnitudes of a flying slider's faces (1e5) and
   // of a penetrated, floored gap (1e14), where B(-|z|) underflows to zero.
-  for (double z : {-1e14, -700.0, -50.0, -3.0, -1.0, -2e-3, -9e-4, -1e-8, 0.0, 1e-8, 9e-4, 2e-3,
-                   1.0, 3.0, 50.0, 700.0, 1e5, 1e14}) {
+  // Both sides of ln 2, where the positive branch switches from expm1 to exp.
+  for (double z : {-1e14, -700.0, -50.0, -3.0, -1.0, -0.7, -0.69, -2e-3, -9e-4, -1e-8, 0.0, 1e-8,
+                   9e-4, 2e-3, 0.5, 0.69, 0.7, 1.0, 3.0, 50.0, 700.0, 1e5, 1e14}) {
     const BernoulliPair pair = bernoulli_pair(z);
     for (const auto& [value, at] : {std::pair{pair.plus, z}, std::pair{pair.minus, -z}}) {
       const long double ref_b = at == 0.0 ? 1.0L : bernoulli_reference(at);
