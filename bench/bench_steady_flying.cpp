@@ -205,8 +205,9 @@ void BM_SteadyEvaluation(benchmark::State& state) {
   CscMatrix& jacobian = fj.jacobian;
   const Eigen::VectorXd& x = fj.x;
   Eigen::VectorXd& residual = fj.residual;
+  const bool with_jacobian = state.range(2) != 0;
   for (auto _ : state) {
-    system.evaluate(x, residual, &jacobian);
+    system.evaluate(x, residual, with_jacobian ? &jacobian : nullptr);
     benchmark::DoNotOptimize(residual.data());
     benchmark::DoNotOptimize(jacobian.values.data());
     benchmark::ClobberMemory();
@@ -267,10 +268,6 @@ void BM_SteadyFactorization(benchmark::State& state) {
   state.SetLabel(to_string(solver->type()) + (border ? ", bordered" : ", whole matrix"));
 }
 
-void Grids(benchmark::internal::Benchmark* b) {
-  for (long m : {65, 129, 257}) b->Args({m, m});
-  b->ArgNames({"nx", "ny"})->Unit(benchmark::kMillisecond);
-}
 
 // Full solves: a fixed, small number of iterations per grid (Iterations() holds for a whole
 // registration, hence one per grid) so the program runs in minutes on 2 cores.
@@ -280,7 +277,14 @@ BENCHMARK(BM_SteadyFlying)->Args({129, 129})->Iterations(2)->ArgNames({"nx", "ny
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SteadyFlying)->Args({257, 257})->Iterations(1)->ArgNames({"nx", "ny"})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_SteadyEvaluation)->Apply(Grids)->UseRealTime();
+// One evaluation of the residual with its Jacobian (jacobian:1) and of the residual alone, as
+// Newton's line search evaluates it (jacobian:0).
+void GridsAndJacobian(benchmark::internal::Benchmark* b) {
+  for (long m : {65, 129, 257})
+    for (long with_jacobian : {1, 0}) b->Args({m, m, with_jacobian});
+  b->ArgNames({"nx", "ny", "jacobian"})->Unit(benchmark::kMillisecond);
+}
+BENCHMARK(BM_SteadyEvaluation)->Apply(GridsAndJacobian)->UseRealTime();
 void GridsAndBorder(benchmark::internal::Benchmark* b) {
   for (long m : {65, 129, 257})
     for (long bordered : {0, 1}) b->Args({m, m, bordered});

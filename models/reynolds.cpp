@@ -47,13 +47,17 @@ struct FaceFlux {
 struct HalfCell {
   double alpha, beta, dab_dd, dalpha_dh, dbeta_dh;
 };
+// kDerivatives = false: alpha and beta only (a residual without its Jacobian).
+template <bool kDerivatives>
 HalfCell half_cell(const Side& side, double lambda) {
-  const double e = side.d / side.distance;
-  const double s = lambda * side.h * side.distance / side.d;
+  const double inverse_distance = 1.0 / side.distance;
+  const double e = side.d * inverse_distance;
+  const double s = lambda * side.h / e;
   const BernoulliPair pair = bernoulli_pair(s);
   const BernoulliValue& bp = pair.plus;
   const BernoulliValue& bm = pair.minus;
-  return {e * bm.b, e * bp.b, bp.b * bm.b / side.distance, -lambda * bm.db_dz * side.dh,
+  if constexpr (!kDerivatives) return {e * bm.b, e * bp.b, 0.0, 0.0, 0.0};
+  return {e * bm.b, e * bp.b, bp.b * bm.b * inverse_distance, -lambda * bm.db_dz * side.dh,
           lambda * bp.db_dz * side.dh};
 }
 
@@ -61,21 +65,24 @@ HalfCell half_cell(const Side& side, double lambda) {
 // (a recess step on the face): eliminating the face pressure P_f from
 //   m = alpha_l P_l - beta_l P_f = alpha_r P_f - beta_r P_r
 // gives m = (alpha_l alpha_r P_l - beta_l beta_r P_r) / (beta_l + alpha_r).
+template <bool kDerivatives>
 FaceFlux face_flux(const Side& l, const Side& r, double lambda) {
-  const HalfCell hl = half_cell(l, lambda), hr = half_cell(r, lambda);
+  const HalfCell hl = half_cell<kDerivatives>(l, lambda), hr = half_cell<kDerivatives>(r, lambda);
   const double den = hl.beta + hr.alpha;
   const double num = hl.alpha * hr.alpha * l.p - hl.beta * hr.beta * r.p;
   const double m = num / den;
-  const double dm_dal = hr.alpha * l.p / den;
-  const double dm_dbl = -hr.beta * r.p / den - m / den;
-  const double dm_dar = hl.alpha * l.p / den - m / den;
-  const double dm_dbr = -hl.beta * r.p / den;
+  if constexpr (!kDerivatives) return FaceFlux{m, 0.0, 0.0, 0.0, 0.0};
+  const double inverse_den = 1.0 / den;
+  const double dm_dal = hr.alpha * l.p * inverse_den;
+  const double dm_dbl = (-hr.beta * r.p - m) * inverse_den;
+  const double dm_dar = (hl.alpha * l.p - m) * inverse_den;
+  const double dm_dbr = -hl.beta * r.p * inverse_den;
   const double dm_ddl = (dm_dal + dm_dbl) * hl.dab_dd;
   const double dm_ddr = (dm_dar + dm_dbr) * hr.dab_dd;
   FaceFlux f;
   f.m = m;
-  f.dm_dp_left = hl.alpha * hr.alpha / den + dm_ddl * l.dd_dp;
-  f.dm_dp_right = -hl.beta * hr.beta / den + dm_ddr * r.dd_dp;
+  f.dm_dp_left = hl.alpha * hr.alpha * inverse_den + dm_ddl * l.dd_dp;
+  f.dm_dp_right = -hl.beta * hr.beta * inverse_den + dm_ddr * r.dd_dp;
   f.dm_dh_left = dm_dal * hl.dalpha_dh + dm_dbl * hl.dbeta_dh + dm_ddl * l.dd_dh;
   f.dm_dh_right = dm_dar * hr.dalpha_dh + dm_dbr * hr.dbeta_dh + dm_ddr * r.dd_dh;
   return f;
@@ -83,9 +90,14 @@ FaceFlux face_flux(const Side& l, const Side& r, double lambda) {
 
 // The flux through an edge of the slider, where P = 1: m = alpha P_l - beta (cell on the
 // left of the edge) or m = alpha - beta P_r (cell on the right).
+template <bool kDerivatives>
 FaceFlux edge_flux(const Side& cell, double lambda, bool cell_on_left) {
-  const HalfCell h = half_cell(cell, lambda);
+  const HalfCell h = half_cell<kDerivatives>(cell, lambda);
   FaceFlux f{};
+  if constexpr (!kDerivatives) {
+    f.m = cell_on_left ? h.alpha * cell.p - h.beta : h.alpha - h.beta * cell.p;
+    return f;
+  }
   if (cell_on_left) {
     f.m = h.alpha * cell.p - h.beta;
     const double dm_dd = (cell.p - 1.0) * h.dab_dd;
@@ -218,6 +230,16 @@ void ReynoldsModel::cell_coefficients(const Eigen::VectorXd& x, const Offsets& a
 void ReynoldsModel::evaluate(const Eigen::VectorXd& x, const Offsets& at,
                              const ReynoldsTimeTerm* time, Eigen::VectorXd& residual,
                              std::vector<double>* jacobian_values) const {
+  if (jacobian_values)
+    evaluate_rows<true>(x, at, time, residual, jacobian_values);
+  else
+    evaluate_rows<false>(x, at, time, residual, nullptr);
+}
+
+template <bool kJacobian>
+void ReynoldsModel::evaluate_rows(const Eigen::VectorXd& x, const Offsets& at,
+                                  const ReynoldsTimeTerm* time, Eigen::VectorXd& residual,
+                                  std::vector<double>* jacobian_values) const {
   const int nx = grid_.nx(), ny = grid_.ny(), n = cells();
   std::vector<CellCoefficients> cc;
   cell_coefficients(x, at, cc);
@@ -227,7 +249,7 @@ void ReynoldsModel::evaluate(const Eigen::VectorXd& x, const Offsets& at,
     double dp[5] = {0, 0, 0, 0, 0};
     double dh[5] = {0, 0, 0, 0, 0};
   };
-  std::vector<RowJacobian> rj(jacobian_values ? static_cast<std::size_t>(n) : 0);
+  std::vector<RowJacobian> rj(kJacobian ? static_cast<std::size_t>(n) : 0);
   for (int c = 0; c < n; ++c) residual[at.pressure + c] = 0.0;
   enum { kSelf = 0, kWest = 1, kEast = 2, kSouth = 3, kNorth = 4 };
 
@@ -242,7 +264,7 @@ void ReynoldsModel::evaluate(const Eigen::VectorXd& x, const Offsets& at,
     // dir_left: position of `right` in left's stencil; dir_right: of `left` in right's.
     if (left >= 0) {
       residual[at.pressure + left] += f.m * length;
-      if (jacobian_values) {
+      if constexpr (kJacobian) {
         RowJacobian& r = rj[static_cast<std::size_t>(left)];
         r.dp[kSelf] += f.dm_dp_left * length;
         r.dh[kSelf] += f.dm_dh_left * length;
@@ -256,7 +278,7 @@ void ReynoldsModel::evaluate(const Eigen::VectorXd& x, const Offsets& at,
     }
     if (right >= 0) {
       residual[at.pressure + right] -= f.m * length;
-      if (jacobian_values) {
+      if constexpr (kJacobian) {
         RowJacobian& r = rj[static_cast<std::size_t>(right)];
         r.dp[kSelf] -= f.dm_dp_right * length;
         r.dh[kSelf] -= f.dm_dh_right * length;
@@ -273,9 +295,9 @@ void ReynoldsModel::evaluate(const Eigen::VectorXd& x, const Offsets& at,
   const double inv_l = 1.0 / length_m_;
   // The flux through a face between cells `left` and `right` (-1: the slider's edge).
   auto flux = [&](int left, int right, double half_l, double half_r, double lambda) {
-    if (left < 0) return edge_flux(side_of(right, half_r), lambda, false);
-    if (right < 0) return edge_flux(side_of(left, half_l), lambda, true);
-    return face_flux(side_of(left, half_l), side_of(right, half_r), lambda);
+    if (left < 0) return edge_flux<kJacobian>(side_of(right, half_r), lambda, false);
+    if (right < 0) return edge_flux<kJacobian>(side_of(left, half_l), lambda, true);
+    return face_flux<kJacobian>(side_of(left, half_l), side_of(right, half_r), lambda);
   };
   // x faces (normal +X), face length dY.
   for (int j = 0; j < ny; ++j) {
@@ -310,13 +332,13 @@ void ReynoldsModel::evaluate(const Eigen::VectorXd& x, const Offsets& at,
         const double area = grid_.area(i, j) * inv_l * inv_l;
         const double coef = sigma_s_ * area;
         residual[at.pressure + c] += coef * (time->c0_per_s * k.p * k.hs + (*time->history_per_s)[c]);
-        if (jacobian_values) {
+        if constexpr (kJacobian) {
           rj[static_cast<std::size_t>(c)].dp[kSelf] += coef * time->c0_per_s * k.hs;
           rj[static_cast<std::size_t>(c)].dh[kSelf] += coef * time->c0_per_s * k.p * k.dhs;
         }
       }
   }
-  if (!jacobian_values) return;
+  if constexpr (!kJacobian) return;
 
   // Write in the order of jacobian_entries(): self, W, E, S, N pressures, then z, pitch, roll,
   // each attitude derivative summing dR/dH_k dH_k/da over the stencil cells k.
@@ -374,7 +396,9 @@ AirBearingLoads ReynoldsModel::loads(const Eigen::VectorXd& x, const Offsets& at
   const double lambda = air_.mean_free_path_m;
   const bool slip = air_.slip_model != SlipModel::kContinuum;
   const double z = x[at.attitude], pitch = x[at.attitude + 1], roll = x[at.attitude + 2];
-  Eigen::Matrix<double, 2, Eigen::Dynamic> df_dp = Eigen::Matrix<double, 2, Eigen::Dynamic>::Zero(2, n);
+  const bool derivatives = jacobian != nullptr;
+  Eigen::Matrix<double, 2, Eigen::Dynamic> df_dp =
+      Eigen::Matrix<double, 2, Eigen::Dynamic>::Zero(2, derivatives ? n : 0);
   Eigen::Matrix<double, 2, 3> df_da = Eigen::Matrix<double, 2, 3>::Zero();
   double fx = 0.0, fy = 0.0;
   auto p_at = [&](int c) { return x[at.pressure + c]; };
@@ -395,6 +419,7 @@ AirBearingLoads ReynoldsModel::loads(const Eigen::VectorXd& x, const Offsets& at
       for (int k = 0; k < 2; ++k) {
         const double tau = mu * u[k] / den;
         (k == 0 ? fx : fy) += tau * area;
+        if (!derivatives) continue;
         df_dp(k, c) += -tau / den * dden_dp * area;
         for (int a = 0; a < 3; ++a) df_da(k, a) += -tau / den * dh_da[a] * area;
       }
@@ -411,6 +436,7 @@ AirBearingLoads ReynoldsModel::loads(const Eigen::VectorXd& x, const Offsets& at
         const double dpdx = pa * (p_hi - p_lo) / (x_hi - x_lo);
         const double tau = -0.5 * g.h * dpdx;
         (k == 0 ? fx : fy) += tau * area;
+        if (!derivatives) continue;
         const double dtau_dphi = -0.5 * g.h * pa / (x_hi - x_lo) * area;
         if (has_hi) df_dp(k, c + stride) += dtau_dphi;
         if (has_lo) df_dp(k, c - stride) -= dtau_dphi;

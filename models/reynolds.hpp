@@ -155,6 +155,10 @@ class ReynoldsModel {
 
  private:
   struct CellCoefficients;
+  // evaluate() with and without the Jacobian, so that a residual alone skips the derivatives.
+  template <bool kJacobian>
+  void evaluate_rows(const Eigen::VectorXd& x, const Offsets& at, const ReynoldsTimeTerm* time,
+                     Eigen::VectorXd& residual, std::vector<double>* jacobian_values) const;
   void cell_coefficients(const Eigen::VectorXd& x, const Offsets& at,
                          std::vector<CellCoefficients>& cells) const;
 

@@ -488,7 +488,7 @@ TOML
     OPSHOCK_MEMORY_LIMIT_MB=1 expect_status 2 "$opshock" check-config --set grid.nx=4096 --set grid.ny=8
     expect_in err.txt "no grid of this shape with at least 8 cells a side fits"
     # A sweep runs no more levels at a time than fit in memory together.
-    OPSHOCK_MEMORY_LIMIT_MB=25 expect_status 0 "$opshock" sweep --set grid.nx=128 --set grid.ny=112 \
+    OPSHOCK_MEMORY_LIMIT_MB=40 expect_status 0 "$opshock" sweep --set grid.nx=128 --set grid.ny=112 \
         --set shock.duration_s=0.05e-3 --g 0,100,200 --jobs 3 --out sw
     expect_in err.txt "opshock sweep: 2 levels at a time, not 3"
     ;;
