@@ -115,7 +115,8 @@ bool UmfpackSolver::extract_factors() {
 
 double UmfpackSolver::copy_bytes() const {
   const auto bytes = [](const auto& v) {
-    return static_cast<double>(v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type));
+    using Value = typename std::decay_t<decltype(v)>::value_type;
+    return static_cast<double>(v.capacity() * sizeof(Value));
   };
   return bytes(lu_.l_ptr) + bytes(lu_.l_col) + bytes(lu_.l_val) + bytes(lu_.u_ptr) +
          bytes(lu_.u_row) + bytes(lu_.u_val) + bytes(lu_.u_inverse_diagonal) + bytes(lu_.p) +
@@ -127,7 +128,8 @@ double UmfpackSolver::copy_bytes() const {
 // allocates it. With the symmetric strategy (UMFPACK's choice for the structurally symmetric
 // Reynolds Jacobian) the factors hold Info[UMFPACK_SYMMETRIC_LUNZ] entries (AMD on A + A');
 // lu_bytes_of_entries counts UMFPACK's factors, its frontal work space and the copies solved
-// with (UMFPACK reported 9-11 bytes an entry at its own peak on 64 x 56 to 512 x 448 cells). Its own peak estimate assumes unsymmetric pivoting and was
+// with (UMFPACK reported 9-11 bytes an entry at its own peak on 64 x 56 to 512 x 448 cells).
+// Its own peak estimate assumes unsymmetric pivoting and was
 // 10-30 times the actual peak there, so it is used only with the unsymmetric strategy.
 void UmfpackSolver::check_memory(const CscMatrix& a, const double* info) {
   const bool symmetric = info[UMFPACK_STRATEGY_USED] == UMFPACK_STRATEGY_SYMMETRIC;
@@ -180,7 +182,8 @@ FactorizationStatus UmfpackSolver::factorize(const CscMatrix& a) {
     ++stats_.factorizations;
   }
   const double unit_bytes = info[UMFPACK_SIZE_OF_UNIT];
-  stats_.memory_peak_bytes = std::max(stats_.memory_peak_bytes, info[UMFPACK_PEAK_MEMORY] * unit_bytes);
+  stats_.memory_peak_bytes =
+      std::max(stats_.memory_peak_bytes, info[UMFPACK_PEAK_MEMORY] * unit_bytes);
   const double numeric_bytes = info[UMFPACK_NUMERIC_SIZE] * unit_bytes;
   if (status == UMFPACK_WARNING_singular_matrix) {
     free_numeric();
@@ -196,7 +199,9 @@ FactorizationStatus UmfpackSolver::factorize(const CscMatrix& a) {
     ScopedTimer timer(stats_.factorization_time_s);
     const bool copied = extract_factors();
     // UMFPACK's factors and their copies are held together until it frees its own.
-    if (copied) stats_.memory_peak_bytes = std::max(stats_.memory_peak_bytes, numeric_bytes + copy_bytes());
+    if (copied)
+      stats_.memory_peak_bytes =
+          std::max(stats_.memory_peak_bytes, numeric_bytes + copy_bytes());
     if (numeric_) umfpack_di_free_numeric(&numeric_);
     numeric_ = nullptr;
     if (!copied) {

@@ -1,10 +1,10 @@
 #pragma once
 // UMFPACK (unsymmetric multifrontal LU) behind SparseLinearSolver. The factors are copied out
-// of UMFPACK's Numeric object after each factorization (P R A Q = L U, both by rows)
-// and the solves are two plain sparse triangular sweeps over them, row by row: UMFPACK's own solve walks
-// its frontal-matrix storage and took about 2.7 ns an entry of L and U on the shock step's
-// Jacobian, the sweeps about a third of that (bench_linear_solvers, "solve"). The Numeric object
-// is freed once its factors are copied.
+// of UMFPACK's Numeric object after each factorization (P R A Q = L U, both by rows) and the
+// solves are two plain sparse triangular sweeps over them, row by row: UMFPACK's own solve
+// walks its frontal-matrix storage and took about 2.7 ns an entry of L and U on the shock
+// step's Jacobian, the sweeps about a third of that on a quiet machine (bench_linear_solvers,
+// BM_Solve; README, Benchmarks). The Numeric object is freed once its factors are copied.
 
 #include "solvers/linear_solver.hpp"
 
@@ -34,8 +34,9 @@ class UmfpackSolver final : public SparseLinearSolver {
   double copy_bytes() const;  // held by the copies of the factors and their work arrays
 
   // P R A Q = L U: L unit lower triangular by rows, each row's diagonal its last entry, and U
-  // upper triangular by rows without its diagonal (kept inverted apart), row p[k] of A the k-th pivot row, column
-  // q[k] the k-th pivot column, R the row scaling (multiply by rs, or divide when !recip).
+  // upper triangular by rows without its diagonal (kept inverted apart); row p[k] of A the k-th
+  // pivot row, column q[k] the k-th pivot column, R the row scaling (multiply by rs, or divide
+  // when !recip).
   struct Factors {
     std::vector<int> l_ptr, l_col, u_ptr, u_row, p, q;
     std::vector<double> l_val, u_val, u_inverse_diagonal, rs;

@@ -11,6 +11,8 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -83,6 +85,41 @@ TEST(Umfpack, MatchesDenseLuOnAnUnsymmetricMatrix) {
   ASSERT_TRUE(solver->solve(b, x));
   const Eigen::VectorXd ref = a.to_dense().partialPivLu().solve(b);
   EXPECT_LT(relative_error(x, ref), kDirectSolveTolerance);
+}
+
+// The solve sweeps the factors UMFPACK gives (P R A Q = L U) itself: a matrix with a zero
+// diagonal (the grid matrix's rows shifted by two, off its stencil, so every pivot is off the
+// diagonal) and rows scaled from 1e-8 to 1e8 (UMFPACK's row scaling R) is solved exactly.
+TEST(Umfpack, SolvesWithOffDiagonalPivotsAndScaledRows) {
+  const CscMatrix g = grid_matrix(10, 0.1, 0.4);
+  const int n = g.rows;
+  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(n, n);
+  const Eigen::MatrixXd gd = g.to_dense();
+  for (int i = 0; i < n; ++i) {
+    const double scale = std::pow(10.0, -8.0 + 16.0 * i / (n - 1));
+    dense.row(i) = scale * gd.row((i + 2) % n);
+  }
+  ASSERT_TRUE(dense.diagonal().isZero());
+  CscMatrix a;
+  a.rows = a.cols = n;
+  a.col_ptr.assign(static_cast<std::size_t>(n) + 1, 0);
+  for (int c = 0; c < n; ++c) {
+    for (int r = 0; r < n; ++r)
+      if (dense(r, c) != 0.0) {
+        a.row_index.push_back(r);
+        a.values.push_back(dense(r, c));
+      }
+    a.col_ptr[static_cast<std::size_t>(c) + 1] = static_cast<int>(a.row_index.size());
+  }
+  // b = A x_true: its entries span the rows' scales, and a solver that undoes the row scaling
+  // exactly recovers x_true to the conditioning of the equilibrated matrix.
+  const Eigen::VectorXd x_true = random_vector(n, 3);
+  const Eigen::VectorXd b = dense * x_true;
+  auto solver = make_linear_solver(LinearSolverKind::kUmfpack);
+  ASSERT_EQ(solver->factorize(a), FactorizationStatus::kSuccess);
+  Eigen::VectorXd x;
+  ASSERT_TRUE(solver->solve(b, x));
+  EXPECT_LT(relative_error(x, x_true), kDirectSolveTolerance);
 }
 
 TEST(Cholmod, MatchesDenseCholeskyOnAnSpdMatrix) {
