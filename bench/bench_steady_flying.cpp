@@ -268,7 +268,6 @@ void BM_SteadyFactorization(benchmark::State& state) {
   state.SetLabel(to_string(solver->type()) + (border ? ", bordered" : ", whole matrix"));
 }
 
-
 // Full solves: a fixed, small number of iterations per grid (Iterations() holds for a whole
 // registration, hence one per grid) so the program runs in minutes on 2 cores.
 BENCHMARK(BM_SteadyFlying)->Args({65, 65})->Iterations(5)->ArgNames({"nx", "ny"})

@@ -29,7 +29,8 @@ class UmfpackSolver final : public SparseLinearSolver {
   // analysis) would need more than memory_limit().
   void check_memory(const CscMatrix& a, const double* info);
   void free_numeric();
-  // Copies the factors of numeric_ into lu_ and frees numeric_; false if UMFPACK refuses.
+  // Copies the factors of numeric_ into lu_ (factorize() frees numeric_ after it); false if
+  // UMFPACK refuses, L's rows are not as documented or a pivot of U is zero or not finite.
   bool extract_factors();
   double copy_bytes() const;  // held by the copies of the factors and their work arrays
 

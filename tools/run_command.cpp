@@ -176,7 +176,7 @@ nlohmann::json summary_json(const ShockRunResult& r, const std::vector<std::stri
 
 // The attitude plots mark the first dimple separation, when there is one.
 std::vector<std::string> plot_history(const std::filesystem::path& dir,
-                                      const ShockRunSummary& summary, bool dimple_unilateral,
+                                      const ShockRunSummary& summary,
                                       const std::vector<LimiterConfig>& limiters, bool quiet) {
   using plot::Curve;
   using plot::LinePlot;
@@ -230,7 +230,7 @@ std::vector<std::string> plot_history(const std::filesystem::path& dir,
       if (p.png.filename().string().rfind("absolute_", 0) == 0 ||
           p.png.filename() == "relative_attitude.png" || p.png.filename() == "dimple.png")
         p.markers.emplace_back(summary.first_dimple_separation_time_s * 1e3,
-                               dimple_unilateral ? "dimple separates"
+                               summary.dimple_unilateral ? "dimple separates"
                                                  : "bilateral dimple in tension");
   return plot::render_all(plots, "run", quiet);
 }
@@ -297,8 +297,7 @@ int run_run(const RunCommandOptions& o) {
   write_json(dir / "summary.json", summary_json(r, {}));
   history.close();
   const std::vector<std::string> warnings =
-      r.history.size() > 1 ? plot_history(dir, r.summary, config.suspension.dimple_separation,
-                                             config.suspension.limiters, o.run.quiet)
+      r.history.size() > 1 ? plot_history(dir, r.summary, config.suspension.limiters, o.run.quiet)
                            : std::vector<std::string>{"no time steps: no plot written"};
   if (!warnings.empty()) write_json(dir / "summary.json", summary_json(r, warnings));
   folder->publish();

@@ -55,7 +55,8 @@ struct SuspensionContactsParams {
 // The contacts on `suspension`'s points (slider_z, dimple_z, ...): the dimple first, then the
 // limiters in their order. The modes must carry the dimple as a spring of
 // params.dimple_stiffness_N_per_m (imported modes: the external FE's dimple stiffness), which
-// the unilateral dimple takes off when it opens; modes with a rigid dimple are refused. Throws std::invalid_argument for a bad parameter.
+// the unilateral dimple takes off when it opens; modes with a rigid dimple are refused. Throws
+// std::invalid_argument for a bad parameter.
 SuspensionContacts suspension_contacts(const SuspensionContactsParams& params,
                                        const ModalStructure& suspension);
 
