@@ -66,12 +66,12 @@ ElasticPatchSolver::ElasticPatchSolver(const PatchGrid& grid, const ElasticPlast
     for (int di = 0; di < grid_.nx; ++di)
       table_[static_cast<std::size_t>(di + grid_.nx * dj)] =
           love_influence_m(di * grid_.dx_m, dj * grid_.dy_m, a, b) / pair_.composite_modulus_Pa;
-}
-
-double ElasticPatchSolver::influence_m_per_Pa(int e, int f) const {
-  const int di = std::abs(e % grid_.nx - f % grid_.nx);
-  const int dj = std::abs(e / grid_.nx - f / grid_.nx);
-  return table_[static_cast<std::size_t>(di + grid_.nx * dj)];
+  column_.resize(table_.size());
+  row_.resize(table_.size());
+  for (int e = 0; e < grid_.size(); ++e) {
+    column_[static_cast<std::size_t>(e)] = e % grid_.nx;
+    row_[static_cast<std::size_t>(e)] = e / grid_.nx;
+  }
 }
 
 ElasticPatchSolver::Solution ElasticPatchSolver::solve(const Eigen::VectorXd& h,
@@ -121,7 +121,7 @@ ElasticPatchSolver::Solution ElasticPatchSolver::solve(const Eigen::VectorXd& h,
         for (int f : plastic) r -= influence_m_per_Pa(e, f) * hardness;
         rhs[i] = r;
       }
-      if (previous && previous->elastic == s.elastic && previous->factor.rows() == ne) {
+      if (previous && previous->factor && previous->elastic == s.elastic) {
         s.factor = previous->factor;
       } else {
         Eigen::MatrixXd k_ee(ne, ne);
@@ -130,15 +130,16 @@ ElasticPatchSolver::Solution ElasticPatchSolver::solve(const Eigen::VectorXd& h,
           for (int j = 0; j <= i; ++j)
             k_ee(i, j) = k_ee(j, i) = influence_m_per_Pa(e, s.elastic[static_cast<std::size_t>(j)]);
         }
-        s.factor.compute(k_ee);
-        if (s.factor.info() != Eigen::Success)
+        auto factor = std::make_shared<Eigen::LLT<Eigen::MatrixXd>>(k_ee);
+        if (factor->info() != Eigen::Success)
           throw std::logic_error("ElasticPatchSolver: the influence matrix is not positive "
                                  "definite");
+        s.factor = std::move(factor);
       }
-      const Eigen::VectorXd p = s.factor.solve(rhs);
+      const Eigen::VectorXd p = s.factor->solve(rhs);
       for (int i = 0; i < ne; ++i) s.pressure_Pa[s.elastic[static_cast<std::size_t>(i)]] = p[i];
     } else {
-      s.factor = Eigen::LLT<Eigen::MatrixXd>();
+      s.factor.reset();
     }
     // Deformed gaps at the candidates.
     for (int e : candidates) {
@@ -178,7 +179,7 @@ Eigen::MatrixXd ElasticPatchSolver::pressure_derivative(const Solution& s,
   if (ne == 0) return dp;
   Eigen::MatrixXd rhs(ne, dgap.cols());
   for (int i = 0; i < ne; ++i) rhs.row(i) = -dgap.row(s.elastic[static_cast<std::size_t>(i)]);
-  const Eigen::MatrixXd sol = s.factor.solve(rhs);
+  const Eigen::MatrixXd sol = s.factor->solve(rhs);
   for (int i = 0; i < ne; ++i) dp.row(s.elastic[static_cast<std::size_t>(i)]) = sol.row(i);
   return dp;
 }

@@ -32,6 +32,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
+#include <cstdlib>
+#include <memory>
 #include <vector>
 
 namespace opshock {
@@ -73,7 +75,8 @@ class ElasticPatchSolver {
     Eigen::VectorXd deformed_gap_m;    // h + K p at the candidates (h < 0), h elsewhere
     std::vector<ElementState> state;   // size()
     std::vector<int> elastic;          // indices of the elastic set E
-    Eigen::LLT<Eigen::MatrixXd> factor;  // of K_EE (empty when E is empty)
+    // Of K_EE (null when E is empty); shared, not copied, by the solutions that reuse it.
+    std::shared_ptr<const Eigen::LLT<Eigen::MatrixXd>> factor;
     int iterations = 0;                // active-set iterations
     bool converged = true;
   };
@@ -90,7 +93,11 @@ class ElasticPatchSolver {
   Eigen::MatrixXd pressure_derivative(const Solution& s, const Eigen::MatrixXd& dgap_m) const;
 
   // Influence coefficient [m/Pa] between elements e and f (symmetric).
-  double influence_m_per_Pa(int e, int f) const;
+  double influence_m_per_Pa(int e, int f) const {
+    const std::size_t u = static_cast<std::size_t>(e), v = static_cast<std::size_t>(f);
+    return table_[static_cast<std::size_t>(std::abs(column_[u] - column_[v]) +
+                                           grid_.nx * std::abs(row_[u] - row_[v]))];
+  }
   const PatchGrid& grid() const { return grid_; }
   const ElasticPlasticPair& pair() const { return pair_; }
 
@@ -100,6 +107,7 @@ class ElasticPatchSolver {
   PatchGrid grid_;
   ElasticPlasticPair pair_;
   std::vector<double> table_;  // influence at offsets (|di|, |dj|): table_[di + nx dj] [m/Pa]
+  std::vector<int> column_, row_;  // of each element: i = e mod nx, j = e div nx
 };
 
 }  // namespace opshock

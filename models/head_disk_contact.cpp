@@ -267,6 +267,11 @@ struct HeadDiskContact::CachedPatch {
   std::unique_ptr<ElasticPatchSolver> solver;  // built at the first interpenetration
   ElasticPatchSolver::Solution last;  // the last solve (warm start, reusable factor)
   bool solved = false;
+  // The rigid gaps `last` solved, and its pressures' attitude derivative (0 x 0 until asked):
+  // an evaluation at the same gaps (the same attitude: a residual, then its Jacobian; every
+  // pressure column of a finite-difference check) reuses them instead of solving again.
+  Eigen::VectorXd last_gap_m;
+  Eigen::MatrixXd last_dp;
   Eigen::MatrixXd gap_gradient;  // elements x 3: dh / d(z, pitch, roll)
   double x1_m = 0.0, y1_m = 0.0;  // the box's far corner (the key, with x0, y0)
   std::uint64_t last_use = 0;
@@ -449,12 +454,17 @@ HeadDiskContact::Loads HeadDiskContact::evaluate(const Attitude& a, const Attitu
     if (!patch.solver)
       patch.solver = std::make_unique<ElasticPatchSolver>(
           g.grid, ElasticPlasticPair{law_.params().composite_modulus_Pa, law_.params().hardness_Pa});
-    patch.last = patch.solver->solve(h, patch.solved ? &patch.last : nullptr);
-    patch.solved = true;
+    if (!(patch.solved && patch.last_gap_m.size() == h.size() && patch.last_gap_m == h)) {
+      patch.last = patch.solver->solve(h, patch.solved ? &patch.last : nullptr);
+      patch.solved = true;
+      patch.last_gap_m = h;
+      patch.last_dp.resize(0, 0);
+    }
     const ElasticPatchSolver::Solution& s = patch.last;
     l.converged = l.converged && s.converged;
-    Eigen::MatrixXd dp;
-    if (d_attitude) dp = patch.solver->pressure_derivative(s, patch.gap_gradient);
+    if (d_attitude && patch.last_dp.size() == 0)
+      patch.last_dp = patch.solver->pressure_derivative(s, patch.gap_gradient);
+    const Eigen::MatrixXd& dp = patch.last_dp;
     for (int e = 0; e < n; ++e) {
       if (-h[e] > l.max_penetration_m) {
         l.max_penetration_m = -h[e];
