@@ -220,11 +220,12 @@ ContactLaw::ContactLaw(const ContactParams& params) : params_(params) {
   damping_coefficient_ = hunt_crossley_damping_for_restitution(
       params_.coefficient_of_restitution, params_.damping_clip_width, params_.damping_floor);
   gauss_legendre_unit(params_.quadrature_points, nodes_, weights_);
+  at_mean_plane_ = asperity(0.0);
 }
 
 ContactLaw::Asperity ContactLaw::asperity_on_slider(double h) const {
   if (h >= 0.0) return asperity(h);
-  const Asperity at0 = asperity(0.0);
+  const Asperity& at0 = at_mean_plane_;
   const double w = params_.summit_height_std_m;
   const double e = std::exp(h / w);
   return {at0.pressure_Pa - at0.dp_dgap_Pa_per_m * w * (1.0 - e), at0.dp_dgap_Pa_per_m * e};

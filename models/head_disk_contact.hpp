@@ -145,6 +145,7 @@ class ContactLaw {
   double damping_coefficient_;
   std::vector<double> nodes_;    // Gauss-Legendre on [0, 1]
   std::vector<double> weights_;
+  Asperity at_mean_plane_{0.0, 0.0};  // asperity(0): where asperity_on_slider saturates from
 };
 
 class HeadDiskContact {
