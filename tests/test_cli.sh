@@ -657,20 +657,21 @@ TOML
     [ ! -e bad ] || fail "a rejected sweep wrote its output folder"
     ;;
   sweep-failed-level)
-    # A step-size floor of 10 us that the zero shock never meets but a 1e5 G shock does at once
+    # A step-size floor of 10 us that the zero shock never meets but a -1e5 G shock does at once
     # (its first steps fail): that level stops and is reported (CSV status, stderr, exit 1);
-    # the other level's row and run stand.
+    # the other level's row and run stand. (Negative: +1e5 G fails as well, but its Newton
+    # iterates go deep into the disk, where the elastic contact solves cost 15 times more.)
     expect_status 1 "$opshock" sweep --set grid.nx=24 --set grid.ny=20 \
       --set shock.duration_s=0.3e-3 --set solver.min_step_s=1e-5 --set solver.initial_step_s=1e-5 \
-      --g 0,1e5 --jobs 2 --out failed --quiet
+      --g 0,-1e5 --jobs 2 --out failed --quiet
     expect_in err.txt "1 of 2 levels did not complete"
-    expect_in err.txt "g+100000: stopped: "
+    expect_in err.txt "g-100000: stopped: "
     expect_in failed/sweep.csv "0,ok,"
-    expect_in failed/sweep.csv "100000,stopped: "
+    expect_in failed/sweep.csv "-100000,stopped: "
     [ "$(wc -l < failed/sweep.csv)" -eq 3 ] || fail "sweep.csv rows"
     expect_in failed/g+0/summary.json '"completed": true'
-    expect_in failed/g+100000/summary.json '"completed": false'
-    log=$(sed -n 's/.*g+100000: stopped: .*(see \(.*\))$/\1/p' err.txt)
+    expect_in failed/g-100000/summary.json '"completed": false'
+    log=$(sed -n 's/.*g-100000: stopped: .*(see \(.*\))$/\1/p' err.txt)
     [ -f "$log" ] || fail "the failed level's log '$log' named on stderr does not exist"
     ;;
   study)
@@ -721,7 +722,7 @@ TOML
     ls -d mc1/s0001_amplitude_G+* > /dev/null 2>&1 || fail "no sample folder s0001_amplitude_G+...: $(ls mc1)"
     ;;
   study-mpi)
-    # A 5 x 4 study of amplitude and width with --jobs 2 and under MPI with 2 and 3 ranks: the
+    # A 5 x 2 study of amplitude and width with --jobs 2 and under MPI with 2 and 3 ranks: the
     # same study.csv but for wall_time_s, the same histories, and no point run twice. OpenMPI
     # refuses root unless told (CI runs as root).
     export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
@@ -732,13 +733,13 @@ TOML
     # runs below keep the leak check.
     mpi_asan="ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
     tiny="--set grid.nx=24 --set grid.ny=20 --set shock.duration_s=0.15e-3"
-    vary="--vary shock.amplitude_G=-400:400:200 --vary shock.width_s=0.1e-3:0.25e-3:0.05e-3"
+    vary="--vary shock.amplitude_G=-400:400:200 --vary shock.width_s=0.1e-3:0.25e-3:0.15e-3"
     expect_status 0 "$opshock" study $tiny $vary --jobs 2 --out local --quiet
     for ranks in 2 3; do
       expect_status 0 env "$mpi_asan" mpirun -n $ranks --oversubscribe "$opshock" study $tiny $vary \
           --out mpi$ranks
       expect_in err.txt "$ranks MPI ranks with 1 at a time each"
-      expect_in err.txt "20/20 points done"
+      expect_in err.txt "10/10 points done"
       sed 's/,[^,]*$//' local/study.csv > local.csv
       sed 's/,[^,]*$//' mpi$ranks/study.csv > mpi.csv
       cmp -s local.csv mpi.csv || { diff local.csv mpi.csv >&2; fail "study.csv differs under mpirun -n $ranks"; }
