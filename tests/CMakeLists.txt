@@ -115,7 +115,7 @@ opshock_add_test(test_partitioned SOURCES test_partitioned.cpp)
 # the flat punch and the fully plastic limit; its pressure derivative against finite differences.
 opshock_add_test(test_elastic_contact SOURCES test_elastic_contact.cpp)
 # A free rigid slider dropped flat, on an edge and on a corner: the configured restitution and
-# the peak force's convergence in the contact resolution (about a minute: long).
+# the peak force's convergence in the contact resolution (18-45 s each: long).
 opshock_add_test(test_slider_drop SOURCES test_slider_drop.cpp LABELS long)
 # Seeded random-mutation fuzzing of the input readers (tests/fuzz/fuzz_readers.cpp): one test
 # per reader, from its corpus tests/fuzz/corpus/TARGET, seed 1, bounded by an input count (the
