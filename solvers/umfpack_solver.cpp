@@ -55,11 +55,11 @@ void UmfpackSolver::free_numeric() {
   lu_.ready = false;
 }
 
-bool UmfpackSolver::extract_factors() {
+UmfpackSolver::Extraction UmfpackSolver::extract_factors() {
   int lnz = 0, unz = 0, n_row = 0, n_col = 0, nz_udiag = 0;
   if (umfpack_di_get_lunz(&lnz, &unz, &n_row, &n_col, &nz_udiag, numeric_) != UMFPACK_OK ||
       n_row != n_col)
-    return false;
+    return Extraction::kRefused;
   const auto n = static_cast<std::size_t>(n_row);
   lu_.l_ptr.resize(n + 1);
   lu_.l_col.resize(static_cast<std::size_t>(lnz));
@@ -76,14 +76,14 @@ bool UmfpackSolver::extract_factors() {
                              raw_u_ptr_.data(), raw_u_row_.data(), raw_u_val_.data(),
                              lu_.p.data(), lu_.q.data(), lu_.u_inverse_diagonal.data(), &recip,
                              lu_.rs.data(), numeric_) != UMFPACK_OK)
-    return false;
+    return Extraction::kRefused;
   lu_.recip = recip != 0;
   // L by rows as UMFPACK gives it, each row's diagonal (one) its last entry: the sweep stops
   // before it.
   for (std::size_t i = 0; i < n; ++i) {
     const int last = lu_.l_ptr[i + 1] - 1;
     if (last < lu_.l_ptr[i] || lu_.l_col[static_cast<std::size_t>(last)] != static_cast<int>(i))
-      return false;
+      return Extraction::kRefused;
   }
   // U by rows (the transpose of its column form), without the diagonal.
   lu_.u_ptr.assign(n + 1, 0);
@@ -106,11 +106,11 @@ bool UmfpackSolver::extract_factors() {
     }
   for (std::size_t k = 0; k < n; ++k) {
     const double d = lu_.u_inverse_diagonal[k];
-    if (!(d != 0.0) || !std::isfinite(d)) return false;
+    if (!(d != 0.0) || !std::isfinite(d)) return Extraction::kBadPivot;
     lu_.u_inverse_diagonal[k] = 1.0 / d;
   }
   lu_.ready = true;
-  return true;
+  return Extraction::kCopied;
 }
 
 double UmfpackSolver::copy_bytes() const {
@@ -197,14 +197,19 @@ FactorizationStatus UmfpackSolver::factorize(const CscMatrix& a) {
   }
   {
     ScopedTimer timer(stats_.factorization_time_s);
-    const bool copied = extract_factors();
+    const Extraction extraction = extract_factors();
     // UMFPACK's factors and their copies are held together until it frees its own.
-    if (copied)
+    if (extraction == Extraction::kCopied)
       stats_.memory_peak_bytes =
           std::max(stats_.memory_peak_bytes, numeric_bytes + copy_bytes());
     if (numeric_) umfpack_di_free_numeric(&numeric_);
     numeric_ = nullptr;
-    if (!copied) {
+    if (extraction == Extraction::kBadPivot) {
+      lu_.ready = false;
+      last_error_ = "UMFPACK: a pivot of U is zero or not finite (a matrix with NaN or Inf?)";
+      return FactorizationStatus::kSingular;
+    }
+    if (extraction == Extraction::kRefused) {
       lu_.ready = false;
       last_error_ = "UMFPACK: the factors could not be copied out of the Numeric object";
       return FactorizationStatus::kFailure;

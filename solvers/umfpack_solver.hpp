@@ -29,8 +29,13 @@ class UmfpackSolver final : public SparseLinearSolver {
   // analysis) would need more than memory_limit().
   void check_memory(const CscMatrix& a, const double* info);
   void free_numeric();
-  // Copies the factors of numeric_ into lu_ and frees numeric_; false if UMFPACK refuses.
-  bool extract_factors();
+  // Copies the factors of numeric_ into lu_ (numeric_ is kept).
+  enum class Extraction {
+    kCopied,
+    kBadPivot,  // a diagonal entry of U is zero or not finite
+    kRefused,   // UMFPACK's get_lunz or get_numeric failed, or L's rows are not as documented
+  };
+  Extraction extract_factors();
   double copy_bytes() const;  // held by the copies of the factors and their work arrays
 
   // P R A Q = L U: L unit lower triangular by rows, each row's diagonal its last entry, and U

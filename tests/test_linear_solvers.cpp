@@ -12,10 +12,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <random>
 
 #if defined(__GLIBC__)
@@ -226,6 +226,19 @@ TEST(Umfpack, ReportsASingularMatrixAsAStatus) {
   const CscMatrix good = grid_matrix(6, 0.1, 0.0);
   EXPECT_EQ(solver->factorize(good), FactorizationStatus::kSuccess);
   EXPECT_EQ(solver->stats().analyses, 1);
+}
+
+// A NaN in the matrix (a model's evaluation gone wrong) gives no usable factorization: a
+// status that names it, not a solve that returns NaN.
+TEST(Umfpack, ReportsANonFiniteMatrixAsAStatus) {
+  CscMatrix a = grid_matrix(6, 0.1, 0.0);
+  a.values[static_cast<std::size_t>(a.slot(7, 7))] = std::numeric_limits<double>::quiet_NaN();
+  auto solver = make_linear_solver(LinearSolverKind::kUmfpack);
+  EXPECT_NE(solver->factorize(a), FactorizationStatus::kSuccess);
+  EXPECT_FALSE(solver->last_error().empty());
+  Eigen::VectorXd x;
+  EXPECT_FALSE(solver->solve(Eigen::VectorXd::Ones(a.rows), x));
+  EXPECT_EQ(solver->factorize(grid_matrix(6, 0.1, 0.0)), FactorizationStatus::kSuccess);
 }
 
 TEST(Cholmod, ReportsAnIndefiniteMatrixAsAStatus) {
