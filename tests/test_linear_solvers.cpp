@@ -228,13 +228,14 @@ TEST(Umfpack, ReportsASingularMatrixAsAStatus) {
   EXPECT_EQ(solver->stats().analyses, 1);
 }
 
-// A NaN in the matrix (a model's evaluation gone wrong) gives no usable factorization: a
-// status that names it, not a solve that returns NaN.
+// An infinite entry (a model's evaluation gone wrong) gives no usable factorization: a status
+// (UMFPACK itself reports NaN and Inf pivots as singular; the copy of the factors checks its
+// pivots again), not a solve that returns NaN.
 TEST(Umfpack, ReportsANonFiniteMatrixAsAStatus) {
   CscMatrix a = grid_matrix(6, 0.1, 0.0);
-  a.values[static_cast<std::size_t>(a.slot(7, 7))] = std::numeric_limits<double>::quiet_NaN();
+  a.values[static_cast<std::size_t>(a.slot(7, 7))] = std::numeric_limits<double>::infinity();
   auto solver = make_linear_solver(LinearSolverKind::kUmfpack);
-  EXPECT_NE(solver->factorize(a), FactorizationStatus::kSuccess);
+  EXPECT_EQ(solver->factorize(a), FactorizationStatus::kSingular);
   EXPECT_FALSE(solver->last_error().empty());
   Eigen::VectorXd x;
   EXPECT_FALSE(solver->solve(Eigen::VectorXd::Ones(a.rows), x));
