@@ -660,7 +660,8 @@ TOML
     # A step-size floor of 10 us that the zero shock never meets but a -1e5 G shock does at once
     # (its first steps fail): that level stops and is reported (CSV status, stderr, exit 1);
     # the other level's row and run stand. (Negative: +1e5 G fails as well, but its Newton
-    # iterates go deep into the disk, where the elastic contact solves cost 15 times more.)
+    # iterates go deep into the disk, and the elastic contact solves made that level take 15
+    # times as long: 4.8 s against 0.3 s in Release, 80 s under the sanitizers.)
     expect_status 1 "$opshock" sweep --set grid.nx=24 --set grid.ny=20 \
       --set shock.duration_s=0.3e-3 --set solver.min_step_s=1e-5 --set solver.initial_step_s=1e-5 \
       --g 0,-1e5 --jobs 2 --out failed --quiet

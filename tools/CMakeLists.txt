@@ -21,8 +21,8 @@ add_executable(opshock
 target_compile_definitions(opshock PRIVATE OPSHOCK_VERSION="${PROJECT_VERSION}")
 # CLI11 2.1 (Debian 12) is header-only and costs each file that includes it about 11 s of
 # compilation at -O3; compiled as two unity batches (one per core of a small machine), the
-# tool builds in 0.3 of the CPU time (91 s against 305 s, measured in one session). The files' local names (in their
-# anonymous namespaces) must therefore differ from one file to the next.
+# tool builds in 0.3 of the CPU time (91 s against 305 s, measured in one session). The
+# files' local names (in their anonymous namespaces) must therefore differ between files.
 set_target_properties(opshock PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 9)
 target_link_libraries(opshock PRIVATE opshock_analysis opshock_inverse
                       opshock_build_flags CLI11::CLI11)
