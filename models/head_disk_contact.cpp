@@ -364,9 +364,52 @@ HeadDiskContact::CachedPatch& HeadDiskContact::refine(const ScreeningCluster& k,
   return *refined;
 }
 
+int HeadDiskContact::holding_box(const ContactPatchGeometry& g, const Eigen::VectorXd& h,
+                                 const std::vector<KeptBox>& boxes,
+                                 const std::vector<char>& used) {
+  for (std::size_t b = 0; b < boxes.size(); ++b) {
+    if (used[b]) continue;
+    const KeptBox& box = boxes[b];
+    bool holds = true;
+    for (int e = 0; e < g.grid.size() && holds; ++e) {
+      if (!(h[e] < 0.0)) continue;
+      const Eigen::Vector2d c = g.element_center_m(e);
+      holds = c.x() >= box.x0_m && c.x() <= box.x1_m && c.y() >= box.y0_m && c.y() <= box.y1_m;
+    }
+    if (holds) return static_cast<int>(b);
+  }
+  return -1;
+}
+
+double HeadDiskContact::recorded_impact_speed(const CachedPatch& cluster_patch,
+                                              const std::vector<KeptBox>& boxes) {
+  const ContactPatchGeometry& g = cluster_patch.geometry;
+  double speed = 0.0;
+  for (const KeptBox& box : boxes)
+    if (box.x0_m <= cluster_patch.x1_m && box.x1_m >= g.x0_m && box.y0_m <= cluster_patch.y1_m &&
+        box.y1_m >= g.y0_m)
+      speed = std::max(speed, box.impact_speed_m_per_s);
+  return speed;
+}
+
+double HeadDiskContact::fastest_approach_m_per_s(const CachedPatch& patch, const Eigen::VectorXd& h,
+                                                 const Eigen::Vector3d& w,
+                                                 Eigen::Vector3d* d_rate) {
+  double fastest = -std::numeric_limits<double>::infinity();
+  for (int e = 0; e < h.size(); ++e) {
+    if (!(h[e] < 0.0)) continue;
+    const double approach = -patch.gap_gradient.row(e).dot(w);
+    if (approach > fastest) {
+      fastest = approach;
+      if (d_rate) *d_rate = -patch.gap_gradient.row(e).transpose();
+    }
+  }
+  return fastest;
+}
+
 HeadDiskContact::Loads HeadDiskContact::evaluate(const Attitude& a, const Attitude* rate,
                                                  double impact_speed,
-                                                 const std::vector<Eigen::Vector4d>* frozen,
+                                                 const std::vector<KeptBox>* frozen,
                                                  Eigen::Matrix3d* d_attitude,
                                                  Eigen::Matrix3d* d_rate) const {
   Loads l;
@@ -412,12 +455,12 @@ HeadDiskContact::Loads HeadDiskContact::evaluate(const Attitude& a, const Attitu
     l.asperity_force_N = l.asperity[0];
     return l;
   }
-  // The recorded impact speed, or the current approach speed (a function of the rate) where it
-  // is faster: none recorded, or a stale one of an earlier, slower approach.
-  Eigen::Vector3d dv_drate = Eigen::Vector3d::Zero();
-  const double v_now = rate ? approach_speed_m_per_s(a, *rate, &dv_drate) : 0.0;
-  const bool speed_from_rate = rate && !(impact_speed >= v_now);
-  const double v_impact = speed_from_rate ? v_now : impact_speed;
+  // The impact speed each patch's Hunt-Crossley factor divides by: the largest of the speed
+  // recorded at the asperity onset (the lowest point's), the speed its kept box recorded, and
+  // the current approach speed of its fastest interpenetrating element (a function of the
+  // rate: no speed recorded yet, or a stale one of an earlier, slower approach, or another
+  // part of the slider coming down faster than the lowest point did), so that no element's
+  // factor exceeds 1 + c while it approaches.
   const Eigen::Vector3d w = rate ? Eigen::Vector3d(rate->z_m, rate->pitch_rad, rate->roll_rad)
                                  : Eigen::Vector3d::Zero();
   std::vector<char> used(frozen ? frozen->size() : 0, 0);
@@ -426,24 +469,15 @@ HeadDiskContact::Loads HeadDiskContact::evaluate(const Attitude& a, const Attitu
     Eigen::VectorXd h = gaps(refined->geometry);
     // A box kept from the last accepted step that holds every interpenetrating element of the
     // cluster's patch: within a step the discretization then stays put and the loads smooth.
-    bool kept = false;
-    if (frozen) {
-      const ContactPatchGeometry& g = refined->geometry;
-      for (std::size_t b = 0; b < frozen->size() && !kept; ++b) {
-        if (used[b]) continue;
-        const Eigen::Vector4d& box = (*frozen)[b];
-        bool holds = true;
-        for (int e = 0; e < g.grid.size() && holds; ++e) {
-          if (!(h[e] < 0.0)) continue;
-          const Eigen::Vector2d c = g.element_center_m(e);
-          holds = c.x() >= box[0] && c.x() <= box[2] && c.y() >= box[1] && c.y() <= box[3];
-        }
-        if (!holds) continue;
-        used[b] = 1;
-        kept = true;
-        refined = &cached(k, box[0], box[1], box[2], box[3]);
-        h = gaps(refined->geometry);
-      }
+    const double recorded_speed =
+        frozen ? std::max(impact_speed, recorded_impact_speed(*refined, *frozen)) : impact_speed;
+    const int b = frozen ? holding_box(refined->geometry, h, *frozen, used) : -1;
+    const bool kept = b >= 0;
+    if (kept) {
+      used[static_cast<std::size_t>(b)] = 1;
+      const KeptBox& box = (*frozen)[static_cast<std::size_t>(b)];
+      refined = &cached(k, box.x0_m, box.y0_m, box.x1_m, box.y1_m);
+      h = gaps(refined->geometry);
     }
     if (!kept) refined = &refine(k, refined, h, gaps);
     CachedPatch& patch = *refined;
@@ -451,6 +485,10 @@ HeadDiskContact::Loads HeadDiskContact::evaluate(const Attitude& a, const Attitu
     const int n = g.grid.size();
     const double area = g.grid.element_area_m2();
     if (!(h.minCoeff() < 0.0)) continue;
+    Eigen::Vector3d dv_drate = Eigen::Vector3d::Zero();
+    const double v_now = rate ? fastest_approach_m_per_s(patch, h, w, &dv_drate) : 0.0;
+    const bool speed_from_rate = rate && !(recorded_speed >= v_now);
+    const double v_impact = speed_from_rate ? v_now : recorded_speed;
     l.impact_boxes_m.emplace_back(g.x0_m, g.y0_m, patch.x1_m, patch.y1_m);
     if (!patch.solver)
       patch.solver = std::make_unique<ElasticPatchSolver>(
@@ -505,14 +543,20 @@ HeadDiskContact::Loads HeadDiskContact::loads(const Attitude& a, const Attitude&
                                               const std::vector<double>& memory,
                                               Eigen::Matrix3d* d_attitude,
                                               Eigen::Matrix3d* d_rate) const {
-  if (memory.empty() || (memory.size() - 1) % 4 != 0)
-    throw std::invalid_argument("HeadDiskContact::loads: a memory of " +
-                                std::to_string(memory.size()) +
-                                " values; 1 + 4 k (impact speed, k boxes) expected");
-  std::vector<Eigen::Vector4d> boxes;
-  for (std::size_t b = 1; b + 3 < memory.size(); b += 4)
-    boxes.emplace_back(memory[b], memory[b + 1], memory[b + 2], memory[b + 3]);
+  const std::vector<KeptBox> boxes = kept_boxes(memory);
   return evaluate(a, &a_rate, memory[0], &boxes, d_attitude, d_rate);
+}
+
+std::vector<HeadDiskContact::KeptBox> HeadDiskContact::kept_boxes(
+    const std::vector<double>& memory) {
+  if (memory.empty() || (memory.size() - 1) % kValuesPerBox != 0)
+    throw std::invalid_argument("HeadDiskContact: a memory of " + std::to_string(memory.size()) +
+                                " values; 1 + " + std::to_string(kValuesPerBox) +
+                                " k (impact speed, k boxes) expected");
+  std::vector<KeptBox> boxes;
+  for (std::size_t b = 1; b + kValuesPerBox - 1 < memory.size(); b += kValuesPerBox)
+    boxes.push_back({memory[b], memory[b + 1], memory[b + 2], memory[b + 3], memory[b + 4]});
+  return boxes;
 }
 
 HeadDiskContact::Loads HeadDiskContact::loads(const Attitude& a, Eigen::Matrix3d* d_attitude) const {
@@ -521,8 +565,9 @@ HeadDiskContact::Loads HeadDiskContact::loads(const Attitude& a, Eigen::Matrix3d
 
 void HeadDiskContact::update_impact_speeds(const Attitude& a, const Attitude& a_rate,
                                            std::vector<double>& memory) const {
-  const double v = memory.empty() ? 0.0 : memory[0];
-  memory.assign(1, v);
+  const std::vector<KeptBox> previous =
+      memory.empty() ? std::vector<KeptBox>{} : kept_boxes(memory);
+  memory.resize(1);
   const double lowest = surface_.lowest_bound_m(a);
   const double approach = approach_speed_m_per_s(a, a_rate);
   if (lowest >= std::max(law_.asperity_onset_gap_m(), 0.0) || (lowest >= 0.0 && approach < 0.0)) {
@@ -531,7 +576,9 @@ void HeadDiskContact::update_impact_speeds(const Attitude& a, const Attitude& a_
     memory[0] = std::max(approach, law_.params().min_impact_speed_m_per_s);
   }
   // The impact patches' boxes at this state, widened by a tenth of their size on each side
-  // (within the cluster's box) for the contact to grow into during the next step.
+  // (within the cluster's box) for the contact to grow into during the next step, each with
+  // the fastest approach its contact has shown at an accepted state (the kept boxes over the
+  // cluster's box carry it from step to step).
   const auto gaps = [&](const ContactPatchGeometry& g) {
     Eigen::VectorXd h(g.grid.size());
     for (int e = 0; e < g.grid.size(); ++e) {
@@ -540,17 +587,21 @@ void HeadDiskContact::update_impact_speeds(const Attitude& a, const Attitude& a_
     }
     return h;
   };
+  const Eigen::Vector3d w(a_rate.z_m, a_rate.pitch_rad, a_rate.roll_rad);
   for (const ScreeningCluster& k : surface_.clusters(a, 0.0)) {
     CachedPatch* parent = &cached(k);
     Eigen::VectorXd h = gaps(parent->geometry);
     if (!(h.minCoeff() < 0.0)) continue;
     const double cx0 = parent->geometry.x0_m, cy0 = parent->geometry.y0_m;
     const double cx1 = parent->x1_m, cy1 = parent->y1_m;
+    const double recorded = recorded_impact_speed(*parent, previous);
     const CachedPatch& p = refine(k, parent, h, gaps);
+    const double speed = std::max(recorded, fastest_approach_m_per_s(p, h, w, nullptr));
     const double wx = kKeptBoxWidening * (p.x1_m - p.geometry.x0_m);
     const double wy = kKeptBoxWidening * (p.y1_m - p.geometry.y0_m);
     memory.insert(memory.end(), {std::max(p.geometry.x0_m - wx, cx0), std::max(p.geometry.y0_m - wy, cy0),
-                                 std::min(p.x1_m + wx, cx1), std::min(p.y1_m + wy, cy1)});
+                                 std::min(p.x1_m + wx, cx1), std::min(p.y1_m + wy, cy1),
+                                 std::max(speed, 0.0)});
   }
 }
 

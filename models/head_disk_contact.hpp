@@ -23,12 +23,19 @@
 // gap >= 0, p gap = 0, p <= the hardness) on each patch, times the Hunt-Crossley factor
 //   g(1 + alpha delta_rate),  delta_rate = -dh/dt at the element,
 // with
-//  - alpha = c(e) / v_impact, v_impact the approach speed of the lowest point recorded when it
-//    came within the asperity onset of the disk, approaching (at least min_impact_speed_m_per_s;
-//    the memory, kept by update_impact_speeds), or the current approach speed of the lowest
-//    point where that is faster (none recorded yet: a step that jumps from clear flight into
-//    interpenetration; or a stale speed of an earlier, slower approach), then a function of the
-//    rate (and so in the rate derivative); so the factor stays below 1 + c during compression;
+//  - alpha = c(e) / v_impact, v_impact for each patch (each contact) the largest of: the
+//    approach speed of the lowest point recorded when it came within the asperity onset of the
+//    disk, approaching (at least min_impact_speed_m_per_s); the fastest approach the patch's
+//    contact showed at the accepted steps since it began (both the memory, kept by
+//    update_impact_speeds); and the current approach speed of the patch's fastest
+//    interpenetrating element (none recorded yet: a step that jumps from clear flight into
+//    interpenetration; a stale speed of an earlier, slower approach; or a part of the slider
+//    that comes down faster than its lowest point did, as when it rotates onto a second edge),
+//    then a function of the rate (and so in the rate derivative); so no element's factor
+//    exceeds 1 + c while it approaches. (With one slider-wide speed, that of the lowest point, a
+//    slider that touched slowly at one corner and then swung its other edge down at 30 times
+//    that speed put a factor of about 40 on that edge's elastic force: spikes of 20 times the
+//    elastic force in the +550 G slap.)
 //  - g(q) a smooth clip of the damping factor at a small floor f > 0, so that the damping never
 //    pulls (no tension) and a slider inside the disk always feels a force, also while it leaves
 //    faster than the surfaces recover:
@@ -189,7 +196,8 @@ class HeadDiskContact {
   Loads loads(const Attitude& a, Eigen::Matrix3d* d_attitude = nullptr) const;
 
   // The memory: the impact speed [m/s] (0 between impacts), then the boxes (x0, y0, x1, y1)
-  // [m] of the impact patches at the last accepted step, 4 values each.
+  // [m] of the impact patches at the last accepted step with their contacts' impact speeds
+  // [m/s], kValuesPerBox values each.
   int memory_size() const { return 1; }  // at the start: the speed 0, no boxes
   // After an accepted time step, with the lowest point the centre of the lowest screening cell:
   // the impact is over (0) when the slider is clear of the disk by the asperity onset, or out
@@ -198,7 +206,9 @@ class HeadDiskContact {
   // boxes of the impact patches at this state, each widened by kKeptBoxWidening of its size per side
   // (within its cluster's box), are kept: during the next step a cluster whose interpenetrating
   // elements lie in a kept box uses it, so the discretization does not change within a step's
-  // Newton solve (a new contact, or one that outgrows its box, takes a fresh box).
+  // Newton solve (a new contact, or one that outgrows its box, takes a fresh box). Each box
+  // keeps its contact's impact speed: the largest of the speeds recorded by the kept boxes that
+  // overlap its cluster's box and the fastest approach of its interpenetrating elements now.
   void update_impact_speeds(const Attitude& a, const Attitude& a_rate,
                             std::vector<double>& memory) const;
 
@@ -215,9 +225,29 @@ class HeadDiskContact {
   static constexpr int kMaxRefinements = 3;
   // A kept box is the refined box widened by this fraction of its size on each side.
   static constexpr double kKeptBoxWidening = 0.1;
+  // An impact patch's box kept from the last accepted step [m] and its contact's impact speed.
+  struct KeptBox {
+    double x0_m, y0_m, x1_m, y1_m;
+    double impact_speed_m_per_s;
+  };
+  static constexpr std::size_t kValuesPerBox = 5;
+  // The boxes of a memory (std::invalid_argument for a memory of the wrong size).
+  static std::vector<KeptBox> kept_boxes(const std::vector<double>& memory);
+  // The first of `boxes` not yet used that holds every interpenetrating element (h < 0) of the
+  // patch g; -1 if none.
+  static int holding_box(const ContactPatchGeometry& g, const Eigen::VectorXd& h,
+                         const std::vector<KeptBox>& boxes, const std::vector<char>& used);
+  // The largest impact speed of the boxes that overlap a cluster's patch box (0 if none): the
+  // contact the cluster continues, also where it has outgrown its box.
+  static double recorded_impact_speed(const CachedPatch& cluster_patch,
+                                      const std::vector<KeptBox>& boxes);
+  // The fastest approach -dh/dt among a patch's interpenetrating elements (h < 0) at attitude
+  // rate w, and its gradient with respect to the rate (when not null).
+  static double fastest_approach_m_per_s(const CachedPatch& patch, const Eigen::VectorXd& h,
+                                         const Eigen::Vector3d& w, Eigen::Vector3d* d_rate);
   // `frozen` (or null): impact patch boxes kept from the last accepted step.
   Loads evaluate(const Attitude& a, const Attitude* rate, double impact_speed_m_per_s,
-                 const std::vector<Eigen::Vector4d>* frozen, Eigen::Matrix3d* d_attitude,
+                 const std::vector<KeptBox>* frozen, Eigen::Matrix3d* d_attitude,
                  Eigen::Matrix3d* d_rate) const;
   template <class Gaps>
   CachedPatch& refine(const ScreeningCluster& cluster, CachedPatch* start,

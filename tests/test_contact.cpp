@@ -504,11 +504,20 @@ TEST(Contact, ImpactSpeedMemoryRecordsTheApproachSpeedAsTheSliderComesNear) {
   std::vector<double> memory;
   contact.update_impact_speeds(a, {-0.04, 0.0, 0.0}, memory);  // approaching at 4 cm/s
   ASSERT_GE(memory.size(), 1u);
-  ASSERT_EQ((memory.size() - 1) % 4, 0u);  // the speed, then the impact patches' boxes
+  // The speed, then the impact patches' boxes (x0, y0, x1, y1) with their contacts' speeds.
+  ASSERT_EQ((memory.size() - 1) % 5, 0u);
+  ASSERT_GT(memory.size(), 1u);
   EXPECT_DOUBLE_EQ(memory[0], 0.04);
-  // Still near a step later, now separating: the recorded speed stays.
+  for (std::size_t b = 1; b < memory.size(); b += 5) EXPECT_DOUBLE_EQ(memory[b + 4], 0.04);
+  // Still near a step later, now separating: the recorded speeds stay.
   contact.update_impact_speeds(a, {0.01, 0.0, 0.0}, memory);
   EXPECT_DOUBLE_EQ(memory[0], 0.04);
+  ASSERT_GT(memory.size(), 1u);
+  for (std::size_t b = 1; b < memory.size(); b += 5) EXPECT_DOUBLE_EQ(memory[b + 4], 0.04);
+  // Approaching faster than recorded: each contact keeps the fastest approach it has shown.
+  contact.update_impact_speeds(a, {-0.07, 0.0, 0.0}, memory);
+  EXPECT_DOUBLE_EQ(memory[0], 0.04);
+  for (std::size_t b = 1; b < memory.size(); b += 5) EXPECT_DOUBLE_EQ(memory[b + 4], 0.07);
   // Lifted clear: cleared; back in while separating: nothing recorded (the loads then take the
   // current approach speed); approaching slower than the floor: the floor.
   Attitude up = a;
@@ -528,6 +537,36 @@ TEST(Contact, ImpactSpeedMemoryRecordsTheApproachSpeedAsTheSliderComesNear) {
   EXPECT_EQ(memory[0], floor);
   contact.update_impact_speeds(near, {0.02, 0.0, 0.0}, memory);
   EXPECT_EQ(memory[0], 0.0);
+}
+
+// A slider that touched slowly (the recorded speed at the floor) and now swings about its
+// lowest point, so the rest of its line contact comes down at up to ~7 cm/s (a roll rate of
+// 100 rad/s): the Hunt-Crossley factor 1 + c (approach / v_impact) must stay at most 1 + c on
+// every element, so the impact force is at most (1 + c) times the undamped one. With one
+// slider-wide speed (the lowest point's: still, so the recorded floor) the factor on the far
+// elements was up to about 1 + 70 c.
+TEST(Contact, AContactComingDownFasterThanItsLowestPointIsDampedAtMostOnePlusC) {
+  const Config config = coarse_default();
+  const AirBearingCase c(air_bearing_params(config));
+  const HeadDiskContact contact(contact_params(config), c.reynolds);
+  // Unrolled, 1 nm into the disk at the trailing edge: a line contact along the edge.
+  const Attitude a = attitude_from_nominal(c.reynolds, -1e-9, 130e-6, 0.0);
+  const double undamped = contact.loads(a).impact_force_N;
+  ASSERT_GT(undamped, 0.0);
+  const double one_plus_c = 1.0 + contact.law().damping_coefficient();
+  const ContactSurface::LowestCell low = contact.surface().lowest_cell(a);
+  const std::vector<double> memory{contact.law().params().min_impact_speed_m_per_s};
+  double largest = 0.0;
+  for (const double roll_rate : {-100.0, 100.0}) {
+    // gap rate z - pitch_rate arm_x + roll_rate arm_y, zero at the lowest point.
+    const Attitude rate{-roll_rate * low.arm_y_m, 0.0, roll_rate};
+    const double damped = contact.loads(a, rate, memory, nullptr, nullptr).impact_force_N;
+    std::printf("roll rate %+.0f rad/s: impact %.6e N, undamped %.6e N (ratio %.4f, 1 + c = %.4f)\n",
+                roll_rate, damped, undamped, damped / undamped, one_plus_c);
+    EXPECT_LE(damped, one_plus_c * undamped * (1.0 + 1e-12));
+    largest = std::max(largest, damped);
+  }
+  EXPECT_GT(largest, undamped);  // the approaching part is damped up
 }
 
 // ---------------------------------------------------------------------------------------
