@@ -199,6 +199,7 @@ struct SolverConfig {
   int krylov_refactor_iterations = 0;  // kKrylov: GMRES iterations of a step before a refactor
   double time_rtol = 0.0;
   double time_atol_m = 0.0;
+  double time_rtol_gap_cap_m = 0.0;  // the relative attitude's scale in the relative tolerance
   double initial_step_s = 0.0;
   double max_step_s = 0.0;
   double min_step_s = 0.0;

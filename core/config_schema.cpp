@@ -415,6 +415,13 @@ std::vector<KeySpec> build_keys() {
            "relative local-error tolerance of the BDF2 step control (1)"),
       real(OPSHOCK_FIELD(solver, time_atol_m), 1e-11, left_open(0.0, 1e-6),
            "absolute local-error tolerance of displacements (m)"),
+      real(OPSHOCK_FIELD(solver, time_rtol_gap_cap_m), 1e-7, left_open(0.0, 1.0),
+           "the largest relative attitude (z, and pitch and roll through the slider's half "
+           "length) time_rtol scales the gap's local-error tolerance with: in the flight after "
+           "a break the gap's error stays within time_atol_m + time_rtol * this instead of "
+           "growing with the height, so the slider comes back where a run at tighter "
+           "tolerances does; above the flying attitude's scale, so a run that keeps flying is "
+           "unchanged (m)"),
       real(OPSHOCK_FIELD(solver, initial_step_s), 1e-7, left_open(0.0, 1.0),
            "first time step (s)"),
       real(OPSHOCK_FIELD(solver, max_step_s), 2e-5, left_open(0.0, 1.0),

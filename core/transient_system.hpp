@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 
+#include <limits>
 #include <vector>
 
 namespace opshock {
@@ -59,6 +60,11 @@ class TransientSystem {
   // the step-size control. The stepper accepts a step when every controlled unknown's error
   // estimate e_i satisfies |e_i| <= atol_i + rtol |x_i|.
   virtual Eigen::VectorXd error_tolerance() const = 0;
+  // The largest |x_i| the relative tolerance scales with: |e_i| <= atol_i + rtol min(|x_i|,
+  // cap_i). Default: no cap (+infinity).
+  virtual Eigen::VectorXd error_scale_cap() const {
+    return Eigen::VectorXd::Constant(size(), std::numeric_limits<double>::infinity());
+  }
 
   // The memory at the start of a run (default: none).
   virtual std::vector<double> initial_memory() const { return {}; }

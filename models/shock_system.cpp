@@ -325,10 +325,14 @@ Eigen::VectorXd ShockSystem::storage(const Eigen::VectorXd& x) const {
   return s;
 }
 
-void ShockSystem::set_error_tolerance(double displacement_tolerance_m) {
+void ShockSystem::set_error_tolerance(double displacement_tolerance_m,
+                                      double gap_error_scale_cap_m) {
   if (!(displacement_tolerance_m > 0.0) || !std::isfinite(displacement_tolerance_m))
     throw std::invalid_argument("ShockSystem: the displacement tolerance must be positive");
+  if (!(gap_error_scale_cap_m > 0.0))
+    throw std::invalid_argument("ShockSystem: the gap's error scale cap must be positive");
   displacement_tolerance_m_ = displacement_tolerance_m;
+  gap_error_scale_cap_m_ = gap_error_scale_cap_m;
 }
 
 Eigen::VectorXd ShockSystem::error_tolerance() const {
@@ -340,6 +344,14 @@ Eigen::VectorXd ShockSystem::error_tolerance() const {
     t[base + 1] = t[base + 2] = angle;
   }
   return t;
+}
+
+Eigen::VectorXd ShockSystem::error_scale_cap() const {
+  Eigen::VectorXd c = Eigen::VectorXd::Constant(size(), std::numeric_limits<double>::infinity());
+  c[layout_.relative] = gap_error_scale_cap_m_;
+  c[layout_.relative + 1] = c[layout_.relative + 2] =
+      gap_error_scale_cap_m_ / (0.5 * reynolds_.slider().params().length_m);
+  return c;
 }
 
 std::vector<double> ShockSystem::initial_memory() const {

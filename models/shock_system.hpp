@@ -46,6 +46,7 @@
 
 #include <Eigen/Core>
 
+#include <limits>
 #include <vector>
 
 namespace opshock {
@@ -98,13 +99,21 @@ class ShockSystem final : public TransientSystem {
   // through the slider's half length); pressures, modal coordinates, rates and loads are not
   // controlled. Set by set_error_tolerance (default 1e-11 m).
   Eigen::VectorXd error_tolerance() const override;
+  // The relative attitude's (the gap's) relative tolerance scales with at most
+  // `gap_error_scale_cap_m` (angles through the slider's half length): the gap must be as
+  // accurate in nanometres when the slider comes back from a flight micrometres high as while
+  // it flies; the absolute attitudes of the slider and the disk plane are not capped (their
+  // excursions, e.g. the disk's ringing, are controlled relative to their size). Infinity
+  // (the default) caps nothing.
+  Eigen::VectorXd error_scale_cap() const override;
   // The memory: the contact's impact speed (HeadDiskContact::update_impact_speeds), none
   // without a contact model.
   std::vector<double> initial_memory() const override;
   std::vector<double> accepted_memory(const TimeLevel& level,
                                       const Eigen::VectorXd& x) const override;
 
-  void set_error_tolerance(double displacement_tolerance_m);
+  void set_error_tolerance(double displacement_tolerance_m,
+                           double gap_error_scale_cap_m = std::numeric_limits<double>::infinity());
 
   // The state at rest: the steady pressures, structures at rest, s = r = s0, d = 0, f = 0.
   Eigen::VectorXd initial_state() const;
@@ -152,6 +161,7 @@ class ShockSystem final : public TransientSystem {
   Eigen::Matrix<double, 3, Eigen::Dynamic> phi_slider_;  // suspension modes at the slider
   Eigen::Matrix<double, 3, Eigen::Dynamic> phi_plane_;   // disk modes at the disk plane
   double displacement_tolerance_m_ = 1e-11;
+  double gap_error_scale_cap_m_ = std::numeric_limits<double>::infinity();
 
   JacobianBlock reynolds_block_, suspension_block_, disk_block_, coupling_block_;
 };

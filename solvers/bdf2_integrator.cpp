@@ -90,7 +90,8 @@ Eigen::VectorXd predict(const Past& past, double t_new) {
 // |e_i| / (atol_i + rtol |x_i|) over the controlled unknowns, e = E / (E + P) (x_new - x_pred).
 double local_error_norm(const Past& past, double step, const Bdf2Coefficients& c,
                         const Eigen::VectorXd& x_new, const Eigen::VectorXd& x_pred,
-                        const Eigen::VectorXd& tolerance, double rtol) {
+                        const Eigen::VectorXd& tolerance, const Eigen::VectorXd& cap,
+                        double rtol) {
   const double h1 = past.t[0] - past.t[1], h2 = past.t[1] - past.t[2];
   // Error constants per unit x''': the corrector's E (applied to t^3/6 with exact past
   // values) and the predictor's P = h (h + h1) (h + h1 + h2) / 6.
@@ -102,7 +103,7 @@ double local_error_norm(const Past& past, double step, const Bdf2Coefficients& c
   for (Eigen::Index i = 0; i < x_new.size(); ++i) {
     if (tolerance[i] <= 0.0) continue;
     const double e = factor * std::abs(x_new[i] - x_pred[i]);
-    norm = std::max(norm, e / (tolerance[i] + rtol * std::abs(x_new[i])));
+    norm = std::max(norm, e / (tolerance[i] + rtol * std::min(std::abs(x_new[i]), cap[i])));
   }
   return norm;
 }
@@ -172,6 +173,7 @@ Bdf2Summary Bdf2Integrator::integrate(double t0, double t_end, Eigen::VectorXd& 
   const std::vector<double> stops = step_stops(t0, t_end, breakpoints);
   const TransientSystem& system = step_.system();
   const Eigen::VectorXd tolerance = system.error_tolerance();
+  const Eigen::VectorXd cap = system.error_scale_cap();
   Bdf2Summary summary;
   Past past;
   past.push(t0, x, system.storage(x), system.initial_memory());
@@ -233,7 +235,7 @@ Bdf2Summary Bdf2Integrator::integrate(double t0, double t_end, Eigen::VectorXd& 
     }
     double error_norm = std::numeric_limits<double>::quiet_NaN();
     if (!options_.fixed_step && past.size() >= 3) {
-      error_norm = local_error_norm(past, step, c, x_new, x_pred, tolerance, options_.rtol);
+      error_norm = local_error_norm(past, step, c, x_new, x_pred, tolerance, cap, options_.rtol);
       if (!(error_norm <= 1.0)) {
         ++summary.rejected_error;
         if (!retry(error_shrink(error_norm), "local error")) break;

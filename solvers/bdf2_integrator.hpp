@@ -7,8 +7,8 @@
 // Local error: the quadratic predictor through the last three accepted states is compared with
 // the corrector, e = E / (E + P) (x_{n+1} - x_pred), E and P the two formulas' error constants
 // for the current step ratios (Milne's device), so e estimates the BDF2 local error
-// E h^3 x'''. A step is accepted when |e_i| <= atol_i + rtol |x_i| for every controlled
-// unknown; the next step is h * clamp(0.9 err^(-1/3), 0.2, 2), within [min_step, max_step].
+// E h^3 x'''. A step is accepted when |e_i| <= atol_i + rtol min(|x_i|, cap_i) for every
+// controlled unknown (TransientSystem::error_tolerance and error_scale_cap); the next step is h * clamp(0.9 err^(-1/3), 0.2, 2), within [min_step, max_step].
 // A step whose Newton (or partition) solve fails is retried at a quarter of its size. The first
 // two steps (backward Euler, then BDF2 with only two past states) have no error estimate and
 // are taken at the initial step. Breakpoints (the shock pulse's start, kinks and end) and the

@@ -22,6 +22,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <limits>
 #include <sstream>
 
 namespace opshock {
@@ -53,6 +54,8 @@ class Oscillator final : public TransientSystem {
   int storage_size() const override { return 2; }
   Eigen::VectorXd storage(const Eigen::VectorXd& x) const override { return x; }
   Eigen::VectorXd error_tolerance() const override { return Eigen::Vector2d(atol_, 0.0); }
+  Eigen::VectorXd error_scale_cap() const override { return Eigen::Vector2d::Constant(cap_); }
+  void set_cap(double cap) { cap_ = cap; }
   double exact(double t) const {
     const double wd = w_ * std::sqrt(1 - z_ * z_);
     return std::exp(-z_ * w_ * t) * (std::cos(wd * t) + z_ * w_ / wd * std::sin(wd * t));
@@ -60,6 +63,7 @@ class Oscillator final : public TransientSystem {
 
  private:
   double w_, z_, atol_;
+  double cap_ = std::numeric_limits<double>::infinity();
 };
 
 double oscillator_error(double step, bool fixed, int* steps = nullptr, double atol = 1e-8) {
@@ -105,6 +109,40 @@ TEST(Bdf2Integrator, ErrorControlScalesWithTheTolerance) {
   EXPECT_NEAR(double(steps2) / steps1, 2.0, 0.4);
   // Well below the fixed 4 us steps' error (1.6e-4, FixedStepOrderIsTwoOnAnOscillator).
   EXPECT_LT(e2, 1e-4);
+}
+
+// The relative tolerance scales with min(|u|, cap): on an oscillation of amplitude 1 with
+// rtol 1e-3 and a cap of 1e-5, the step control is that of an absolute tolerance of about
+// atol + rtol cap (2e-8), not the relative one's 1e-3.
+TEST(Bdf2Integrator, TheRelativeToleranceScalesWithTheCappedMagnitude) {
+  const auto run = [](double rtol, double atol, double cap, double* error) {
+    Oscillator osc(2 * M_PI * 1000.0, 0.05, atol);
+    osc.set_cap(cap);
+    TransientStep osc_step(osc);
+    NewtonSolver newton;
+    newton.bind(osc_step);
+    Bdf2Options o;
+    o.initial_step_s = 1e-7;
+    o.max_step_s = 1e-4;
+    o.rtol = rtol;
+    Bdf2Integrator integrator(osc_step, newton, o);
+    Eigen::VectorXd x = Eigen::Vector2d(1.0, 0.0);
+    const Bdf2Summary s = integrator.integrate(0.0, 2e-3, x, {}, nullptr);
+    EXPECT_TRUE(s.completed) << s.message;
+    *error = std::abs(x[0] - osc.exact(2e-3));
+    return s.steps;
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  double e_relative = 0.0, e_capped = 0.0, e_absolute = 0.0;
+  const int relative = run(1e-3, 1e-8, inf, &e_relative);
+  const int capped = run(1e-3, 1e-8, 1e-5, &e_capped);
+  const int absolute = run(1e-12, 2e-8, inf, &e_absolute);
+  std::printf("rtol 1e-3: %d steps, error %.3e; capped at 1e-5: %d steps, error %.3e; atol 2e-8 "
+              "alone: %d steps, error %.3e\n",
+              relative, e_relative, capped, e_capped, absolute, e_absolute);
+  EXPECT_GT(capped, 5 * relative);
+  EXPECT_NEAR(double(capped) / absolute, 1.0, 0.15);
+  EXPECT_LT(e_capped, 0.05 * e_relative);
 }
 
 // A stop request ends the integration after the step it answers true, not completed, with

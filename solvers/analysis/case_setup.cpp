@@ -294,6 +294,7 @@ ShockRunOptions shock_run_options(const Config& config) {
   o.partitioned = partitioned_options(config);
   o.integrator = bdf2_options(config);
   o.displacement_tolerance_m = config.solver.time_atol_m;
+  o.gap_error_scale_cap_m = config.solver.time_rtol_gap_cap_m;
   o.duration_s = config.shock.duration_s;
   return o;
 }

@@ -182,7 +182,7 @@ ShockRunResult run_shock(const ShockCase& shock_case, const ShockRunOptions& opt
       suspension_contacts(shock_case.suspension_contacts, suspension);
   ShockSystem system(reynolds, suspension, disk, pulse, result.steady.pressure,
                      result.steady.attitude, &contact, &suspension_contacts_model);
-  system.set_error_tolerance(options.displacement_tolerance_m);
+  system.set_error_tolerance(options.displacement_tolerance_m, options.gap_error_scale_cap_m);
   TransientStep step(system);  // the system at the integrator's time level
 
   // The step solver: one Newton solve of the whole system, or the partitioned iteration of

@@ -43,6 +43,9 @@ struct ShockRunOptions {
   PartitionedOptions partitioned;  // with CouplingScheme::kPartitioned
   Bdf2Options integrator;
   double displacement_tolerance_m = 0.0;  // the step control's absolute tolerance, > 0
+  // The largest relative attitude the step control's relative tolerance scales with, > 0
+  // (ShockSystem::set_error_tolerance).
+  double gap_error_scale_cap_m = std::numeric_limits<double>::infinity();
   double duration_s = 0.0;                // the run ends there, from the pulse's start
 };
 
