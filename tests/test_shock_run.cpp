@@ -347,6 +347,21 @@ TEST(ShockSystem, RestStateIsAnExactSolutionWithoutShock) {
   // The steady solve's own tolerance (its residual rows are these Reynolds rows).
   EXPECT_LT(norm, so.newton.residual_tolerance)
       << "the state at rest must satisfy every row of a step; worst row " << worst;
+
+  // The step control's cap on the magnitude the relative tolerance scales with: only the
+  // relative attitude's (the gap's), angles through the slider's half length.
+  EXPECT_TRUE(system.error_scale_cap().array().isInf().all());
+  system.set_error_tolerance(1e-11, 1e-7);
+  const Eigen::VectorXd cap = system.error_scale_cap();
+  const int rel = system.layout().relative;
+  const double half_length_m = 0.5 * ab.reynolds.slider().params().length_m;
+  for (int i = 0; i < system.size(); ++i) {
+    if (i == rel) EXPECT_DOUBLE_EQ(cap[i], 1e-7);
+    else if (i == rel + 1 || i == rel + 2) EXPECT_DOUBLE_EQ(cap[i], 1e-7 / half_length_m);
+    else EXPECT_TRUE(std::isinf(cap[i])) << "unknown " << i;
+  }
+  EXPECT_THROW(system.set_error_tolerance(1e-11, 0.0), std::invalid_argument);
+  EXPECT_THROW(system.set_error_tolerance(1e-11, std::nan("")), std::invalid_argument);
 }
 
 // The default case at zero shock for 1 ms: the state stays put.
