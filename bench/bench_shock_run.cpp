@@ -7,6 +7,7 @@
 // both), which is also timed alone, so the difference is the time stepping. Counters: accepted
 // and rejected steps, Newton iterations, factorizations and linear solves per step, unknowns,
 // the wall time per step and the largest nominal fly height.
+// BM_DefaultRun: the whole default run at +200 G and +600 G.
 // Run: bench_shock_run --benchmark_counters_tabular=true ; compare times within one run (the
 // machine's load changes between runs).
 
@@ -50,6 +51,35 @@ BENCHMARK(BM_ShockRunWindow)
                    {static_cast<long>(LinearIteration::kDirect),
                     static_cast<long>(LinearIteration::kKrylov)}})
     ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+// The whole default run (3 ms, the default Krylov steps) at +200 G (the bearing holds) and at
+// +600 G (it breaks, the slider flies off and slaps back): the runs the performance targets
+// name. Counters as above, with the factorizations, GMRES iterations and the peak impact.
+// Filter them in or out with --benchmark_filter=BM_DefaultRun (the +600 G run takes minutes).
+void BM_DefaultRun(benchmark::State& state) {
+  Config config = default_config();
+  config.shock.amplitude_G = static_cast<double>(state.range(0));
+  ShockRunResult result;
+  for (auto _ : state) {
+    result = run_shock(shock_case(config), shock_run_options(config));
+    benchmark::DoNotOptimize(result.history.data());
+  }
+  if (!result.completed) state.SkipWithError(result.message.c_str());
+  const Bdf2Summary& s = result.summary.integration;
+  state.counters["steps"] = s.steps;
+  state.counters["rejected"] = s.rejected();
+  state.counters["newton"] = s.newton_iterations;
+  state.counters["factorizations"] = s.factorizations;
+  state.counters["gmres"] = s.krylov_iterations;
+  state.counters["max_fh_nm"] = result.summary.max_nominal_fly_height_m * 1e9;
+  state.counters["impact_mN"] = result.summary.max_impact_force_N * 1e3;
+}
+BENCHMARK(BM_DefaultRun)
+    ->ArgNames({"shock_G"})
+    ->Arg(200)
+    ->Arg(600)
+    ->Unit(benchmark::kSecond)
     ->Iterations(1);
 
 void BM_SteadyStart(benchmark::State& state) {
