@@ -23,27 +23,34 @@
 namespace opshock {
 namespace {
 
-void BM_ShockRunWindow(benchmark::State& state) {
-  Config config = default_config();
-  config.shock.duration_s = static_cast<double>(state.range(0)) * 1e-6;
-  config.solver.linear_iteration = static_cast<LinearIteration>(state.range(1));
-  state.SetLabel(to_string(config.solver.linear_iteration));
+// The shock run of `config`, timed by the benchmark's loop, with the counters both benchmarks
+// report (steps, rejected steps, the largest nominal fly height).
+ShockRunResult timed_run(benchmark::State& state, const Config& config) {
   ShockRunResult result;
   for (auto _ : state) {
     result = run_shock(shock_case(config), shock_run_options(config));
     benchmark::DoNotOptimize(result.history.data());
   }
   if (!result.completed) state.SkipWithError(result.message.c_str());
+  state.counters["steps"] = result.summary.integration.steps;
+  state.counters["rejected"] = result.summary.integration.rejected();
+  state.counters["max_fh_nm"] = result.summary.max_nominal_fly_height_m * 1e9;
+  return result;
+}
+
+void BM_ShockRunWindow(benchmark::State& state) {
+  Config config = default_config();
+  config.shock.duration_s = static_cast<double>(state.range(0)) * 1e-6;
+  config.solver.linear_iteration = static_cast<LinearIteration>(state.range(1));
+  state.SetLabel(to_string(config.solver.linear_iteration));
+  const ShockRunResult result = timed_run(state, config);
   const Bdf2Summary& s = result.summary.integration;
   const double steps = std::max(1, s.steps);
-  state.counters["steps"] = s.steps;
-  state.counters["rejected"] = s.rejected();
   state.counters["newton/step"] = s.newton_iterations / steps;
   state.counters["factor/step"] = s.factorizations / steps;
   state.counters["solves/step"] = s.linear_solves / steps;
   state.counters["unknowns"] = result.unknowns;
   state.counters["s/step"] = result.summary.wall_time_s / steps;
-  state.counters["max_fh_nm"] = result.summary.max_nominal_fly_height_m * 1e9;
 }
 BENCHMARK(BM_ShockRunWindow)
     ->ArgNames({"window_us", "krylov"})
@@ -60,19 +67,11 @@ BENCHMARK(BM_ShockRunWindow)
 void BM_DefaultRun(benchmark::State& state) {
   Config config = default_config();
   config.shock.amplitude_G = static_cast<double>(state.range(0));
-  ShockRunResult result;
-  for (auto _ : state) {
-    result = run_shock(shock_case(config), shock_run_options(config));
-    benchmark::DoNotOptimize(result.history.data());
-  }
-  if (!result.completed) state.SkipWithError(result.message.c_str());
+  const ShockRunResult result = timed_run(state, config);
   const Bdf2Summary& s = result.summary.integration;
-  state.counters["steps"] = s.steps;
-  state.counters["rejected"] = s.rejected();
   state.counters["newton"] = s.newton_iterations;
   state.counters["factorizations"] = s.factorizations;
   state.counters["gmres"] = s.krylov_iterations;
-  state.counters["max_fh_nm"] = result.summary.max_nominal_fly_height_m * 1e9;
   state.counters["impact_mN"] = result.summary.max_impact_force_N * 1e3;
 }
 BENCHMARK(BM_DefaultRun)
