@@ -58,7 +58,7 @@ class TransientSystem {
 
   // Absolute local-error tolerance of each unknown (its unit); 0 leaves the unknown out of
   // the step-size control. The stepper accepts a step when every controlled unknown's error
-  // estimate e_i satisfies |e_i| <= atol_i + rtol |x_i|.
+  // estimate e_i satisfies |e_i| <= atol_i + rtol min(|x_i|, cap_i) (error_scale_cap below).
   virtual Eigen::VectorXd error_tolerance() const = 0;
   // The largest |x_i| the relative tolerance scales with: |e_i| <= atol_i + rtol min(|x_i|,
   // cap_i). Default: no cap (+infinity).

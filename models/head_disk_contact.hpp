@@ -33,9 +33,9 @@
 //    that comes down faster than its lowest point did, as when it rotates onto a second edge),
 //    then a function of the rate (and so in the rate derivative); so no element's factor
 //    exceeds 1 + c while it approaches. (With one slider-wide speed, that of the lowest point, a
-//    slider that touched slowly at one corner and then swung its other edge down at 30 times
-//    that speed put a factor of about 40 on that edge's elastic force: spikes of 20 times the
-//    elastic force in the +550 G slap.)
+//    slider that touched slowly and then rotated on its contact, parts of it coming down at 30
+//    times that speed, put factors of up to about 40 on those parts' elastic force: spikes of up
+//    to 20 times the elastic force in the +550 G slap.)
 //  - g(q) a smooth clip of the damping factor at a small floor f > 0, so that the damping never
 //    pulls (no tension) and a slider inside the disk always feels a force, also while it leaves
 //    faster than the surfaces recover:

@@ -540,11 +540,12 @@ TEST(Contact, ImpactSpeedMemoryRecordsTheApproachSpeedAsTheSliderComesNear) {
 }
 
 // A slider that touched slowly (the recorded speed at the floor) and now swings about its
-// lowest point, so the rest of its line contact comes down at up to ~7 cm/s (a roll rate of
-// 100 rad/s): the Hunt-Crossley factor 1 + c (approach / v_impact) must stay at most 1 + c on
+// lowest point (near the middle of the trailing edge), so the rest of its line contact comes
+// down at up to ~3.5 cm/s (a roll rate of 100 rad/s over the 0.35 mm half width): the
+// Hunt-Crossley factor 1 + c (approach / v_impact) must stay at most 1 + c on
 // every element, so the impact force is at most (1 + c) times the undamped one. With one
 // slider-wide speed (the lowest point's: still, so the recorded floor) the factor on the far
-// elements was up to about 1 + 70 c.
+// elements was up to about 1 + 35 c.
 TEST(Contact, AContactComingDownFasterThanItsLowestPointIsDampedAtMostOnePlusC) {
   const Config config = coarse_default();
   const AirBearingCase c(air_bearing_params(config));
