@@ -100,13 +100,60 @@ ContactSurface::ContactSurface(const SliderGeometry& slider, double blend_m, int
       lattice_[static_cast<std::size_t>(i + nx_ * j)] = {
           surface_gap_m(xc, yc), xc - center.x(), yc - center.y(), (x1 - x0) * (y1 - y0)};
     }
+  // The screening blocks.
+  nbx_ = (nx_ + kBlockCells - 1) / kBlockCells;
+  const int nby = (ny_ + kBlockCells - 1) / kBlockCells;
+  for (int bj = 0; bj < nby; ++bj)
+    for (int bi = 0; bi < nbx_; ++bi) {
+      Block b{bi * kBlockCells, std::min((bi + 1) * kBlockCells, nx_), bj * kBlockCells,
+              std::min((bj + 1) * kBlockCells, ny_), std::numeric_limits<double>::infinity(),
+              0.0, 0.0, 0.0, 0.0};
+      for (int j = b.j0; j < b.j1; ++j)
+        for (int i = b.i0; i < b.i1; ++i)
+          b.min_gap_m = std::min(b.min_gap_m, cell_min_gap_m_[static_cast<std::size_t>(i + nx_ * j)]);
+      b.arm_x0_m = (b.i0 + 0.5) * cell_m_ - center.x();
+      b.arm_x1_m = (b.i1 - 0.5) * cell_m_ - center.x();
+      b.arm_y0_m = (b.j0 + 0.5) * cell_m_ - center.y();
+      b.arm_y1_m = (b.j1 - 0.5) * cell_m_ - center.y();
+      blocks_.push_back(b);
+    }
+}
+
+// Below every cell bound of the block: the gap is affine in the arms, so its least value over
+// the block's centres is at a corner of their range; the margin covers the two forms' rounding
+// (1e-22 m at micrometre gaps; rounding is monotone, so the bound would hold without it).
+double ContactSurface::block_bound_m(const Block& b, const Attitude& a) const {
+  constexpr double kMargin_m = 1e-15;
+  const double half = 0.5 * cell_m_;
+  return b.min_gap_m + a.z_m - std::max(a.pitch_rad * b.arm_x0_m, a.pitch_rad * b.arm_x1_m) +
+         std::min(a.roll_rad * b.arm_y0_m, a.roll_rad * b.arm_y1_m) -
+         (std::abs(a.pitch_rad) + std::abs(a.roll_rad)) * half - kMargin_m;
+}
+
+std::vector<char> ContactSurface::open_blocks(const Attitude& a, double threshold) const {
+  std::vector<char> open(blocks_.size(), 0);
+  bool any = false;
+  for (std::size_t k = 0; k < blocks_.size(); ++k) {
+    open[k] = block_bound_m(blocks_[k], a) < threshold;
+    any = any || open[k];
+  }
+  if (!any) open.clear();
+  return open;
 }
 
 void ContactSurface::cells_below(const Attitude& a, double threshold,
                                  std::vector<int>& cells) const {
   cells.clear();
-  for (int c = 0; c < nx_ * ny_; ++c)
-    if (cell_bound_m(c, a) < threshold) cells.push_back(c);
+  const std::vector<char> open = open_blocks(a, threshold);
+  if (open.empty()) return;
+  // In the order of the cells (the asperity loads are summed in it).
+  for (int j = 0; j < ny_; ++j)
+    for (int bi = 0; bi < nbx_; ++bi) {
+      const std::size_t k = static_cast<std::size_t>(bi + nbx_ * (j / kBlockCells));
+      if (!open[k]) continue;
+      for (int i = blocks_[k].i0; i < blocks_[k].i1; ++i)
+        if (cell_bound_m(i + nx_ * j, a) < threshold) cells.push_back(i + nx_ * j);
+    }
 }
 
 double ContactSurface::blend_drop_m(double x, double y) const {
@@ -169,14 +216,25 @@ double ContactSurface::cell_bound_m(int c, const Attitude& a) const {
 }
 
 ContactSurface::LowestCell ContactSurface::lowest_cell(const Attitude& a) const {
+  // The first cell (in index order) of the least bound; a block whose bound is above the
+  // least found so far holds neither it nor a tie, the blocks in the order of their bounds.
+  std::vector<std::pair<double, std::size_t>> order(blocks_.size());
+  for (std::size_t k = 0; k < blocks_.size(); ++k) order[k] = {block_bound_m(blocks_[k], a), k};
+  std::sort(order.begin(), order.end());
   double lowest = std::numeric_limits<double>::infinity();
   int at = 0;
-  for (int c = 0; c < nx_ * ny_; ++c) {
-    const double b = cell_bound_m(c, a);
-    if (b < lowest) {
-      lowest = b;
-      at = c;
-    }
+  for (const auto& [block_bound, k] : order) {
+    if (block_bound > lowest) break;
+    const Block& b = blocks_[k];
+    for (int j = b.j0; j < b.j1; ++j)
+      for (int i = b.i0; i < b.i1; ++i) {
+        const int c = i + nx_ * j;
+        const double v = cell_bound_m(c, a);
+        if (v < lowest || (v == lowest && c < at)) {
+          lowest = v;
+          at = c;
+        }
+      }
   }
   const Eigen::Vector2d center = slider_.center_m();
   return {lowest, (at % nx_ + 0.5) * cell_m_ - center.x(), (at / nx_ + 0.5) * cell_m_ - center.y()};
@@ -184,13 +242,21 @@ ContactSurface::LowestCell ContactSurface::lowest_cell(const Attitude& a) const 
 
 std::vector<ScreeningCluster> ContactSurface::clusters(const Attitude& a, double threshold) const {
   const int n = nx_ * ny_;
-  std::vector<double> bound(static_cast<std::size_t>(n));
-  bool any = false;
-  for (int c = 0; c < n; ++c) {
-    bound[static_cast<std::size_t>(c)] = cell_bound_m(c, a);
-    any = any || bound[static_cast<std::size_t>(c)] < threshold;
-  }
   std::vector<ScreeningCluster> out;
+  const std::vector<char> open = open_blocks(a, threshold);
+  if (open.empty()) return out;
+  // Bounds in the open blocks; every other cell is at or above the threshold.
+  std::vector<double> bound(static_cast<std::size_t>(n), std::numeric_limits<double>::infinity());
+  bool any = false;
+  for (std::size_t k = 0; k < blocks_.size(); ++k) {
+    if (!open[k]) continue;
+    for (int j = blocks_[k].j0; j < blocks_[k].j1; ++j)
+      for (int i = blocks_[k].i0; i < blocks_[k].i1; ++i) {
+        const int c = i + nx_ * j;
+        bound[static_cast<std::size_t>(c)] = cell_bound_m(c, a);
+        any = any || bound[static_cast<std::size_t>(c)] < threshold;
+      }
+  }
   if (!any) return out;
   std::vector<char> seen(static_cast<std::size_t>(n), 0);
   std::vector<int> stack;

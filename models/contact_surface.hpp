@@ -85,6 +85,10 @@ class ContactSurface {
     double arm_x_m, arm_y_m;
   };
   LowestCell lowest_cell(const Attitude& a) const;
+  // A lower bound on the gap over screening cell c (i + nx j) at attitude a [m]: its lowest
+  // sharp depth at the attitude, less the attitude's rise over half a cell. clusters(),
+  // lowest_cell() and cells_below() give what evaluating it at every cell gives.
+  double cell_bound_m(int c, const Attitude& a) const;
   double lowest_bound_m(const Attitude& a) const { return lowest_cell(a).bound_m; }
 
   // The asperity lattice: each screening cell (clipped to the slider) sampled at its centre,
@@ -115,7 +119,19 @@ class ContactSurface {
   struct Segment {
     Eigen::Vector2d a, b;
   };
-  double cell_bound_m(int c, const Attitude& a) const;
+  // Blocks of kBlockCells x kBlockCells screening cells, each with a lower bound on its cells'
+  // bounds: the screening evaluates cell bounds only in the blocks that may reach below a
+  // threshold (a flying slider: none), with the same result as evaluating every cell.
+  static constexpr int kBlockCells = 16;
+  struct Block {
+    int i0, i1, j0, j1;           // its cells, [i0, i1) x [j0, j1)
+    double min_gap_m;             // the least cell_min_gap_m_ of its cells
+    double arm_x0_m, arm_x1_m;    // the range of its cells' centre arms
+    double arm_y0_m, arm_y1_m;
+  };
+  double block_bound_m(const Block& b, const Attitude& a) const;
+  // Per block, whether its bound is below threshold_m; empty when no block's is.
+  std::vector<char> open_blocks(const Attitude& a, double threshold_m) const;
 
   const SliderGeometry& slider_;
   double blend_m_;
@@ -126,6 +142,8 @@ class ContactSurface {
   std::vector<LatticeCell> lattice_;         // per cell, i + nx j
   std::vector<Segment> segments_;            // every polygon edge
   std::vector<std::vector<int>> cell_segments_;  // per cell: segments within R of it
+  std::vector<Block> blocks_;                // bx + nbx by
+  int nbx_ = 0;
 };
 
 }  // namespace opshock

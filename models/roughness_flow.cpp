@@ -95,6 +95,23 @@ ValueSlope RoughnessFlowModel::floored_mean_gap(double H) const {
 RoughnessFlow RoughnessFlowModel::at(double gap_m) const {
   const double sigma = params_.roughness_std_m;
   const double H = gap_m / sigma;
+  if (H >= kFarGapPerSigma) {
+    // The fits' values in double: h_Tf = H (the terms below erfc, the pdf and the floor are
+    // below half an ulp of H), phi_x = 1 and sigma Phi_s below half an ulp of H (1.126
+    // exp(-37.5) = 5.8e-17 at H = 150), dC/dH = 3 H^2 (phi_x's slope times H^3 is 1e-30 of it).
+    RoughnessFlow f;
+    f.mean_gap_m = f.couette_gap_m = sigma * H;
+    f.dmean_gap = f.dcouette_gap = 1.0;
+    f.conductance_m3 = sigma * sigma * sigma * (H * H * H);
+    f.dconductance_m2 = sigma * sigma * (3.0 * H * H);
+    return f;
+  }
+  return evaluate_fits(gap_m);
+}
+
+RoughnessFlow RoughnessFlowModel::evaluate_fits(double gap_m) const {
+  const double sigma = params_.roughness_std_m;
+  const double H = gap_m / sigma;
   const ValueSlope t = floored_mean_gap(H);
   double c, dc, s, ds;  // C / sigma^3, Phi_s and their H-derivatives
   if (H >= kPatirChengLowestH) {

@@ -72,6 +72,9 @@ ValueSlope patir_cheng_shear_factor(double H);     // Phi_s, the blended fits (H
 inline constexpr double kPatirChengLowestH = 0.5;
 // The window of the Phi_s blend: 5 +/- this.
 inline constexpr double kShearFactorBlendHalfWidth = 0.25;
+// Beyond this H the fits are 1 (phi_x), 0 (Phi_s) and H (h_Tf) to the last bit: at() returns
+// those values without evaluating them (the recesses of a flying slider, hundreds of sigmas).
+inline constexpr double kFarGapPerSigma = 150.0;
 
 struct RoughnessFlow {
   double mean_gap_m;        // h_Tf: storage P h, and the gap of the Knudsen number
@@ -86,6 +89,9 @@ class RoughnessFlowModel {
  public:
   explicit RoughnessFlowModel(const RoughnessFlowParams& params);
   RoughnessFlow at(double gap_m) const;
+  // The published fits and the continuation evaluated at every gap; at() returns the same
+  // doubles (its shortcut from kFarGapPerSigma on is exact in double precision).
+  RoughnessFlow evaluate_fits(double gap_m) const;
   const RoughnessFlowParams& params() const { return params_; }
   // The exponents k (conductance) and m (shear flow) of the continuation below H_j.
   double conductance_exponent() const { return k_; }

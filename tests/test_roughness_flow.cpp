@@ -1,7 +1,8 @@
 // Flow through the roughness (models/roughness_flow): Patir & Cheng's flow factor fits at
 // several H, the closed-form mean gap against a quadrature of the Gaussian integral, the limits
-// of a large gap, every derivative against finite differences, C1 at the joints, the floor and
-// monotonicity down into the disk, and the parameter checks.
+// of a large gap and the far-gap shortcut bit for bit, every derivative against finite
+// differences, C1 at the joints, the floor and monotonicity down into the disk, and the
+// parameter checks.
 
 #include "models/roughness_flow.hpp"
 
@@ -128,6 +129,27 @@ TEST(RoughnessFlow, LargeGapsGiveTheSmoothSurfaceFlow) {
   const RoughnessFlow f = m.at(10e-9);
   EXPECT_NEAR(f.conductance_m3 / 1e-24, 0.99667, 1e-5);
   EXPECT_NEAR(f.couette_gap_m - 10e-9, 0.0924e-9, 1e-13);
+}
+
+// at() skips the fits beyond kFarGapPerSigma; the doubles it returns there must be the fits'
+// own, bit for bit, for every floor (it enters through exp(-h_T / h_min)), at the threshold,
+// just below it (the fits evaluated) and far beyond it.
+TEST(RoughnessFlow, TheFarGapShortcutReturnsTheFitsBitForBit) {
+  for (double floor_per_sigma : {0.1, 0.4, 1.0}) {
+    for (double sigma : {0.3e-9, 1e-9, 5e-9}) {
+      const RoughnessFlowModel m(RoughnessFlowParams{sigma, floor_per_sigma});
+      for (double H : {kFarGapPerSigma * (1.0 - 1e-12), kFarGapPerSigma, 150.5, 163.0, 999.0,
+                       2300.0, 1e5}) {
+        const RoughnessFlow a = m.at(H * sigma), b = m.evaluate_fits(H * sigma);
+        EXPECT_EQ(a.mean_gap_m, b.mean_gap_m) << H;
+        EXPECT_EQ(a.dmean_gap, b.dmean_gap) << H;
+        EXPECT_EQ(a.couette_gap_m, b.couette_gap_m) << H;
+        EXPECT_EQ(a.dcouette_gap, b.dcouette_gap) << H;
+        EXPECT_EQ(a.conductance_m3, b.conductance_m3) << H;
+        EXPECT_EQ(a.dconductance_m2, b.dconductance_m2) << H;
+      }
+    }
+  }
 }
 
 TEST(RoughnessFlow, DerivativesMatchFiniteDifferences) {
