@@ -216,16 +216,17 @@ double ContactSurface::cell_bound_m(int c, const Attitude& a) const {
 }
 
 ContactSurface::LowestCell ContactSurface::lowest_cell(const Attitude& a) const {
-  // The first cell (in index order) of the least bound; a block whose bound is above the
-  // least found so far holds neither it nor a tie, the blocks in the order of their bounds.
-  std::vector<std::pair<double, std::size_t>> order(blocks_.size());
-  for (std::size_t k = 0; k < blocks_.size(); ++k) order[k] = {block_bound_m(blocks_[k], a), k};
-  std::sort(order.begin(), order.end());
+  // The first cell (in index order) of the least bound. The block of the least bound first;
+  // then a block whose bound is above the least found so far holds neither it nor a tie.
+  std::vector<double> block_bound(blocks_.size());
+  std::size_t first = 0;
+  for (std::size_t k = 0; k < blocks_.size(); ++k) {
+    block_bound[k] = block_bound_m(blocks_[k], a);
+    if (block_bound[k] < block_bound[first]) first = k;
+  }
   double lowest = std::numeric_limits<double>::infinity();
   int at = 0;
-  for (const auto& [block_bound, k] : order) {
-    if (block_bound > lowest) break;
-    const Block& b = blocks_[k];
+  const auto scan = [&](const Block& b) {
     for (int j = b.j0; j < b.j1; ++j)
       for (int i = b.i0; i < b.i1; ++i) {
         const int c = i + nx_ * j;
@@ -235,7 +236,10 @@ ContactSurface::LowestCell ContactSurface::lowest_cell(const Attitude& a) const 
           at = c;
         }
       }
-  }
+  };
+  scan(blocks_[first]);
+  for (std::size_t k = 0; k < blocks_.size(); ++k)
+    if (k != first && block_bound[k] <= lowest) scan(blocks_[k]);
   const Eigen::Vector2d center = slider_.center_m();
   return {lowest, (at % nx_ + 0.5) * cell_m_ - center.x(), (at / nx_ + 0.5) * cell_m_ - center.y()};
 }

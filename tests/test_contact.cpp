@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -805,6 +806,14 @@ TEST(ContactSurface, BlockScreeningGivesWhatEveryCellGives) {
     }
   }
   EXPECT_GT(opened_some, 4);  // the cases with a few blocks open, where skipping matters
+  // A non-finite attitude (a diverged Newton trial) finds no cell below any threshold, as the
+  // evaluation of every cell does.
+  const Attitude bad{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0};
+  EXPECT_EQ(surface.lowest_cell(bad).bound_m, std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(surface.clusters(bad, 1.0).empty());
+  std::vector<int> none;
+  surface.cells_below(bad, 1.0, none);
+  EXPECT_TRUE(none.empty());
 }
 
 TEST(ContactSurface, ScreeningBoundsHoldOnRampsTapersAndWalls) {
