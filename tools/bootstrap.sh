@@ -14,11 +14,13 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build_dir=${OPSHOCK_BUILD_DIR:-$here/build}
 jobs=${OPSHOCK_JOBS:-$(nproc)}
 
-# Every Debian package opshock builds, tests and plots with.
+# Every Debian package opshock builds, tests and plots with. libopenblas0-serial: Debian's
+# alternatives then give UMFPACK's dense kernels OpenBLAS's single-threaded BLAS instead of the
+# reference one (faster factorizations; one thread, so parallel runs do not oversubscribe).
 packages=(build-essential cmake pkg-config libeigen3-dev libsuitesparse-dev
           coinor-libipopt-dev libgtest-dev libgmock-dev libbenchmark-dev
           libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfftw3-dev gnuplot-nox
-          libopenmpi-dev openmpi-bin)
+          libopenmpi-dev openmpi-bin libopenblas0-serial)
 
 missing=()
 for p in "${packages[@]}"; do
