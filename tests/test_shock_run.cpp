@@ -246,6 +246,79 @@ TEST(ShockSystem, StepJacobianMatchesFiniteDifferences) {
   EXPECT_TRUE(r.passed()) << r.report();
 }
 
+// Newton stays quadratic in contact: a backward-Euler step of 2 us at 0.25 ms into a 300 G
+// pulse from a slider at rest with its trailing edge 0.5 nm inside the disk (the system's rest
+// state, so the asperity and impact loads of that attitude are its static loads), solved with a
+// fresh factorization every iteration and no stopping test until rounding stops it. The step's
+// solution is still in contact (impact and asperity loads on the slider, elastic elements
+// pressed), and the convergence rate log(r_k+1 / r_k) / log(r_k / r_k-1) of the last full steps
+// above the rounding level is 2 (2.01 here; 1.8 leaves room for the higher-order terms).
+TEST(ShockSystem, NewtonConvergesQuadraticallyInContact) {
+  const Config config = testing::small_shock_case(24, 20);
+  const AirBearingCase air(air_bearing_params(config));
+  const HeadDiskContact contact(contact_params(config), air.reynolds);
+  const ModalStructure suspension = suspension_modal_structure(suspension_model_params(config));
+  const ModalStructure disk = disk_modal_structure(disk_structure_params(config));
+  const ShockPulse pulse(ShockShape::kHalfSine, 300.0, 0.5e-3);
+  ShockSystem system(air.reynolds, suspension, disk, pulse,
+                     Eigen::VectorXd::Ones(air.reynolds.cells()),
+                     attitude_from_nominal(air.reynolds, -0.5e-9, 150e-6, 2e-6), &contact);
+  TransientStep step(system);
+  const Eigen::VectorXd x0 = system.initial_state();
+  const double c0 = 1.0 / 2e-6;
+  step.set_level(testing::step_level(system, 0.25e-3, c0, -c0 * system.storage(x0)));
+
+  // The rounding level of the scaled residual near x0 (as FlyingAttitude's test reckons it).
+  CscMatrix j = build_jacobian_pattern(step);
+  Eigen::VectorXd r(step.size());
+  step.evaluate(x0, r, &j);
+  Eigen::VectorXd terms = Eigen::VectorXd::Zero(step.size());
+  for (int col = 0; col < j.cols; ++col)
+    for (int k = j.col_ptr[col]; k < j.col_ptr[col + 1]; ++k)
+      terms[j.row_index[k]] += std::abs(j.values[k] * x0[col]);
+  const double floor = 10.0 * std::numeric_limits<double>::epsilon() *
+                       terms.cwiseQuotient(step.residual_scale()).maxCoeff();
+
+  NewtonOptions options;
+  options.linear_iteration = LinearIteration::kDirect;
+  options.residual_tolerance = std::numeric_limits<double>::min();
+  options.step_tolerance = 0.0;
+  options.max_iterations = 10;
+  NewtonSolver newton(options);
+  newton.bind(step);
+  // From the rest state with its pressures disturbed by up to 10 %, so that the nonlinear rows
+  // keep residuals above the rounding level for three iterations (the first norm, 1.5e5, is the
+  // modal rows' shock load: linear rows, which the first step solves exactly).
+  Eigen::VectorXd x = x0;
+  for (int c = 0; c < air.reynolds.cells(); ++c)
+    x[system.layout().pressure + c] *= 1.0 + 0.1 * std::sin(0.7 * c);
+  const NewtonSummary summary = newton.solve(x);
+  const ShockSystemOutputs o = system.outputs(step.level().memory, x);
+  std::printf("in contact: impact %.4e N, asperity %.4e N, %d elements pressed, penetration "
+              "%.3f nm; scaled residual norms:",
+              o.contact.impact_force_N, o.contact.asperity_force_N, o.contact.elements_in_contact,
+              o.contact.max_penetration_m * 1e9);
+  for (double v : summary.residual_norms) std::printf(" %.3e", v);
+  std::printf(" (floor %.2e)\n", floor);
+  EXPECT_GT(o.contact.impact_force_N, 0.0);
+  EXPECT_GT(o.contact.asperity_force_N, 0.0);
+  EXPECT_GT(o.contact.elements_in_contact, 0);
+  const std::vector<double>& n = summary.residual_norms;
+  const std::vector<double>& a = summary.step_fractions;
+  double last_rate = 0.0;
+  int rates = 0;
+  for (std::size_t k = 1; k + 1 < n.size(); ++k)
+    if (n[k + 1] > floor && n[k] < n[k - 1] && a[k - 1] == 1.0 && a[k] == 1.0) {
+      last_rate = std::log(n[k + 1] / n[k]) / std::log(n[k] / n[k - 1]);
+      std::printf("  rate log(r%zu/r%zu) / log(r%zu/r%zu) = %.3f\n", k + 1, k, k, k - 1,
+                  last_rate);
+      ++rates;
+    }
+  ASSERT_GT(rates, 0) << "no two full steps above the rounding level";
+  EXPECT_GT(last_rate, 1.8);
+  EXPECT_LE(*std::min_element(n.begin(), n.end()), floor);
+}
+
 // The suspension's contacts in the step: a dimple with a dashpot closed, inside its smoothing
 // and open, and a limiter at the slider's leading edge engaged while the dimple is open. Without
 // the head-disk contact, whose rows StepJacobianMatchesFiniteDifferences checks (it would
