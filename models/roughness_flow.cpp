@@ -3,6 +3,7 @@
 #include "core/option_check.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace opshock {
 namespace {
@@ -95,10 +96,13 @@ ValueSlope RoughnessFlowModel::floored_mean_gap(double H) const {
 RoughnessFlow RoughnessFlowModel::at(double gap_m) const {
   const double sigma = params_.roughness_std_m;
   const double H = gap_m / sigma;
-  if (H >= kFarGapPerSigma) {
-    // The fits' values in double: h_Tf = H (the terms below erfc, the pdf and the floor are
-    // below half an ulp of H), phi_x = 1 and sigma Phi_s below half an ulp of H (1.126
-    // exp(-37.5) = 5.8e-17 at H = 150), dC/dH = 3 H^2 (phi_x's slope times H^3 is 1e-30 of it).
+  if (H >= kFarGapPerSigma && H < std::numeric_limits<double>::infinity()) {
+    // The fits' values in double, each operation as evaluate_fits() orders it: h_Tf = H (the
+    // erfc and pdf terms are 0, the floor's f exp(-H / f) is below half an ulp of H), phi_x = 1,
+    // H + Phi_s = H (1.126 exp(-37.5) = 5.8e-17 at H = 150), d(H + Phi_s)/dH = 1 - 0.25 Phi_s =
+    // 1 (which needs H > 144.6: the closest of these margins), dC/dH = 3 H^2 (phi_x's slope
+    // times H^3 is 8e-36 of it). Without contraction into fused multiply-adds (the x86-64
+    // baseline has none; a build with them may differ in the last bit of dC/dH).
     RoughnessFlow f;
     f.mean_gap_m = f.couette_gap_m = sigma * H;
     f.dmean_gap = f.dcouette_gap = 1.0;

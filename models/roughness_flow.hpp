@@ -72,8 +72,9 @@ ValueSlope patir_cheng_shear_factor(double H);     // Phi_s, the blended fits (H
 inline constexpr double kPatirChengLowestH = 0.5;
 // The window of the Phi_s blend: 5 +/- this.
 inline constexpr double kShearFactorBlendHalfWidth = 0.25;
-// Beyond this H the fits are 1 (phi_x), 0 (Phi_s) and H (h_Tf) to the last bit: at() returns
-// those values without evaluating them (the recesses of a flying slider, hundreds of sigmas).
+// From this H on (finite) the fits give phi_x = 1, H + Phi_s = H and h_Tf = H to the last bit:
+// at() returns those values without evaluating them (the recesses of a flying slider, hundreds
+// of sigmas).
 inline constexpr double kFarGapPerSigma = 150.0;
 
 struct RoughnessFlow {

@@ -748,72 +748,78 @@ namespace {
 // none, some and all of the blocks.
 TEST(ContactSurface, BlockScreeningGivesWhatEveryCellGives) {
   const SliderGeometry slider(slider_geometry_params(default_config()));
-  const ContactSurface surface(slider, 0.5e-6, 256, 8);
-  const int nx = surface.screening_nx(), ny = surface.screening_ny(), n = nx * ny;
-  int opened_some = 0;
-  for (const Attitude a : {Attitude{60e-9, 131e-6, 0.0}, Attitude{58e-9, 160e-6, 4e-6},
-                           Attitude{-20e-9, -300e-6, 30e-6}, Attitude{-1e-6, 0.0, -2e-3}}) {
-    std::vector<double> bound(static_cast<std::size_t>(n));
-    for (int c = 0; c < n; ++c) bound[static_cast<std::size_t>(c)] = surface.cell_bound_m(c, a);
-    const auto least = std::min_element(bound.begin(), bound.end());
-    const ContactSurface::LowestCell low = surface.lowest_cell(a);
-    EXPECT_EQ(low.bound_m, *least);
-    const int at = static_cast<int>(least - bound.begin());
-    EXPECT_EQ(low.arm_x_m, (at % nx + 0.5) * surface.screening_cell_m() - slider.center_m().x());
-    EXPECT_EQ(low.arm_y_m, (at / nx + 0.5) * surface.screening_cell_m() - slider.center_m().y());
-    for (double above : {-1e-9, 0.0, 2e-9, 20e-9, 0.3e-6, 10e-6}) {
-      const double threshold = *least + above;
-      std::vector<int> below, cells;
-      for (int c = 0; c < n; ++c)
-        if (bound[static_cast<std::size_t>(c)] < threshold) below.push_back(c);
-      surface.cells_below(a, threshold, cells);
-      EXPECT_EQ(cells, below);
-      if (!below.empty() && static_cast<int>(below.size()) < n / 4) ++opened_some;
-      // The clusters by a flood fill over every cell.
-      std::vector<ScreeningCluster> expected;
-      std::vector<char> seen(static_cast<std::size_t>(n), 0);
-      for (int c : below) {
-        if (seen[static_cast<std::size_t>(c)]) continue;
-        ScreeningCluster k{c % nx, c % nx, c / nx, c / nx, bound[static_cast<std::size_t>(c)]};
-        std::vector<int> stack{c};
-        seen[static_cast<std::size_t>(c)] = 1;
-        while (!stack.empty()) {
-          const int e = stack.back();
-          stack.pop_back();
-          const int i = e % nx, j = e / nx;
-          k = {std::min(k.i0, i), std::max(k.i1, i), std::min(k.j0, j), std::max(k.j1, j),
-               std::min(k.lowest_bound_m, bound[static_cast<std::size_t>(e)])};
-          for (int jj = std::max(j - 1, 0); jj <= std::min(j + 1, ny - 1); ++jj)
-            for (int ii = std::max(i - 1, 0); ii <= std::min(i + 1, nx - 1); ++ii) {
-              const int f = ii + nx * jj;
-              if (seen[static_cast<std::size_t>(f)] || !(bound[static_cast<std::size_t>(f)] < threshold))
-                continue;
-              seen[static_cast<std::size_t>(f)] = 1;
-              stack.push_back(f);
-            }
+  // 256 cells along the length: whole blocks along x; 250 and 37: partial blocks at both edges.
+  for (int screening : {256, 250, 37}) {
+    const ContactSurface surface(slider, 0.5e-6, screening, 8);
+    const int nx = surface.screening_nx(), ny = surface.screening_ny(), n = nx * ny;
+    int opened_some = 0;
+    for (const Attitude a : {Attitude{60e-9, 131e-6, 0.0}, Attitude{58e-9, 160e-6, 4e-6},
+                             Attitude{-20e-9, -300e-6, 30e-6}, Attitude{-1e-6, 0.0, -2e-3}}) {
+      std::vector<double> bound(static_cast<std::size_t>(n));
+      for (int c = 0; c < n; ++c) bound[static_cast<std::size_t>(c)] = surface.cell_bound_m(c, a);
+      const auto least = std::min_element(bound.begin(), bound.end());
+      const ContactSurface::LowestCell low = surface.lowest_cell(a);
+      EXPECT_EQ(low.bound_m, *least);
+      const int at = static_cast<int>(least - bound.begin());
+      EXPECT_EQ(low.arm_x_m, (at % nx + 0.5) * surface.screening_cell_m() - slider.center_m().x());
+      EXPECT_EQ(low.arm_y_m, (at / nx + 0.5) * surface.screening_cell_m() - slider.center_m().y());
+      for (double above : {-1e-9, 0.0, 2e-9, 20e-9, 0.3e-6, 10e-6}) {
+        const double threshold = *least + above;
+        std::vector<int> below, cells;
+        for (int c = 0; c < n; ++c)
+          if (bound[static_cast<std::size_t>(c)] < threshold) below.push_back(c);
+        surface.cells_below(a, threshold, cells);
+        EXPECT_EQ(cells, below);
+        if (!below.empty() && static_cast<int>(below.size()) < n / 4) ++opened_some;
+        // The clusters by a flood fill over every cell.
+        std::vector<ScreeningCluster> expected;
+        std::vector<char> seen(static_cast<std::size_t>(n), 0);
+        for (int c : below) {
+          if (seen[static_cast<std::size_t>(c)]) continue;
+          ScreeningCluster k{c % nx, c % nx, c / nx, c / nx, bound[static_cast<std::size_t>(c)]};
+          std::vector<int> stack{c};
+          seen[static_cast<std::size_t>(c)] = 1;
+          while (!stack.empty()) {
+            const int e = stack.back();
+            stack.pop_back();
+            const int i = e % nx, j = e / nx;
+            k = {std::min(k.i0, i), std::max(k.i1, i), std::min(k.j0, j), std::max(k.j1, j),
+                 std::min(k.lowest_bound_m, bound[static_cast<std::size_t>(e)])};
+            for (int jj = std::max(j - 1, 0); jj <= std::min(j + 1, ny - 1); ++jj)
+              for (int ii = std::max(i - 1, 0); ii <= std::min(i + 1, nx - 1); ++ii) {
+                const int f = ii + nx * jj;
+                const auto u = static_cast<std::size_t>(f);
+                if (seen[u] || !(bound[u] < threshold)) continue;
+                seen[static_cast<std::size_t>(f)] = 1;
+                stack.push_back(f);
+              }
+          }
+          expected.push_back(k);
         }
-        expected.push_back(k);
-      }
-      const std::vector<ScreeningCluster> got = surface.clusters(a, threshold);
-      ASSERT_EQ(got.size(), expected.size()) << above;
-      for (std::size_t q = 0; q < got.size(); ++q) {
-        EXPECT_EQ(got[q].i0, expected[q].i0);
-        EXPECT_EQ(got[q].i1, expected[q].i1);
-        EXPECT_EQ(got[q].j0, expected[q].j0);
-        EXPECT_EQ(got[q].j1, expected[q].j1);
-        EXPECT_EQ(got[q].lowest_bound_m, expected[q].lowest_bound_m);
+        const std::vector<ScreeningCluster> got = surface.clusters(a, threshold);
+        ASSERT_EQ(got.size(), expected.size()) << above;
+        for (std::size_t q = 0; q < got.size(); ++q) {
+          EXPECT_EQ(got[q].i0, expected[q].i0);
+          EXPECT_EQ(got[q].i1, expected[q].i1);
+          EXPECT_EQ(got[q].j0, expected[q].j0);
+          EXPECT_EQ(got[q].j1, expected[q].j1);
+          EXPECT_EQ(got[q].lowest_bound_m, expected[q].lowest_bound_m);
+        }
       }
     }
+    EXPECT_GT(opened_some, 4) << screening;  // a few blocks open: where skipping matters
+    // A non-finite attitude (a diverged Newton trial) finds no cell below any threshold, as the
+    // evaluation of every cell does.
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (const Attitude bad : {Attitude{nan, 0.0, 0.0}, Attitude{60e-9, nan, 0.0},
+                               Attitude{60e-9, 131e-6, nan}}) {
+      EXPECT_EQ(surface.lowest_cell(bad).bound_m, std::numeric_limits<double>::infinity());
+      EXPECT_TRUE(surface.clusters(bad, 1.0).empty());
+      std::vector<int> none;
+      surface.cells_below(bad, 1.0, none);
+      EXPECT_TRUE(none.empty());
+    }
   }
-  EXPECT_GT(opened_some, 4);  // the cases with a few blocks open, where skipping matters
-  // A non-finite attitude (a diverged Newton trial) finds no cell below any threshold, as the
-  // evaluation of every cell does.
-  const Attitude bad{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0};
-  EXPECT_EQ(surface.lowest_cell(bad).bound_m, std::numeric_limits<double>::infinity());
-  EXPECT_TRUE(surface.clusters(bad, 1.0).empty());
-  std::vector<int> none;
-  surface.cells_below(bad, 1.0, none);
-  EXPECT_TRUE(none.empty());
 }
 
 TEST(ContactSurface, ScreeningBoundsHoldOnRampsTapersAndWalls) {

@@ -131,15 +131,16 @@ TEST(RoughnessFlow, LargeGapsGiveTheSmoothSurfaceFlow) {
   EXPECT_NEAR(f.couette_gap_m - 10e-9, 0.0924e-9, 1e-13);
 }
 
-// at() skips the fits beyond kFarGapPerSigma; the doubles it returns there must be the fits'
-// own, bit for bit, for every floor (it enters through exp(-h_T / h_min)), at the threshold,
-// just below it (the fits evaluated) and far beyond it.
+// at() skips the fits from kFarGapPerSigma on; the doubles it returns there must be the fits'
+// own, bit for bit, for floors and roughnesses across their range (the floor enters through
+// exp(-h_T / h_min)), at the threshold and over 4000 gaps log-spaced up to 1e6 times it.
 TEST(RoughnessFlow, TheFarGapShortcutReturnsTheFitsBitForBit) {
   for (double floor_per_sigma : {0.1, 0.4, 1.0}) {
     for (double sigma : {0.3e-9, 1e-9, 5e-9}) {
       const RoughnessFlowModel m(RoughnessFlowParams{sigma, floor_per_sigma});
-      for (double H : {kFarGapPerSigma * (1.0 - 1e-12), kFarGapPerSigma, 150.5, 163.0, 999.0,
-                       2300.0, 1e5}) {
+      std::vector<double> hs = {kFarGapPerSigma, 150.5, 163.0, 999.0, 2300.0, 1e5};
+      for (int k = 0; k < 4000; ++k) hs.push_back(kFarGapPerSigma * std::pow(1e6, k / 4000.0));
+      for (double H : hs) {
         const RoughnessFlow a = m.at(H * sigma), b = m.evaluate_fits(H * sigma);
         EXPECT_EQ(a.mean_gap_m, b.mean_gap_m) << H;
         EXPECT_EQ(a.dmean_gap, b.dmean_gap) << H;

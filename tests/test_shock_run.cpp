@@ -307,7 +307,8 @@ TEST(ShockSystem, NewtonConvergesQuadraticallyInContact) {
   const std::vector<double>& a = summary.step_fractions;
   double last_rate = 0.0;
   int rates = 0;
-  for (std::size_t k = 1; k + 1 < n.size(); ++k)
+  // From the second step on: the first step's rate mixes in the linear rows' exact solve.
+  for (std::size_t k = 2; k + 1 < n.size(); ++k)
     if (n[k + 1] > floor && n[k] < n[k - 1] && a[k - 1] == 1.0 && a[k] == 1.0) {
       last_rate = std::log(n[k + 1] / n[k]) / std::log(n[k] / n[k - 1]);
       std::printf("  rate log(r%zu/r%zu) / log(r%zu/r%zu) = %.3f\n", k + 1, k, k, k - 1,

@@ -14,9 +14,11 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build_dir=${OPSHOCK_BUILD_DIR:-$here/build}
 jobs=${OPSHOCK_JOBS:-$(nproc)}
 
-# Every Debian package opshock builds, tests and plots with. libopenblas0-serial: Debian's
-# alternatives then give UMFPACK's dense kernels OpenBLAS's single-threaded BLAS instead of the
-# reference one (faster factorizations; one thread, so parallel runs do not oversubscribe).
+# Every Debian package opshock builds, tests and plots with. libopenblas0-serial: OpenBLAS's
+# single-threaded build, which Debian's alternatives then select (in automatic mode, and unless
+# libopenblas0-pthread, of higher priority, is installed too) for UMFPACK's dense kernels instead
+# of the reference BLAS: faster factorizations, one thread per run. OpenBLAS picks its kernels
+# by CPU, so histories may differ in the last bits from one host to another.
 packages=(build-essential cmake pkg-config libeigen3-dev libsuitesparse-dev
           coinor-libipopt-dev libgtest-dev libgmock-dev libbenchmark-dev
           libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfftw3-dev gnuplot-nox
