@@ -14,6 +14,7 @@
 #include "support/flying_case.hpp"
 #include "support/plane_slider.hpp"
 #include "support/plane_slider_fv.hpp"
+#include "support/rounding_level.hpp"
 
 #include <gtest/gtest.h>
 
@@ -109,21 +110,6 @@ TEST(FlyingAttitude, DefaultCaseFliesLikeAFemtoSlider) {
 // 2. Quadratic convergence of the flying-attitude Newton.
 // --------------------------------------------------------------------------------------
 
-// The rounding level of the scaled residual at x: each row's residual is a sum of terms of
-// size ~ sum_j |J_ij x_j| (the cavity rows' Poiseuille terms, with H^3 ~ 1e6 times the pad's,
-// cancel to far below their size), so rounding leaves eps * max_i sum_j |J_ij x_j| / scale_i.
-double residual_rounding_level(SteadyAirBearingSystem& system, const Eigen::VectorXd& x) {
-  CscMatrix j = build_jacobian_pattern(system);
-  Eigen::VectorXd r(system.size());
-  system.evaluate(x, r, &j);
-  Eigen::VectorXd terms = Eigen::VectorXd::Zero(system.size());
-  for (int col = 0; col < j.cols; ++col)
-    for (int k = j.col_ptr[col]; k < j.col_ptr[col + 1]; ++k)
-      terms[j.row_index[k]] += std::abs(j.values[k] * x[col]);
-  return std::numeric_limits<double>::epsilon() *
-         terms.cwiseQuotient(system.residual_scale()).maxCoeff();
-}
-
 // Convergence rates log(r_{k+1} / r_k) / log(r_k / r_{k-1}) of the triples made by two full
 // (undamped) Newton steps whose newest residual is above `floor`.
 struct Rate {
@@ -171,7 +157,7 @@ TEST(FlyingAttitude, NewtonConvergesQuadraticallyNearTheFlyingAttitude) {
   SteadyAirBearingSystem system(c.reynolds, AttitudeMode::kFlying, s.attitude, susp);
   Eigen::VectorXd solution = system.initial_guess(s.attitude);
   solution.head(c.reynolds.cells()) = s.pressure;
-  const double floor = kRoundingMargin * residual_rounding_level(system, solution);
+  const double floor = kRoundingMargin * testing::residual_rounding_level(system, solution);
 
   // (a) The coupled solve from the generic start, as solve_flying_attitude ran it.
   const std::vector<Rate> from_generic =

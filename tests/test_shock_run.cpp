@@ -11,6 +11,7 @@
 #include "solvers/analysis/modal_structures.hpp"
 #include "solvers/analysis/shock_run.hpp"
 #include "solvers/bdf2_integrator.hpp"
+#include "support/rounding_level.hpp"
 #include "support/shock_case.hpp"
 
 #include <Eigen/Dense>
@@ -268,16 +269,8 @@ TEST(ShockSystem, NewtonConvergesQuadraticallyInContact) {
   const double c0 = 1.0 / 2e-6;
   step.set_level(testing::step_level(system, 0.25e-3, c0, -c0 * system.storage(x0)));
 
-  // The rounding level of the scaled residual near x0 (as FlyingAttitude's test reckons it).
-  CscMatrix j = build_jacobian_pattern(step);
-  Eigen::VectorXd r(step.size());
-  step.evaluate(x0, r, &j);
-  Eigen::VectorXd terms = Eigen::VectorXd::Zero(step.size());
-  for (int col = 0; col < j.cols; ++col)
-    for (int k = j.col_ptr[col]; k < j.col_ptr[col + 1]; ++k)
-      terms[j.row_index[k]] += std::abs(j.values[k] * x0[col]);
-  const double floor = 10.0 * std::numeric_limits<double>::epsilon() *
-                       terms.cwiseQuotient(step.residual_scale()).maxCoeff();
+  // Ten times the rounding level of the scaled residual near x0.
+  const double floor = 10.0 * testing::residual_rounding_level(step, x0);
 
   NewtonOptions options;
   options.linear_iteration = LinearIteration::kDirect;
