@@ -108,9 +108,9 @@ ContactSurface::ContactSurface(const SliderGeometry& slider, double blend_m, int
       Block b{bi * kBlockCells, std::min((bi + 1) * kBlockCells, nx_), bj * kBlockCells,
               std::min((bj + 1) * kBlockCells, ny_), std::numeric_limits<double>::infinity(),
               0.0, 0.0, 0.0, 0.0};
-      for (int j = b.j0; j < b.j1; ++j)
-        for (int i = b.i0; i < b.i1; ++i)
-          b.min_gap_m = std::min(b.min_gap_m, cell_min_gap_m_[static_cast<std::size_t>(i + nx_ * j)]);
+      for_each_cell(b, [&](int c) {
+        b.min_gap_m = std::min(b.min_gap_m, cell_min_gap_m_[static_cast<std::size_t>(c)]);
+      });
       b.arm_x0_m = (b.i0 + 0.5) * cell_m_ - center.x();
       b.arm_x1_m = (b.i1 - 0.5) * cell_m_ - center.x();
       b.arm_y0_m = (b.j0 + 0.5) * cell_m_ - center.y();
@@ -227,15 +227,13 @@ ContactSurface::LowestCell ContactSurface::lowest_cell(const Attitude& a) const 
   double lowest = std::numeric_limits<double>::infinity();
   int at = 0;
   const auto scan = [&](const Block& b) {
-    for (int j = b.j0; j < b.j1; ++j)
-      for (int i = b.i0; i < b.i1; ++i) {
-        const int c = i + nx_ * j;
-        const double v = cell_bound_m(c, a);
-        if (v < lowest || (v == lowest && c < at)) {
-          lowest = v;
-          at = c;
-        }
+    for_each_cell(b, [&](int c) {
+      const double v = cell_bound_m(c, a);
+      if (v < lowest || (v == lowest && c < at)) {
+        lowest = v;
+        at = c;
       }
+    });
   };
   scan(blocks_[first]);
   for (std::size_t k = 0; k < blocks_.size(); ++k)
@@ -254,12 +252,10 @@ std::vector<ScreeningCluster> ContactSurface::clusters(const Attitude& a, double
   bool any = false;
   for (std::size_t k = 0; k < blocks_.size(); ++k) {
     if (!open[k]) continue;
-    for (int j = blocks_[k].j0; j < blocks_[k].j1; ++j)
-      for (int i = blocks_[k].i0; i < blocks_[k].i1; ++i) {
-        const int c = i + nx_ * j;
-        bound[static_cast<std::size_t>(c)] = cell_bound_m(c, a);
-        any = any || bound[static_cast<std::size_t>(c)] < threshold;
-      }
+    for_each_cell(blocks_[k], [&](int c) {
+      bound[static_cast<std::size_t>(c)] = cell_bound_m(c, a);
+      any = any || bound[static_cast<std::size_t>(c)] < threshold;
+    });
   }
   if (!any) return out;
   std::vector<char> seen(static_cast<std::size_t>(n), 0);

@@ -130,6 +130,12 @@ class ContactSurface {
     double arm_y0_m, arm_y1_m;
   };
   double block_bound_m(const Block& b, const Attitude& a) const;
+  // f(c) for each cell c = i + nx j of block b, by rows.
+  template <class F>
+  void for_each_cell(const Block& b, F&& f) const {
+    for (int j = b.j0; j < b.j1; ++j)
+      for (int i = b.i0; i < b.i1; ++i) f(i + nx_ * j);
+  }
   // Per block, whether its bound is below threshold_m; empty when no block's is.
   std::vector<char> open_blocks(const Attitude& a, double threshold_m) const;
 
