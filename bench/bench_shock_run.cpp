@@ -7,7 +7,8 @@
 // both), which is also timed alone, so the difference is the time stepping. Counters: accepted
 // and rejected steps, Newton iterations, factorizations and linear solves per step, unknowns,
 // the wall time per step and the largest nominal fly height.
-// BM_DefaultRun: the whole default run at +200 G and +600 G.
+// BM_DefaultRun: the whole default run at +200 G and +600 G, with the default time stepping
+// and with the trapezoidal blend's (blend = 1).
 // Run: bench_shock_run --benchmark_counters_tabular=true ; compare times within one run (the
 // machine's load changes between runs).
 
@@ -64,9 +65,18 @@ BENCHMARK(BM_ShockRunWindow)
 // +600 G (it breaks, the slider flies off and slaps back): the runs the performance targets
 // name. Counters as above, with the factorizations, GMRES iterations and the peak impact.
 // Filter them in or out with --benchmark_filter=BM_DefaultRun (the +600 G run takes minutes).
+// blend = 1: the time stepping the README's Numerics section measures against the default at
+// the same accuracy: BDF2 blended with the trapezoidal rule at weight 1/2, the local-error
+// tolerances doubled, the step's Newton tolerance 1e-5.
 void BM_DefaultRun(benchmark::State& state) {
   Config config = default_config();
   config.shock.amplitude_G = static_cast<double>(state.range(0));
+  if (state.range(1) == 1) {
+    config.solver.trapezoidal_weight = 0.5;
+    config.solver.time_rtol *= 2.0;
+    config.solver.time_atol_m *= 2.0;
+    config.solver.time_step_residual_tolerance = 1e-5;
+  }
   const ShockRunResult result = timed_run(state, config);
   const Bdf2Summary& s = result.summary.integration;
   state.counters["newton"] = s.newton_iterations;
@@ -75,9 +85,11 @@ void BM_DefaultRun(benchmark::State& state) {
   state.counters["impact_mN"] = result.summary.max_impact_force_N * 1e3;
 }
 BENCHMARK(BM_DefaultRun)
-    ->ArgNames({"shock_G"})
-    ->Arg(200)
-    ->Arg(600)
+    ->ArgNames({"shock_G", "blend"})
+    ->Args({200, 0})
+    ->Args({200, 1})
+    ->Args({600, 0})
+    ->Args({600, 1})
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
 

@@ -197,6 +197,7 @@ struct SolverConfig {
   bool reuse_factorization = false;
   LinearIteration linear_iteration = LinearIteration::kDirect;  // how Newton's steps are solved
   int krylov_refactor_iterations = 0;  // kKrylov: GMRES iterations of a step before a refactor
+  double trapezoidal_weight = 0.0;  // the trapezoidal rule's weight in the BDF2 derivative
   double time_rtol = 0.0;
   double time_atol_m = 0.0;
   double time_rtol_gap_cap_m = 0.0;  // the relative attitude's scale in the relative tolerance

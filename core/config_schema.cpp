@@ -411,6 +411,12 @@ std::vector<KeySpec> build_keys() {
       integer(OPSHOCK_FIELD(solver, krylov_refactor_iterations), 8, closed(0, 1000),
               "linear_iteration = \"krylov\": a Newton step whose GMRES solve needs more "
               "iterations than this refactors the preconditioner before the next step"),
+      real(OPSHOCK_FIELD(solver, trapezoidal_weight), 0.0, closed(0.0, 1.0),
+           "weight theta of the trapezoidal rule blended into BDF2's time derivative: 0 is "
+           "BDF2 (L-stable); theta in (0, 1] keeps order 2 and A-stability, makes the error "
+           "constant smaller (the global one 1/3 at 0, 1/6 at 0.5, 1/12 at 1) and damps a "
+           "stiff component by the factor theta a step instead of removing it (README, "
+           "Numerics) (1)"),
       real(OPSHOCK_FIELD(solver, time_rtol), 1e-4, open(0.0, 1.0),
            "relative local-error tolerance of the BDF2 step control (1)"),
       real(OPSHOCK_FIELD(solver, time_atol_m), 1e-11, left_open(0.0, 1e-6),

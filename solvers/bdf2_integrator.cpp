@@ -29,17 +29,20 @@ Eigen::Vector3d quadratic_weights(const double t[3], double t_eval) {
 }
 
 // The accepted past: states, storages and times, newest first (three for the quadratic
-// predictor), and the system's memory after the newest.
+// predictor), the storage's rate dS/dt at the newest (kept only for a trapezoidal weight, and
+// empty at the initial state) and the system's memory after it.
 struct Past {
   std::vector<Eigen::VectorXd> x;
   std::vector<Eigen::VectorXd> s;
   std::vector<double> t;
+  Eigen::VectorXd rate;
   std::vector<double> memory;
   void push(double time, const Eigen::VectorXd& state, Eigen::VectorXd storage,
-            std::vector<double> new_memory) {
+            Eigen::VectorXd new_rate, std::vector<double> new_memory) {
     x.insert(x.begin(), state);
     s.insert(s.begin(), std::move(storage));
     t.insert(t.begin(), time);
+    rate = std::move(new_rate);
     memory = std::move(new_memory);
     if (x.size() > 3) {
       x.pop_back();
@@ -86,17 +89,18 @@ Eigen::VectorXd predict(const Past& past, double t_new) {
   return past.x[0];
 }
 
-// Milne's estimate of a BDF2 step's local error (three accepted states needed): the largest
+// Milne's estimate of a step's local error (three accepted states needed): the largest
 // |e_i| / (atol_i + rtol |x_i|) over the controlled unknowns, e = E / (E + P) (x_new - x_pred).
 double local_error_norm(const Past& past, double step, const Bdf2Coefficients& c,
                         const Eigen::VectorXd& x_new, const Eigen::VectorXd& x_pred,
                         const Eigen::VectorXd& tolerance, const Eigen::VectorXd& cap,
                         double rtol) {
   const double h1 = past.t[0] - past.t[1], h2 = past.t[1] - past.t[2];
-  // Error constants per unit x''': the corrector's E (applied to t^3/6 with exact past
-  // values) and the predictor's P = h (h + h1) (h + h1 + h2) / 6.
+  // Error constants per unit x''': the corrector's E (applied to (t - t_{n+1})^3 / 6 with
+  // exact past values and rate) and the predictor's P = h (h + h1) (h + h1 + h2) / 6.
   const double y_n = -std::pow(step, 3) / 6.0, y_nm1 = -std::pow(step + h1, 3) / 6.0;
-  const double e_corr = -(c.c1 * y_n + c.c2 * y_nm1) / c.c0;
+  const double rate_n = step * step / 2.0;
+  const double e_corr = -(c.c1 * y_n + c.c2 * y_nm1 + c.d1 * rate_n) / c.c0;
   const double p_pred = step * (step + h1) * (step + h1 + h2) / 6.0;
   const double factor = e_corr / (e_corr + p_pred);
   double norm = 0.0;
@@ -125,11 +129,17 @@ void Bdf2Options::validate() const {
           "in (0, 1)");
   require(positive(newton_failure_shrink) && newton_failure_shrink < 1.0,
           "newton_failure_shrink", newton_failure_shrink, "in (0, 1)");
+  require(trapezoidal_weight >= 0.0 && trapezoidal_weight <= 1.0, "trapezoidal_weight",
+          trapezoidal_weight, "in [0, 1]");
 }
 
-Bdf2Coefficients bdf2_coefficients(double h, double w) {
+Bdf2Coefficients bdf2_coefficients(double h, double w, double theta) {
   if (w == 0.0) return {1.0 / h, -1.0 / h, 0.0};
-  return {(1.0 + 2.0 * w) / ((1.0 + w) * h), -(1.0 + w) / h, w * w / ((1.0 + w) * h)};
+  const Bdf2Coefficients bdf2{(1.0 + 2.0 * w) / ((1.0 + w) * h), -(1.0 + w) / h,
+                              w * w / ((1.0 + w) * h)};
+  if (theta == 0.0) return bdf2;
+  return {(1.0 - theta) * bdf2.c0 + theta * 2.0 / h, (1.0 - theta) * bdf2.c1 - theta * 2.0 / h,
+          (1.0 - theta) * bdf2.c2, -theta};
 }
 
 Bdf2Integrator::Bdf2Integrator(TransientStep& step, NewtonSolver& newton,
@@ -176,7 +186,7 @@ Bdf2Summary Bdf2Integrator::integrate(double t0, double t_end, Eigen::VectorXd& 
   const Eigen::VectorXd cap = system.error_scale_cap();
   Bdf2Summary summary;
   Past past;
-  past.push(t0, x, system.storage(x), system.initial_memory());
+  past.push(t0, x, system.storage(x), Eigen::VectorXd(), system.initial_memory());
   double t = t0;
   double h = options_.initial_step_s;
   double h_previous = 0.0;
@@ -189,14 +199,18 @@ Bdf2Summary Bdf2Integrator::integrate(double t0, double t_end, Eigen::VectorXd& 
     const bool lands = step == remaining;
     const double t_new = lands ? stops[next_stop] : t + step;
 
-    // The time level: BDF2 (backward Euler on the first step) over the accepted past.
+    // The time level: BDF2 (backward Euler on the first step; blended with the trapezoidal
+    // rule from the third, whose past rate is a BDF2 one) over the accepted past.
     const int accepted = summary.steps;
-    const Bdf2Coefficients c = bdf2_coefficients(step, accepted == 0 ? 0.0 : step / h_previous);
+    const Bdf2Coefficients c =
+        bdf2_coefficients(step, accepted == 0 ? 0.0 : step / h_previous,
+                          accepted >= 2 ? options_.trapezoidal_weight : 0.0);
     TimeLevel level;
     level.time_s = t_new;
     level.c0_per_s = c.c0;
     level.history_per_s = c.c1 * past.s[0];
     if (accepted > 0) level.history_per_s += c.c2 * past.s[1];
+    if (c.d1 != 0.0) level.history_per_s += c.d1 * past.rate;
     level.memory = past.memory;
     step_.set_level(std::move(level));
 
@@ -243,9 +257,15 @@ Bdf2Summary Bdf2Integrator::integrate(double t0, double t_end, Eigen::VectorXd& 
       }
     }
 
-    // Accept: the state, its storage and the system's memory after the step join the past.
+    // Accept: the state, its storage, their rate and the system's memory after the step join
+    // the past.
     x = x_new;
-    past.push(t_new, x_new, system.storage(x_new), system.accepted_memory(step_.level(), x_new));
+    Eigen::VectorXd storage = system.storage(x_new);
+    Eigen::VectorXd rate;
+    if (options_.trapezoidal_weight > 0.0)
+      rate = step_.level().c0_per_s * storage + step_.level().history_per_s;
+    past.push(t_new, x_new, std::move(storage), std::move(rate),
+              system.accepted_memory(step_.level(), x_new));
     h_previous = step;
     t = t_new;
     ++summary.steps;

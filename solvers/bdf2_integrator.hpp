@@ -4,10 +4,23 @@
 // iteration (solvers/partitioned_step_solver.hpp). With step h = t_{n+1} - t_n and ratio
 // w = h / h_{n-1},
 //   dS/dt (t_{n+1}) = [ (1 + 2w)/(1 + w) S_{n+1} - (1 + w) S_n + w^2/(1 + w) S_{n-1} ] / h.
+// With a trapezoidal weight theta > 0 (Bdf2Options::trapezoidal_weight) the derivative is
+// blended with the trapezoidal rule's from the third step on,
+//   dS/dt (t_{n+1}) = (1 - theta) [BDF2 above] + theta [2 (S_{n+1} - S_n) / h - dS/dt (t_n)],
+// dS/dt (t_n) the previous step's. Both parts are exact for quadratics at any step ratio, so
+// the blend is a two-step method of order 2; at constant steps it is
+//   y_{n+1} - (1 + a) y_n + a y_{n-1} = h [(1 + a)/2 f_{n+1} + (1 - 3a)/2 f_n],
+//   a = (1 - theta) / (3 + theta),
+// A-stable for theta in [0, 1] (BDF2 at theta = 0, the trapezoidal rule at 1), with the root
+// -theta at h lambda -> -infinity (a stiff component is damped by theta a step, alternating,
+// where BDF2 removes it) and the local error constant (1 + 5a) / 12 (BDF2 2/9), global
+// (1 + 5a) / (12 (1 - a)) (BDF2 1/3; 1/6 at theta = 1/2). Dahlquist's barrier: no A-stable
+// linear multistep method has order above 2, or a smaller error constant than the
+// trapezoidal rule's 1/12.
 // Local error: the quadratic predictor through the last three accepted states is compared with
 // the corrector, e = E / (E + P) (x_{n+1} - x_pred), E and P the two formulas' error constants
-// for the current step ratios (Milne's device), so e estimates the BDF2 local error
-// E h^3 x'''. A step is accepted when |e_i| <= atol_i + rtol min(|x_i|, cap_i) for every
+// for the current step ratios (Milne's device), so e estimates the local error E h^3 x'''.
+// A step is accepted when |e_i| <= atol_i + rtol min(|x_i|, cap_i) for every
 // controlled unknown (TransientSystem::error_tolerance and error_scale_cap); the next step is h * clamp(0.9 err^(-1/3), 0.2, 2), within [min_step, max_step].
 // A step whose Newton (or partition) solve fails is retried at a quarter of its size. The first
 // two steps (backward Euler, then BDF2 with only two past states) have no error estimate and
@@ -36,6 +49,9 @@ struct Bdf2Options {
   // Fixed steps of initial_step_s (no error control; breakpoints still land): for measuring
   // the order of convergence.
   bool fixed_step = false;
+  // Weight theta of the trapezoidal rule in the derivative (header comment), in [0, 1];
+  // 0: BDF2.
+  double trapezoidal_weight = 0.0;
   double safety = 0.9;
   double max_growth = 2.0;   // <= 1 + sqrt(2), BDF2's zero-stability bound on step ratios
   double min_shrink = 0.2;
@@ -113,11 +129,13 @@ class Bdf2Integrator {
   Bdf2Options options_;
 };
 
-// BDF2's coefficients for a step h after a step h / ratio: dS/dt = c0 S_{n+1} + c1 S_n +
-// c2 S_{n-1}; backward Euler when ratio = 0 (c2 = 0).
+// The coefficients of a step h after a step h / ratio: dS/dt (t_{n+1}) = c0 S_{n+1} + c1 S_n +
+// c2 S_{n-1} + d1 dS/dt (t_n); BDF2 blended with the trapezoidal rule at weight theta (header
+// comment; d1 = -theta), backward Euler when ratio = 0 (c2 = d1 = 0, whatever theta).
 struct Bdf2Coefficients {
   double c0, c1, c2;
+  double d1 = 0.0;
 };
-Bdf2Coefficients bdf2_coefficients(double step_s, double ratio);
+Bdf2Coefficients bdf2_coefficients(double step_s, double ratio, double trapezoidal_weight = 0.0);
 
 }  // namespace opshock

@@ -61,13 +61,19 @@ class Oscillator final : public TransientSystem {
     const double wd = w_ * std::sqrt(1 - z_ * z_);
     return std::exp(-z_ * w_ * t) * (std::cos(wd * t) + z_ * w_ / wd * std::sin(wd * t));
   }
+  double exact_velocity(double t) const {
+    const double wd = w_ * std::sqrt(1 - z_ * z_);
+    return -w_ * w_ / wd * std::exp(-z_ * w_ * t) * std::sin(wd * t);
+  }
+  double omega() const { return w_; }
 
  private:
   double w_, z_, atol_;
   double cap_ = std::numeric_limits<double>::infinity();
 };
 
-double oscillator_error(double step, bool fixed, int* steps = nullptr, double atol = 1e-8) {
+double oscillator_error(double step, bool fixed, int* steps = nullptr, double atol = 1e-8,
+                        double trapezoidal_weight = 0.0) {
   Oscillator osc(2 * M_PI * 1000.0, 0.05, atol);
   TransientStep osc_step(osc);
   NewtonSolver newton;
@@ -78,12 +84,143 @@ double oscillator_error(double step, bool fixed, int* steps = nullptr, double at
   o.max_step_s = fixed ? step : 1e-4;
   o.min_step_s = 1e-12;
   o.rtol = 1e-12;
+  o.trapezoidal_weight = trapezoidal_weight;
   Bdf2Integrator integrator(osc_step, newton, o);
   Eigen::VectorXd x = Eigen::Vector2d(1.0, 0.0);
   const Bdf2Summary s = integrator.integrate(0.0, 2e-3, x, {}, nullptr);
   EXPECT_TRUE(s.completed) << s.message;
   if (steps) *steps = s.steps;
   return std::abs(x[0] - osc.exact(2e-3));
+}
+
+// u' = -lambda u as a TransientSystem, u(0) = 1.
+class Decay final : public TransientSystem {
+ public:
+  explicit Decay(double lambda) : lambda_(lambda) {}
+  int size() const override { return 1; }
+  void declare_pattern(SparsityPatternBuilder& p) const override { p.add(0, 0); }
+  void evaluate(const TimeLevel& level, const Eigen::VectorXd& x, Eigen::VectorXd& r,
+                CscMatrix* j) const override {
+    r[0] = level.c0_per_s * x[0] + level.history_per_s[0] + lambda_ * x[0];
+    if (!j) return;
+    j->set_zero();
+    j->values[static_cast<std::size_t>(j->required_slot(0, 0))] = level.c0_per_s + lambda_;
+  }
+  int storage_size() const override { return 1; }
+  Eigen::VectorXd storage(const Eigen::VectorXd& x) const override { return x; }
+  Eigen::VectorXd error_tolerance() const override { return Eigen::VectorXd::Constant(1, 1.0); }
+  Eigen::VectorXd error_scale_cap() const override {
+    return Eigen::VectorXd::Constant(1, std::numeric_limits<double>::infinity());
+  }
+
+ private:
+  double lambda_;
+};
+
+// Fixed steps h of `system` from x over `steps` steps; the states after each step.
+std::vector<Eigen::VectorXd> fixed_steps(TransientSystem& system, Eigen::VectorXd x, double h,
+                                         int steps, double trapezoidal_weight) {
+  TransientStep step(system);
+  NewtonOptions newton_options;
+  newton_options.residual_tolerance = 1e-14;
+  NewtonSolver newton(newton_options);
+  newton.bind(step);
+  Bdf2Options o;
+  o.fixed_step = true;
+  o.initial_step_s = h;
+  o.max_step_s = h;
+  o.min_step_s = h / 8;
+  o.trapezoidal_weight = trapezoidal_weight;
+  Bdf2Integrator integrator(step, newton, o);
+  std::vector<Eigen::VectorXd> states;
+  const Bdf2Summary s = integrator.integrate(
+      0.0, h * steps, x, {},
+      [&](const Bdf2StepInfo&, const Eigen::VectorXd& state) { states.push_back(state); });
+  EXPECT_TRUE(s.completed) << s.message;
+  return states;
+}
+
+// The blend with the trapezoidal rule keeps order 2 and has the smaller global error constant
+// (1 + 5a) / (12 (1 - a)), a = (1 - theta) / (3 + theta): 1/6 at theta = 1/2 against BDF2's
+// 1/3. On a lightly damped 1 kHz oscillator over 10 periods at fixed steps, the state's error
+// (u and v / omega, so the phase error counts wherever the period ends) is then half of BDF2's
+// (the backward-Euler first step, the same in both, adds about 2 % to each).
+TEST(Bdf2Integrator, TrapezoidalBlendIsOfOrderTwoWithHalfTheErrorAtOneHalf) {
+  const auto error = [](double h, double theta) {
+    Oscillator osc(2 * M_PI * 1000.0, 0.005);
+    const double t_end = 10e-3;
+    const std::vector<Eigen::VectorXd> x = fixed_steps(
+        osc, Eigen::Vector2d(1.0, 0.0), h, static_cast<int>(std::lround(t_end / h)), theta);
+    return std::hypot(x.back()[0] - osc.exact(t_end),
+                      (x.back()[1] - osc.exact_velocity(t_end)) / osc.omega());
+  };
+  const double e1 = error(4e-6, 0.5), e2 = error(2e-6, 0.5), e3 = error(1e-6, 0.5);
+  const double bdf2 = error(1e-6, 0.0);
+  const double p1 = std::log2(e1 / e2), p2 = std::log2(e2 / e3);
+  std::printf("blend 1/2 on a 1 kHz oscillator: errors %.3e %.3e %.3e, orders %.3f %.3f; "
+              "BDF2 / blend at 1 us %.3f\n",
+              e1, e2, e3, p1, p2, bdf2 / e3);
+  EXPECT_NEAR(p1, 2.0, 0.1);
+  EXPECT_NEAR(p2, 2.0, 0.1);
+  EXPECT_NEAR(bdf2 / e3, 2.0, 0.1);
+}
+
+// At h lambda -> infinity the blend's dominant root is -theta: a stiff component flips sign
+// and shrinks by theta a step (BDF2, theta = 0, removes it at once).
+TEST(Bdf2Integrator, TrapezoidalBlendDampsAStiffComponentByItsWeight) {
+  const double h = 1e-6;
+  Decay decay(1e12);  // h lambda = 1e6
+  for (double theta : {0.0, 0.3, 0.5, 1.0}) {
+    const std::vector<Eigen::VectorXd> u =
+        fixed_steps(decay, Eigen::VectorXd::Constant(1, 1.0), h, 12, theta);
+    ASSERT_EQ(u.size(), 12u);
+    const double ratio = u[11][0] / u[10][0];
+    std::printf("theta %.1f: u_12 = %.3e, u_12 / u_11 = %.6f\n", theta, u[11][0], ratio);
+    if (theta == 0.0) {
+      EXPECT_LT(std::abs(u[11][0]), 1e-30);
+    } else {
+      EXPECT_NEAR(ratio, -theta, 1e-4);
+    }
+  }
+}
+
+// A-stability on the imaginary axis: an undamped oscillator's energy u^2 + (v / omega)^2 never
+// grows under the blend, resolved or not (omega h from 0.5 to 8, 2000 steps); the trapezoidal
+// rule (theta = 1) keeps it. BDF3 fails this (README, Benchmarks: the suspension's modes grew).
+TEST(Bdf2Integrator, TrapezoidalBlendDoesNotGrowUndampedModes) {
+  const double omega = 2 * M_PI * 1000.0;
+  Oscillator osc(omega, 0.0);
+  for (double theta : {0.3, 0.5, 1.0})
+    for (double omega_h : {0.5, 1.0, 2.0, 4.0, 8.0}) {
+      const std::vector<Eigen::VectorXd> x =
+          fixed_steps(osc, Eigen::Vector2d(1.0, 0.0), omega_h / omega, 2000, theta);
+      double largest = 0.0;
+      for (std::size_t k = 2; k < x.size(); ++k)
+        largest = std::max(largest, x[k][0] * x[k][0] + std::pow(x[k][1] / omega, 2));
+      const double start = x[2][0] * x[2][0] + std::pow(x[2][1] / omega, 2);
+      EXPECT_LE(largest, start * (1.0 + 1e-9)) << "theta " << theta << ", omega h " << omega_h;
+      if (theta == 1.0) {
+        const double last = x.back()[0] * x.back()[0] + std::pow(x.back()[1] / omega, 2);
+        EXPECT_NEAR(last / start, 1.0, 1e-8) << "omega h " << omega_h;
+      }
+    }
+}
+
+// With the step control on, the blend's error still scales as tol^(2/3) and, its local error
+// constant being smaller, it takes fewer steps than BDF2 at the same tolerance.
+TEST(Bdf2Integrator, TrapezoidalBlendErrorControlScalesWithTheTolerance) {
+  int steps1 = 0, steps2 = 0, bdf2_steps = 0;
+  const double e1 = oscillator_error(1e-7, false, &steps1, 8e-8, 0.5);
+  const double e2 = oscillator_error(1e-7, false, &steps2, 1e-8, 0.5);
+  const double bdf2 = oscillator_error(1e-7, false, &bdf2_steps, 1e-8);
+  std::printf("blend 1/2 with step control: atol 8e-8: %d steps, error %.3e; atol 1e-8: %d "
+              "steps, error %.3e; BDF2 at 1e-8: %d steps, error %.3e\n",
+              steps1, e1, steps2, e2, bdf2_steps, bdf2);
+  EXPECT_GT(e1 / e2, 3.0);
+  EXPECT_LT(e1 / e2, 5.5);
+  EXPECT_NEAR(double(steps2) / steps1, 2.0, 0.4);
+  EXPECT_LT(steps2, bdf2_steps);
+  EXPECT_LT(e2, bdf2);
 }
 
 TEST(Bdf2Integrator, FixedStepOrderIsTwoOnAnOscillator) {
@@ -185,6 +322,14 @@ TEST(Bdf2Integrator, CoefficientsAreExactForQuadratics) {
   EXPECT_NEAR(d, 2 * h, 1e-12);
   const double d_linear = c.c0 * h + c.c1 * 0.0 + c.c2 * (-h1);
   EXPECT_NEAR(d_linear, 1.0, 1e-12);
+  // Blended with the trapezoidal rule: the past rate y'(0) enters, still exact.
+  for (double theta : {0.3, 1.0}) {
+    const Bdf2Coefficients b = bdf2_coefficients(h, ratio, theta);
+    EXPECT_DOUBLE_EQ(b.d1, -theta);
+    EXPECT_NEAR(b.c0 * h * h + b.c2 * h1 * h1 + b.d1 * 0.0, 2 * h, 1e-12);
+    EXPECT_NEAR(b.c0 * h + b.c2 * (-h1) + b.d1 * 1.0, 1.0, 1e-12);
+    EXPECT_NEAR(b.c0 + b.c1 + b.c2, 0.0, 1e-12);
+  }
 }
 
 // The nominal fly height of history `b` at time t, linear between its rows.
@@ -452,8 +597,11 @@ TEST(ShockRun, ZeroShockKeepsTheSteadyState) {
 }
 
 // Fixed steps h, h/2, h/4 on a moderate shock: the nominal fly height and relative pitch at
-// the end converge with order about 2.
-TEST(ShockRun, TimeStepConvergenceOrderIsAboutTwo) {
+// the end converge with order about 2, with BDF2 and with its blend with the trapezoidal rule.
+// The blend's errors are smaller (its differences of FH and pitch between 4 and 2 us are 2.7
+// times smaller than BDF2's), so it is measured from 4 us down: below 0.5 us both runs reach
+// the floor that the Newton tolerance of every step leaves (about 1e-4 nm of fly height).
+void expect_time_step_convergence_order_two(double trapezoidal_weight, double h0) {
   Config config = testing::small_shock_case(40, 36);
   config.suspension.mode_cutoff_Hz = 12e3;
   config.disk.mode_cutoff_Hz = 10e3;
@@ -461,13 +609,14 @@ TEST(ShockRun, TimeStepConvergenceOrderIsAboutTwo) {
   config.shock.width_s = 0.2e-3;
   config.shock.duration_s = 0.25e-3;
   std::vector<double> fh, pitch;
-  for (double h : {2e-6, 1e-6, 0.5e-6}) {
+  for (double h : {h0, h0 / 2, h0 / 4}) {
     ShockRunOptions options = shock_run_options(config);
     Bdf2Options o;
     o.fixed_step = true;
     o.initial_step_s = h;
     o.max_step_s = h;
     o.min_step_s = h / 64;
+    o.trapezoidal_weight = trapezoidal_weight;
     options.integrator = o;
     const ShockRunResult r = run_shock(shock_case(config), options);
     ASSERT_TRUE(r.completed) << r.message;
@@ -477,12 +626,51 @@ TEST(ShockRun, TimeStepConvergenceOrderIsAboutTwo) {
   const double p_fh = std::log2(std::abs(fh[0] - fh[1]) / std::abs(fh[1] - fh[2]));
   const double p_pitch =
       std::log2(std::abs(pitch[0] - pitch[1]) / std::abs(pitch[1] - pitch[2]));
-  std::printf("-100 G, 0.2 ms: nominal FH %.6f %.6f %.6f nm (order %.2f), pitch %.5f %.5f "
-              "%.5f urad (order %.2f)\n",
-              fh[0] * 1e9, fh[1] * 1e9, fh[2] * 1e9, p_fh, pitch[0] * 1e6, pitch[1] * 1e6,
-              pitch[2] * 1e6, p_pitch);
+  std::printf("-100 G, 0.2 ms, trapezoidal weight %.1f: nominal FH %.6f %.6f %.6f nm (order "
+              "%.2f), pitch %.5f %.5f %.5f urad (order %.2f)\n",
+              trapezoidal_weight, fh[0] * 1e9, fh[1] * 1e9, fh[2] * 1e9, p_fh, pitch[0] * 1e6,
+              pitch[1] * 1e6, pitch[2] * 1e6, p_pitch);
   EXPECT_NEAR(p_fh, 2.0, 0.3);
   EXPECT_NEAR(p_pitch, 2.0, 0.3);
+}
+
+TEST(ShockRun, TimeStepConvergenceOrderIsAboutTwo) { expect_time_step_convergence_order_two(0.0, 2e-6); }
+
+TEST(ShockRun, TimeStepConvergenceOrderIsAboutTwoWithTheTrapezoidalBlend) {
+  expect_time_step_convergence_order_two(0.5, 4e-6);
+}
+
+// The shock run (+200 G on 40 x 36 cells, 0.8 ms) with the trapezoidal blend (weight 1/2) at
+// the default tolerances is closer to a BDF2 run at 1/100 of them than BDF2 at the default
+// tolerances is, in fewer steps: the smaller error constant on the whole system (the Reynolds
+// rows' squeeze term, the structures, the error estimate with the past rate).
+TEST(ShockRun, TrapezoidalBlendIsCloserToTheTightRunInFewerSteps) {
+  Config config = testing::small_shock_case(40, 36);
+  config.shock.duration_s = 0.8e-3;
+  const ShockRunResult bdf2 = run_shock(shock_case(config), shock_run_options(config));
+  config.solver.trapezoidal_weight = 0.5;
+  const ShockRunResult blend = run_shock(shock_case(config), shock_run_options(config));
+  config.solver.trapezoidal_weight = 0.0;
+  config.solver.time_rtol /= 100.0;
+  config.solver.time_atol_m /= 100.0;
+  const ShockRunResult tight = run_shock(shock_case(config), shock_run_options(config));
+  ASSERT_TRUE(bdf2.completed) << bdf2.message;
+  ASSERT_TRUE(blend.completed) << blend.message;
+  ASSERT_TRUE(tight.completed) << tight.message;
+  const auto worst = [&](const ShockRunResult& r) {
+    double w = 0.0;
+    for (const ShockHistoryRow& row : r.history)
+      w = std::max(w, std::abs(row.nominal_fly_height_m -
+                               fly_height_at(tight.history, row.time_s)));
+    return w;
+  };
+  const double e_bdf2 = worst(bdf2), e_blend = worst(blend);
+  const int s_bdf2 = bdf2.summary.integration.steps, s_blend = blend.summary.integration.steps;
+  std::printf("+200 G, 0.8 ms, from the 1/100 run: BDF2 %.4f nm in %d steps, blend 1/2 %.4f nm "
+              "in %d steps (the 1/100 run %d steps)\n",
+              e_bdf2 * 1e9, s_bdf2, e_blend * 1e9, s_blend, tight.summary.integration.steps);
+  EXPECT_LT(e_blend, e_bdf2);
+  EXPECT_LT(s_blend, s_bdf2);
 }
 
 }  // namespace

@@ -277,6 +277,7 @@ PartitionedOptions partitioned_options(const Config& config) {
 Bdf2Options bdf2_options(const Config& config) {
   Bdf2Options o;
   o.rtol = config.solver.time_rtol;
+  o.trapezoidal_weight = config.solver.trapezoidal_weight;
   o.initial_step_s = config.solver.initial_step_s;
   o.max_step_s = config.solver.max_step_s;
   o.min_step_s = config.solver.min_step_s;

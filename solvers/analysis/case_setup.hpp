@@ -90,7 +90,7 @@ NewtonOptions newton_options(const Config& config);
 SteadyOptions steady_options(const Config& config);
 // solver.partition_tolerance_m and solver.partition_max_iterations.
 PartitionedOptions partitioned_options(const Config& config);
-// solver.time_rtol, initial_step_s, max_step_s, min_step_s.
+// solver.time_rtol, trapezoidal_weight, initial_step_s, max_step_s, min_step_s.
 Bdf2Options bdf2_options(const Config& config);
 // The shock run: the steady solve, the step's Newton (solver.time_step_residual_tolerance,
 // solver.linear_iteration, the factorization kept across steps with
