@@ -191,6 +191,7 @@ Bdf2Summary Bdf2Integrator::integrate(double t0, double t_end, Eigen::VectorXd& 
   double h = options_.initial_step_s;
   double h_previous = 0.0;
   std::size_t next_stop = 0;
+  bool after_stop = false;  // the last accepted step landed on a breakpoint
   int rejected_here = 0;
 
   while (next_stop < stops.size()) {
@@ -200,11 +201,13 @@ Bdf2Summary Bdf2Integrator::integrate(double t0, double t_end, Eigen::VectorXd& 
     const double t_new = lands ? stops[next_stop] : t + step;
 
     // The time level: BDF2 (backward Euler on the first step; blended with the trapezoidal
-    // rule from the third, whose past rate is a BDF2 one) over the accepted past.
+    // rule from the third, whose past rate is a BDF2 one, except right after a breakpoint)
+    // over the accepted past.
     const int accepted = summary.steps;
+    const bool blend = accepted >= 2 && !after_stop;
     const Bdf2Coefficients c =
         bdf2_coefficients(step, accepted == 0 ? 0.0 : step / h_previous,
-                          accepted >= 2 ? options_.trapezoidal_weight : 0.0);
+                          blend ? options_.trapezoidal_weight : 0.0);
     TimeLevel level;
     level.time_s = t_new;
     level.c0_per_s = c.c0;
@@ -270,6 +273,7 @@ Bdf2Summary Bdf2Integrator::integrate(double t0, double t_end, Eigen::VectorXd& 
     t = t_new;
     ++summary.steps;
     if (lands) ++next_stop;
+    after_stop = lands;
     if (on_accept) {
       Bdf2StepInfo info;
       info.time_s = t;

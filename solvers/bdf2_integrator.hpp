@@ -7,11 +7,14 @@
 // With a trapezoidal weight theta > 0 (Bdf2Options::trapezoidal_weight) the derivative is
 // blended with the trapezoidal rule's from the third step on,
 //   dS/dt (t_{n+1}) = (1 - theta) [BDF2 above] + theta [2 (S_{n+1} - S_n) / h - dS/dt (t_n)],
-// dS/dt (t_n) the previous step's. Both parts are exact for quadratics at any step ratio, so
-// the blend is a two-step method of order 2; at constant steps it is
+// dS/dt (t_n) the previous step's; not in the step after a breakpoint, where the forcing may
+// jump and dS/dt (t_n) is its left limit (that step is BDF2's). Both parts are exact for
+// quadratics at any step ratio, so the blend is a two-step method of order 2; at constant
+// steps it is
 //   y_{n+1} - (1 + a) y_n + a y_{n-1} = h [(1 + a)/2 f_{n+1} + (1 - 3a)/2 f_n],
 //   a = (1 - theta) / (3 + theta),
-// A-stable for theta in [0, 1] (BDF2 at theta = 0, the trapezoidal rule at 1), with the root
+// A-stable for theta in [0, 1] at constant steps (BDF2 at theta = 0, the trapezoidal rule at
+// 1; at step ratios up to max_growth no growth was found either), with the root
 // -theta at h lambda -> -infinity (a stiff component is damped by theta a step, alternating,
 // where BDF2 removes it) and the local error constant (1 + 5a) / 12 (BDF2 2/9), global
 // (1 + 5a) / (12 (1 - a)) (BDF2 1/3; 1/6 at theta = 1/2). Dahlquist's barrier: no A-stable
@@ -19,9 +22,10 @@
 // trapezoidal rule's 1/12.
 // Local error: the quadratic predictor through the last three accepted states is compared with
 // the corrector, e = E / (E + P) (x_{n+1} - x_pred), E and P the two formulas' error constants
-// for the current step ratios (Milne's device), so e estimates the local error E h^3 x'''.
+// for the current step ratios (Milne's device), so e estimates the local error E x'''.
 // A step is accepted when |e_i| <= atol_i + rtol min(|x_i|, cap_i) for every
-// controlled unknown (TransientSystem::error_tolerance and error_scale_cap); the next step is h * clamp(0.9 err^(-1/3), 0.2, 2), within [min_step, max_step].
+// controlled unknown (TransientSystem::error_tolerance and error_scale_cap); the next step is
+// h * clamp(0.9 err^(-1/3), 0.2, 2), within [min_step, max_step].
 // A step whose Newton (or partition) solve fails is retried at a quarter of its size. The first
 // two steps (backward Euler, then BDF2 with only two past states) have no error estimate and
 // are taken at the initial step. Breakpoints (the shock pulse's start, kinks and end) and the
@@ -54,6 +58,7 @@ struct Bdf2Options {
   double trapezoidal_weight = 0.0;
   double safety = 0.9;
   double max_growth = 2.0;   // <= 1 + sqrt(2), BDF2's zero-stability bound on step ratios
+                             // (the blend's parasitic root is smaller than BDF2's)
   double min_shrink = 0.2;
   double newton_failure_shrink = 0.25;
   void validate() const;  // std::invalid_argument naming the bad field and value

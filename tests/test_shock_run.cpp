@@ -175,12 +175,72 @@ TEST(Bdf2Integrator, TrapezoidalBlendDampsAStiffComponentByItsWeight) {
         fixed_steps(decay, Eigen::VectorXd::Constant(1, 1.0), h, 12, theta);
     ASSERT_EQ(u.size(), 12u);
     const double ratio = u[11][0] / u[10][0];
-    std::printf("theta %.1f: u_12 = %.3e, u_12 / u_11 = %.6f\n", theta, u[11][0], ratio);
+    std::printf("theta %.1f: u_3 = %.4e, u_12 = %.3e, u_12 / u_11 = %.6f\n", theta, u[2][0],
+                u[11][0], ratio);
     if (theta == 0.0) {
-      EXPECT_LT(std::abs(u[11][0]), 1e-30);
+      // BDF2's third step in closed form (backward Euler, then two BDF2 steps): about
+      // -1.5e-12, the start's 1 gone in two steps. (Later steps are below what Newton's
+      // absolute tolerance resolves at h lambda = 1e6.)
+      const double z = h * 1e12, u1 = 1.0 / (1.0 + z), u2 = (2.0 * u1 - 0.5) / (1.5 + z),
+                   u3 = (2.0 * u2 - 0.5 * u1) / (1.5 + z);
+      EXPECT_NEAR(u[2][0], u3, 1e-6 * std::abs(u3));
     } else {
       EXPECT_NEAR(ratio, -theta, 1e-4);
     }
+  }
+}
+
+// x' = 3 t^2, x = t^3, constant steps h. Milne's estimate is e = E / (E + P) (x_new - x_pred),
+// E x''' the corrector's local error, E = h^3 (2 - theta) / (3 (3 + theta)) (BDF2's 2/9 h^3,
+// the blend's 1/7 at 1/2, the trapezoidal rule's 1/12 at 1), P x''' the quadratic predictor's,
+// P = h^3. Once the start's parasitic part has died out the accumulated error is linear in n,
+// which the predictor extrapolates exactly, so x_new - x_pred = P x''' and e = E P / (E + P)
+// x''', to rounding. This pins the past rate's term in E.
+class CubicQuadrature final : public TransientSystem {
+ public:
+  int size() const override { return 1; }
+  void declare_pattern(SparsityPatternBuilder& p) const override { p.add(0, 0); }
+  void evaluate(const TimeLevel& level, const Eigen::VectorXd& x, Eigen::VectorXd& r,
+                CscMatrix* j) const override {
+    r[0] = level.c0_per_s * x[0] + level.history_per_s[0] - 3.0 * level.time_s * level.time_s;
+    if (!j) return;
+    j->set_zero();
+    j->values[static_cast<std::size_t>(j->required_slot(0, 0))] = level.c0_per_s;
+  }
+  int storage_size() const override { return 1; }
+  Eigen::VectorXd storage(const Eigen::VectorXd& x) const override { return x; }
+  Eigen::VectorXd error_tolerance() const override { return Eigen::VectorXd::Constant(1, 1.0); }
+  Eigen::VectorXd error_scale_cap() const override {
+    return Eigen::VectorXd::Constant(1, std::numeric_limits<double>::infinity());
+  }
+};
+
+TEST(Bdf2Integrator, ErrorEstimateIsTheLocalErrorOnACubic) {
+  const double h = 1e-2;
+  for (double theta : {0.0, 0.5, 1.0}) {
+    CubicQuadrature cubic;
+    TransientStep step(cubic);
+    NewtonOptions newton_options;
+    newton_options.residual_tolerance = 1e-14;
+    NewtonSolver newton(newton_options);
+    newton.bind(step);
+    Bdf2Options o;
+    o.rtol = 1e-12;  // the tolerance is atol = 1: every step accepted, error_norm = |e|
+    o.initial_step_s = h;
+    o.max_step_s = h;
+    o.trapezoidal_weight = theta;
+    Bdf2Integrator integrator(step, newton, o);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(1);
+    double last_estimate = 0.0;
+    const Bdf2Summary s = integrator.integrate(
+        0.0, 40 * h, x, {},
+        [&](const Bdf2StepInfo& info, const Eigen::VectorXd&) { last_estimate = info.error_norm; });
+    ASSERT_TRUE(s.completed) << s.message;
+    const double e = h * h * h * (2.0 - theta) / (3.0 * (3.0 + theta)), p = h * h * h;
+    const double expected = e * p / (e + p) * 6.0;
+    std::printf("theta %.1f: estimate %.9e, E P / (E + P) x''' %.9e\n", theta, last_estimate,
+                expected);
+    EXPECT_NEAR(last_estimate, expected, 1e-6 * expected);
   }
 }
 
@@ -598,9 +658,10 @@ TEST(ShockRun, ZeroShockKeepsTheSteadyState) {
 
 // Fixed steps h, h/2, h/4 on a moderate shock: the nominal fly height and relative pitch at
 // the end converge with order about 2, with BDF2 and with its blend with the trapezoidal rule.
-// The blend's errors are smaller (its differences of FH and pitch between 4 and 2 us are 2.7
-// times smaller than BDF2's), so it is measured from 4 us down: below 0.5 us both runs reach
-// the floor that the Newton tolerance of every step leaves (about 1e-4 nm of fly height).
+// The blend's errors are smaller (its differences of FH and pitch between 4 and 2 us are 3.2
+// and 2.7 times smaller than BDF2's), so it is measured from 4 us down: below 0.5 us both
+// runs reach the floor that the Newton tolerance of every step leaves (about 1e-4 nm of fly
+// height).
 void expect_time_step_convergence_order_two(double trapezoidal_weight, double h0) {
   Config config = testing::small_shock_case(40, 36);
   config.suspension.mode_cutoff_Hz = 12e3;
@@ -634,7 +695,9 @@ void expect_time_step_convergence_order_two(double trapezoidal_weight, double h0
   EXPECT_NEAR(p_pitch, 2.0, 0.3);
 }
 
-TEST(ShockRun, TimeStepConvergenceOrderIsAboutTwo) { expect_time_step_convergence_order_two(0.0, 2e-6); }
+TEST(ShockRun, TimeStepConvergenceOrderIsAboutTwo) {
+  expect_time_step_convergence_order_two(0.0, 2e-6);
+}
 
 TEST(ShockRun, TimeStepConvergenceOrderIsAboutTwoWithTheTrapezoidalBlend) {
   expect_time_step_convergence_order_two(0.5, 4e-6);
