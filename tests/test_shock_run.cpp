@@ -117,6 +117,17 @@ class Decay final : public TransientSystem {
   double lambda_;
 };
 
+// The integrator's options for fixed steps h (BDF2 blended at trapezoidal_weight).
+Bdf2Options fixed_step_options(double h, double min_step_s, double trapezoidal_weight) {
+  Bdf2Options o;
+  o.fixed_step = true;
+  o.initial_step_s = h;
+  o.max_step_s = h;
+  o.min_step_s = min_step_s;
+  o.trapezoidal_weight = trapezoidal_weight;
+  return o;
+}
+
 // Fixed steps h of `system` from x over `steps` steps; the states after each step.
 std::vector<Eigen::VectorXd> fixed_steps(TransientSystem& system, Eigen::VectorXd x, double h,
                                          int steps, double trapezoidal_weight) {
@@ -125,13 +136,7 @@ std::vector<Eigen::VectorXd> fixed_steps(TransientSystem& system, Eigen::VectorX
   newton_options.residual_tolerance = 1e-14;
   NewtonSolver newton(newton_options);
   newton.bind(step);
-  Bdf2Options o;
-  o.fixed_step = true;
-  o.initial_step_s = h;
-  o.max_step_s = h;
-  o.min_step_s = h / 8;
-  o.trapezoidal_weight = trapezoidal_weight;
-  Bdf2Integrator integrator(step, newton, o);
+  Bdf2Integrator integrator(step, newton, fixed_step_options(h, h / 8, trapezoidal_weight));
   std::vector<Eigen::VectorXd> states;
   const Bdf2Summary s = integrator.integrate(
       0.0, h * steps, x, {},
@@ -672,13 +677,7 @@ void expect_time_step_convergence_order_two(double trapezoidal_weight, double h0
   std::vector<double> fh, pitch;
   for (double h : {h0, h0 / 2, h0 / 4}) {
     ShockRunOptions options = shock_run_options(config);
-    Bdf2Options o;
-    o.fixed_step = true;
-    o.initial_step_s = h;
-    o.max_step_s = h;
-    o.min_step_s = h / 64;
-    o.trapezoidal_weight = trapezoidal_weight;
-    options.integrator = o;
+    options.integrator = fixed_step_options(h, h / 64, trapezoidal_weight);
     const ShockRunResult r = run_shock(shock_case(config), options);
     ASSERT_TRUE(r.completed) << r.message;
     fh.push_back(r.history.back().nominal_fly_height_m);
