@@ -18,8 +18,8 @@
 // -theta at h lambda -> -infinity (a stiff component is damped by theta a step, alternating,
 // where BDF2 removes it) and the local error constant (1 + 5a) / 12 (BDF2 2/9), global
 // (1 + 5a) / (12 (1 - a)) (BDF2 1/3; 1/6 at theta = 1/2). Dahlquist's barrier: no A-stable
-// linear multistep method has order above 2, or a smaller error constant than the
-// trapezoidal rule's 1/12.
+// linear multistep method has order above 2, and none of order 2 has a smaller global error
+// constant than the trapezoidal rule's 1/12.
 // Local error: the quadratic predictor through the last three accepted states is compared with
 // the corrector, e = E / (E + P) (x_{n+1} - x_pred), E and P the two formulas' error constants
 // for the current step ratios (Milne's device), so e estimates the local error E x'''.

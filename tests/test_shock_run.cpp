@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <random>
 #include <limits>
 #include <sstream>
@@ -93,18 +94,20 @@ double oscillator_error(double step, bool fixed, int* steps = nullptr, double at
   return std::abs(x[0] - osc.exact(2e-3));
 }
 
-// u' = -lambda u as a TransientSystem, u(0) = 1.
-class Decay final : public TransientSystem {
+// x' = f(t, x) as a TransientSystem of one unknown, with the tolerance atol = 1 (no rtol cap):
+// the residual c0 x + history - f(t, x) and its derivative c0 - df/dx.
+class ScalarOde final : public TransientSystem {
  public:
-  explicit Decay(double lambda) : lambda_(lambda) {}
+  using Rate = std::function<double(double t, double x)>;
+  ScalarOde(Rate f, double df_dx) : f_(std::move(f)), df_dx_(df_dx) {}
   int size() const override { return 1; }
   void declare_pattern(SparsityPatternBuilder& p) const override { p.add(0, 0); }
   void evaluate(const TimeLevel& level, const Eigen::VectorXd& x, Eigen::VectorXd& r,
                 CscMatrix* j) const override {
-    r[0] = level.c0_per_s * x[0] + level.history_per_s[0] + lambda_ * x[0];
+    r[0] = level.c0_per_s * x[0] + level.history_per_s[0] - f_(level.time_s, x[0]);
     if (!j) return;
     j->set_zero();
-    j->values[static_cast<std::size_t>(j->required_slot(0, 0))] = level.c0_per_s + lambda_;
+    j->values[static_cast<std::size_t>(j->required_slot(0, 0))] = level.c0_per_s - df_dx_;
   }
   int storage_size() const override { return 1; }
   Eigen::VectorXd storage(const Eigen::VectorXd& x) const override { return x; }
@@ -114,7 +117,8 @@ class Decay final : public TransientSystem {
   }
 
  private:
-  double lambda_;
+  Rate f_;
+  double df_dx_;  // constant: the tests' right-hand sides are linear in x
 };
 
 // The integrator's options for fixed steps h (BDF2 blended at trapezoidal_weight).
@@ -174,7 +178,8 @@ TEST(Bdf2Integrator, TrapezoidalBlendIsOfOrderTwoWithHalfTheErrorAtOneHalf) {
 // and shrinks by theta a step (BDF2, theta = 0, removes it at once).
 TEST(Bdf2Integrator, TrapezoidalBlendDampsAStiffComponentByItsWeight) {
   const double h = 1e-6;
-  Decay decay(1e12);  // h lambda = 1e6
+  const double lambda = 1e12;  // h lambda = 1e6
+  ScalarOde decay([lambda](double, double u) { return -lambda * u; }, -lambda);
   for (double theta : {0.0, 0.3, 0.5, 1.0}) {
     const std::vector<Eigen::VectorXd> u =
         fixed_steps(decay, Eigen::VectorXd::Constant(1, 1.0), h, 12, theta);
@@ -186,7 +191,7 @@ TEST(Bdf2Integrator, TrapezoidalBlendDampsAStiffComponentByItsWeight) {
       // BDF2's third step in closed form (backward Euler, then two BDF2 steps): about
       // -1.5e-12, the start's 1 gone in two steps. (Later steps are below what Newton's
       // absolute tolerance resolves at h lambda = 1e6.)
-      const double z = h * 1e12, u1 = 1.0 / (1.0 + z), u2 = (2.0 * u1 - 0.5) / (1.5 + z),
+      const double z = h * lambda, u1 = 1.0 / (1.0 + z), u2 = (2.0 * u1 - 0.5) / (1.5 + z),
                    u3 = (2.0 * u2 - 0.5 * u1) / (1.5 + z);
       EXPECT_NEAR(u[2][0], u3, 1e-6 * std::abs(u3));
     } else {
@@ -201,29 +206,10 @@ TEST(Bdf2Integrator, TrapezoidalBlendDampsAStiffComponentByItsWeight) {
 // P = h^3. Once the start's parasitic part has died out the accumulated error is linear in n,
 // which the predictor extrapolates exactly, so x_new - x_pred = P x''' and e = E P / (E + P)
 // x''', to rounding. This pins the past rate's term in E.
-class CubicQuadrature final : public TransientSystem {
- public:
-  int size() const override { return 1; }
-  void declare_pattern(SparsityPatternBuilder& p) const override { p.add(0, 0); }
-  void evaluate(const TimeLevel& level, const Eigen::VectorXd& x, Eigen::VectorXd& r,
-                CscMatrix* j) const override {
-    r[0] = level.c0_per_s * x[0] + level.history_per_s[0] - 3.0 * level.time_s * level.time_s;
-    if (!j) return;
-    j->set_zero();
-    j->values[static_cast<std::size_t>(j->required_slot(0, 0))] = level.c0_per_s;
-  }
-  int storage_size() const override { return 1; }
-  Eigen::VectorXd storage(const Eigen::VectorXd& x) const override { return x; }
-  Eigen::VectorXd error_tolerance() const override { return Eigen::VectorXd::Constant(1, 1.0); }
-  Eigen::VectorXd error_scale_cap() const override {
-    return Eigen::VectorXd::Constant(1, std::numeric_limits<double>::infinity());
-  }
-};
-
 TEST(Bdf2Integrator, ErrorEstimateIsTheLocalErrorOnACubic) {
   const double h = 1e-2;
   for (double theta : {0.0, 0.5, 1.0}) {
-    CubicQuadrature cubic;
+    ScalarOde cubic([](double t, double) { return 3.0 * t * t; }, 0.0);
     TransientStep step(cubic);
     NewtonOptions newton_options;
     newton_options.residual_tolerance = 1e-14;
