@@ -7,7 +7,7 @@
 // and returns them on free, and trims the heap's top when more than its trim threshold is free:
 // each factorization then starts with fresh pages, a page fault and the kernel's zeroing per
 // 4 KiB. With the thresholds raised the blocks are reused. Measured in one session on this
-// 2-core machine (README, Benchmarks): the default +200 G run (128 x 112 cells, 3 ms) took
+// 2-core machine (docs/performance.md): the default +200 G run (128 x 112 cells, 3 ms) took
 // 1.29 x less CPU time than with commit fc30b4f, the same history.
 
 namespace opshock {

@@ -4,7 +4,7 @@
 // solves are two plain sparse triangular sweeps over them, row by row: UMFPACK's own solve
 // walks its frontal-matrix storage and took about 2.7 ns an entry of L and U on the shock
 // step's Jacobian, the sweeps about a third of that on a quiet machine (bench_linear_solvers,
-// BM_Solve; README, Benchmarks). The Numeric object is freed once its factors are copied.
+// BM_Solve; docs/performance.md). The Numeric object is freed once its factors are copied.
 
 #include "solvers/linear_solver.hpp"
 

@@ -237,7 +237,7 @@ TEST(Bdf2Integrator, ErrorEstimateIsTheLocalErrorOnACubic) {
 
 // A-stability on the imaginary axis: an undamped oscillator's energy u^2 + (v / omega)^2 never
 // grows under the blend, resolved or not (omega h from 0.5 to 8, 2000 steps); the trapezoidal
-// rule (theta = 1) keeps it. BDF3 fails this (README, Benchmarks: the suspension's modes grew).
+// rule (theta = 1) keeps it. BDF3 fails this (docs/performance.md: the suspension's modes grew).
 TEST(Bdf2Integrator, TrapezoidalBlendDoesNotGrowUndampedModes) {
   const double omega = 2 * M_PI * 1000.0;
   Oscillator osc(omega, 0.0);
