@@ -67,7 +67,7 @@ BENCHMARK(BM_ShockRunWindow)
 // Filter them in or out with --benchmark_filter=BM_DefaultRun (the +600 G run takes minutes).
 // blend = 1: the time stepping the README's Numerics section measures against the default at
 // the same accuracy: BDF2 blended with the trapezoidal rule at weight 1/2, the local-error
-// tolerances doubled, the step's Newton tolerance 1e-5.
+// tolerances doubled.
 void BM_DefaultRun(benchmark::State& state) {
   Config config = default_config();
   config.shock.amplitude_G = static_cast<double>(state.range(0));
@@ -75,7 +75,6 @@ void BM_DefaultRun(benchmark::State& state) {
     config.solver.trapezoidal_weight = 0.5;
     config.solver.time_rtol *= 2.0;
     config.solver.time_atol_m *= 2.0;
-    config.solver.time_step_residual_tolerance = 1e-5;
   }
   const ShockRunResult result = timed_run(state, config);
   const Bdf2Summary& s = result.summary.integration;

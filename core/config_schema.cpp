@@ -396,9 +396,11 @@ std::vector<KeySpec> build_keys() {
            "Newton converges when the scaled max-norm of the residual is below this (1)"),
       real(OPSHOCK_FIELD(solver, newton_step_tolerance), 1e-8, open(0.0, 1.0),
            "... or when the scaled max-norm of a full Newton step is below this (1)"),
-      real(OPSHOCK_FIELD(solver, time_step_residual_tolerance), 1e-7, open(0.0, 1.0),
+      real(OPSHOCK_FIELD(solver, time_step_residual_tolerance), 1e-4, open(0.0, 1.0),
            "Newton tolerance of each time step of the shock run (scaled max-norm of the "
-           "residual); the transient Reynolds rows' evaluation noise is about 1e-8 (1)"),
+           "residual; GMRES stops at a tenth of it); the transient Reynolds rows' evaluation "
+           "noise is about 1e-8; 1e-7, the default before, moves the default +200 G run's fly "
+           "height by under 1e-5 nm (docs/performance.md) (1)"),
       boolean(OPSHOCK_FIELD(solver, reuse_factorization), false,
               "reuse a Jacobian factorization over Newton iterations, refactoring when "
               "convergence slows"),
