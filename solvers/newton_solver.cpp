@@ -22,6 +22,8 @@ void require(bool ok, const char* field, double value, const char* rule) {
 void NewtonOptions::validate() const {
   require(max_iterations >= 1, "max_iterations", max_iterations, ">= 1");
   require(residual_tolerance > 0.0, "residual_tolerance", residual_tolerance, "> 0");
+  require(min_iterations >= 0 && min_iterations <= max_iterations, "min_iterations",
+          min_iterations, "in [0, max_iterations]");
   require(step_tolerance >= 0.0, "step_tolerance", step_tolerance, ">= 0");
   require(max_backtracks >= 0, "max_backtracks", max_backtracks, ">= 0");
   require(armijo >= 0.0 && armijo < 1.0, "armijo", armijo, "in [0, 1)");
@@ -261,7 +263,8 @@ NewtonSummary NewtonSolver::solve(Eigen::VectorXd& x) {
 
   for (;;) {
     // Convergence test on the residual at the current point.
-    if (it.r_norm <= options_.residual_tolerance) {
+    const bool within = it.r_norm <= options_.residual_tolerance;
+    if (within && summary.iterations >= options_.min_iterations) {
       summary.criterion = ConvergenceCriterion::kResidual;
       return stop(NewtonStatus::kConverged, "");
     }
@@ -272,6 +275,25 @@ NewtonSummary NewtonSolver::solve(Eigen::VectorXd& x) {
     const Direction d = newton_direction(it, dx, summary);
     if (!d.ok) {
       return stop(NewtonStatus::kLinearSolverFailure, linear_solver_->last_error());
+    }
+    if (within) {
+      // Only min_iterations asks for this step: take it whole, keep it if it stays within
+      // the tolerance (a step from near the root need not decrease the residual further).
+      x_trial_ = it.x + dx;
+      system_->project(x_trial_);
+      evaluate(x_trial_, r_trial_, want_jacobian, summary);
+      const double trial_norm = scaled_residual_norm(r_trial_);
+      if (trial_norm <= options_.residual_tolerance) {
+        summary.step_norms.push_back(scaled_step_norm(it.x, dx));
+        summary.step_fractions.push_back(1.0);
+        summary.residual_norms.push_back(trial_norm);
+        it.x.swap(x_trial_);
+        it.r.swap(r_trial_);
+        it.r_norm = trial_norm;
+      }
+      ++summary.iterations;
+      summary.criterion = ConvergenceCriterion::kResidual;
+      return stop(NewtonStatus::kConverged, "");
     }
     const LineSearch ls = line_search(it, dx, want_jacobian, summary);
     summary.backtracks += ls.backtracks;

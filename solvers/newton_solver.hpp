@@ -20,6 +20,12 @@ namespace opshock {
 
 struct NewtonOptions {
   int max_iterations = 30;
+  // Steps taken before the residual test may end a solve. A time step's Newton takes at least
+  // one (case_setup): a predictor that happens to meet a loose tolerance is still corrected,
+  // so the stepper's error estimate (corrector minus predictor) does not read zero. From a
+  // point already within the tolerance the full step is taken without the line search's
+  // decrease test, and kept when its residual is within the tolerance too.
+  int min_iterations = 0;
   // Converged when max_i |r_i| / residual_scale_i <= residual_tolerance, ...
   double residual_tolerance = 1e-8;
   // ... or after a full (undamped) step with max_i |dx_i| / max(unknown_scale_i, |x_i|) below

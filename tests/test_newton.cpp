@@ -261,6 +261,42 @@ TEST(Newton, NoRootEndsInALineSearchFailureOrTheIterationLimit) {
       << sum.report();
 }
 
+// min_iterations: from a start already within a loose tolerance, min_iterations = 0 stops at
+// once, and 1 takes one full Newton step, which lands much closer to the root (Newton's
+// quadratic convergence from a point a little off it), on the direct and the Krylov path.
+TEST(Newton, MinIterationsCorrectsAStartWithinTheTolerance) {
+  BratuSystem s(2, 15, 1.0, 2.0);
+  NewtonSolver exact(tight_options());
+  exact.bind(s);
+  Eigen::VectorXd root = Eigen::VectorXd::Zero(s.size());
+  ASSERT_TRUE(exact.solve(root).converged());
+  const Eigen::VectorXd start = root * (1.0 + 1e-4);
+  for (LinearIteration li : {LinearIteration::kDirect, LinearIteration::kKrylov}) {
+    NewtonOptions loose = tight_options();
+    loose.linear_iteration = li;
+    loose.residual_tolerance = 1.0;  // the start's scaled residual is about 1e-2
+    NewtonSolver none(loose);
+    loose.min_iterations = 1;
+    NewtonSolver one(loose);
+    none.bind(s);
+    one.bind(s);
+    Eigen::VectorXd u0 = start, u1 = start;
+    const NewtonSummary s0 = none.solve(u0), s1 = one.solve(u1);
+    ASSERT_TRUE(s0.converged()) << s0.report();
+    ASSERT_TRUE(s1.converged()) << s1.report();
+    EXPECT_EQ(s0.iterations, 0);
+    EXPECT_EQ(s1.iterations, 1) << s1.report();
+    EXPECT_EQ((u0 - start).lpNorm<Eigen::Infinity>(), 0.0);
+    const double e0 = (start - root).lpNorm<Eigen::Infinity>();
+    const double e1 = (u1 - root).lpNorm<Eigen::Infinity>();
+    EXPECT_LT(e1, 1e-3 * e0) << "error " << e0 << " -> " << e1;
+    EXPECT_LT(s1.final_residual_norm(), 1e-3 * s1.residual_norms.front()) << s1.report();
+  }
+  NewtonOptions bad;
+  bad.min_iterations = bad.max_iterations + 1;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
 TEST(NewtonOptions, RejectsInvalidValuesNamingTheField) {
   NewtonOptions o;
   o.backtrack_factor = 1.5;

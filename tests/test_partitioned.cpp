@@ -102,6 +102,10 @@ TEST(SubsystemView, JacobiansMatchFiniteDifferencesAndTheFullBlocks) {
 // does, for steps its contraction allows.
 TEST(PartitionedStepSolver, ConvergesToTheMonolithicStep) {
   Config config = testing::small_shock_case(32, 28);
+  // Both solves' own error far below the partition tolerance (the loads rows at the default
+  // 1e-4 would allow 1.5 uN, a third of the load bound below): the comparison is of the
+  // fixed points.
+  config.solver.time_step_residual_tolerance = 1e-7;
   StepCase sc(config, 200.0);
   ASSERT_TRUE(sc.steady.converged) << sc.steady.message;
   ShockSystem& system = *sc.system;

@@ -652,7 +652,7 @@ TEST(ShockRun, ZeroShockKeepsTheSteadyState) {
 // The blend's errors are smaller (its differences of FH and pitch between 4 and 2 us are 3.2
 // and 2.7 times smaller than BDF2's), so it is measured from 4 us down: below 0.5 us both
 // runs reach the floor that the Newton tolerance of every step leaves (about 1e-4 nm of fly
-// height).
+// height at Newton's former 1e-7; at 1e-4 the orders are 2.11 / 2.05 and 2.03 / 2.07).
 void expect_time_step_convergence_order_two(double trapezoidal_weight, double h0) {
   Config config = testing::small_shock_case(40, 36);
   config.suspension.mode_cutoff_Hz = 12e3;

@@ -290,6 +290,7 @@ ShockRunOptions shock_run_options(const Config& config) {
   o.step_newton = newton_options(config);
   o.step_newton.reuse_across_solves = config.solver.reuse_factorization;
   o.step_newton.residual_tolerance = config.solver.time_step_residual_tolerance;
+  o.step_newton.min_iterations = 1;  // the error estimate needs a corrected step
   o.step_newton.linear_iteration = config.solver.linear_iteration;  // the steady solves: direct
   o.coupling = config.solver.coupling;
   o.partitioned = partitioned_options(config);
