@@ -193,17 +193,21 @@ NewtonSolver::Direction NewtonSolver::newton_direction(Iterate& it, Eigen::Vecto
 }
 
 NewtonSolver::LineSearch NewtonSolver::line_search(const Iterate& it, const Eigen::VectorXd& dx,
-                                                   bool want_jacobian, NewtonSummary& summary) {
+                                                   bool want_jacobian, bool within,
+                                                   NewtonSummary& summary) {
   LineSearch ls;
   const auto sufficient = [&](double alpha, double norm) {
-    return norm <= (1.0 - options_.armijo * alpha) * it.r_norm;
+    return norm <= (1.0 - options_.armijo * alpha) * it.r_norm ||
+           (within && norm <= options_.residual_tolerance);
   };
   for (;;) {
     x_trial_ = it.x + ls.alpha * dx;
     system_->project(x_trial_);
     evaluate(x_trial_, r_trial_, want_jacobian, summary);
     ls.trial_norm = scaled_residual_norm(r_trial_);
-    if (sufficient(ls.alpha, ls.trial_norm) || ls.backtracks == options_.max_backtracks) break;
+    if (within || sufficient(ls.alpha, ls.trial_norm) ||
+        ls.backtracks == options_.max_backtracks)
+      break;
     ++ls.backtracks;
     ls.alpha *= options_.backtrack_factor;
   }
@@ -276,27 +280,15 @@ NewtonSummary NewtonSolver::solve(Eigen::VectorXd& x) {
     if (!d.ok) {
       return stop(NewtonStatus::kLinearSolverFailure, linear_solver_->last_error());
     }
-    if (within) {
-      // Only min_iterations asks for this step: take it whole, keep it if it stays within
-      // the tolerance (a step from near the root need not decrease the residual further).
-      x_trial_ = it.x + dx;
-      system_->project(x_trial_);
-      evaluate(x_trial_, r_trial_, want_jacobian, summary);
-      const double trial_norm = scaled_residual_norm(r_trial_);
-      if (trial_norm <= options_.residual_tolerance) {
-        summary.step_norms.push_back(scaled_step_norm(it.x, dx));
-        summary.step_fractions.push_back(1.0);
-        summary.residual_norms.push_back(trial_norm);
-        it.x.swap(x_trial_);
-        it.r.swap(r_trial_);
-        it.r_norm = trial_norm;
-      }
+    // Within the tolerance only min_iterations asks for this step: the full step is kept when
+    // it stays within the tolerance, and the solve ends at the current point otherwise.
+    const LineSearch ls = line_search(it, dx, want_jacobian, within, summary);
+    summary.backtracks += ls.backtracks;
+    if (!ls.accepted && within) {
       ++summary.iterations;
       summary.criterion = ConvergenceCriterion::kResidual;
       return stop(NewtonStatus::kConverged, "");
     }
-    const LineSearch ls = line_search(it, dx, want_jacobian, summary);
-    summary.backtracks += ls.backtracks;
     if (!ls.accepted) {
       if (d.fresh && scaled_step_norm(it.x, dx) <= options_.step_tolerance) {
         // At the round-off floor of the residual: the full step is negligible, x is the root.

@@ -169,9 +169,10 @@ class NewtonSolver {
   // Backtracking from the full step: the first fraction alpha = backtrack_factor^k,
   // k <= max_backtracks, with ||r(x + alpha dx)|| <= (1 - armijo alpha) ||r(x)||, the trial
   // point projected; x_trial_ and r_trial_ hold the last trial (with its Jacobian in jacobian_
-  // when want_jacobian).
+  // when want_jacobian). `within` (x already meets the residual tolerance): the full step
+  // alone, accepted when it meets the tolerance too.
   LineSearch line_search(const Iterate& it, const Eigen::VectorXd& dx, bool want_jacobian,
-                         NewtonSummary& summary);
+                         bool within, NewtonSummary& summary);
   // Copies the summary's counters and times from the linear solver's since `before`.
   NewtonSummary& finish(NewtonSummary& summary, NewtonStatus status, const std::string& message,
                         const LinearSolverStats& before,
