@@ -6,9 +6,9 @@
 // vectors and matrices of the whole system. glibc maps blocks above its mmap threshold afresh
 // and returns them on free, and trims the heap's top when more than its trim threshold is free:
 // each factorization then starts with fresh pages, a page fault and the kernel's zeroing per
-// 4 KiB. With the thresholds raised the blocks are reused. Measured in one session on this
-// 2-core machine (docs/performance.md): the default +200 G run (128 x 112 cells, 3 ms) took
-// 1.29 x less CPU time than with commit fc30b4f, the same history.
+// 4 KiB. With the thresholds raised the blocks are reused. Measured at commit d99e3de
+// (2026-12-16, a 2-core AMD EPYC, Debian 12): the default +200 G run (128 x 112 cells, 3 ms)
+// took 1.29 x less CPU time than with commit fc30b4f, the same history.
 
 namespace opshock {
 

@@ -20,6 +20,10 @@ endfunction()
 # solvers/analysis, solvers/inverse).
 add_test(NAME layers COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(layers PROPERTIES LABELS fast)
+# The product speaks of itself, not of how its work was organised: no tracked file holds the
+# word tests/check_words.sh names.
+add_test(NAME words COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_words.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(words PROPERTIES LABELS fast)
 
 opshock_add_test(test_sparse_core SOURCES test_sparse_core.cpp)
 opshock_add_test(test_linear_solvers SOURCES test_linear_solvers.cpp)
@@ -63,6 +67,14 @@ foreach(cli_case help default-via-file default-via-stdin set-overrides bad-key b
                  bad-usage fly fly-fixed modes structure run run-interrupt plot-failure
                  referenced-files input-limits write-errors results-folder full-disk
                  memory-limit dense-table rail-file)
+  add_test(NAME cli_${cli_case}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:opshock> ${cli_case}
+                   ${CMAKE_CURRENT_BINARY_DIR}/cli/${cli_case})
+  set_tests_properties(cli_${cli_case} PROPERTIES LABELS fast)
+endforeach()
+# --version; the progress on a log and on a terminal; the failure map's dots at the points'
+# values; docs/configuration.md against the key registry (print-default --format markdown).
+foreach(cli_case version progress failure-map-points configuration-doc)
   add_test(NAME cli_${cli_case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:opshock> ${cli_case}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli/${cli_case})

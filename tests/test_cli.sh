@@ -839,6 +839,65 @@ TOML
     expect_status 2 "$opshock" study --out bad
     [ ! -e bad ] && [ ! -e bad.partial ] || fail "a rejected study wrote its output folder"
     ;;
+  version)
+    # --version: the version, the commit (or "unknown" outside a git checkout), the build
+    # type, the BLAS this process loaded, and whether MPI is in.
+    expect_status 0 "$opshock" --version
+    expect_in out.txt "opshock 0."
+    for key in "commit: " "build type: " "BLAS: " "MPI: "; do expect_in out.txt "$key"; done
+    grep -q '^BLAS: .*libblas\|^BLAS: .*openblas' out.txt || fail "no BLAS library named: $(cat out.txt)"
+    grep -Eq '^commit: ([0-9a-f]{12}|unknown)$' out.txt || fail "commit line: $(grep commit out.txt)"
+    ;;
+  progress)
+    # Progress where standard error is not a terminal (a file here, as under nohup or a batch
+    # job): plain lines, one at every tenth of the simulated time (or 30 s), no carriage
+    # return. On a terminal (a pty from script(1)): one line rewritten with carriage returns.
+    short="--set grid.nx=24 --set grid.ny=20 --set shock.duration_s=0.3e-3"
+    expect_status 0 "$opshock" run $short --out logrun
+    cr=$(printf '\r')
+    grep -q "$cr" err.txt && fail "a carriage return in the progress of a log: $(od -c err.txt | head)"
+    n=$(grep -c '^  t = .* ms of 0.300 ms' err.txt)
+    [ "$n" -ge 5 ] && [ "$n" -le 12 ] || { cat err.txt >&2; fail "$n progress lines in the log, expected one a tenth"; }
+    expect_in err.txt "100.0%"
+    if command -v script > /dev/null 2>&1; then
+      script -qec "'$opshock' run $short --out ttyrun" /dev/null > tty.txt 2>&1 ||
+          { cat tty.txt >&2; fail "the run on a terminal failed"; }
+      grep -q "${cr}  t = " tty.txt || { od -c tty.txt | head -20 >&2; fail "no carriage-return progress on a terminal"; }
+      [ "$(grep -c 't = ' tty.txt)" -eq 1 ] || fail "the terminal's progress is not one line"
+      expect_in tty.txt "100.0%"
+    else
+      echo "script(1) not found (Debian: bsdutils): the terminal mode is not tested"
+    fi
+    ;;
+  failure-map-points)
+    # A failure map over uneven values marks each point at its own value, not at its tile's
+    # centre: the 200 G row's dots sit at 200 (its tile spans -100 .. 350). The gnuplot
+    # script is kept by a gnuplot that copies it before drawing.
+    command -v gnuplot > /dev/null 2>&1 || { echo "ok ($case_name): no gnuplot, nothing to test"; exit 0; }
+    mkdir -p fakebin scripts
+    printf '#!/bin/sh\ncp "$1" "%s/scripts/"\nexec %s "$@"\n' "$PWD" "$(command -v gnuplot)" > fakebin/gnuplot
+    chmod +x fakebin/gnuplot
+    expect_status 0 env PATH="$PWD/fakebin:$PATH" "$opshock" study --set grid.nx=24 --set grid.ny=20 \
+        --set shock.duration_s=0.05e-3 --vary shock.amplitude_G=-400,200,500 \
+        --vary shock.width_s=0.2e-3,0.3e-3 --jobs 2 --out uneven --quiet
+    [ -s uneven/failure_map.png ] || fail "no failure_map.png"
+    gp=scripts/failure_map.png.gp
+    [ -s "$gp" ] || fail "the failure map's gnuplot script was not kept: $(ls scripts)"
+    expect_in "$gp" '$tiles using 6:7 with points'
+    awk '/^\$tiles << EOD/ { on = 1; next } /^EOD/ { on = 0 } on && $7 == 200 { rows++
+           if ($3 != -100 || $4 != 350) bad = 1 } END { exit bad || rows != 2 }' "$gp" ||
+        fail "the 200 G points are not at 200 in tiles -100 .. 350: $(sed -n '/tiles << EOD/,/EOD/p' "$gp")"
+    ;;
+  configuration-doc)
+    # docs/configuration.md is the output of print-default --format markdown (the key
+    # registry): the two may not disagree. test_cli.sh is called by its absolute path.
+    doc=$(dirname "$0")/../docs/configuration.md
+    expect_status 0 "$opshock" print-default --format markdown
+    cmp -s out.txt "$doc" || { diff "$doc" out.txt >&2
+      fail "docs/configuration.md differs from the schema: regenerate it with 'opshock print-default --format markdown > docs/configuration.md'"; }
+    expect_status 2 "$opshock" print-default --format html
+    expect_in err.txt "--format"
+    ;;
   *)
     fail "unknown case"
     ;;

@@ -165,9 +165,9 @@ TEST(AnnularPlate, SpinningAnnulusPrestressSatisfiesItsEquations) {
 
 constexpr int kOrders[] = {0, 1, 2};
 constexpr int kModesPerN = 3;
-constexpr double kDefaultMeshRel = 0.005;  // 0.5 % at the default mesh (issue 4)
+constexpr double kDefaultMeshRel = 0.005;  // 0.5 % at the default mesh, the requirement
 // Cubic Hermite elements approximate the 4th-order plate with energy-norm error O(h^2), so the
-// eigenvalues converge as O(h^4) (twice the energy rate); the issue asks for better than 3.
+// eigenvalues converge as O(h^4) (twice the energy rate); the requirement is better than 3.
 constexpr double kMinOrder = 3.0;
 
 struct ExactCase {
@@ -469,7 +469,7 @@ TEST(DiskModes, ShapesAreMassNormalized) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The study's finding (issue 4): for an axial 200 G half-sine the outer-diameter response of
+// The study's finding: for an axial 200 G half-sine the outer-diameter response of
 // the spinning disk and of the disk at rest differ by a few percent at most. Modal
 // superposition of the n = 0 modes below 20 kHz, q'' + 2 zeta omega q' + omega^2 q = Gamma a(t)
 // (DESIGN.md 1: every mass feels +m a(t)), integrated by classical RK4 at 200 steps per period

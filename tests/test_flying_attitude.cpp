@@ -359,7 +359,7 @@ Eigen::Vector3d scaled_balance(const SteadySolution& s, const Config& config) {
               (w * l)};
 }
 
-// Issue 3's open criterion at its heaviest load: the default slider touches the disk above
+// The flying solve at its heaviest load: the default slider touches the disk above
 // about 2.3 gf, so at 3 gf the flying solve must converge with part of the load on the
 // asperities (Greenwood-Williamson below the glide height), balanced at the full gram load.
 TEST(FlyingAttitudeBeyondCapacity, ThreeGramsForceConvergesPartlyOnTheAsperities) {

@@ -18,11 +18,16 @@ add_executable(opshock
   study_cluster.cpp
   plot.cpp
 )
-target_compile_definitions(opshock PRIVATE OPSHOCK_VERSION="${PROJECT_VERSION}")
+# What `opshock --version` reports, on opshock_main.cpp alone (kept out of the unity batches,
+# so a new commit recompiles that one file).
+include(OpshockGitCommit)
+set_source_files_properties(opshock_main.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON
+  COMPILE_DEFINITIONS "OPSHOCK_VERSION=\"${PROJECT_VERSION}\";OPSHOCK_GIT_COMMIT=\"${OPSHOCK_GIT_COMMIT}\";OPSHOCK_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
 # CLI11 2.1 (Debian 12) is header-only and costs each file that includes it about 11 s of
 # compilation at -O3; compiled as two unity batches (one per core of a small machine), the
-# tool builds in 0.3 of the CPU time (91 s against 305 s, measured in one session). The
-# files' local names (in their anonymous namespaces) must therefore differ between files.
+# tool builds in 0.3 of the CPU time (91 s against 305 s at commit f51d601, 2026-12-17, a
+# 2-core AMD EPYC, Debian 12). The files' local names (in their anonymous namespaces) must
+# therefore differ between files.
 set_target_properties(opshock PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 9)
 target_link_libraries(opshock PRIVATE opshock_analysis opshock_inverse
                       opshock_build_flags CLI11::CLI11)

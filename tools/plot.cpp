@@ -235,8 +235,10 @@ void render(const TileMap& p) {
   const std::vector<double> xf = tile_faces(p.x_values), yf = tile_faces(p.y_values);
   const bool categorical = !p.categories.empty();
   const auto has_value = [&](double v) { return std::isfinite(v) && (!p.log_scale || v > 0.0); };
-  // Rows "x_low x_high y_low y_high value" of the tiles with and without a value, and the
-  // boundary segments "x y dx dy" on each tile's right and top faces.
+  // Rows "x_low x_high y_low y_high value x y" of the tiles with and without a value (x, y:
+  // the point's own values, where its dot goes, which is not its tile's centre when the
+  // values are unevenly spaced), and the boundary segments "x y dx dy" on each tile's right
+  // and top faces.
   std::ostringstream tiles, missing, lines;
   for (std::ostringstream* out : {&tiles, &missing, &lines}) out->precision(17);
   for (std::size_t j = 0; j < ny; ++j)
@@ -244,7 +246,7 @@ void render(const TileMap& p) {
       const double v = p.values[j * nx + i];
       std::ostringstream& out = has_value(v) ? tiles : missing;
       out << xf[i] << ' ' << xf[i + 1] << ' ' << yf[j] << ' ' << yf[j + 1] << ' '
-          << (has_value(v) ? v : 0.0) << '\n';
+          << (has_value(v) ? v : 0.0) << ' ' << p.x_values[i] << ' ' << p.y_values[j] << '\n';
       if (!categorical) continue;
       if (i + 1 < nx && !same_category(v, p.values[j * nx + i + 1]))
         lines << xf[i + 1] << ' ' << yf[j] << " 0 " << yf[j + 1] - yf[j] << '\n';
@@ -276,17 +278,17 @@ void render(const TileMap& p) {
   g << block("tiles", tiles.str()) << block("missing", missing.str())
     << block("lines", lines.str());
   const char* box = "using (($1+$2)/2):(($3+$4)/2):1:2:3:4";
-  const char* centre = "using (($1+$2)/2):(($3+$4)/2) with points pt 7 ps 0.5 lc rgb 'black'";
+  const char* dot = "using 6:7 with points pt 7 ps 0.5 lc rgb 'black'";
   std::vector<std::string> parts;
   if (!tiles.str().empty()) {
     parts.push_back(std::string("$tiles ") + box +
                     ":5 with boxxyerror fs solid 1.0 noborder lc palette");
-    parts.push_back(std::string("$tiles ") + centre);
+    parts.push_back(std::string("$tiles ") + dot);
   }
   if (!missing.str().empty()) {
     parts.push_back(std::string("$missing ") + box +
                     " with boxxyerror fs solid 1.0 noborder lc rgb '#bbbbbb'");
-    parts.push_back(std::string("$missing ") + centre);
+    parts.push_back(std::string("$missing ") + dot);
   }
   if (!lines.str().empty())
     parts.push_back("$lines using 1:2:3:4 with vectors nohead lw 3 lc rgb 'black'");

@@ -60,7 +60,8 @@ MapPlot cell_map(std::vector<double> x_faces, std::vector<double> y_faces,
 
 // Values at the points of a 2-D grid (a study of two keys), x_values[i] and y_values[j]
 // ascending and not necessarily evenly spaced: each point is drawn as a tile reaching halfway
-// to its neighbours (as far beyond the first and last points). values[j * nx + i]; NaN: the
+// to its neighbours (as far beyond the first and last points), with a dot at the point's own
+// values (not the tile's centre, where the spacing is uneven). values[j * nx + i]; NaN: the
 // point has no result (a grey tile). With `categories`, values are indices into them (a
 // discrete colour scale from first to last, e.g. outcomes from harmless to severe) and thick
 // lines mark the boundaries between tiles of different categories.

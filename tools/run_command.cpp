@@ -13,6 +13,7 @@
 #include "tools/cli_options.hpp"
 #include "tools/command.hpp"
 #include "tools/plot.hpp"
+#include "tools/progress_line.hpp"
 #include "tools/stop_signals.hpp"
 #include "tools/summary_keys.hpp"
 
@@ -254,16 +255,16 @@ int run_run(const RunCommandOptions& o) {
     std::cerr << "opshock run: writing into " << dir << ", moved to " << folder->final()
               << " when the run ends\n";
   ShockRunControls callbacks;
+  // A terminal's line a few times a second; a log's at every tenth of the run or 30 s.
+  ProgressLine progress(ProgressLine::mode_of_standard_error(), 0.25);
   if (!o.run.quiet)
-    callbacks.progress = [last = -1.0](const ShockRunProgress& p) mutable {
+    callbacks.progress = [&progress](const ShockRunProgress& p) {
       const double done = p.time_s / p.end_time_s;
-      // A few updates a second, and the last one.
-      if (done < 1.0 && p.wall_time_s - last < 0.25) return;
-      last = p.wall_time_s;
       const double eta = done > 0.0 ? p.wall_time_s * (1.0 - done) / done : 0.0;
-      std::fprintf(stderr, "\r  t = %8.4f ms of %.3f ms  step %9.3e s  %5.1f%%  ETA %6.1f s ",
-                   p.time_s * 1e3, p.end_time_s * 1e3, p.step_s, 100.0 * done, eta);
-      if (done >= 1.0) std::fprintf(stderr, "\n");
+      char text[160];
+      std::snprintf(text, sizeof text, "  t = %8.4f ms of %.3f ms  step %9.3e s  %5.1f%%  ETA %6.1f s ",
+                    p.time_s * 1e3, p.end_time_s * 1e3, p.step_s, 100.0 * done, eta);
+      progress.update(done, p.wall_time_s, text, done >= 1.0);
     };
   // history.csv is written row by row as the run goes (each row flushed): a run that is
   // interrupted or killed leaves the rows up to its last step.
@@ -279,7 +280,7 @@ int run_run(const RunCommandOptions& o) {
   ShockRunResult r = refusing_grids_too_large(config, *folder, [&] {
     return run_shock(shock_case(config), shock_run_options(config), callbacks);
   });
-  if (!o.run.quiet && !r.completed) std::fprintf(stderr, "\n");
+  progress.finish();
   const int stop_signal = StopSignals::received();
   if (r.interrupted)
     r.message = std::string("interrupted by ") + signal_name(stop_signal) + ": " + r.message;

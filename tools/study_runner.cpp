@@ -6,6 +6,7 @@
 #include "core/output.hpp"
 #include "solvers/memory_limit.hpp"
 #include "tools/command.hpp"
+#include "tools/progress_line.hpp"
 #include "tools/results_folder.hpp"
 #include "tools/stop_signals.hpp"
 #include "tools/study_cluster.hpp"
@@ -566,27 +567,29 @@ int run_study_plan(const StudyPlan& plan) {
   const Clock::time_point start = Clock::now();
   std::size_t next = 0, done = 0, failed = 0, remote_running = 0;
   int workers_left = ranks - 1;
-  double last_shown = -1.0;
+  // A terminal's line once a second; a log's at every tenth of the points or 30 s.
+  ProgressLine progress(ProgressLine::mode_of_standard_error(), 1.0);
   LocalPoints local(this_executable(), dir, plan);
-  const auto show_progress = [&](bool force) {
+  const auto show_progress = [&] {
     if (plan.run.quiet) return;
     const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
-    if (!force && elapsed - last_shown < 1.0) return;
-    last_shown = elapsed;
     std::string eta = "-";
     if (done > 0 && done < to_run)
       eta = duration_text(elapsed / double(done) * double(to_run - done));
-    std::fprintf(stderr, "\r  %s: %zu/%zu %s done, %zu running, %zu failed, %s elapsed, ETA %s   ",
-                 plan.command.c_str(), already + done, plan.points.size(), plan.noun.c_str(),
-                 local.running() + remote_running, failed, duration_text(elapsed).c_str(),
-                 eta.c_str());
+    char text[256];
+    std::snprintf(text, sizeof text, "  %s: %zu/%zu %s done, %zu running, %zu failed, %s elapsed, ETA %s   ",
+                  plan.command.c_str(), already + done, plan.points.size(), plan.noun.c_str(),
+                  local.running() + remote_running, failed, duration_text(elapsed).c_str(),
+                  eta.c_str());
+    progress.update(double(already + done) / double(plan.points.size()), elapsed, text,
+                    already + done == plan.points.size());
   };
   const auto finish = [&](std::size_t k, int wait_status, const std::string& spawn_error) {
     results.push_back(collect(dir, plan, k, wait_status, spawn_error));
     ++done;
     if (!results.back().ok) ++failed;
     write_csv(dir / plan.csv_name, plan, results);
-    show_progress(true);
+    show_progress();
   };
 
   const StopSignals signals;
@@ -645,7 +648,7 @@ int run_study_plan(const StudyPlan& plan) {
           (next == queue.size() || stop_signal != 0))
         break;
       if (!busy) {
-        show_progress(false);
+        show_progress();
         pause_briefly();
       }
     }
@@ -657,7 +660,7 @@ int run_study_plan(const StudyPlan& plan) {
     }
     throw;
   }
-  if (!plan.run.quiet) std::fprintf(stderr, "\n");
+  progress.finish();
   if (stop_signal != 0) {
     folder->publish();
     std::cerr << who << ": interrupted by " << signal_name(stop_signal) << ": "
