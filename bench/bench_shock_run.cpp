@@ -65,7 +65,7 @@ BENCHMARK(BM_ShockRunWindow)
 // +600 G (it breaks, the slider flies off and slaps back): the runs the performance targets
 // name. Counters as above, with the factorizations, GMRES iterations and the peak impact.
 // Filter them in or out with --benchmark_filter=BM_DefaultRun (the +600 G run takes minutes).
-// blend = 1: the time stepping the README's Numerics section measures against the default at
+// blend = 1: the time stepping docs/numerics.md measures against the default at
 // the same accuracy: BDF2 blended with the trapezoidal rule at weight 1/2, the local-error
 // tolerances doubled.
 void BM_DefaultRun(benchmark::State& state) {

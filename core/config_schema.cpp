@@ -26,7 +26,7 @@ std::vector<SurfaceLayer> default_surface_layers() {
   // width, side rails, a sub-ambient cavity behind them, a trailing pad with its step at the
   // trailing-edge centre. At 3600 rpm, r = 10 mm, 1.5 gf it flies 9.9 nm at the trailing-edge
   // centre with pitch 131 urad and -3.7 mN of suction on the default 128 x 112 grid (9.8 nm on
-  // 256 x 224); see docs in the README.
+  // 256 x 224); docs/validation.md has its grid convergence.
   return {
       {"cavity", 2.3e-6, {rectangle_m(0.0, 0.85e-3, 0.0, 0.70e-3)}},
       {"shallow step",
@@ -417,8 +417,8 @@ std::vector<KeySpec> build_keys() {
            "weight theta of the trapezoidal rule blended into BDF2's time derivative: 0 is "
            "BDF2 (L-stable); theta in (0, 1] keeps order 2 and A-stability, makes the error "
            "constant smaller (the global one 1/3 at 0, 1/6 at 0.5, 1/12 at 1) and damps a "
-           "stiff component by the factor theta a step instead of removing it (README, "
-           "Numerics) (1)"),
+           "stiff component by the factor theta a step instead of removing it (docs/numerics.md, "
+           "\"Time integration\") (1)"),
       real(OPSHOCK_FIELD(solver, time_rtol), 1e-4, open(0.0, 1.0),
            "relative local-error tolerance of the BDF2 step control (1)"),
       real(OPSHOCK_FIELD(solver, time_atol_m), 1e-11, left_open(0.0, 1e-6),

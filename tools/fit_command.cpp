@@ -181,7 +181,7 @@ Command add_fit_command(CLI::App& parent) {
   command
       ->add_option("--modes", options->modes_path,
                    "CSV of measured modes: header frequency_Hz[,weight][,character][,shape "
-                   "points...] (see README)")
+                   "points...] (see docs/commands.md)")
       ->required();
   command
       ->add_option("--params", options->parameters,

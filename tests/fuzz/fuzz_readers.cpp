@@ -1,4 +1,4 @@
-// The seeded random-mutation fuzz driver of opshock's input readers (README.md, Tests): runs a
+// The seeded random-mutation fuzz driver of opshock's input readers (docs/verification.md): runs a
 // target's reader on its corpus, then on inputs mutated from it, until --max-inputs or
 // --max-seconds, and reports how many were tried, accepted and rejected with the documented
 // error. A finding (an undocumented exception, a broken post-condition, a crash or a hang)
