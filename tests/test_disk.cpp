@@ -178,11 +178,11 @@ struct ExactCase {
 ExactCase exact_case() {
   ExactCase c{default_params(), {}};
   const AnnularPlate plate(c.params);
-  const testing::ClampedFreeAnnularPlate exact{c.params.clamp_radius_m / c.params.outer_radius_m,
-                                               c.params.poisson_ratio};
+  const test_support::ClampedFreeAnnularPlate exact{
+      c.params.clamp_radius_m / c.params.outer_radius_m, c.params.poisson_ratio};
   for (int n : kOrders)
     for (double lambda : exact.eigenvalues(n, kModesPerN))
-      c.exact_Hz.push_back(testing::annular_plate_omega(
+      c.exact_Hz.push_back(test_support::annular_plate_omega(
                                lambda, c.params.outer_radius_m, plate.flexural_rigidity_Nm(),
                                c.params.density_kg_per_m3 * c.params.thickness_m) /
                            (2.0 * M_PI));

@@ -30,19 +30,20 @@
 namespace opshock {
 namespace {
 
-using testing::default_case_on_grid;
-using testing::observed_order;
+using test_support::default_case_on_grid;
+using test_support::observed_order;
 
 // Flying solves of the default case from the generic start, one per grid, shared by the
 // tests of this file (computed on first use).
-const testing::FlyingRun& flight_on(int nx, int ny) {
-  static std::map<std::pair<int, int>, testing::FlyingRun> runs;
+const test_support::FlyingRun& flight_on(int nx, int ny) {
+  static std::map<std::pair<int, int>, test_support::FlyingRun> runs;
   auto it = runs.find({nx, ny});
   if (it == runs.end())
-    it = runs.emplace(std::make_pair(nx, ny), testing::fly(default_case_on_grid(nx, ny))).first;
+    it = runs.emplace(std::make_pair(nx, ny), test_support::fly(default_case_on_grid(nx, ny)))
+             .first;
   return it->second;
 }
-const testing::FlyingRun& default_flight() {
+const test_support::FlyingRun& default_flight() {
   const Config c = default_config();
   return flight_on(c.grid.nx, c.grid.ny);
 }
@@ -53,7 +54,7 @@ const testing::FlyingRun& default_flight() {
 
 TEST(FlyingAttitude, DefaultCaseFliesLikeAFemtoSlider) {
   const Config config = default_config();
-  const testing::FlyingRun& run = default_flight();
+  const test_support::FlyingRun& run = default_flight();
   const SteadySolution& s = run.solution;
   std::printf("default case %d x %d: %.3f s, %d Newton iterations in %zu solves, %d "
               "continuation stages\n",
@@ -157,7 +158,7 @@ TEST(FlyingAttitude, NewtonConvergesQuadraticallyNearTheFlyingAttitude) {
   SteadyAirBearingSystem system(c.reynolds, AttitudeMode::kFlying, s.attitude, susp);
   Eigen::VectorXd solution = system.initial_guess(s.attitude);
   solution.head(c.reynolds.cells()) = s.pressure;
-  const double floor = kRoundingMargin * testing::residual_rounding_level(system, solution);
+  const double floor = kRoundingMargin * test_support::residual_rounding_level(system, solution);
 
   // (a) The coupled solve from the generic start, as solve_flying_attitude ran it.
   const std::vector<Rate> from_generic =
@@ -206,7 +207,7 @@ TEST(FlyingAttitude, GridConvergenceOfFlyHeightPitchAndLoad) {
   const int grids[3][2] = {{32, 28}, {64, 56}, {128, 112}};
   std::vector<double> fh, pitch;
   for (const auto& g : grids) {
-    const testing::FlyingRun& run = flight_on(g[0], g[1]);
+    const test_support::FlyingRun& run = flight_on(g[0], g[1]);
     ASSERT_TRUE(run.solution.converged) << g[0] << " x " << g[1] << ": " << run.solution.message;
     fh.push_back(run.solution.nominal_fly_height_m);
     pitch.push_back(run.solution.attitude.pitch_rad);
@@ -253,20 +254,20 @@ TEST(FlyingAttitude, GridConvergenceOfFlyHeightPitchAndLoad) {
 TEST(FlyingAttitude, WidePlaneSliderApproachesTheOneDimensionalReference) {
   constexpr double kLambda = 20.0;
   constexpr SlipModel kSlip = SlipModel::kFukuiKaneko;
-  const std::vector<double> ref = testing::compressible_plane_slider(
-      {testing::kPlaneInletGap / testing::kPlaneHref,
-       testing::kPlaneOutletGap / testing::kPlaneHref},
-      kLambda, kSlip, testing::plane_inverse_knudsen_per_PH(), 20000);
+  const std::vector<double> ref = test_support::compressible_plane_slider(
+      {test_support::kPlaneInletGap / test_support::kPlaneHref,
+       test_support::kPlaneOutletGap / test_support::kPlaneHref},
+      kLambda, kSlip, test_support::plane_inverse_knudsen_per_PH(), 20000);
   // Rows about L / 8 wide, an odd count so that a row is centred on y = W / 2.
   auto rows_for = [](double width_over_length) {
     return 2 * static_cast<int>(std::lround(4.0 * width_over_length)) + 1;
   };
   auto centre_error = [&](double width_over_length, int nx) {
-    const Grid1D y =
-        make_uniform_grid(width_over_length * testing::kPlaneLength, rows_for(width_over_length));
-    const testing::CentreRow row = testing::solve_plane_centre_row(kLambda, kSlip, nx, y);
+    const Grid1D y = make_uniform_grid(width_over_length * test_support::kPlaneLength,
+                                       rows_for(width_over_length));
+    const test_support::CentreRow row = test_support::solve_plane_centre_row(kLambda, kSlip, nx, y);
     EXPECT_TRUE(row.converged) << row.message;
-    const double err = testing::max_error(row, ref);
+    const double err = test_support::max_error(row, ref);
     std::printf("plane slider, Lambda %.0f, width %4.1f L (%d x %d cells): centre-row max "
                 "|P - P_1D| %.4e\n",
                 kLambda, width_over_length, nx, y.cells(), err);
@@ -364,8 +365,8 @@ Eigen::Vector3d scaled_balance(const SteadySolution& s, const Config& config) {
 // asperities (Greenwood-Williamson below the glide height), balanced at the full gram load.
 TEST(FlyingAttitudeBeyondCapacity, ThreeGramsForceConvergesPartlyOnTheAsperities) {
   Config config = default_case_on_grid(64, 56);
-  config.suspension.gram_load_N = 3.0 * testing::kGramForce_N;
-  const testing::FlyingRun run = testing::fly_with_contact(config);
+  config.suspension.gram_load_N = 3.0 * test_support::kGramForce_N;
+  const test_support::FlyingRun run = test_support::fly_with_contact(config);
   const SteadySolution& s = run.solution;
   const Eigen::Vector3d balance = scaled_balance(s, config);
   std::printf("3 gf with contact: %s (%s), %d iterations, %d continuation stages, %.2f s\n",
@@ -399,7 +400,7 @@ TEST(FlyingAttitudeBeyondCapacity, ThreeGramsForceConvergesPartlyOnTheAsperities
 // the same.
 TEST(FlyingAttitudeWithContact, DefaultCaseIsUnchangedByTheContactModel) {
   const SteadySolution& without = default_flight().solution;
-  const testing::FlyingRun run = testing::fly_with_contact(default_config());
+  const test_support::FlyingRun run = test_support::fly_with_contact(default_config());
   const SteadySolution& with = run.solution;
   ASSERT_TRUE(with.converged) << with.message;
   EXPECT_EQ(with.contact.patches, 0);

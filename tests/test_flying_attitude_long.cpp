@@ -17,8 +17,8 @@
 namespace opshock {
 namespace {
 
-using testing::default_case_on_grid;
-using testing::kGramForce_N;
+using test_support::default_case_on_grid;
+using test_support::kGramForce_N;
 
 // From the generic start (30 nm, 200 urad, 0), without hand-tuning, over skew -15..15
 // degrees and gram loads 0.5-3 gf, with the head-disk contact model; on 64 x 56 cells. One
@@ -35,7 +35,7 @@ TEST_P(FlyingAttitudeBySkew, ConvergesFromAGenericStartOverTheGramLoads) {
     Config config = default_case_on_grid(64, 56);
     config.operating.skew_deg = skew;
     config.suspension.gram_load_N = gf * kGramForce_N;
-    const testing::FlyingRun run = testing::fly_with_contact(config);
+    const test_support::FlyingRun run = test_support::fly_with_contact(config);
     const SteadySolution& s = run.solution;
     const double carried = s.loads.force_N + s.contact.total()[0];
     std::printf("skew %6.1f deg, %.1f gf: %s, nominal %.4f nm, min %.4f nm, pitch %.3f urad, "
@@ -97,10 +97,10 @@ INSTANTIATE_TEST_SUITE_P(Skew, FlyingAttitudeBySkew, ::testing::Values(-15.0, -7
 TEST(FlyingAttitudeLong, DefaultGridIsConvergedToAFifthOfANanometre) {
   // The issue: the nominal fly height changes by less than 0.2 nm when the default grid is
   // refined twice over.
-  const testing::FlyingRun coarse = testing::fly(default_case_on_grid(64, 56));
-  const testing::FlyingRun dflt = testing::fly(default_config());
-  const testing::FlyingRun fine = testing::fly(default_case_on_grid(256, 224));
-  for (const testing::FlyingRun* run : {&coarse, &dflt, &fine})
+  const test_support::FlyingRun coarse = test_support::fly(default_case_on_grid(64, 56));
+  const test_support::FlyingRun dflt = test_support::fly(default_config());
+  const test_support::FlyingRun fine = test_support::fly(default_case_on_grid(256, 224));
+  for (const test_support::FlyingRun* run : {&coarse, &dflt, &fine})
     ASSERT_TRUE(run->solution.converged) << run->solution.message;
   const double fh[3] = {coarse.solution.nominal_fly_height_m, dflt.solution.nominal_fly_height_m,
                         fine.solution.nominal_fly_height_m};
@@ -110,10 +110,10 @@ TEST(FlyingAttitudeLong, DefaultGridIsConvergedToAFifthOfANanometre) {
               "256 x 224: %.5f nm (%.2f s); differences %.4f, %.4f nm, observed order %.3f\n",
               fh[0] * 1e9, coarse.seconds, fh[1] * 1e9, dflt.seconds, fh[2] * 1e9, fine.seconds,
               (fh[1] - fh[0]) * 1e9, (fh[2] - fh[1]) * 1e9,
-              testing::observed_order(fh[0], fh[1], fh[2]));
+              test_support::observed_order(fh[0], fh[1], fh[2]));
   std::printf("pitch %.4f, %.4f, %.4f urad; observed order %.3f\n", pitch[0] * 1e6,
               pitch[1] * 1e6, pitch[2] * 1e6,
-              testing::observed_order(pitch[0], pitch[1], pitch[2]));
+              test_support::observed_order(pitch[0], pitch[1], pitch[2]));
   EXPECT_LT(std::abs(fh[2] - fh[1]), 0.2e-9);
 }
 

@@ -24,8 +24,8 @@
 namespace opshock {
 namespace {
 
-using testing::kPlaneHref;
-using testing::kPlaneLength;
+using test_support::kPlaneHref;
+using test_support::kPlaneLength;
 
 constexpr double kWidth = 20e-3;     // 20 L: the centre row is an infinitely wide slider
 constexpr double kLambda = 1e-5;     // incompressible limit: P - 1 = O(Lambda), error O(Lambda^2)
@@ -89,8 +89,8 @@ double fv_load(const std::vector<AbsLayer>& layers, int nx, Attitude attitude = 
   ReynoldsOptions options = reynolds_options(default_config());
   options.reference_gap_m = kPlaneHref;
   const TensorGrid grid{make_uniform_grid(kPlaneLength, nx), make_uniform_grid(kWidth, 9)};
-  const ReynoldsModel model(slider, grid, air, testing::motion_for_bearing_number(kLambda, air),
-                            options);
+  const ReynoldsModel model(slider, grid, air,
+                            test_support::motion_for_bearing_number(kLambda, air), options);
   SteadyOptions so;
   so.newton.residual_tolerance = 1e-13;
   const SteadySolution s = solve_fixed_attitude(model, attitude, so);

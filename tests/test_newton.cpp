@@ -15,7 +15,7 @@
 namespace opshock {
 namespace {
 
-using testing::BratuSystem;
+using test_support::BratuSystem;
 
 NewtonOptions tight_options() {
   NewtonOptions o;
@@ -92,12 +92,12 @@ TEST(Newton, Bratu1dMatchesTheClosedFormSolution) {
     ASSERT_TRUE(sum.converged()) << sum.report();
     double err = 0.0;
     for (int i = 0; i < n; ++i)
-      err = std::max(err, std::abs(u[i] - testing::bratu_1d_exact(kLambda, (i + 1) * s.h())));
+      err = std::max(err, std::abs(u[i] - test_support::bratu_1d_exact(kLambda, (i + 1) * s.h())));
     errors.push_back(err);
   }
   // Known value at the centre: u(1/2) = 2 ln cosh(theta / 4) with theta(3) = 2.7192...
-  EXPECT_NEAR(testing::bratu_1d_exact(kLambda, 0.5),
-              2.0 * std::log(std::cosh(testing::bratu_1d_theta(kLambda) / 4.0)), 1e-15);
+  EXPECT_NEAR(test_support::bratu_1d_exact(kLambda, 0.5),
+              2.0 * std::log(std::cosh(test_support::bratu_1d_theta(kLambda) / 4.0)), 1e-15);
   for (std::size_t k = 0; k + 1 < errors.size(); ++k)
     EXPECT_NEAR(std::log2(errors[k] / errors[k + 1]), 2.0, 0.1);
 }

@@ -55,12 +55,12 @@ struct StepCase {
 };
 
 TEST(SubsystemView, JacobiansMatchFiniteDifferencesAndTheFullBlocks) {
-  testing::ReferenceStepCase c(testing::small_shock_case(24, 20));
+  test_support::ReferenceStepCase c(test_support::small_shock_case(24, 20));
   ShockSystem& system = c.system;
   // A state away from equilibrium (as the step system's own check): every block perturbed,
   // the trailing edge penetrating, approaching the disk, inside the pulse, a BDF time level.
   TransientStep& step = c.step;
-  const Eigen::VectorXd x = testing::perturbed_step_state(step, system, 11);
+  const Eigen::VectorXd x = test_support::perturbed_step_state(step, system, 11);
   ASSERT_GT(system.outputs(step.level().memory, x).contact.elements_in_contact, 0);
 
   const Partition partition = air_bearing_structure_partition(system);
@@ -101,7 +101,7 @@ TEST(SubsystemView, JacobiansMatchFiniteDifferencesAndTheFullBlocks) {
 // 0.2 ms): the partitioned iteration ends where the monolithic Newton solve of the same step
 // does, for steps its contraction allows.
 TEST(PartitionedStepSolver, ConvergesToTheMonolithicStep) {
-  Config config = testing::small_shock_case(32, 28);
+  Config config = test_support::small_shock_case(32, 28);
   // Both solves' own error far below the partition tolerance (the loads rows at the default
   // 1e-4 would allow 1.5 uN, a third of the load bound below): the comparison is of the
   // fixed points.
@@ -130,7 +130,7 @@ TEST(PartitionedStepSolver, ConvergesToTheMonolithicStep) {
                                partitioned);
   for (double h : {0.3e-6, 0.4e-6}) {
     const double c0 = 1.0 / h;
-    step.set_level(testing::step_level(system, t0 + h, c0, -c0 * system.storage(moving)));
+    step.set_level(test_support::step_level(system, t0 + h, c0, -c0 * system.storage(moving)));
     Eigen::VectorXd x_mono = moving, x_part = moving;
     const NewtonSummary m = monolithic.solve(x_mono);
     ASSERT_TRUE(m.converged()) << m.report();
@@ -174,7 +174,7 @@ TEST(PartitionedStepSolver, ConvergesToTheMonolithicStep) {
   // A step the monolithic run takes at this point (its error control's choice) is beyond the
   // iteration's contraction: printed, as the finding that limits the partitioned run's steps.
   const double h = 2e-6;
-  step.set_level(testing::step_level(system, t0 + h, 1.0 / h, -system.storage(moving) / h));
+  step.set_level(test_support::step_level(system, t0 + h, 1.0 / h, -system.storage(moving) / h));
   Eigen::VectorXd x_part = moving;
   const StepSolveSummary p = solver.solve(x_part);
   std::printf("h = %.1e s: partitioned %s after %d iterations; interface changes (m):", h,
@@ -202,7 +202,7 @@ double max_fly_height_difference_m(const std::vector<ShockHistoryRow>& a,
 // test of tests/test_shock_run.cpp, so the partitioned run's small steps stay affordable), both
 // couplings at the same tolerances, and a monolithic reference at 1/100 of them.
 TEST(PartitionedShockRun, ModerateShockAgreesWithTheMonolithicRun) {
-  Config config = testing::small_shock_case(32, 28);
+  Config config = test_support::small_shock_case(32, 28);
   config.suspension.mode_cutoff_Hz = 12e3;
   config.disk.mode_cutoff_Hz = 10e3;
   config.shock.amplitude_G = -100.0;

@@ -22,10 +22,10 @@
 namespace opshock {
 namespace {
 
-using testing::CentreRow;
-using testing::kPlaneHref;
-using testing::kPlaneInletGap;
-using testing::kPlaneOutletGap;
+using test_support::CentreRow;
+using test_support::kPlaneHref;
+using test_support::kPlaneInletGap;
+using test_support::kPlaneOutletGap;
 
 constexpr double kWidth = 20e-3;  // 20 L: the centre row is an infinitely wide slider
 
@@ -35,20 +35,20 @@ struct PlaneCase {
   int nx;
 };
 
-// The centre row of the plane slider (testing::solve_plane_centre_row) on 9 equal rows across
+// The centre row of the plane slider (test_support::solve_plane_centre_row) on 9 equal rows across
 // the 20 L width.
 CentreRow solve_plane(const PlaneCase& c) {
   const CentreRow row =
-      testing::solve_plane_centre_row(c.lambda, c.slip, c.nx, make_uniform_grid(kWidth, 9));
+      test_support::solve_plane_centre_row(c.lambda, c.slip, c.nx, make_uniform_grid(kWidth, 9));
   EXPECT_TRUE(row.converged) << row.message;
   return row;
 }
 
 double max_error_vs_shooting(const PlaneCase& c, const std::vector<double>& ref) {
-  return testing::max_error(solve_plane(c), ref);
+  return test_support::max_error(solve_plane(c), ref);
 }
 
-double inverse_knudsen_per_PH() { return testing::plane_inverse_knudsen_per_PH(); }
+double inverse_knudsen_per_PH() { return test_support::plane_inverse_knudsen_per_PH(); }
 
 // B(z) = z / (e^z - 1) and B'(z) in long double from the definition, multiplied through by e^-z
 // for z > 0 (no overflow), the independent reference of the face fluxes' Bernoulli functions.
@@ -91,7 +91,7 @@ TEST(Reynolds, IncompressibleLimitMatchesTheClosedFormPlaneSlider) {
   // At Lambda = 1e-3 the compressible solution is 1 + Lambda p_inc + O(Lambda^2).
   constexpr double kLambda = 1e-3;
   const CentreRow row = solve_plane({kLambda, SlipModel::kContinuum, 80});
-  const testing::PlaneSlider s{kPlaneInletGap / kPlaneHref, kPlaneOutletGap / kPlaneHref};
+  const test_support::PlaneSlider s{kPlaneInletGap / kPlaneHref, kPlaneOutletGap / kPlaneHref};
   double max_p = 0.0, err = 0.0;
   for (std::size_t i = 0; i < row.x.size(); ++i) {
     const double exact = s.incompressible_pressure(row.x[i]);
@@ -105,7 +105,7 @@ TEST(Reynolds, IncompressibleLimitMatchesTheClosedFormPlaneSlider) {
 TEST(Reynolds, CompressibleSliderConvergesAtSecondOrderToTheShootingSolution) {
   for (SlipModel slip : {SlipModel::kContinuum, SlipModel::kFukuiKaneko}) {
     constexpr double kLambda = 20.0;
-    const std::vector<double> ref = testing::compressible_plane_slider(
+    const std::vector<double> ref = test_support::compressible_plane_slider(
         {kPlaneInletGap / kPlaneHref, kPlaneOutletGap / kPlaneHref}, kLambda, slip,
         inverse_knudsen_per_PH(), 20000);
     std::vector<double> errors;
@@ -128,7 +128,7 @@ double row_load(const CentreRow& row, int nx) {
   double w = 0.0;
   for (int i = 0; i < nx; ++i)
     w += (row.p[static_cast<std::size_t>(i)] - 1.0) *
-         (testing::plane_face(i + 1, nx) - testing::plane_face(i, nx));
+         (test_support::plane_face(i + 1, nx) - test_support::plane_face(i, nx));
   return w;
 }
 double reference_load(const std::vector<double>& ref) {
@@ -149,7 +149,7 @@ TEST(Reynolds, IncompressibleLimitLoadMatchesTheClosedForm) {
 
 TEST(Reynolds, StableAndConvergentAtAFlyingSlidersBearingNumber) {
   constexpr double kLambda = 2e4;
-  const std::vector<double> ref = testing::compressible_plane_slider(
+  const std::vector<double> ref = test_support::compressible_plane_slider(
       {kPlaneInletGap / kPlaneHref, kPlaneOutletGap / kPlaneHref}, kLambda, SlipModel::kContinuum,
       inverse_knudsen_per_PH(), 200000);
   // The high-bearing-number limit: P H -> const = H_inlet, W -> 2 ln 2 - 1 for gap ratio 2;

@@ -29,8 +29,8 @@ namespace opshock {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::SdofPulse;
-using testing::SdofState;
+using test_support::SdofPulse;
+using test_support::SdofState;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kG = kStandardGravity_m_per_s2;
@@ -497,7 +497,7 @@ TEST(SdofHalfSine, MatchesTheClosedFormUndampedAndDamped) {
     const Mismatch m = compare(
         r,
         [&](double t) {
-          return testing::sdof_half_sine_response(c.omega_rad_per_s, c.zeta, F, T, t);
+          return test_support::sdof_half_sine_response(c.omega_rad_per_s, c.zeta, F, T, t);
         },
         F);
     EXPECT_LT(m.q, kCurvedClosedFormRel);
@@ -519,7 +519,7 @@ TEST(SdofHalfSine, ErrorOfACurvedPulseIsSecondOrderInItsSampling) {
     options.curved_pulse_steps = steps;
     const ModalResponse r = modal_shock_response({{omega, zeta, 1.0}}, pulse, options);
     error.push_back(compare(r, [&](double t) {
-                      return testing::sdof_half_sine_response(omega, zeta, A * kG, T, t);
+                      return test_support::sdof_half_sine_response(omega, zeta, A * kG, T, t);
                     }).q);
   }
   for (std::size_t i = 0; i + 1 < error.size(); ++i)
@@ -543,8 +543,8 @@ TEST(SdofPiecewiseLinearPulses, AreExactOnAnyGrid) {
     const ModalResponse square =
         modal_shock_response(mode, ShockPulse(ShockShape::kSquare, A, T), coarse);
     const Mismatch m = compare(square, [&](double t) {
-      return testing::sdof_pulse_response(SdofPulse::kRectangular, c.omega_rad_per_s, c.zeta, F, T,
-                                          t);
+      return test_support::sdof_pulse_response(SdofPulse::kRectangular, c.omega_rad_per_s, c.zeta,
+                                               F, T, t);
     });
     EXPECT_LT(m.q, kPiecewiseLinearRel);
     EXPECT_LT(m.v, kPiecewiseLinearRel);
@@ -582,7 +582,7 @@ TEST(SdofOtherCases, RigidBodyModeAndFreeVibration) {
   const ModalResponse free =
       modal_shock_response({mode}, ShockPulse(ShockShape::kHalfSine, 0, T), options);
   const Mismatch m = compare(free, [&](double t) {
-    return testing::detail::free_vibration(omega, zeta, {2e-6, -3e-3, 0.0}, t);
+    return test_support::detail::free_vibration(omega, zeta, {2e-6, -3e-3, 0.0}, t);
   });
   EXPECT_LT(m.q, kPiecewiseLinearRel);
   EXPECT_LT(m.v, kPiecewiseLinearRel);
@@ -681,7 +681,7 @@ TEST(ShockResponseSpectrum, ImpulsiveLimitAndResidualAmplitude) {
       if (r.time_s(n) > T) amplitude = std::hypot(r.displacement(n, 0), r.velocity(n, 0) / omega);
     }
     const double exact =
-        testing::sdof_half_sine_residual_amplitude(omega, std::abs(gamma) * A * kG, T);
+        test_support::sdof_half_sine_residual_amplitude(omega, std::abs(gamma) * A * kG, T);
     EXPECT_NEAR(amplitude, exact, 1e-9 * exact);
     if (wT < 0.1) {
       const double impulsive = std::abs(gamma) * dv / omega;

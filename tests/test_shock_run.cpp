@@ -403,7 +403,7 @@ double fly_height_at(const std::vector<ShockHistoryRow>& b, double t) {
 // absolute local-error tolerance solver.time_atol_m (both solve every step to the same
 // Newton tolerance, so they differ by far less), with a fraction of the factorizations.
 TEST(ShockRun, ReusedFactorizationGivesTheRefactoringPathsTrajectory) {
-  Config config = testing::small_shock_case(40, 36);
+  Config config = test_support::small_shock_case(40, 36);
   config.shock.duration_s = 0.8e-3;
   config.solver.linear_iteration = LinearIteration::kDirect;
   const ShockRunResult direct = run_shock(shock_case(config), shock_run_options(config));
@@ -428,11 +428,11 @@ TEST(ShockRun, ReusedFactorizationGivesTheRefactoringPathsTrajectory) {
 }
 
 TEST(ShockSystem, StepJacobianMatchesFiniteDifferences) {
-  testing::ReferenceStepCase c(testing::small_shock_case(24, 20));
+  test_support::ReferenceStepCase c(test_support::small_shock_case(24, 20));
   ShockSystem& system = c.system;
   ASSERT_GT(c.suspension.modes(), 5);
   ASSERT_GT(c.disk.modes(), 1);
-  const Eigen::VectorXd x = testing::perturbed_step_state(c.step, system, 7);
+  const Eigen::VectorXd x = test_support::perturbed_step_state(c.step, system, 7);
   const ShockSystemOutputs o = system.outputs(c.step.level().memory, x);
   ASSERT_GT(o.contact.max_asperity_pressure_Pa, 0.0);
   ASSERT_GT(o.contact.elements_in_contact, 0);
@@ -451,7 +451,7 @@ TEST(ShockSystem, StepJacobianMatchesFiniteDifferences) {
 // pressed), and the convergence rate log(r_k+1 / r_k) / log(r_k / r_k-1) of the last full steps
 // above the rounding level is 2 (2.01 here; 1.8 leaves room for the higher-order terms).
 TEST(ShockSystem, NewtonConvergesQuadraticallyInContact) {
-  const Config config = testing::small_shock_case(24, 20);
+  const Config config = test_support::small_shock_case(24, 20);
   const AirBearingCase air(air_bearing_params(config));
   const HeadDiskContact contact(contact_params(config), air.reynolds);
   const ModalStructure suspension = suspension_modal_structure(suspension_model_params(config));
@@ -463,10 +463,10 @@ TEST(ShockSystem, NewtonConvergesQuadraticallyInContact) {
   TransientStep step(system);
   const Eigen::VectorXd x0 = system.initial_state();
   const double c0 = 1.0 / 2e-6;
-  step.set_level(testing::step_level(system, 0.25e-3, c0, -c0 * system.storage(x0)));
+  step.set_level(test_support::step_level(system, 0.25e-3, c0, -c0 * system.storage(x0)));
 
   // Ten times the rounding level of the scaled residual near x0.
-  const double floor = 10.0 * testing::residual_rounding_level(step, x0);
+  const double floor = 10.0 * test_support::residual_rounding_level(step, x0);
 
   NewtonOptions options;
   options.linear_iteration = LinearIteration::kDirect;
@@ -514,10 +514,10 @@ TEST(ShockSystem, NewtonConvergesQuadraticallyInContact) {
 // the head-disk contact, whose rows StepJacobianMatchesFiniteDifferences checks (it would
 // triple this test's time under the sanitizers).
 TEST(ShockSystem, StepJacobianWithSuspensionContactsMatchesFiniteDifferences) {
-  Config config = testing::small_shock_case(16, 14);
+  Config config = test_support::small_shock_case(16, 14);
   config.suspension.dimple_restitution = 0.5;
   config.suspension.limiters = {{"tab", -0.4e-3, 0.1e-3, 50e-6, 2e4, 0.7}};
-  testing::ReferenceStepCase c(config);
+  test_support::ReferenceStepCase c(config);
   SuspensionContactsParams params = suspension_contacts_params(config);
   ASSERT_TRUE(params.dimple_separation);
   struct Case {
@@ -539,7 +539,7 @@ TEST(ShockSystem, StepJacobianWithSuspensionContactsMatchesFiniteDifferences) {
                          attitude_from_nominal(c.air_bearing.reynolds, 10e-9, 150e-6, 2e-6),
                          nullptr, &probe);
       TransientStep step(system);
-      x = testing::perturbed_step_state(step, system, 7);
+      x = test_support::perturbed_step_state(step, system, 7);
       const ShockSystemLayout& l = system.layout();
       const int ns = c.suspension.modes();
       // Every suspension mode moved as in a shock, 0.3 um at its largest point (not a random
@@ -564,7 +564,7 @@ TEST(ShockSystem, StepJacobianWithSuspensionContactsMatchesFiniteDifferences) {
                        attitude_from_nominal(c.air_bearing.reynolds, 10e-9, 150e-6, 2e-6),
                        nullptr, &contacts);
     TransientStep step(system);
-    testing::perturbed_step_state(step, system, 7);  // the time level
+    test_support::perturbed_step_state(step, system, 7);  // the time level
     const ShockSystemOutputs o = system.outputs(step.level().memory, x);
     ASSERT_EQ(o.suspension_contacts.size(), 2u);
     EXPECT_NEAR(o.suspension_contacts[0].closure_m, k.dimple_closure_m, 1e-15) << k.what;
@@ -578,7 +578,7 @@ TEST(ShockSystem, StepJacobianWithSuspensionContactsMatchesFiniteDifferences) {
 }
 
 TEST(ShockSystem, RestStateIsAnExactSolutionWithoutShock) {
-  const Config config = testing::small_shock_case(32, 28);
+  const Config config = test_support::small_shock_case(32, 28);
   const AirBearingCase ab(air_bearing_params(config));
   const HeadDiskContact contact(contact_params(config), ab.reynolds);
   const ModalStructure suspension = suspension_modal_structure(suspension_model_params(config));
@@ -601,7 +601,7 @@ TEST(ShockSystem, RestStateIsAnExactSolutionWithoutShock) {
   // A BDF time level whose history is that of a state at rest: dS/dt = c0 (S - S_rest).
   const double c0 = 1.0 / 1e-6;
   TransientStep step(system);
-  step.set_level(testing::step_level(system, 1e-4, c0, -c0 * system.storage(x)));
+  step.set_level(test_support::step_level(system, 1e-4, c0, -c0 * system.storage(x)));
   Eigen::VectorXd r(system.size());
   step.evaluate(x, r, nullptr);
   const Eigen::VectorXd scaled = r.cwiseQuotient(system.residual_scale()).cwiseAbs();
@@ -654,7 +654,7 @@ TEST(ShockRun, ZeroShockKeepsTheSteadyState) {
 // runs reach the floor that the Newton tolerance of every step leaves (about 1e-4 nm of fly
 // height at Newton's former 1e-7; at 1e-4 the orders are 2.11 / 2.05 and 2.03 / 2.07).
 void expect_time_step_convergence_order_two(double trapezoidal_weight, double h0) {
-  Config config = testing::small_shock_case(40, 36);
+  Config config = test_support::small_shock_case(40, 36);
   config.suspension.mode_cutoff_Hz = 12e3;
   config.disk.mode_cutoff_Hz = 10e3;
   config.shock.amplitude_G = -100.0;
@@ -693,7 +693,7 @@ TEST(ShockRun, TimeStepConvergenceOrderIsAboutTwoWithTheTrapezoidalBlend) {
 // tolerances is, in fewer steps: the smaller error constant on the whole system (the Reynolds
 // rows' squeeze term, the structures, the error estimate with the past rate).
 TEST(ShockRun, TrapezoidalBlendIsCloserToTheTightRunInFewerSteps) {
-  Config config = testing::small_shock_case(40, 36);
+  Config config = test_support::small_shock_case(40, 36);
   config.shock.duration_s = 0.8e-3;
   const ShockRunResult bdf2 = run_shock(shock_case(config), shock_run_options(config));
   config.solver.trapezoidal_weight = 0.5;
@@ -739,7 +739,7 @@ namespace {
 // the steady Jacobian and load derivatives, M the time term's d(PH) derivatives. Integrated by
 // the trapezoidal rule with a fixed step and a sparse LU (no BDF2, no Newton).
 TEST(ShockRun, OneGShockMatchesTheLinearizedSystem) {
-  Config config = testing::small_shock_case(40, 36);
+  Config config = test_support::small_shock_case(40, 36);
   config.suspension.mode_cutoff_Hz = 20e3;
   config.disk.mode_cutoff_Hz = 30e3;
   config.shock.amplitude_G = 1.0;

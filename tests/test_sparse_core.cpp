@@ -43,7 +43,7 @@ TEST(CscMatrix, MultiplyMatchesDense) {
 }
 
 TEST(JacobianCheck, PassesAnExactJacobian) {
-  testing::BratuSystem bratu(2, 6, 3.0, 1.0);
+  test_support::BratuSystem bratu(2, 6, 3.0, 1.0);
   Eigen::VectorXd u = Eigen::VectorXd::LinSpaced(bratu.size(), 0.1, 0.9);
   const JacobianCheckResult res = check_jacobian(bratu, u);
   EXPECT_TRUE(res.passed()) << res.report();

@@ -24,7 +24,7 @@
 #include <stdexcept>
 #include <vector>
 
-namespace opshock::testing {
+namespace opshock::test_support {
 
 enum class BesselKind { kJ, kY, kI, kK };
 
@@ -119,4 +119,4 @@ inline double annular_plate_omega(double lambda, double outer_radius_m, double r
   return k * k * std::sqrt(rigidity_Nm / areal_density_kg_per_m2);
 }
 
-}  // namespace opshock::testing
+}  // namespace opshock::test_support

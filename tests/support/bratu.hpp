@@ -9,7 +9,7 @@
 
 #include <cmath>
 
-namespace opshock::testing {
+namespace opshock::test_support {
 
 class BratuSystem final : public NonlinearSystem {
  public:
@@ -101,4 +101,4 @@ inline double bratu_1d_exact(double lambda, double x) {
   return -2.0 * std::log(std::cosh((x - 0.5) * theta / 2.0) / std::cosh(theta / 4.0));
 }
 
-}  // namespace opshock::testing
+}  // namespace opshock::test_support

@@ -12,7 +12,7 @@
 #include <cstdio>
 #include <vector>
 
-namespace opshock::testing {
+namespace opshock::test_support {
 
 inline constexpr double kGramForce_N = 9.80665e-3;  // 1 gf
 
@@ -62,4 +62,4 @@ inline double observed_order(double f1, double f2, double f3) {
   return std::log2(std::abs(f1 - f2) / std::abs(f2 - f3));
 }
 
-}  // namespace opshock::testing
+}  // namespace opshock::test_support

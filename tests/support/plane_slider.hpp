@@ -13,7 +13,7 @@
 #include <functional>
 #include <vector>
 
-namespace opshock::testing {
+namespace opshock::test_support {
 
 struct PlaneSlider {
   double h_inlet;   // H1 at X = 0 (non-dimensional, h / h_ref)
@@ -68,4 +68,4 @@ inline std::vector<double> compressible_plane_slider(const PlaneSlider& s, doubl
   return p;
 }
 
-}  // namespace opshock::testing
+}  // namespace opshock::test_support

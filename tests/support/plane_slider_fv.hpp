@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-namespace opshock::testing {
+namespace opshock::test_support {
 
 inline constexpr double kPlaneLength = 1e-3;      // slider length L [m]
 inline constexpr double kPlaneHref = 100e-9;      // reference gap [m]: H = h / 100 nm
@@ -116,4 +116,4 @@ inline double max_error(const CentreRow& row, const std::vector<double>& ref) {
   return err;
 }
 
-}  // namespace opshock::testing
+}  // namespace opshock::test_support

@@ -10,7 +10,7 @@
 #include <cmath>
 #include <limits>
 
-namespace opshock::testing {
+namespace opshock::test_support {
 
 // Each row's residual is a sum of terms of size ~ sum_j |J_ij x_j| (the cavity rows' Poiseuille
 // terms, with H^3 ~ 1e6 times the pad's, cancel to far below their size), so rounding leaves
@@ -27,4 +27,4 @@ inline double residual_rounding_level(NonlinearSystem& system, const Eigen::Vect
          terms.cwiseQuotient(system.residual_scale()).maxCoeff();
 }
 
-}  // namespace opshock::testing
+}  // namespace opshock::test_support

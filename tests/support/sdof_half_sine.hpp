@@ -23,7 +23,7 @@
 #include <cmath>
 #include <complex>
 
-namespace opshock::testing {
+namespace opshock::test_support {
 
 struct SdofState {
   double q;  // displacement
@@ -95,4 +95,4 @@ inline double sdof_half_sine_residual_amplitude(double omega, double F, double T
   return F / omega * 2.0 * kPi * T * std::abs(std::cos(0.5 * wT)) / std::abs(kPi * kPi - wT * wT);
 }
 
-}  // namespace opshock::testing
+}  // namespace opshock::test_support

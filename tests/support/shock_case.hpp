@@ -13,7 +13,7 @@
 
 #include <random>
 
-namespace opshock::testing {
+namespace opshock::test_support {
 
 // The default drive on nx x ny cells, with the suspension's modes up to 40 kHz and the disk's
 // up to 60 kHz, so finite differences stay cheap.
@@ -80,4 +80,4 @@ inline Eigen::VectorXd perturbed_step_state(TransientStep& step, const ShockSyst
   return x;
 }
 
-}  // namespace opshock::testing
+}  // namespace opshock::test_support
