@@ -1,4 +1,4 @@
-// Monolithic vs partitioned coupling (issue 6, DESIGN.md 3) on the default run: the embedded
+// Monolithic vs partitioned coupling (DESIGN.md 3) on the default run: the embedded
 // default case (128 x 112 cells, 3 ms) at -200, +200 and +500 G, each shock run once with
 // solver.coupling = "monolithic" and once with "partitioned", at the same tolerances (every
 // other key at its default). Prints per case the wall-time ratio partitioned / monolithic,
@@ -17,12 +17,12 @@
 #include "core/config.hpp"
 #include "models/head_disk_contact.hpp"
 #include "models/shock_system.hpp"
-#include "solvers/heap_reuse.hpp"
 #include "solvers/analysis/case_setup.hpp"
 #include "solvers/analysis/modal_structures.hpp"
 #include "solvers/analysis/shock_partition.hpp"
 #include "solvers/analysis/shock_run.hpp"
 #include "solvers/subsystem_view.hpp"
+#include "tools/heap_reuse.hpp"
 
 #include <algorithm>
 #include <chrono>

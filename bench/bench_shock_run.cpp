@@ -1,9 +1,9 @@
 // Windows of the default operational-shock run (default_config(): 128 x 112 cells, +200 G,
 // 0.5 ms half-sine) from its start: 0.1 ms, 0.3 ms (the first part of the pulse) and 1 ms (the
 // whole pulse and half a millisecond after it), each with the Newton steps solved directly
-// with a fresh LU every iteration (solver.linear_iteration = "direct", the old path) and by
-// GMRES on the current Jacobian preconditioned by an LU kept over iterations and steps
-// ("krylov", the default). Each run includes the steady flying solve that starts it (direct in
+// with a fresh LU every iteration (solver.linear_iteration = "direct") and by GMRES on the
+// current Jacobian preconditioned by an LU kept over iterations and steps ("krylov", the
+// default). Each run includes the steady flying solve that starts it (direct in
 // both), which is also timed alone, so the difference is the time stepping. Counters: accepted
 // and rejected steps, Newton iterations, factorizations and linear solves per step, unknowns,
 // the wall time per step and the largest nominal fly height.

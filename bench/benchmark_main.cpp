@@ -1,7 +1,7 @@
 // The main() of the Google Benchmark programs: BENCHMARK_MAIN's, with the heap set up as the
-// opshock command sets it (solvers/heap_reuse.hpp), so the benchmarks time what users run.
+// opshock command sets it (tools/heap_reuse.hpp), so the benchmarks time what users run.
 
-#include "solvers/heap_reuse.hpp"
+#include "tools/heap_reuse.hpp"
 
 #include <benchmark/benchmark.h>
 

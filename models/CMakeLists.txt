@@ -1,4 +1,20 @@
 # Physical models: parameters plus const residual/Jacobian evaluation. No solver includes.
-file(GLOB opshock_model_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(opshock_models ${opshock_model_sources})
+add_library(opshock_models
+  annular_plate.cpp
+  contact_surface.cpp
+  elastic_contact.cpp
+  flow_factor.cpp
+  frame_beam.cpp
+  head_disk_contact.cpp
+  modal_import.cpp
+  modal_structure.cpp
+  reynolds.cpp
+  roughness_flow.cpp
+  shock_pulse.cpp
+  shock_system.cpp
+  slider_geometry.cpp
+  steady_air_bearing_system.cpp
+  suspension.cpp
+  suspension_contacts.cpp
+)
 target_link_libraries(opshock_models PUBLIC opshock_core PRIVATE opshock_build_flags)

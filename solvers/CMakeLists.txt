@@ -5,7 +5,6 @@ add_library(opshock_solvers
   linear_solver.cpp
   umfpack_solver.cpp
   memory_limit.cpp
-  heap_reuse.cpp
   cholmod_solver.cpp
   bordered_solver.cpp
   gmres.cpp

@@ -23,10 +23,15 @@ set_tests_properties(layers PROPERTIES LABELS fast)
 
 opshock_add_test(test_sparse_core SOURCES test_sparse_core.cpp)
 opshock_add_test(test_linear_solvers SOURCES test_linear_solvers.cpp)
+# The command's malloc tuning (tools/heap_reuse.hpp): freed blocks stay in the heap.
+opshock_add_test(test_heap_reuse SOURCES test_heap_reuse.cpp)
+target_link_libraries(test_heap_reuse PRIVATE opshock_heap_reuse)
 opshock_add_test(test_newton SOURCES test_newton.cpp)
 opshock_add_test(test_flow_factor SOURCES test_flow_factor.cpp)
 # Patir-Cheng flow through the roughness: published fits, the Gaussian mean gap, derivatives.
 opshock_add_test(test_roughness_flow SOURCES test_roughness_flow.cpp)
+# The clustered, snapped 1-D grid of the tensor grid.
+opshock_add_test(test_tensor_grid SOURCES test_tensor_grid.cpp)
 opshock_add_test(test_slider_geometry SOURCES test_slider_geometry.cpp)
 opshock_add_test(test_reynolds SOURCES test_reynolds.cpp)
 # Ramps, a leading-edge taper and sloped walls against the 1-D incompressible slider.
@@ -34,6 +39,11 @@ opshock_add_test(test_imported_surfaces SOURCES test_imported_surfaces.cpp)
 opshock_add_test(test_config SOURCES test_config.cpp)
 target_compile_definitions(test_config PRIVATE
                            OPSHOCK_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/tools/examples")
+# The polygon checks the layers and the rail reader share; the shortest number text; the CSV
+# and JSON writers.
+opshock_add_test(test_polygon SOURCES test_polygon.cpp)
+opshock_add_test(test_number_format SOURCES test_number_format.cpp)
+opshock_add_test(test_output SOURCES test_output.cpp)
 # Input files read with a size limit: at and over the limit, /dev/zero, a huge sparse file.
 opshock_add_test(test_input_file SOURCES test_input_file.cpp)
 # The CML Air rail.dat reader: a full design, Fortran's free format, each kind of bad file with
@@ -71,13 +81,17 @@ endforeach()
 opshock_add_test(test_modal_structure SOURCES test_modal_structure.cpp)
 # The suspension's own contacts: the no-tension dashpot's restitution, the smooth ramp, a lumped
 # load beam and slider separating at the dimple against an independent integration.
-opshock_add_test(test_suspension_contacts SOURCES test_suspension_contacts.cpp)
+opshock_add_test(test_suspension_contacts SOURCES test_suspension_contacts.cpp
+                 support/structure_contact_system.cpp)
 # Head-disk contact: Greenwood-Williamson pressure against an independent quadrature and closed
 # forms, slopes and load Jacobians against finite differences, Hunt-Crossley restitution of a
 # point mass at several speeds, the impact-speed memory, bad parameters.
 opshock_add_test(test_contact SOURCES test_contact.cpp)
+# The BDF2 integrator on ODEs with known solutions: its order, the trapezoidal blend, the error
+# estimate and control, the stop request, the variable-step coefficients.
+opshock_add_test(test_bdf2_integrator SOURCES test_bdf2_integrator.cpp)
 # The operational-shock run: the whole step Jacobian against finite differences, the rest
-# state, BDF2's order (oscillator, moderate shock), zero shock on the default case.
+# state, BDF2's order on a moderate shock, zero shock on the default case.
 opshock_add_test(test_shock_run SOURCES test_shock_run.cpp)
 # The default case under -200, +200 and +550 G (the study's findings); minutes.
 opshock_add_test(test_shock_run_long SOURCES test_shock_run_long.cpp LABELS long)
@@ -115,12 +129,13 @@ opshock_add_test(test_partitioned SOURCES test_partitioned.cpp)
 # the flat punch and the fully plastic limit; its pressure derivative against finite differences.
 opshock_add_test(test_elastic_contact SOURCES test_elastic_contact.cpp)
 # A free rigid slider dropped flat, on an edge and on a corner: the configured restitution and
-# the peak force's convergence in the contact resolution (18-45 s each: long).
+# the peak force's convergence in the contact resolution (each runs far longer than a fast
+# test: long).
 opshock_add_test(test_slider_drop SOURCES test_slider_drop.cpp LABELS long)
 # Seeded random-mutation fuzzing of the input readers (tests/fuzz/fuzz_readers.cpp): one test
-# per reader, from its corpus tests/fuzz/corpus/TARGET, seed 1, bounded by an input count (the
-# Release build meets it in 5-15 s on an idle core) and by 10 s, whichever comes first (the
-# sanitizer build and a loaded machine meet the time first): at most 50 s per build.
+# per reader, from its corpus tests/fuzz/corpus/TARGET, seed 1, bounded by an input count and by
+# 10 s, whichever comes first: the count makes a Release run on an idle machine reproducible,
+# the time bound keeps the sanitizer build and a loaded machine to at most 50 s per build.
 add_executable(fuzz_readers fuzz/fuzz_readers.cpp fuzz/fuzz_targets.cpp fuzz/mutator.cpp)
 target_link_libraries(fuzz_readers PRIVATE opshock_analysis opshock_inverse opshock_build_flags
                       CLI11::CLI11)

@@ -1,7 +1,8 @@
 #!/bin/sh
 # The layers of STYLE.md, checked on the sources: core <- models, core <- solvers, both <-
 # solvers/analysis and solvers/inverse <- tools. Each folder's files may include only the
-# folders below it (and their own); prints every include that runs upward and exits 1 if any.
+# folders below it (and their own; test support in tests/support stays out of them all);
+# prints every include that runs upward and exits 1 if any.
 # usage: check_layers.sh SOURCE_DIR
 set -eu
 root=$1
@@ -24,5 +25,6 @@ check models '^(core|models)/'
 check solvers '^(core/|solvers/[a-z0-9_]+\.hpp$)'
 check solvers/analysis '^(core/|models/|solvers/[a-z0-9_]+\.hpp$|solvers/analysis/)'
 check solvers/inverse '^(core/|models/|solvers/[a-z0-9_]+\.hpp$|solvers/inverse/)'
+check tools '^(core|models|solvers|tools)/'
 if [ -s "$tmp" ]; then status=1; else echo "layers: no upward include"; fi
 exit $status

@@ -1,25 +1,19 @@
 // The configuration (defaults, TOML files, --set overrides, validation, print-default round
-// trip), the polygon checks of the surface layers, and the output writers.
+// trip) and the checks of the surface layers it holds.
 
 #include "core/config.hpp"
 #include "core/config_schema.hpp"
 #include "core/number_format.hpp"
-#include "core/output.hpp"
 #include "core/polygon.hpp"
 #include "solvers/analysis/case_setup.hpp"
+#include "support/expect_contains.hpp"
+#include "support/temp_folder_test.hpp"
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <cstdint>
-#include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <limits>
-#include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -27,16 +21,6 @@ namespace opshock {
 namespace {
 
 namespace fs = std::filesystem;
-
-// EXPECT_CONTAINS(text, part): `part` occurs in `text` (shows both when it does not).
-::testing::AssertionResult contains(const char* text_expression, const char* part_expression,
-                                    const std::string& text, const std::string& part) {
-  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << text_expression << " does not contain "
-                                       << part_expression << "\n  text: " << text
-                                       << "\n  part: " << part;
-}
-#define EXPECT_CONTAINS(text, part) EXPECT_PRED_FORMAT2(contains, text, part)
 
 // The ConfigError message of loading `toml` (named "case.toml") with `overrides`; fails the
 // test if it loads.
@@ -53,30 +37,6 @@ std::string load_error(const std::string& toml, const std::vector<std::string>& 
 std::string set_error(const std::vector<std::string>& overrides) {
   return load_error("", overrides);
 }
-
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// A fresh folder under the system temp folder, removed after the test.
-class TempDirTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           (std::string("opshock_test_config_") + info->test_suite_name() + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
-  fs::path dir_;
-};
 
 // A layers table of one layer with the given polygon, for the layer-validation tests.
 std::string one_layer_toml(const std::string& polygon, const std::string& depth = "0.0") {
@@ -276,7 +236,12 @@ TEST(ConfigEnums, WordsRoundTrip) {
 // ---------------------------------------------------------------------------------------
 // Reading files.
 
-TEST(ConfigFile, OmittedKeysKeepTheirDefaultsAndIntegersAreAcceptedForReals) {
+class ConfigFile : public test_support::TempFolderTest {
+ protected:
+  ConfigFile() : TempFolderTest("opshock_test_config_") {}
+};
+
+TEST_F(ConfigFile, OmittedKeysKeepTheirDefaultsAndIntegersAreAcceptedForReals) {
   const Config config = load_config_from_text("[operating]\nrpm = 5400\n", "case.toml");
   EXPECT_EQ(config.operating.rpm, 5400.0);
   Config expected = default_config();
@@ -284,19 +249,19 @@ TEST(ConfigFile, OmittedKeysKeepTheirDefaultsAndIntegersAreAcceptedForReals) {
   EXPECT_EQ(config, expected);
 }
 
-TEST(ConfigFile, UnknownKeySuggestsTheClosestKnownKey) {
+TEST_F(ConfigFile, UnknownKeySuggestsTheClosestKnownKey) {
   const std::string message = load_error("[operating]\nrmp = 5400\n");
   EXPECT_CONTAINS(message, ("case.toml:2:1"));
   EXPECT_CONTAINS(message, ("unknown key operating.rmp"));
   EXPECT_CONTAINS(message, ("did you mean operating.rpm?"));
 }
 
-TEST(ConfigFile, KeyInTheWrongSectionPointsToItsSection) {
+TEST_F(ConfigFile, KeyInTheWrongSectionPointsToItsSection) {
   EXPECT_CONTAINS(load_error("[air]\nrpm = 5400\n"), ("did you mean operating.rpm?"));
   EXPECT_CONTAINS(load_error("rpm = 5400\n"), ("outside any section; did you mean operating.rpm"));
 }
 
-TEST(ConfigFile, UnknownSectionSuggestsTheClosestSection) {
+TEST_F(ConfigFile, UnknownSectionSuggestsTheClosestSection) {
   const std::string message = load_error("[operatng]\nrpm = 5400\n");
   EXPECT_CONTAINS(message, ("unknown section [operatng]; did you mean [operating]?"));
   EXPECT_CONTAINS(load_error("[xyz]\n"), ("the sections are operating, air, slider"));
@@ -329,7 +294,7 @@ TEST(ConfigRoundTrip, LimitersSurviveAndAreChecked) {
   EXPECT_CONTAINS(message, "restitution = 0.1 is not allowed");
 }
 
-TEST(ConfigFile, WrongTypeNamesKeyValueAndExpectedType) {
+TEST_F(ConfigFile, WrongTypeNamesKeyValueAndExpectedType) {
   const std::string message = load_error("[operating]\nrpm = \"fast\"\n");
   EXPECT_CONTAINS(message, ("case.toml:2:7: operating.rpm: expected a finite number in "
                                  "(0, 30000], got string \"fast\""));
@@ -343,7 +308,7 @@ TEST(ConfigFile, WrongTypeNamesKeyValueAndExpectedType) {
   EXPECT_CONTAINS(load_error("operating = 3\n"), ("operating must be a section"));
 }
 
-TEST(ConfigFile, OutOfRangeValuesNameSourceKeyValueAndRange) {
+TEST_F(ConfigFile, OutOfRangeValuesNameSourceKeyValueAndRange) {
   EXPECT_CONTAINS(load_error("[disk]\nthickness_m = -1e-3\n"),
               ("case.toml:2:15: disk.thickness_m = -0.001 is out of range; allowed: "
                         "a finite number in (0, 0.01]"));
@@ -358,13 +323,13 @@ TEST(ConfigFile, OutOfRangeValuesNameSourceKeyValueAndRange) {
               ("slider.length_m = 0.85 is out of range"));
 }
 
-TEST(ConfigFile, BadChoiceListsTheChoices) {
+TEST_F(ConfigFile, BadChoiceListsTheChoices) {
   EXPECT_CONTAINS(load_error("[air]\nslip_model = \"fukui\"\n"),
               ("air.slip_model = \"fukui\" is not allowed; allowed: one of continuum, "
                         "first_order, second_order, fukui_kaneko"));
 }
 
-TEST(ConfigFile, EveryProblemIsReportedAtOnce) {
+TEST_F(ConfigFile, EveryProblemIsReportedAtOnce) {
   try {
     load_config_from_text("[operating]\nrmp = 1\n[grid]\nnx = 2\n", "case.toml");
     FAIL() << "expected a ConfigError";
@@ -374,13 +339,13 @@ TEST(ConfigFile, EveryProblemIsReportedAtOnce) {
   }
 }
 
-TEST(ConfigFile, SyntaxErrorNamesFileAndLine) {
+TEST_F(ConfigFile, SyntaxErrorNamesFileAndLine) {
   const std::string message = load_error("[operating]\nrpm = 3600 3600\n");
   EXPECT_CONTAINS(message, ("case.toml:2:"));
   EXPECT_CONTAINS(message, ("TOML syntax error"));
 }
 
-TEST(ConfigFile, MissingFileIsAConfigError) {
+TEST_F(ConfigFile, MissingFileIsAConfigError) {
   try {
     load_config(fs::path("no-such-dir/no-such-case.toml"));
     FAIL() << "expected a ConfigError";
@@ -428,9 +393,7 @@ TEST(ConfigCrossChecks, TabulatedShockNeedsAnExistingTable) {
               ("no-such-pulse.csv\": no such file"));
 }
 
-class ConfigFiles : public TempDirTest {};
-
-TEST_F(ConfigFiles, RelativeTablePathIsRelativeToTheConfigFile) {
+TEST_F(ConfigFile, RelativeTablePathIsRelativeToTheConfigFile) {
   fs::create_directories(dir_ / "case");
   std::ofstream(dir_ / "case" / "pulse.csv") << "time_s,acceleration_G\n0,0\n";
   std::ofstream(dir_ / "case" / "case.toml")
@@ -440,7 +403,7 @@ TEST_F(ConfigFiles, RelativeTablePathIsRelativeToTheConfigFile) {
   EXPECT_TRUE(fs::path(config.shock.table_file).is_absolute());
 }
 
-TEST_F(ConfigFiles, WrittenConfigRereadsEqual) {
+TEST_F(ConfigFile, WrittenConfigRereadsEqual) {
   Config config = default_config();
   config.operating.skew_deg = -12.5;
   config.grid.ny = 64;
@@ -450,7 +413,7 @@ TEST_F(ConfigFiles, WrittenConfigRereadsEqual) {
   EXPECT_FALSE(fs::exists(dir_ / "config.toml.partial"));
 }
 
-TEST_F(ConfigFiles, ErrorsNameTheFilePath) {
+TEST_F(ConfigFile, ErrorsNameTheFilePath) {
   const fs::path path = dir_ / "bad.toml";
   std::ofstream(path) << "[disk]\n\nthickness_m = 0.0\n";
   try {
@@ -594,113 +557,6 @@ TEST(ConfigLayers, FileLayersReplaceTheDefaultLayers) {
       "case.toml");
   ASSERT_EQ(config.slider.layers.size(), 1u);
   EXPECT_EQ(config.slider.layers[0].depth_m, 1e-6);
-}
-
-// ---------------------------------------------------------------------------------------
-// Polygons.
-
-TEST(Polygon, SegmentIntersection) {
-  EXPECT_TRUE(segments_intersect({0, 0}, {1, 1}, {0, 1}, {1, 0}));      // crossing
-  EXPECT_TRUE(segments_intersect({0, 0}, {1, 0}, {1, 0}, {2, 1}));      // touching ends
-  EXPECT_TRUE(segments_intersect({0, 0}, {2, 0}, {1, 0}, {3, 0}));      // collinear overlap
-  EXPECT_TRUE(segments_intersect({0, 0}, {2, 0}, {1, 0}, {1, 5}));      // T junction
-  EXPECT_FALSE(segments_intersect({0, 0}, {1, 0}, {2, 0}, {3, 0}));     // collinear apart
-  EXPECT_FALSE(segments_intersect({0, 0}, {1, 0}, {0, 1}, {1, 1}));     // parallel
-  EXPECT_FALSE(segments_intersect({0, 0}, {1, 1}, {2, 0}, {1.5, 0.4})); // apart
-}
-
-TEST(Polygon, Defects) {
-  using Kind = PolygonDefect::Kind;
-  EXPECT_FALSE(find_polygon_defect({{0, 0}, {1, 0}, {1, 1}, {0, 1}}).has_value());
-  EXPECT_FALSE(find_polygon_defect({{0, 0}, {2, 0}, {2, 2}, {1, 1}, {0, 2}}).has_value());
-  EXPECT_EQ(find_polygon_defect({{0, 0}, {1, 0}})->kind, Kind::kTooFewVertices);
-  EXPECT_EQ(find_polygon_defect({{0, 0}, {1, 0}, {1, 0}, {0, 1}})->kind, Kind::kRepeatedVertex);
-  EXPECT_EQ(find_polygon_defect({{0, 0}, {1, 1}, {1, 0}, {0, 1}})->kind, Kind::kSelfIntersecting);
-  EXPECT_EQ(find_polygon_defect({{0, 0}, {2, 0}, {1, 0}, {1, 1}})->kind, Kind::kSelfIntersecting);
-  EXPECT_EQ(find_polygon_defect({{0, 0}, {1, 0}, {2, 0}})->kind, Kind::kSelfIntersecting);
-  // A vertex touching a non-adjacent edge.
-  EXPECT_EQ(find_polygon_defect({{0, 0}, {2, 0}, {2, 2}, {1, 0}, {0, 2}})->kind,
-            Kind::kSelfIntersecting);
-  EXPECT_DOUBLE_EQ(signed_area_m2({{0, 0}, {2, 0}, {2, 1}, {0, 1}}), 2.0);
-  EXPECT_DOUBLE_EQ(signed_area_m2({{0, 0}, {0, 1}, {2, 1}, {2, 0}}), -2.0);
-}
-
-// ---------------------------------------------------------------------------------------
-// Number text.
-
-TEST(NumberFormat, ShortestFormReadsBackExactly) {
-  std::mt19937_64 random(20240601);
-  for (int i = 0; i < 100000; ++i) {
-    double value;
-    const std::uint64_t bits = random();
-    std::memcpy(&value, &bits, sizeof value);
-    if (!std::isfinite(value)) continue;
-    const std::string text = format_shortest(value);
-    ASSERT_EQ(std::strtod(text.c_str(), nullptr), value) << text;
-    ASSERT_EQ(std::strtod(format_toml_float(value).c_str(), nullptr), value) << text;
-  }
-  EXPECT_EQ(format_shortest(1.806e-5), "1.806e-05");
-  EXPECT_EQ(format_shortest(0.0007), "0.0007");
-  EXPECT_EQ(format_shortest(101325.0), "101325");
-  EXPECT_EQ(format_shortest(70e9), "7e+10");
-  EXPECT_EQ(format_toml_float(3600.0), "3600.0");
-  EXPECT_EQ(format_toml_float(-0.0), "-0.0");
-  EXPECT_EQ(format_toml_float(std::numeric_limits<double>::infinity()), "inf");
-}
-
-// ---------------------------------------------------------------------------------------
-// Output files.
-
-class Output : public TempDirTest {};
-
-TEST_F(Output, CsvWriterFlushesHeaderAndEveryRow) {
-  const fs::path path = dir_ / "history.csv";
-  CsvWriter csv(path, {"time_s", "nominal_fly_height_nm", "newton_iterations"});
-  EXPECT_EQ(read_file(path), "time_s,nominal_fly_height_nm,newton_iterations\n");
-  csv.write_row({0.0, 10.25, 3});
-  csv.write_row({1e-7, 0.1 + 0.2, 4});
-  // Read back while the writer is still open: the rows must already be on disk.
-  const std::string text = read_file(path);
-  EXPECT_EQ(text, "time_s,nominal_fly_height_nm,newton_iterations\n0,10.25,3\n"
-                  "1e-07,0.30000000000000004,4\n");
-  EXPECT_EQ(csv.rows_written(), 2u);
-  EXPECT_EQ(std::strtod("0.30000000000000004", nullptr), 0.1 + 0.2);
-}
-
-TEST_F(Output, CsvWriterChecksTheRowLength) {
-  CsvWriter csv(dir_ / "a.csv", {"time_s", "z_m", "pitch_rad"});
-  try {
-    csv.write_row({1.0, 2.0});
-    FAIL() << "expected std::invalid_argument";
-  } catch (const std::invalid_argument& error) {
-    EXPECT_CONTAINS(error.what(), ("row of 2 values for 3 columns"));
-  }
-}
-
-TEST_F(Output, CsvWriterRejectsBadColumnsAndUnwritablePaths) {
-  EXPECT_THROW(CsvWriter(dir_ / "a.csv", {"time_s", "time_s"}), std::invalid_argument);
-  EXPECT_THROW(CsvWriter(dir_ / "a.csv", {"time,s"}), std::invalid_argument);
-  EXPECT_THROW(CsvWriter(dir_ / "a.csv", {}), std::invalid_argument);
-  try {
-    CsvWriter(dir_ / "missing" / "a.csv", {"time_s"});
-    FAIL() << "expected std::runtime_error";
-  } catch (const std::runtime_error& error) {
-    EXPECT_CONTAINS(error.what(), ("cannot open CSV file"));
-    EXPECT_CONTAINS(error.what(), ((dir_ / "missing" / "a.csv").string()));
-    EXPECT_CONTAINS(error.what(), ("No such file or directory"));
-  }
-}
-
-TEST_F(Output, JsonIsWrittenWholeWithNoTemporaryLeft) {
-  const fs::path path = dir_ / "summary.json";
-  write_json(path, {{"shock_g", -200.0}, {"first_impact_time_s", nullptr}, {"steps", 812}});
-  write_json(path, {{"shock_g", 600.0}, {"nan_value", std::nan("")}});
-  const auto reread = nlohmann::json::parse(read_file(path));
-  EXPECT_EQ(reread.at("shock_g"), 600.0);
-  EXPECT_TRUE(reread.at("nan_value").is_null());
-  EXPECT_FALSE(reread.contains("steps"));
-  EXPECT_FALSE(fs::exists(dir_ / "summary.json.partial"));
-  EXPECT_THROW(write_json(dir_ / "missing" / "x.json", {}), std::runtime_error);
 }
 
 }  // namespace

@@ -32,7 +32,12 @@ std::string error_of(std::istream& in, const InputFileKind& kind = kTiny) {
   return "(read)";
 }
 
-TEST(InputFile, StreamsUpToTheLimitReadWhole) {
+class InputFile : public test_support::TempFolderTest {
+ protected:
+  InputFile() : TempFolderTest("opshock_test_input_file_") {}
+};
+
+TEST_F(InputFile, StreamsUpToTheLimitReadWhole) {
   std::istringstream empty("");
   EXPECT_EQ(read_input_text(empty, "src", kTiny), "");
   std::istringstream full("0123456789");
@@ -43,7 +48,7 @@ TEST(InputFile, StreamsUpToTheLimitReadWhole) {
             "it the right file?)");
 }
 
-TEST(InputFile, LimitsReadInMessages) {
+TEST_F(InputFile, LimitsReadInMessages) {
   EXPECT_EQ(describe_bytes(std::size_t{1} << 20), "1 MiB");
   EXPECT_EQ(describe_bytes(std::size_t{64} << 20), "64 MiB");
   EXPECT_EQ(describe_bytes(2048), "2 KiB");
@@ -52,19 +57,14 @@ TEST(InputFile, LimitsReadInMessages) {
   EXPECT_EQ(kShockTableFile.max_bytes, std::size_t{64} << 20);
 }
 
-class InputFiles : public test_support::TempFolderTest {
- protected:
-  InputFiles() : TempFolderTest("opshock_test_input_file_") {}
-};
-
-TEST_F(InputFiles, FilesAtAndOverTheLimit) {
+TEST_F(InputFile, FilesAtAndOverTheLimit) {
   std::ifstream at(write("at.csv", "0123456789"), std::ios::binary);
   EXPECT_EQ(read_input_text(at, "src", kTiny), "0123456789");
   std::ifstream over(write("over.csv", "0123456789A"), std::ios::binary);
   EXPECT_NE(error_of(over).find("larger than 10 bytes"), std::string::npos);
 }
 
-TEST_F(InputFiles, LargeRegularFileIsRefusedUnread) {
+TEST_F(InputFile, LargeRegularFileIsRefusedUnread) {
   // A sparse file of 1 GiB: refused from its size, long before 1 GiB could be read.
   const fs::path path = write("huge.csv", "time_s,acceleration_G\n");
   fs::resize_file(path, std::uintmax_t{1} << 30);
@@ -74,14 +74,14 @@ TEST_F(InputFiles, LargeRegularFileIsRefusedUnread) {
             std::string::npos);
 }
 
-TEST_F(InputFiles, EndlessDeviceStopsAtTheLimit) {
+TEST_F(InputFile, EndlessDeviceStopsAtTheLimit) {
   std::ifstream zero("/dev/zero", std::ios::binary);
   if (!zero) GTEST_SKIP() << "no /dev/zero";
   EXPECT_NE(error_of(zero, InputFileKind{"test table", 1 << 20}).find("larger than 1 MiB"),
             std::string::npos);
 }
 
-TEST_F(InputFiles, DirectoryIsAReadError) {
+TEST_F(InputFile, DirectoryIsAReadError) {
   std::ifstream in(dir_, std::ios::binary);
   if (!in) GTEST_SKIP() << "this platform does not open a directory as a file";
   EXPECT_NE(error_of(in).find("src: read error"), std::string::npos) << error_of(in);

@@ -7,6 +7,7 @@
 #include "core/rail_file.hpp"
 
 #include "core/config.hpp"
+#include "support/expect_contains.hpp"
 #include "support/temp_folder_test.hpp"
 
 #include <gtest/gtest.h>
@@ -29,15 +30,6 @@ void PrintTo(const DepthPoint& p, std::ostream* os) {
 }
 
 namespace {
-
-// EXPECT_CONTAINS(text, part): `part` occurs in `text` (shows both when it does not).
-::testing::AssertionResult contains(const char* text_expression, const char* part_expression,
-                                    const std::string& text, const std::string& part) {
-  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << text_expression << " does not contain " << part_expression
-                                       << "\n  text: " << text << "\n  part: " << part;
-}
-#define EXPECT_CONTAINS(text, part) EXPECT_PRED_FORMAT2(contains, text, part)
 
 // A design with every item of the format: two step rails (a rectangle whose edges 2-3 and
 // 4-1 carry walls 1 and 2, a triangle at the air-bearing surface), a ramp (whose edges are
@@ -168,11 +160,16 @@ std::string parse_error(const std::string& text) {
   return {};
 }
 
-TEST(RailFile, FullDesignParsesIntoExactlyTheExpectedDesign) {
+class RailFile : public test_support::TempFolderTest {
+ protected:
+  RailFile() : TempFolderTest("opshock_test_rail_file_") {}
+};
+
+TEST_F(RailFile, FullDesignParsesIntoExactlyTheExpectedDesign) {
   expect_same_design(parse_rail_text(join(kFullLines), "design.dat"), expected_full_design());
 }
 
-TEST(RailFile, FortranFreeFormat) {
+TEST_F(RailFile, FortranFreeFormat) {
   // CR LF ends, D and d exponents, commas and tabs, blank lines (no values), a read that
   // continues on the next lines, and values beyond what a read needs dropped.
   const std::vector<std::string> lines = {
@@ -224,7 +221,7 @@ TEST(RailFile, FortranFreeFormat) {
   EXPECT_EQ(design.layers[0].depth_m, 1.5e-6);
 }
 
-TEST(RailFile, FileEndingAfterItemSevenHasNoPointsOfInterest) {
+TEST_F(RailFile, FileEndingAfterItemSevenHasNoPointsOfInterest) {
   RailDesign expected = expected_full_design();
   expected.points_of_interest_m.clear();
   expect_same_design(parse_rail_text(full_up_to_line(28), "design.dat"), expected);
@@ -233,7 +230,7 @@ TEST(RailFile, FileEndingAfterItemSevenHasNoPointsOfInterest) {
   expect_same_design(parse_rail_text(full_up_to_line(28) + "\n\n", "design.dat"), expected);
 }
 
-TEST(RailFile, VerticesWithinTheToleranceAreClampedOntoTheSlider) {
+TEST_F(RailFile, VerticesWithinTheToleranceAreClampedOntoTheSlider) {
   // 5e-13 m past the trailing edge and below y = 0 (within kSliderOutlineTolerance_m).
   const RailDesign design =
       parse_rail_text(full_with_line(18, "1.2500000005e-3 0.3e-3 0"), "design.dat");
@@ -243,7 +240,7 @@ TEST(RailFile, VerticesWithinTheToleranceAreClampedOntoTheSlider) {
   EXPECT_EQ(below.layers[1].polygons[0][0], (Point2D{0.0, 0.0}));
 }
 
-TEST(RailFile, ZeroRailsLeaveTheBaseRecessOnly) {
+TEST_F(RailFile, ZeroRailsLeaveTheBaseRecessOnly) {
   const std::string text = join({"h1", "h2", "1e-3 1e-3 0.2e-3", "0 0", "0 0 2e-6", "0 0 0"});
   const RailDesign design = parse_rail_text(text, "design.dat");
   ASSERT_EQ(design.layers.size(), 1u);
@@ -253,7 +250,7 @@ TEST(RailFile, ZeroRailsLeaveTheBaseRecessOnly) {
   EXPECT_TRUE(design.points_of_interest_m.empty());
 }
 
-TEST(RailFile, TruncatedFilesNameWhatIsMissingAtTheLastLine) {
+TEST_F(RailFile, TruncatedFilesNameWhatIsMissingAtTheLastLine) {
   EXPECT_EQ(parse_error(""),
             "design.dat:1: truncated: expected two header lines (item 1) (the file is empty)");
   EXPECT_EQ(parse_error(full_up_to_line(1)),
@@ -292,7 +289,7 @@ TEST(RailFile, TruncatedFilesNameWhatIsMissingAtTheLastLine) {
             "after line 29");
 }
 
-TEST(RailFile, NonNumberNamesTheValueExpected) {
+TEST_F(RailFile, NonNumberNamesTheValueExpected) {
   EXPECT_EQ(parse_error(full_with_line(13, "0.9e-3 abc 0")),
             "design.dat:13: rail 2, vertex 2: expected the y coordinate (m), got 'abc'");
   // On the line a read continues on.
@@ -304,7 +301,7 @@ TEST(RailFile, NonNumberNamesTheValueExpected) {
             "design.dat:29: point of interest 2: expected the x coordinate (m), got 'x'");
 }
 
-TEST(RailFile, NonFiniteNumbersAreRefused) {
+TEST_F(RailFile, NonFiniteNumbersAreRefused) {
   EXPECT_EQ(parse_error(full_with_line(3, "1.25e-3 nan 0.3e-3")),
             "design.dat:3: slider size (item 2): the slider width yl (m) is 'nan', not a finite "
             "number");
@@ -318,7 +315,7 @@ TEST(RailFile, NonFiniteNumbersAreRefused) {
 
 // Found by the rail_file fuzz target: a wall depth of 4.9e-324 m, whose strip's plane
 // underflowed to a depth of -4.9e-324 m that the slider geometry refused.
-TEST(RailFile, SubnormalNumbersAreRefused) {
+TEST_F(RailFile, SubnormalNumbersAreRefused) {
   EXPECT_EQ(parse_error(full_with_line(24, "0.1e-6 4.9e-324 1.0e-6")),
             "design.dat:24: wall 1: the depth at distance 2 (m) is '4.9e-324', a subnormal "
             "number (nonzero but below 2.2250738585072014e-308 in magnitude), too small to "
@@ -334,7 +331,7 @@ TEST(RailFile, SubnormalNumbersAreRefused) {
       2.2250738585072014e-308);
 }
 
-TEST(RailFile, CountsMustBeIntegers) {
+TEST_F(RailFile, CountsMustBeIntegers) {
   EXPECT_EQ(parse_error(full_with_line(4, "3.5 2")),
             "design.dat:4: counts (item 3): expected the number of rails numRails (an integer), "
             "got '3.5'");
@@ -356,7 +353,7 @@ TEST(RailFile, CountsMustBeIntegers) {
             "at least 2");
 }
 
-TEST(RailFile, NonPositiveSizesAreRefused) {
+TEST_F(RailFile, NonPositiveSizesAreRefused) {
   EXPECT_EQ(parse_error(full_with_line(3, "1.25e-3 1.0e-3 -0.3e-3")),
             "design.dat:3: slider size (item 2): the slider thickness zl (m) = -0.3e-3 must be "
             "positive");
@@ -364,7 +361,7 @@ TEST(RailFile, NonPositiveSizesAreRefused) {
             "design.dat:3: slider size (item 2): the slider length xl (m) = 0 must be positive");
 }
 
-TEST(RailFile, DepthsOutOfRangeAreRefused) {
+TEST_F(RailFile, DepthsOutOfRangeAreRefused) {
   EXPECT_EQ(parse_error(full_with_line(10, "-0.2e-6")),
             "design.dat:10: rail 1: the recess depth (m) = -0.2e-6 must be at least 0 and less "
             "than the slider thickness zl = 0.0003 m");
@@ -379,7 +376,7 @@ TEST(RailFile, DepthsOutOfRangeAreRefused) {
             "-1.5e-6 must be at least 0 and less than the slider thickness zl = 0.0003 m");
 }
 
-TEST(RailFile, TaperAndProfileOutOfRangeAreRefused) {
+TEST_F(RailFile, TaperAndProfileOutOfRangeAreRefused) {
   EXPECT_EQ(parse_error(full_with_line(27, "1.3e-3 0.01 1.5e-6")),
             "design.dat:27: taper and base recess (item 6): the taper length xt (m) = 1.3e-3 "
             "must lie in [0, xl = 0.00125]");
@@ -399,7 +396,7 @@ TEST(RailFile, TaperAndProfileOutOfRangeAreRefused) {
 // fuzz target, tests/fuzz): its ranges of slider.length_m, width_m, thickness_m (0, 10 mm]
 // and of crown_m, camber_m, twist_m [-1 um, 1 um], and a taper with both or neither of
 // xt and ht.
-TEST(RailFile, ValuesTheConfigurationRefusesAreRefused) {
+TEST_F(RailFile, ValuesTheConfigurationRefusesAreRefused) {
   EXPECT_EQ(parse_error(full_with_line(3, "20e-3 1.0e-3 0.3e-3")),
             "design.dat:3: slider size (item 2): the slider length xl (m) = 20e-3 is out of "
             "range; slider.length_m allows in (0, 0.01] m");
@@ -427,7 +424,7 @@ TEST(RailFile, ValuesTheConfigurationRefusesAreRefused) {
 }
 
 // The configuration puts sloped walls on a step's edges only.
-TEST(RailFile, WallOnARampIsRefused) {
+TEST_F(RailFile, WallOnARampIsRefused) {
   EXPECT_EQ(parse_error(full_with_line(18, "1.25e-3 0.3e-3 1")),
             "design.dat:18: rail 3, vertex 2: the wall index = 1 puts a sloped wall on edge 2-3 "
             "of a ramp (istep = 0); opshock models sloped walls on a step's edges only (give 0, "
@@ -442,7 +439,7 @@ TEST(RailFile, WallOnARampIsRefused) {
 
 // The ramp's plane as the configuration computes it (depth_plane_coefficients) is >= 0 and
 // shallower than the slider at every vertex, not only at the three whose depths are given.
-TEST(RailFile, RampDeeperThanTheSliderOrAboveItAtAnyVertexIsRefused) {
+TEST_F(RailFile, RampDeeperThanTheSliderOrAboveItAtAnyVertexIsRefused) {
   // Rail 3's plane through 0.2 um at (1.0, 0.3) mm, 0.5 um at (1.25, 0.3) mm and 0.1 um at
   // (1.25, 0.7) mm is -0.2 um at vertex 4 (1.0, 0.7) mm.
   EXPECT_CONTAINS(parse_error(full_with_line(21, "0.2e-6 0.5e-6 0.1e-6")),
@@ -458,7 +455,7 @@ TEST(RailFile, RampDeeperThanTheSliderOrAboveItAtAnyVertexIsRefused) {
   EXPECT_EQ(parse_rail_text(join(ramp), "design.dat").layers[1].depth_plane[1].depth_m, 0.0);
 }
 
-TEST(RailFile, RampThroughATinyTriangleIsRefused) {
+TEST_F(RailFile, RampThroughATinyTriangleIsRefused) {
   // Rail 3's first three vertices 10 nm apart: a triangle of 5e-17 m^2, less than 5e-10 of
   // the slider's 1.25e-6 m^2, which the configuration refuses as collinear.
   std::vector<std::string> lines = kFullLines;
@@ -476,7 +473,7 @@ TEST(RailFile, RampThroughATinyTriangleIsRefused) {
 
 // The slider geometry's vertex tolerance (1e-12 m, models/slider_geometry.hpp): vertices
 // closer are one, an area not above its square is zero; so for the slider and the taper.
-TEST(RailFile, OutlinesWithinTheVertexToleranceAreRefused) {
+TEST_F(RailFile, OutlinesWithinTheVertexToleranceAreRefused) {
   EXPECT_EQ(parse_error(full_with_line(13, "0.5000000005e-3 0.2e-3 0")),
             "design.dat:13: rail 2, vertex 2 lies within 1e-12 m of vertex 1 (on the slider, "
             "vertices that close are one; drop one of them)");
@@ -501,7 +498,7 @@ TEST(RailFile, OutlinesWithinTheVertexToleranceAreRefused) {
             "(1e-12 m)^2); give 0 0 for no taper");
 }
 
-TEST(RailFile, SelfIntersectingPolygonIsRefused) {
+TEST_F(RailFile, SelfIntersectingPolygonIsRefused) {
   // Rail 1's vertices 2 and 3 swapped: a bow tie.
   std::vector<std::string> lines = kFullLines;
   lines[6] = "0.2e-3 1.0e-3 1";
@@ -519,7 +516,7 @@ TEST(RailFile, SelfIntersectingPolygonIsRefused) {
             "(vertices counted from 1)");
 }
 
-TEST(RailFile, RepeatedVertexIsRefused) {
+TEST_F(RailFile, RepeatedVertexIsRefused) {
   EXPECT_EQ(parse_error(full_with_line(13, "0.5e-3 0.2e-3 0")),
             "design.dat:13: rail 2, vertex 2 repeats vertex 1");
   EXPECT_EQ(parse_error(full_with_line(20, "1.0e-3 0.3e-3 0")),
@@ -527,7 +524,7 @@ TEST(RailFile, RepeatedVertexIsRefused) {
             "repeating its first vertex)");
 }
 
-TEST(RailFile, VertexOffTheSliderIsRefused) {
+TEST_F(RailFile, VertexOffTheSliderIsRefused) {
   EXPECT_EQ(parse_error(full_with_line(13, "1.3e-3 0.5e-3 0")),
             "design.dat:13: rail 2, vertex 2: (1.3e-3, 0.5e-3) lies outside the slider "
             "[0, 0.00125] x [0, 0.001] m (tolerance 1e-12 m)");
@@ -536,7 +533,7 @@ TEST(RailFile, VertexOffTheSliderIsRefused) {
                   "design.dat:6: rail 1, vertex 1: (0.0, -2e-12) lies outside the slider");
 }
 
-TEST(RailFile, RampThroughCollinearVerticesIsRefused) {
+TEST_F(RailFile, RampThroughCollinearVerticesIsRefused) {
   // Rail 3 a triangle with a fourth vertex on its first edge: vertices 1-3 on y = 0.3e-3.
   std::vector<std::string> lines = kFullLines;
   lines[16] = "1.0e-3 0.3e-3 0";
@@ -553,7 +550,7 @@ TEST(RailFile, RampThroughCollinearVerticesIsRefused) {
   EXPECT_TRUE(step.layers[3].depth_plane.empty());
 }
 
-TEST(RailFile, WallIndexOutOfRangeIsRefused) {
+TEST_F(RailFile, WallIndexOutOfRangeIsRefused) {
   EXPECT_EQ(parse_error(full_with_line(7, "0.2e-3 0.0 3")),
             "design.dat:7: rail 1, vertex 2: the wall index = 3 must lie in [0, 2] (0 a vertical "
             "edge, 1..numWalls = 2 a wall profile)");
@@ -561,7 +558,7 @@ TEST(RailFile, WallIndexOutOfRangeIsRefused) {
                   "design.dat:19: rail 3, vertex 3: the wall index = -1 must lie in [0, 2]");
 }
 
-TEST(RailFile, WallDistancesMustIncrease) {
+TEST_F(RailFile, WallDistancesMustIncrease) {
   EXPECT_EQ(parse_error(full_with_line(23, "0.0 2.0e-6 2.0e-6")),
             "design.dat:23: wall 1: distance 3 (m) = 2.0e-6 must be greater than distance 2 = "
             "2.0e-6 (the distances increase)");
@@ -571,7 +568,7 @@ TEST(RailFile, WallDistancesMustIncrease) {
 
 // A wall reaching beyond the slider, which the slider geometry cannot clip (found by the
 // rail_file fuzz target: 2147483648 m, 1e308 m).
-TEST(RailFile, WallWiderThanTheSliderIsRefused) {
+TEST_F(RailFile, WallWiderThanTheSliderIsRefused) {
   const std::string wide = parse_error(full_with_line(23, "0.0 1.0e-6 2147483648"));
   EXPECT_CONTAINS(wide,
                   "design.dat:23: wall 1: distance 3 (m) = 2147483648 must not exceed the "
@@ -583,7 +580,7 @@ TEST(RailFile, WallWiderThanTheSliderIsRefused) {
             1.6e-3);
 }
 
-TEST(RailFile, PointsOfInterestCountMismatchIsRefused) {
+TEST_F(RailFile, PointsOfInterestCountMismatchIsRefused) {
   EXPECT_EQ(parse_error(full_with_line(30, "0.5e-3")),
             "design.dat:30: points of interest (item 8): the y line holds 1 values but the x "
             "line (line 29) holds 2; give one x and one y per point");
@@ -591,7 +588,7 @@ TEST(RailFile, PointsOfInterestCountMismatchIsRefused) {
                   "design.dat:30: points of interest (item 8): the y line holds 0 values");
 }
 
-TEST(RailFile, PointOfInterestOffTheSliderIsRefused) {
+TEST_F(RailFile, PointOfInterestOffTheSliderIsRefused) {
   EXPECT_EQ(parse_error(full_with_line(30, "0.5e-3 1.5e-3")),
             "design.dat:30: point of interest 2: y = 1.5e-3 lies outside the slider's "
             "[0, 0.001] m (tolerance 1e-12 m)");
@@ -599,13 +596,13 @@ TEST(RailFile, PointOfInterestOffTheSliderIsRefused) {
                   "design.dat:29: point of interest 1: x = -1e-6 lies outside");
 }
 
-TEST(RailFile, ContentAfterThePointsOfInterestIsRefused) {
+TEST_F(RailFile, ContentAfterThePointsOfInterestIsRefused) {
   EXPECT_EQ(parse_error(join(kFullLines) + "\n  \n1 0 0\n"),
             "design.dat:33: content after the points of interest (item 8) is not supported: "
             "opshock reads no user-defined geometry regions; remove these lines");
 }
 
-TEST(RailFile, FortranFeaturesOpshockDoesNotReadAreRefused) {
+TEST_F(RailFile, FortranFeaturesOpshockDoesNotReadAreRefused) {
   // A null value (nothing between two commas) would keep an earlier value.
   EXPECT_CONTAINS(parse_error(full_with_line(3, "1.25e-3,,0.3e-3")),
                   "design.dat:3: slider size (item 2): expected the slider width yl (m), got an "
@@ -621,12 +618,7 @@ TEST(RailFile, FortranFeaturesOpshockDoesNotReadAreRefused) {
             0.2e-6);
 }
 
-class RailFiles : public test_support::TempFolderTest {
- protected:
-  RailFiles() : TempFolderTest("opshock_test_rail_file_") {}
-};
-
-TEST_F(RailFiles, ReadsAFileAndNamesItInMessages) {
+TEST_F(RailFile, ReadsAFileAndNamesItInMessages) {
   expect_same_design(read_rail_file(write("rail.dat", join(kFullLines))), expected_full_design());
   const std::filesystem::path bad = write("bad.dat", full_with_line(13, "0.9e-3 abc 0"));
   try {
@@ -638,7 +630,7 @@ TEST_F(RailFiles, ReadsAFileAndNamesItInMessages) {
   }
 }
 
-TEST_F(RailFiles, MissingFileIsRefused) {
+TEST_F(RailFile, MissingFileIsRefused) {
   const std::filesystem::path missing = dir_ / "no_such_rail.dat";
   try {
     read_rail_file(missing);
@@ -649,7 +641,7 @@ TEST_F(RailFiles, MissingFileIsRefused) {
   }
 }
 
-TEST(RailFile, ShippedFemtoExampleIsTheDefaultSlider) {
+TEST_F(RailFile, ShippedFemtoExampleIsTheDefaultSlider) {
   const RailDesign design = read_rail_file(std::string(OPSHOCK_EXAMPLES_DIR) + "/femto_rail.dat");
   const SliderConfig slider = default_config().slider;
   EXPECT_EQ(design.length_m, slider.length_m);

@@ -8,6 +8,7 @@
 #include "models/shock_pulse.hpp"
 #include "solvers/analysis/case_setup.hpp"
 #include "solvers/analysis/modal_response.hpp"
+#include "support/expect_contains.hpp"
 #include "support/sdof_half_sine.hpp"
 #include "support/temp_folder_test.hpp"
 
@@ -47,15 +48,6 @@ constexpr double kQuadratureRel = 1e-13;
 constexpr int kFineCurvedSteps = 1 << 17;
 constexpr double kCurvedClosedFormRel = 1e-10;
 constexpr double kPiecewiseLinearRel = 1e-12;
-
-// EXPECT_CONTAINS(text, part): `part` occurs in `text`.
-::testing::AssertionResult contains(const char* text_expression, const char* part_expression,
-                                    const std::string& text, const std::string& part) {
-  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << text_expression << " does not contain " << part_expression
-                                       << "\n  text: " << text << "\n  part: " << part;
-}
-#define EXPECT_CONTAINS(text, part) EXPECT_PRED_FORMAT2(contains, text, part)
 
 constexpr ShockShape kAnalyticShapes[] = {ShockShape::kHalfSine, ShockShape::kHaversine,
                                           ShockShape::kSquare, ShockShape::kTriangle};

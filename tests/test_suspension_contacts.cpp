@@ -1,5 +1,5 @@
 // The suspension's own contacts (models/suspension_contacts.hpp,
-// models/structure_contact_system.hpp): the no-tension dashpot's restitution against an
+// tests/support/structure_contact_system.hpp): the no-tension dashpot's restitution against an
 // integrated impact, the smooth ramp, and a lumped two-mass drive (load-beam tip on its spring,
 // slider on the dimple and on an air-bearing spring, with and without a limiter) through the
 // modal rows, BDF2 and Newton against an independent integration of the same masses in
@@ -9,11 +9,11 @@
 #include "models/modal_import.hpp"
 #include "models/modal_structure.hpp"
 #include "models/shock_pulse.hpp"
-#include "models/structure_contact_system.hpp"
 #include "models/suspension_contacts.hpp"
 #include "solvers/analysis/modal_structures.hpp"
 #include "solvers/bdf2_integrator.hpp"
 #include "solvers/newton_solver.hpp"
+#include "support/structure_contact_system.hpp"
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -28,6 +28,8 @@
 
 namespace opshock {
 namespace {
+
+using test_support::StructureContactSystem;
 
 constexpr double kG = 9.80665;
 

@@ -3,7 +3,7 @@
 // on success, 1 on a runtime failure, 2 on a bad configuration or bad usage.
 
 #include "core/config_error.hpp"
-#include "solvers/heap_reuse.hpp"
+#include "tools/heap_reuse.hpp"
 #include "tools/command.hpp"
 
 #include <cerrno>
@@ -61,7 +61,7 @@ int run_reporting_errors(const Command& command) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Freed factorizations stay in the heap for the next one (solvers/heap_reuse.hpp); a C
+  // Freed factorizations stay in the heap for the next one (tools/heap_reuse.hpp); a C
   // library that refuses costs time, not results.
   (void)opshock::keep_freed_heap_memory();
   CLI::App app{"opshock: operational-shock simulation of a hard-disk drive (air bearing, "

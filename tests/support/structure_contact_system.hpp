@@ -6,8 +6,8 @@
 //   R_v,i = dv_i/dt + 2 zeta_i omega_i v_i + omega_i^2 q_i - Gamma_i a(t) + sum_k dc_k/dq_i h_k
 //   R_h,k = h_k - (N_k(c_k, dc_k/dt) - k_lin,k c_k - h_rest,k),
 // unknowns (q, v, h). Whatever else holds the structure (an air bearing's stiffness, a disk)
-// is part of its linear model. Used to check the contact laws and their coupling to the modes
-// on lumped structures against independent integrations.
+// is part of its linear model. Test support, not a model of the product: it checks the contact
+// laws and their coupling to the modes on lumped structures against independent integrations.
 
 #include "core/jacobian_block.hpp"
 #include "core/transient_system.hpp"
@@ -17,7 +17,7 @@
 
 #include <Eigen/Core>
 
-namespace opshock {
+namespace opshock::test_support {
 
 class StructureContactSystem final : public TransientSystem {
  public:
@@ -54,4 +54,4 @@ class StructureContactSystem final : public TransientSystem {
   JacobianBlock structure_block_, contact_block_;
 };
 
-}  // namespace opshock
+}  // namespace opshock::test_support

@@ -1,4 +1,4 @@
-#include "solvers/heap_reuse.hpp"
+#include "tools/heap_reuse.hpp"
 
 #include <cstdlib>  // defines __GLIBC__ (through <features.h>) under glibc
 

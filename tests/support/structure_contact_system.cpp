@@ -1,10 +1,10 @@
-#include "models/structure_contact_system.hpp"
+#include "support/structure_contact_system.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-namespace opshock {
+namespace opshock::test_support {
 namespace {
 
 // Per contact k (unknown h = 2 modes + k): its row's h, then R_v,i's h column, its row's q_i
@@ -129,4 +129,4 @@ SuspensionContacts::State StructureContactSystem::contact_state(int k,
   return contacts_.state(k, x.head(modes_), x.segment(modes_, modes_));
 }
 
-}  // namespace opshock
+}  // namespace opshock::test_support
