@@ -18,6 +18,7 @@
 #include "models/head_disk_contact.hpp"
 #include "models/shock_system.hpp"
 #include "solvers/analysis/case_setup.hpp"
+#include "solvers/analysis/history_difference.hpp"
 #include "solvers/analysis/modal_structures.hpp"
 #include "solvers/analysis/shock_partition.hpp"
 #include "solvers/analysis/shock_run.hpp"
@@ -135,23 +136,6 @@ void print_view_overhead(const Config& config) {
               config.grid.nx, config.grid.ny, system.size(), t_full * 1e3, p.first.size(),
               t_air * 1e3, t_air / t_full, p.second.size(), t_structure * 1e3,
               t_structure / t_full);
-}
-
-// Largest |a - b| of nominal fly height, b interpolated linearly onto a's times up to t_max.
-double max_fly_height_difference_m(const std::vector<ShockHistoryRow>& a,
-                                   const std::vector<ShockHistoryRow>& b, double t_max) {
-  double worst = 0.0;
-  if (b.size() < 2) return worst;
-  std::size_t j = 1;
-  for (const ShockHistoryRow& row : a) {
-    if (row.time_s > t_max) break;
-    while (j + 1 < b.size() && b[j].time_s < row.time_s) ++j;
-    const ShockHistoryRow &b0 = b[j - 1], &b1 = b[j];
-    const double w = std::clamp((row.time_s - b0.time_s) / (b1.time_s - b0.time_s), 0.0, 1.0);
-    const double fh = (1.0 - w) * b0.nominal_fly_height_m + w * b1.nominal_fly_height_m;
-    worst = std::max(worst, std::abs(row.nominal_fly_height_m - fh));
-  }
-  return worst;
 }
 
 struct RunFigures {

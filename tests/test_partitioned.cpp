@@ -7,6 +7,7 @@
 #include "core/jacobian_check.hpp"
 #include "models/shock_system.hpp"
 #include "solvers/analysis/case_setup.hpp"
+#include "solvers/analysis/history_difference.hpp"
 #include "solvers/analysis/modal_structures.hpp"
 #include "solvers/analysis/shock_partition.hpp"
 #include "solvers/analysis/shock_run.hpp"
@@ -181,21 +182,6 @@ TEST(PartitionedStepSolver, ConvergesToTheMonolithicStep) {
               p.converged() ? "converged" : "failed", p.partition_iterations);
   for (double c : p.interface_changes_m) std::printf(" %.2e", c);
   std::printf("\n");
-}
-
-// Largest |a - b| of nominal fly height with b interpolated linearly onto a's times.
-double max_fly_height_difference_m(const std::vector<ShockHistoryRow>& a,
-                                   const std::vector<ShockHistoryRow>& b) {
-  double worst = 0.0;
-  std::size_t j = 1;
-  for (const ShockHistoryRow& row : a) {
-    while (j + 1 < b.size() && b[j].time_s < row.time_s) ++j;
-    const ShockHistoryRow &b0 = b[j - 1], &b1 = b[j];
-    const double w = std::clamp((row.time_s - b0.time_s) / (b1.time_s - b0.time_s), 0.0, 1.0);
-    const double fh = (1.0 - w) * b0.nominal_fly_height_m + w * b1.nominal_fly_height_m;
-    worst = std::max(worst, std::abs(row.nominal_fly_height_m - fh));
-  }
-  return worst;
 }
 
 // A moderate negative shock on a small grid (a short pulse and the low modes, as the order

@@ -12,6 +12,7 @@ add_library(opshock_analysis
   modal_structures.cpp
   shock_partition.cpp
   shock_run.cpp
+  history_difference.cpp
 )
 target_link_libraries(opshock_analysis
   PUBLIC opshock_solvers opshock_models opshock_core
