@@ -14,6 +14,12 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(OPSHOCK_WERROR "Treat compiler warnings as errors" ON)
 option(OPSHOCK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OPSHOCK_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# MPI (Debian: libopenmpi-dev, and openmpi-bin for mpirun) for studies and sweeps over the ranks
+# of mpirun/srun. The option defaults to whether CMake finds MPI; ON insists (configuration
+# stops with the package to install when it is missing).
+set(MPI_CXX_SKIP_MPICXX TRUE)  # the C API only, not the deprecated C++ bindings' library
+find_package(MPI COMPONENTS CXX QUIET)
+option(OPSHOCK_WITH_MPI "Build studies over MPI ranks (needs libopenmpi-dev)" ${MPI_CXX_FOUND})
 set(OPSHOCK_SANITIZE "" CACHE STRING
     "Semicolon-separated sanitizers to build with, e.g. address;undefined")
 
@@ -22,6 +28,7 @@ include(OpshockDependencies)
 
 # One interface target carries the warning and sanitizer flags to every opshock target.
 add_library(opshock_build_flags INTERFACE)
+add_library(opshock::build_flags ALIAS opshock_build_flags)
 target_compile_options(opshock_build_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion)
 if(OPSHOCK_WERROR)

@@ -53,11 +53,7 @@ if(NOT TARGET nlohmann_json::nlohmann_json)
   opshock_missing("nlohmann JSON (nlohmann_jsonConfig.cmake)" nlohmann-json3-dev)
 endif()
 
-# MPI (optional): studies and sweeps over the ranks of mpirun/srun. Debian: libopenmpi-dev
-# (and openmpi-bin for mpirun). OPSHOCK_WITH_MPI defaults to whether it is found; ON insists.
-set(MPI_CXX_SKIP_MPICXX TRUE)  # the C API only, not the deprecated C++ bindings' library
-find_package(MPI COMPONENTS CXX QUIET)
-option(OPSHOCK_WITH_MPI "Build studies over MPI ranks (needs libopenmpi-dev)" ${MPI_CXX_FOUND})
+# MPI (optional, OPSHOCK_WITH_MPI in the top CMakeLists.txt, which looks for it).
 if(OPSHOCK_WITH_MPI AND NOT MPI_CXX_FOUND)
   opshock_missing("MPI (OPSHOCK_WITH_MPI=ON)" "libopenmpi-dev openmpi-bin")
 endif()

@@ -22,7 +22,8 @@ add_library(opshock_core
   tensor_grid.cpp
   amplitude_spectrum.cpp
 )
+add_library(opshock::core ALIAS opshock_core)
 target_include_directories(opshock_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(opshock_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE opshock_build_flags tomlplusplus::tomlplusplus PkgConfig::FFTW3)
+  PRIVATE opshock::build_flags tomlplusplus::tomlplusplus PkgConfig::FFTW3)

@@ -17,4 +17,5 @@ add_library(opshock_models
   suspension.cpp
   suspension_contacts.cpp
 )
-target_link_libraries(opshock_models PUBLIC opshock_core PRIVATE opshock_build_flags)
+add_library(opshock::models ALIAS opshock_models)
+target_link_libraries(opshock_models PUBLIC opshock::core PRIVATE opshock::build_flags)

@@ -14,9 +14,10 @@ add_library(opshock_solvers
   bdf2_integrator.cpp
   generalized_eigen.cpp
 )
+add_library(opshock::solvers ALIAS opshock_solvers)
 target_link_libraries(opshock_solvers
-  PUBLIC opshock_core
-  PRIVATE opshock_build_flags OpshockSuiteSparse::umfpack OpshockSuiteSparse::cholmod)
+  PUBLIC opshock::core
+  PRIVATE opshock::build_flags OpshockSuiteSparse::umfpack OpshockSuiteSparse::cholmod)
 
 add_subdirectory(analysis)
 add_subdirectory(inverse)

@@ -2,12 +2,15 @@ include(GoogleTest)
 
 # opshock_add_test(NAME SOURCES... [LABELS label...]): one GoogleTest executable, its tests
 # registered with CTest. Label "long" marks tests left out of the fast default selection.
+# OPSHOCK_EXAMPLES_DIR names the shipped examples (tools/examples) that tests read.
 function(opshock_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE opshock_analysis opshock_inverse
-                        opshock_build_flags GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE opshock::analysis opshock::inverse
+                        opshock::build_flags GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+                             OPSHOCK_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/tools/examples")
   set(labels fast)
   if(ARG_LABELS)
     set(labels ${ARG_LABELS})
@@ -25,7 +28,7 @@ opshock_add_test(test_sparse_core SOURCES test_sparse_core.cpp)
 opshock_add_test(test_linear_solvers SOURCES test_linear_solvers.cpp)
 # The command's malloc tuning (tools/heap_reuse.hpp): freed blocks stay in the heap.
 opshock_add_test(test_heap_reuse SOURCES test_heap_reuse.cpp)
-target_link_libraries(test_heap_reuse PRIVATE opshock_heap_reuse)
+target_link_libraries(test_heap_reuse PRIVATE opshock::heap_reuse)
 opshock_add_test(test_newton SOURCES test_newton.cpp)
 opshock_add_test(test_flow_factor SOURCES test_flow_factor.cpp)
 # Patir-Cheng flow through the roughness: published fits, the Gaussian mean gap, derivatives.
@@ -37,8 +40,6 @@ opshock_add_test(test_reynolds SOURCES test_reynolds.cpp)
 # Ramps, a leading-edge taper and sloped walls against the 1-D incompressible slider.
 opshock_add_test(test_imported_surfaces SOURCES test_imported_surfaces.cpp)
 opshock_add_test(test_config SOURCES test_config.cpp)
-target_compile_definitions(test_config PRIVATE
-                           OPSHOCK_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/tools/examples")
 # The polygon checks the layers and the rail reader share; the shortest number text; the CSV
 # and JSON writers.
 opshock_add_test(test_polygon SOURCES test_polygon.cpp)
@@ -49,8 +50,6 @@ opshock_add_test(test_input_file SOURCES test_input_file.cpp)
 # The CML Air rail.dat reader: a full design, Fortran's free format, each kind of bad file with
 # its line, and the shipped example (tools/examples/femto_rail.dat) as the default slider.
 opshock_add_test(test_rail_file SOURCES test_rail_file.cpp)
-target_compile_definitions(test_rail_file PRIVATE
-                           OPSHOCK_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/tools/examples")
 # The steady flying attitude of the default case; the skew x gram-load sweep and the finest
 # grid take minutes and carry the "long" label.
 opshock_add_test(test_flying_attitude SOURCES test_flying_attitude.cpp)
@@ -66,18 +65,6 @@ opshock_add_test(test_disk SOURCES test_disk.cpp)
 # spectrum's impulsive limit, and the FFTW amplitude spectrum.
 opshock_add_test(test_shock_and_modal_response SOURCES test_shock_and_modal_response.cpp)
 
-# The opshock command as a user runs it (tests/test_cli.sh): help, print-default re-read by
-# check-config from a file and from standard input, --set, exit status 2 on bad input (also
-# input files over their size limit), and fly's result files.
-foreach(cli_case help default-via-file default-via-stdin set-overrides bad-key bad-value
-                 bad-usage fly fly-fixed modes structure run run-interrupt plot-failure
-                 referenced-files input-limits write-errors results-folder full-disk
-                 memory-limit dense-table rail-file)
-  add_test(NAME cli_${cli_case}
-           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:opshock> ${cli_case}
-                   ${CMAKE_CURRENT_BINARY_DIR}/cli/${cli_case})
-  set_tests_properties(cli_${cli_case} PROPERTIES LABELS fast)
-endforeach()
 opshock_add_test(test_modal_structure SOURCES test_modal_structure.cpp)
 # The suspension's own contacts: the no-tension dashpot's restitution, the smooth ramp, a lumped
 # load beam and slider separating at the dimple against an independent integration.
@@ -100,28 +87,30 @@ opshock_add_test(test_shock_run_long SOURCES test_shock_run_long.cpp LABELS long
 # noisy data from several starts, the parameter choice, and the defaults as the fit of the
 # shipped reference modes (tools/examples/suspension_modes_1inch.csv).
 opshock_add_test(test_suspension_fit SOURCES test_suspension_fit.cpp)
-target_compile_definitions(test_suspension_fit PRIVATE
-                           OPSHOCK_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/tools/examples")
-# opshock fit on the shipped example (report, fitted.toml valid) and on bad measured files.
-foreach(cli_case fit fit-bad-file)
-  add_test(NAME cli_${cli_case}
-           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:opshock> ${cli_case}
-                   ${CMAKE_CURRENT_BINARY_DIR}/cli/${cli_case})
-  set_tests_properties(cli_${cli_case} PROPERTIES LABELS fast)
-endforeach()
-# opshock sweep: levels one and two at a time with the same results, bad --g, a stopped level.
-# Parameter studies (tools/study_command.cpp), locally and, when built with MPI, over mpirun's
-# ranks.
-set(study_cases study study-resume study-bad-specs)
-if(OPSHOCK_WITH_MPI)
-  list(APPEND study_cases study-mpi)
+# The opshock command as a user runs it (tests/test_cli.sh): help, print-default re-read by
+# check-config, --set, exit status 2 on bad input, each subcommand's result files, fit, sweeps
+# and parameter studies, locally and, when built with MPI, over mpirun's ranks. The cases are
+# the script's (test_cli.sh --list, read again whenever the script changes), each the test
+# cli_CASE; a case named *-mpi needs opshock built with MPI.
+execute_process(COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh --list
+                OUTPUT_VARIABLE cli_cases RESULT_VARIABLE cli_list_status)
+if(NOT cli_list_status EQUAL 0 OR NOT cli_cases)
+  message(FATAL_ERROR "tests/test_cli.sh --list failed (${cli_list_status})")
 endif()
-foreach(cli_case sweep sweep-bad-levels sweep-failed-level sweep-interrupt ${study_cases})
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh)
+string(STRIP "${cli_cases}" cli_cases)
+string(REPLACE "\n" ";" cli_cases "${cli_cases}")
+foreach(cli_case IN LISTS cli_cases)
+  if(cli_case MATCHES "-mpi$" AND NOT OPSHOCK_WITH_MPI)
+    continue()
+  endif()
   add_test(NAME cli_${cli_case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:opshock> ${cli_case}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli/${cli_case})
   set_tests_properties(cli_${cli_case} PROPERTIES LABELS fast)
 endforeach()
+
 # The partitioned coupling scheme: subsystem views' Jacobians (finite differences, the full
 # Jacobian's blocks), one step partitioned vs monolithic, a moderate shock run with both.
 opshock_add_test(test_partitioned SOURCES test_partitioned.cpp)
@@ -137,7 +126,7 @@ opshock_add_test(test_slider_drop SOURCES test_slider_drop.cpp LABELS long)
 # 10 s, whichever comes first: the count makes a Release run on an idle machine reproducible,
 # the time bound keeps the sanitizer build and a loaded machine to at most 50 s per build.
 add_executable(fuzz_readers fuzz/fuzz_readers.cpp fuzz/fuzz_targets.cpp fuzz/mutator.cpp)
-target_link_libraries(fuzz_readers PRIVATE opshock_analysis opshock_inverse opshock_build_flags
+target_link_libraries(fuzz_readers PRIVATE opshock::analysis opshock::inverse opshock::build_flags
                       CLI11::CLI11)
 foreach(fuzz_run config:60000 shock_table:300000 modal_csv:300000 measured_modes:300000
                  rail_file:80000)

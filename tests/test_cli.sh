@@ -1,7 +1,15 @@
 #!/bin/sh
 # Tests of the `opshock` command as a user runs it.
 # Usage: test_cli.sh OPSHOCK CASE WORK_DIR   (CASE: one of the names below)
+#        test_cli.sh --list                  (the case names, one a line)
+# tests/CMakeLists.txt registers each listed case as the CTest test cli_CASE, so a new case
+# needs no CMake edit: a case is a label of the `case` below, two spaces in, alone on its line
+# ("  name)"); a case whose name ends in -mpi runs only when opshock is built with MPI.
 set -u
+if [ "${1:-}" = "--list" ]; then
+  sed -n 's/^  \([a-z0-9][a-z0-9-]*\))$/\1/p' "$0"
+  exit 0
+fi
 opshock=$1
 case_name=$2
 work=$3

@@ -1,8 +1,9 @@
 # Process-wide malloc tuning (heap_reuse.hpp): the command and the benchmarks link it, the
 # libraries do not.
 add_library(opshock_heap_reuse STATIC heap_reuse.cpp)
+add_library(opshock::heap_reuse ALIAS opshock_heap_reuse)
 target_include_directories(opshock_heap_reuse PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(opshock_heap_reuse PRIVATE opshock_build_flags)
+target_link_libraries(opshock_heap_reuse PRIVATE opshock::build_flags)
 
 # The `opshock` command: one file per subcommand, registered in opshock_main.cpp.
 add_executable(opshock
@@ -30,8 +31,8 @@ target_compile_definitions(opshock PRIVATE OPSHOCK_VERSION="${PROJECT_VERSION}")
 # tool builds in 0.3 of the CPU time (91 s against 305 s, measured in one session). The
 # files' local names (in their anonymous namespaces) must therefore differ between files.
 set_target_properties(opshock PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 9)
-target_link_libraries(opshock PRIVATE opshock_analysis opshock_inverse opshock_heap_reuse
-                      opshock_build_flags CLI11::CLI11)
+target_link_libraries(opshock PRIVATE opshock::analysis opshock::inverse opshock::heap_reuse
+                      opshock::build_flags CLI11::CLI11)
 
 # MPI (Debian: libopenmpi-dev) for studies over the ranks of mpirun/srun; on when CMake finds it.
 if(OPSHOCK_WITH_MPI)

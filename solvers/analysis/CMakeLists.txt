@@ -14,6 +14,7 @@ add_library(opshock_analysis
   shock_run.cpp
   history_difference.cpp
 )
+add_library(opshock::analysis ALIAS opshock_analysis)
 target_link_libraries(opshock_analysis
-  PUBLIC opshock_solvers opshock_models opshock_core
-  PRIVATE opshock_build_flags)
+  PUBLIC opshock::solvers opshock::models opshock::core
+  PRIVATE opshock::build_flags)

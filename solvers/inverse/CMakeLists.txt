@@ -5,6 +5,7 @@ add_library(opshock_inverse
   suspension_fit_objective.cpp
   suspension_fit.cpp
 )
+add_library(opshock::inverse ALIAS opshock_inverse)
 target_link_libraries(opshock_inverse
-  PUBLIC opshock_solvers opshock_models opshock_core
-  PRIVATE opshock_build_flags PkgConfig::IPOPT)
+  PUBLIC opshock::solvers opshock::models opshock::core
+  PRIVATE opshock::build_flags PkgConfig::IPOPT)
