@@ -26,10 +26,12 @@ add_executable(opshock
   plot.cpp
 )
 target_compile_definitions(opshock PRIVATE OPSHOCK_VERSION="${PROJECT_VERSION}")
-# CLI11 2.1 (Debian 12) is header-only and costs each file that includes it about 11 s of
-# compilation at -O3; compiled as two unity batches (one per core of a small machine), the
-# tool builds in 0.3 of the CPU time (91 s against 305 s, measured in one session). The
-# files' local names (in their anonymous namespaces) must therefore differ between files.
+# Two unity batches (one per core of a small machine), not one object per file with a
+# precompiled header: CLI11 2.1 (Debian 12) is header-only, and each file that uses it compiles
+# CLI11's inline functions again at -O3, which a precompiled header does not save (it saves
+# their parsing only); the unity build takes about a third of the CPU time (docs/performance.md,
+# "Building the opshock command"). The files' local names (in their anonymous namespaces) must
+# therefore differ between files.
 set_target_properties(opshock PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 9)
 target_link_libraries(opshock PRIVATE opshock::analysis opshock::inverse opshock::heap_reuse
                       opshock::build_flags CLI11::CLI11)
