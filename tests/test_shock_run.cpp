@@ -21,10 +21,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <functional>
-#include <random>
 #include <limits>
-#include <sstream>
+#include <vector>
 
 namespace opshock {
 namespace {
