@@ -236,6 +236,8 @@ TEST(ConfigEnums, WordsRoundTrip) {
 // ---------------------------------------------------------------------------------------
 // Reading files.
 
+// The suite's fixture (GoogleTest takes one per suite): a folder of its own per test, left
+// empty by the tests that read no file.
 class ConfigFile : public test_support::TempFolderTest {
  protected:
   ConfigFile() : TempFolderTest("opshock_test_config_") {}

@@ -32,6 +32,8 @@ std::string error_of(std::istream& in, const InputFileKind& kind = kTiny) {
   return "(read)";
 }
 
+// The suite's fixture (GoogleTest takes one per suite): a folder of its own per test, left
+// empty by the tests that read no file.
 class InputFile : public test_support::TempFolderTest {
  protected:
   InputFile() : TempFolderTest("opshock_test_input_file_") {}

@@ -160,6 +160,8 @@ std::string parse_error(const std::string& text) {
   return {};
 }
 
+// The suite's fixture (GoogleTest takes one per suite): a folder of its own per test, left
+// empty by the tests that read no file.
 class RailFile : public test_support::TempFolderTest {
  protected:
   RailFile() : TempFolderTest("opshock_test_rail_file_") {}
