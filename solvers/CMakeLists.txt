@@ -5,7 +5,6 @@ add_library(opshock_solvers
   linear_solver.cpp
   umfpack_solver.cpp
   memory_limit.cpp
-  heap_reuse.cpp
   cholmod_solver.cpp
   bordered_solver.cpp
   gmres.cpp
@@ -15,9 +14,10 @@ add_library(opshock_solvers
   bdf2_integrator.cpp
   generalized_eigen.cpp
 )
+add_library(opshock::solvers ALIAS opshock_solvers)
 target_link_libraries(opshock_solvers
-  PUBLIC opshock_core
-  PRIVATE opshock_build_flags OpshockSuiteSparse::umfpack OpshockSuiteSparse::cholmod)
+  PUBLIC opshock::core
+  PRIVATE opshock::build_flags OpshockSuiteSparse::umfpack OpshockSuiteSparse::cholmod)
 
 add_subdirectory(analysis)
 add_subdirectory(inverse)

@@ -1,3 +1,10 @@
+# Process-wide malloc tuning (heap_reuse.hpp): the command and the benchmarks link it, the
+# libraries do not.
+add_library(opshock_heap_reuse STATIC heap_reuse.cpp)
+add_library(opshock::heap_reuse ALIAS opshock_heap_reuse)
+target_include_directories(opshock_heap_reuse PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(opshock_heap_reuse PRIVATE opshock::build_flags)
+
 # The `opshock` command: one file per subcommand, registered in opshock_main.cpp.
 add_executable(opshock
   opshock_main.cpp
@@ -23,14 +30,15 @@ add_executable(opshock
 include(OpshockGitCommit)
 set_source_files_properties(opshock_main.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON
   COMPILE_DEFINITIONS "OPSHOCK_VERSION=\"${PROJECT_VERSION}\";OPSHOCK_GIT_COMMIT=\"${OPSHOCK_GIT_COMMIT}\";OPSHOCK_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
-# CLI11 2.1 (Debian 12) is header-only and costs each file that includes it about 11 s of
-# compilation at -O3; compiled as two unity batches (one per core of a small machine), the
-# tool builds in 0.3 of the CPU time (91 s against 305 s at commit f51d601, 2026-12-17, a
-# 2-core AMD EPYC, Debian 12). The files' local names (in their anonymous namespaces) must
+# Two unity batches (one per core of a small machine), not one object per file with a
+# precompiled header: CLI11 2.1 (Debian 12) is header-only, and each file that uses it compiles
+# CLI11's inline functions again at -O3, which a precompiled header does not save (it saves
+# their parsing only); the unity build takes about a third of the CPU time (docs/performance.md,
+# "Building the opshock command"). The files' local names (in their anonymous namespaces) must
 # therefore differ between files.
 set_target_properties(opshock PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 9)
-target_link_libraries(opshock PRIVATE opshock_analysis opshock_inverse
-                      opshock_build_flags CLI11::CLI11)
+target_link_libraries(opshock PRIVATE opshock::analysis opshock::inverse opshock::heap_reuse
+                      opshock::build_flags CLI11::CLI11)
 
 # MPI (Debian: libopenmpi-dev) for studies over the ranks of mpirun/srun; on when CMake finds it.
 if(OPSHOCK_WITH_MPI)
