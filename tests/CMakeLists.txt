@@ -136,3 +136,19 @@ foreach(fuzz_run config:60000 shock_table:300000 modal_csv:300000 measured_modes
                    --findings-dir ${CMAKE_CURRENT_BINARY_DIR}/fuzz-findings)
   set_tests_properties(fuzz_${fuzz_target} PROPERTIES LABELS fast TIMEOUT 120)
 endforeach()
+# The Python module's pytest suites (tools/python/tests), one test per file, when the module is
+# built; the full-size run compared with the command bit for bit is long.
+if(TARGET opshock_python)
+  foreach(python_suite config runs studies example)
+    add_test(NAME python_${python_suite}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider -m "not long"
+                     ${PROJECT_SOURCE_DIR}/tools/python/tests/test_${python_suite}.py)
+    set_tests_properties(python_${python_suite} PROPERTIES LABELS fast ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/tools/python;PYTHONDONTWRITEBYTECODE=1;OPSHOCK_EXECUTABLE=$<TARGET_FILE:opshock>")
+  endforeach()
+  add_test(NAME python_default_run
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider -m long
+                   ${PROJECT_SOURCE_DIR}/tools/python/tests/test_runs.py)
+  set_tests_properties(python_default_run PROPERTIES LABELS long ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/tools/python;PYTHONDONTWRITEBYTECODE=1;OPSHOCK_EXECUTABLE=$<TARGET_FILE:opshock>")
+endif()

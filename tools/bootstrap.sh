@@ -18,11 +18,13 @@ jobs=${OPSHOCK_JOBS:-$(nproc)}
 # single-threaded build, which Debian's alternatives then select (in automatic mode, and unless
 # libopenblas0-pthread, of higher priority, is installed too) for UMFPACK's dense kernels instead
 # of the reference BLAS: faster factorizations, one thread per run. OpenBLAS picks its kernels
-# by CPU, so histories may differ in the last bits from one host to another.
+# by CPU, so histories may differ in the last bits from one host to another. pybind11-dev to
+# python3-matplotlib: the Python module (docs/python.md), its tests and its example.
 packages=(build-essential cmake pkg-config libeigen3-dev libsuitesparse-dev
           coinor-libipopt-dev libgtest-dev libgmock-dev libbenchmark-dev
           libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfftw3-dev gnuplot-nox
-          libopenmpi-dev openmpi-bin libopenblas0-serial)
+          libopenmpi-dev openmpi-bin libopenblas0-serial
+          pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib)
 
 missing=()
 for p in "${packages[@]}"; do

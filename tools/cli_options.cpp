@@ -51,6 +51,11 @@ Config load_from_options(const ConfigOptions& options) {
 
 Config config_from_options(const ConfigOptions& options) {
   Config config = load_from_options(options);
+  check_case_inputs(config);
+  return config;
+}
+
+void check_case_inputs(const Config& config) {
   check_referenced_files(config);
   // The surface as the models build it: what only the built geometry can tell (a wall wider
   // than its corners allow) is bad input too.
@@ -59,7 +64,6 @@ Config config_from_options(const ConfigOptions& options) {
   } catch (const std::invalid_argument& error) {
     throw ConfigError({std::string("the slider's surface: ") + error.what()});
   }
-  return config;
 }
 
 double check_grid_memory(const Config& config) {

@@ -34,6 +34,8 @@ void add_run_options(CLI::App& command, RunOptions& options);
 // modes) read and checked too (check_referenced_files), and its slider surface built once
 // (walls that fold over are found there). Throws ConfigError.
 Config config_from_options(const ConfigOptions& options);
+// What config_from_options checks beyond load_config: the referenced files and the surface.
+void check_case_inputs(const Config& config);
 
 // Refuses (ConfigError, as throw_grid_too_large) a grid whose factorization is predicted to
 // need more memory than opshock may use (predicted_grid_lu_bytes, memory_limit()), before

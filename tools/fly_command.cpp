@@ -9,6 +9,7 @@
 #include "solvers/analysis/steady_flying.hpp"
 #include "tools/cli_options.hpp"
 #include "tools/command.hpp"
+#include "tools/fly_case.hpp"
 #include "tools/plot.hpp"
 
 #include <cstdio>
@@ -22,10 +23,10 @@ namespace {
 
 struct FlyOptions {
   RunOptions run;
-  std::vector<double> fixed;  // nominal fly height (nm), pitch (urad), roll (urad)
-  // kGenericStartFlyHeight_m and kGenericStartPitch_rad in the option's units.
-  std::vector<double> start{30.0, 200.0, 0.0};
+  FlyAttitude attitude;
 };
+
+}  // namespace
 
 nlohmann::json steady_json(const SteadySolution& s, const ReynoldsModel& r, bool flying) {
   nlohmann::json j;
@@ -91,6 +92,28 @@ nlohmann::json steady_json(const SteadySolution& s, const ReynoldsModel& r, bool
   j["message"] = s.message;
   return j;
 }
+
+void check_fly_attitude(const FlyAttitude& o) {
+  if (!o.fixed.empty() && o.fixed.size() != 3)
+    throw std::invalid_argument("--fixed takes FH_NM,PITCH_URAD,ROLL_URAD (three numbers)");
+  if (o.start.size() != 3)
+    throw std::invalid_argument("--start takes FH_NM,PITCH_URAD,ROLL_URAD (three numbers)");
+}
+
+SteadySolution solve_fly(const Config& config, const AirBearingCase& c,
+                         const HeadDiskContact& contact, const FlyAttitude& o) {
+  const SteadyOptions so = steady_options(config);
+  if (o.fixed.empty()) {
+    const Attitude start = attitude_from_nominal(c.reynolds, o.start[0] * 1e-9,
+                                                 o.start[1] * 1e-6, o.start[2] * 1e-6);
+    return solve_flying_attitude(c.reynolds, suspension_statics(config), start, so, &contact);
+  }
+  const Attitude a = attitude_from_nominal(c.reynolds, o.fixed[0] * 1e-9, o.fixed[1] * 1e-6,
+                                           o.fixed[2] * 1e-6);
+  return solve_fixed_attitude(c.reynolds, a, so, &contact);
+}
+
+namespace {
 
 void write_fields(const std::filesystem::path& dir, const SteadySolution& s,
                   const ReynoldsModel& r) {
@@ -177,24 +200,14 @@ void print_table(const SteadySolution& s, const ReynoldsModel& r, bool flying) {
 int run_fly(const FlyOptions& o) {
   const Config config = config_from_options(o.run.config);
   check_grid_memory(config);
-  if (!o.fixed.empty() && o.fixed.size() != 3)
-    throw std::invalid_argument("--fixed takes FH_NM,PITCH_URAD,ROLL_URAD (three numbers)");
+  check_fly_attitude(o.attitude);
   const std::unique_ptr<ResultsFolder> folder = open_results_folder(o.run, config, "fly");
   const std::filesystem::path& dir = folder->work();
   const AirBearingCase c(air_bearing_params(config));
   const HeadDiskContact contact(contact_params(config), c.reynolds);
-  const SteadyOptions so = steady_options(config);
-  const bool flying = o.fixed.empty();
-  const SteadySolution s = refusing_grids_too_large(config, *folder, [&] {
-    if (flying) {
-      const Attitude start = attitude_from_nominal(c.reynolds, o.start[0] * 1e-9,
-                                                   o.start[1] * 1e-6, o.start[2] * 1e-6);
-      return solve_flying_attitude(c.reynolds, suspension_statics(config), start, so, &contact);
-    }
-    const Attitude a = attitude_from_nominal(c.reynolds, o.fixed[0] * 1e-9, o.fixed[1] * 1e-6,
-                                             o.fixed[2] * 1e-6);
-    return solve_fixed_attitude(c.reynolds, a, so, &contact);
-  });
+  const bool flying = o.attitude.fixed.empty();
+  const SteadySolution s = refusing_grids_too_large(
+      config, *folder, [&] { return solve_fly(config, c, contact, o.attitude); });
   write_fields(dir, s, c.reynolds);
   write_json(dir / "steady.json", steady_json(s, c.reynolds, flying));
   plot_fields(dir, s, c.reynolds, o.run.quiet);
@@ -220,13 +233,13 @@ Command add_fly_command(CLI::App& parent) {
              "attitude; writes steady.json, pressure.csv, gap.csv and PNG maps");
   auto options = std::make_shared<FlyOptions>();
   add_run_options(*command, options->run);
-  command->add_option("--fixed", options->fixed,
+  command->add_option("--fixed", options->attitude.fixed,
                       "solve the pressure only, at this nominal fly height (nm), pitch (urad) "
                       "and roll (urad)")
       ->delimiter(',')
       ->expected(3)
       ->type_name("FH_NM,PITCH_URAD,ROLL_URAD");
-  command->add_option("--start", options->start,
+  command->add_option("--start", options->attitude.start,
                       "start of the flying-attitude Newton iteration (nm, urad, urad)")
       ->delimiter(',')
       ->expected(3)

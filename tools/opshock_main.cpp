@@ -4,7 +4,7 @@
 
 #include "core/config_error.hpp"
 #include "solvers/heap_reuse.hpp"
-#include "tools/command.hpp"
+#include "tools/command_line.hpp"
 
 #include <cerrno>
 #include <cstdio>
@@ -20,20 +20,6 @@
 namespace {
 
 using opshock::cli::Command;
-
-// Every subcommand, in the order `opshock --help` lists them.
-constexpr Command (*kCommands[])(CLI::App&) = {
-    opshock::cli::add_print_default_command,
-    opshock::cli::add_check_config_command,
-    opshock::cli::add_import_rail_command,
-    opshock::cli::add_fly_command,
-    opshock::cli::add_modes_command,
-    opshock::cli::add_structure_command,
-    opshock::cli::add_fit_command,
-    opshock::cli::add_run_command,
-    opshock::cli::add_sweep_command,
-    opshock::cli::add_study_command,
-};
 
 // Standard output's last writes, checked: a full disk or a closed pipe is a failure, not a
 // silently truncated result.
@@ -67,9 +53,7 @@ int main(int argc, char** argv) {
   CLI::App app{"opshock: operational-shock simulation of a hard-disk drive (air bearing, "
                "slider, suspension and disk in one Newton system per time step)"};
   app.set_version_flag("--version", "opshock " OPSHOCK_VERSION);
-  app.require_subcommand(1);
-  std::vector<Command> commands;
-  for (const auto add_command : kCommands) commands.push_back(add_command(app));
+  const std::vector<Command> commands = opshock::cli::add_commands(app);
 
   try {
     app.parse(argc, argv);
@@ -77,8 +61,7 @@ int main(int argc, char** argv) {
     const int status = app.exit(error);  // prints help, the version, or the usage error
     return status == 0 ? opshock::cli::kExitSuccess : opshock::cli::kExitBadInput;
   }
-  for (const Command& command : commands) {
-    if (command.app->parsed()) return run_reporting_errors(command);
-  }
+  if (const Command* command = opshock::cli::parsed_command(commands))
+    return run_reporting_errors(*command);
   return opshock::cli::kExitBadInput;  // unreachable: require_subcommand(1)
 }

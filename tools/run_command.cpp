@@ -13,6 +13,7 @@
 #include "tools/cli_options.hpp"
 #include "tools/command.hpp"
 #include "tools/plot.hpp"
+#include "tools/run_case.hpp"
 #include "tools/stop_signals.hpp"
 #include "tools/summary_keys.hpp"
 
@@ -30,6 +31,8 @@ struct RunCommandOptions {
   RunOptions run;
   std::optional<double> shock_g;
 };
+
+}  // namespace
 
 // The columns of history.csv; poi1_gap_m ... for the slider's points of interest follow
 // nominal_fly_height_m, and limiter_NAME_force_N, limiter_NAME_gap_m of each limiter follow
@@ -99,7 +102,11 @@ std::vector<double> history_values(const ShockHistoryRow& r) {
   return values;
 }
 
+namespace {
+
 nlohmann::json time_or_null(double t) { return std::isnan(t) ? nlohmann::json() : nlohmann::json(t); }
+
+}  // namespace
 
 nlohmann::json summary_json(const ShockRunResult& r, const std::vector<std::string>& warnings) {
   const ShockRunSummary& s = r.summary;
@@ -174,6 +181,8 @@ nlohmann::json summary_json(const ShockRunResult& r, const std::vector<std::stri
   return j;
 }
 
+namespace {
+
 // The attitude plots mark the first dimple separation, when there is one.
 std::vector<std::string> plot_history(const std::filesystem::path& dir,
                                       const ShockRunSummary& summary,
@@ -237,25 +246,81 @@ std::vector<std::string> plot_history(const std::filesystem::path& dir,
 
 void print_summary(const ShockRunResult& r) { std::fputs(r.summary.report().c_str(), stdout); }
 
-int run_run(const RunCommandOptions& o) {
-  Config config = config_from_options(o.run.config);
-  if (o.shock_g) {
-    if (config.shock.shape == ShockShape::kTabulated)
-      throw ConfigError({"--shock-g sets shock.amplitude_G, which a tabulated pulse (shock.shape "
-                         "= \"tabulated\", shock.table_file = \"" + config.shock.table_file +
-                         "\") does not use: scale the table's accelerations instead"});
-    config.shock.amplitude_G = *o.shock_g;
-    validate_config(config);
+}  // namespace
+
+Config with_shock_level(Config config, double shock_g) {
+  if (config.shock.shape == ShockShape::kTabulated)
+    throw ConfigError({"--shock-g sets shock.amplitude_G, which a tabulated pulse (shock.shape "
+                       "= \"tabulated\", shock.table_file = \"" + config.shock.table_file +
+                       "\") does not use: scale the table's accelerations instead"});
+  config.shock.amplitude_G = shock_g;
+  validate_config(config);
+  return config;
+}
+
+RunCaseResult run_case(const Config& config, const std::optional<RunOptions>& files,
+                       const RunCaseControls& controls) {
+  ShockRunControls callbacks;
+  callbacks.progress = controls.progress;
+  callbacks.stop = controls.stop;
+  const auto compute = [&] {
+    return run_shock(shock_case(config), shock_run_options(config), callbacks);
+  };
+  if (!files) {
+    RunCaseResult result;
+    try {
+      result.run = compute();
+    } catch (const MemoryLimitExceeded& refusal) {
+      throw_grid_too_large(config, refusal);
+    }
+    if (result.run.interrupted && controls.stop_cause)
+      result.run.message = "interrupted by " + controls.stop_cause() + ": " + result.run.message;
+    return result;
   }
-  check_grid_memory(config);
-  const std::unique_ptr<ResultsFolder> folder = open_results_folder(o.run, config, "run");
+  const std::unique_ptr<ResultsFolder> folder = open_results_folder(*files, config, "run");
   const std::filesystem::path& dir = folder->work();
-  if (!o.run.quiet)
+  if (!files->quiet)
     std::cerr << "opshock run: writing into " << dir << ", moved to " << folder->final()
               << " when the run ends\n";
-  ShockRunControls callbacks;
+  // history.csv is written row by row as the run goes (each row flushed): a run that is
+  // interrupted or killed leaves the rows up to its last step.
+  CsvWriter history(dir / "history.csv",
+                    history_columns(config.slider.points_of_interest_m.size(),
+                                    config.suspension.limiters));
+  callbacks.on_row = [&history](const ShockHistoryRow& row) {
+    history.write_row(history_values(row));
+  };
+  RunCaseResult result;
+  ShockRunResult& r = result.run;
+  r = refusing_grids_too_large(config, *folder, compute);
+  if (!files->quiet && !r.completed) std::fprintf(stderr, "\n");
+  if (r.interrupted && controls.stop_cause)
+    r.message = "interrupted by " + controls.stop_cause() + ": " + r.message;
+  // The summary first (the results), then the plots (a view of them), then the summary again
+  // with the plots' warnings; no plots after an interruption.
+  write_json(dir / "summary.json", summary_json(r, {}));
+  history.close();
+  if (!r.interrupted) {
+    const std::vector<std::string> warnings =
+        r.history.size() > 1
+            ? plot_history(dir, r.summary, config.suspension.limiters, files->quiet)
+            : std::vector<std::string>{"no time steps: no plot written"};
+    if (!warnings.empty()) write_json(dir / "summary.json", summary_json(r, warnings));
+  }
+  folder->publish();
+  result.folder = folder->final();
+  return result;
+}
+
+namespace {
+
+int run_run(const RunCommandOptions& o) {
+  Config config = config_from_options(o.run.config);
+  if (o.shock_g) config = with_shock_level(std::move(config), *o.shock_g);
+  check_grid_memory(config);
+  RunCaseControls controls;
   if (!o.run.quiet)
-    callbacks.progress = [last = -1.0](const ShockRunProgress& p) mutable {
+    controls.progress = [last = -1.0](const ShockRunProgress& p) mutable {
       const double done = p.time_s / p.end_time_s;
       // A few updates a second, and the last one.
       if (done < 1.0 && p.wall_time_s - last < 0.25) return;
@@ -265,43 +330,18 @@ int run_run(const RunCommandOptions& o) {
                    p.time_s * 1e3, p.end_time_s * 1e3, p.step_s, 100.0 * done, eta);
       if (done >= 1.0) std::fprintf(stderr, "\n");
     };
-  // history.csv is written row by row as the run goes (each row flushed): a run that is
-  // interrupted or killed leaves the rows up to its last step.
-  CsvWriter history(dir / "history.csv",
-                    history_columns(config.slider.points_of_interest_m.size(),
-                                    config.suspension.limiters));
-  callbacks.on_row = [&history](const ShockHistoryRow& row) {
-    history.write_row(history_values(row));
-  };
   const StopSignals signals;
   stop_with_study();
-  callbacks.stop = [] { return StopSignals::received() != 0; };
-  ShockRunResult r = refusing_grids_too_large(config, *folder, [&] {
-    return run_shock(shock_case(config), shock_run_options(config), callbacks);
-  });
-  if (!o.run.quiet && !r.completed) std::fprintf(stderr, "\n");
-  const int stop_signal = StopSignals::received();
-  if (r.interrupted)
-    r.message = std::string("interrupted by ") + signal_name(stop_signal) + ": " + r.message;
-  if (r.interrupted) {
-    write_json(dir / "summary.json", summary_json(r, {}));
-    history.close();
-    folder->publish();
-    print_summary(r);
-    std::cerr << "opshock run: " << r.message << "; the results up to there are in "
-              << folder->final() << "\n";
-    return 128 + stop_signal;
-  }
-  // The summary first (the results), then the plots (a view of them), then the summary again
-  // with the plots' warnings.
-  write_json(dir / "summary.json", summary_json(r, {}));
-  history.close();
-  const std::vector<std::string> warnings =
-      r.history.size() > 1 ? plot_history(dir, r.summary, config.suspension.limiters, o.run.quiet)
-                           : std::vector<std::string>{"no time steps: no plot written"};
-  if (!warnings.empty()) write_json(dir / "summary.json", summary_json(r, warnings));
-  folder->publish();
+  controls.stop = [] { return StopSignals::received() != 0; };
+  controls.stop_cause = [] { return std::string(signal_name(StopSignals::received())); };
+  const RunCaseResult result = run_case(config, o.run, controls);
+  const ShockRunResult& r = result.run;
   print_summary(r);
+  if (r.interrupted) {
+    std::cerr << "opshock run: " << r.message << "; the results up to there are in "
+              << result.folder << "\n";
+    return 128 + StopSignals::received();
+  }
   if (!r.completed) {
     std::cerr << "opshock run: the run stopped: " << r.message << "\n";
     return kExitFailure;

@@ -41,7 +41,10 @@ using Clock = std::chrono::steady_clock;
 
 constexpr char kRecordFile[] = "study.json";
 
+// The opshock executable the points run: OPSHOCK_EXECUTABLE when set (a process that is not
+// `opshock` itself, such as python3 with the opshock module, names it there), else this one.
 fs::path this_executable() {
+  if (const char* named = std::getenv(kExecutableVariable)) return fs::path(named);
   std::error_code error;
   const fs::path exe = fs::read_symlink("/proc/self/exe", error);
   if (error)

@@ -29,6 +29,10 @@
 
 namespace opshock::cli {
 
+// The environment variable naming the opshock executable a study's points run, when the
+// process running the study is not that executable (the Python module).
+inline constexpr char kExecutableVariable[] = "OPSHOCK_EXECUTABLE";
+
 struct StudyPoint {
   std::string name;                   // its folder in the study's folder
   std::vector<std::string> run_args;  // after `opshock run CONFIG`, e.g. {"--set", "k=v"}
