@@ -1,5 +1,7 @@
 """Sweeps and studies: the command's own, in their results folders, read back as tables."""
 
+import os
+
 import numpy as np
 import pytest
 
@@ -41,3 +43,22 @@ def test_a_study_of_two_points(coarse):
     assert all(s == "ok" for s in result.arrays["status"])
     assert len(result.points) == 2 and result.folder is None
     assert all(p["summary"]["completed"] for p in result.points)
+
+
+EXAMPLES = os.path.join(os.path.dirname(__file__), "..", "..", "examples")
+
+
+def test_fit_the_reference_modes(tmp_path):
+    case = opshock.Case.default()
+    result = opshock.fit(case, os.path.join(EXAMPLES, "suspension_modes_1inch.csv"),
+                         out=tmp_path / "fit")
+    assert result.report["ipopt_status"] == "SUCCESS" and result.report["converged"] is True
+    assert isinstance(result.fitted, opshock.Case)
+    # The command's fit of these modes (tests/test_cli.sh, case fit): 5.3866e-06 N m/rad.
+    assert result.fitted["suspension.hinge_torsion_stiffness_Nm_per_rad"] == pytest.approx(
+        5.3866e-6, rel=1e-4)
+    assert (tmp_path / "fit" / "fitted.toml").is_file()
+    with pytest.raises(opshock.ConfigError) as caught:
+        opshock.fit(case, os.path.join(EXAMPLES, "suspension_modes_1inch.csv"),
+                    params=["no_such_stiffness"])
+    assert "no_such_stiffness" in str(caught.value)
