@@ -25,11 +25,13 @@ set_target_properties(opshock_frontend opshock_analysis opshock_inverse opshock_
                       opshock_models opshock_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/opshock)
-pybind11_add_module(_opshock opshock_module.cpp)
+# NO_EXTRAS: no link-time optimization (the libraries are not LTO objects; it only slows the link).
+pybind11_add_module(_opshock NO_EXTRAS opshock_module.cpp)
 target_link_libraries(_opshock PRIVATE opshock_frontend)
 # The `opshock` executable that sweeps' and studies' points run (OPSHOCK_EXECUTABLE overrides).
 target_compile_definitions(_opshock PRIVATE OPSHOCK_EXECUTABLE_PATH="$<TARGET_FILE:opshock>")
-set_target_properties(_opshock PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})
+set_target_properties(_opshock PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir}
+                      CXX_VISIBILITY_PRESET hidden)
 
 set(python_sources opshock/__init__.py)
 set(copied)

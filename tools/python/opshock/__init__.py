@@ -42,6 +42,7 @@ inconsistent values. Attributes (of the first problem; None where not known):
   line      its line in that file"""
 
 ComputationError = _opshock.ComputationError
+ConfigError.__module__ = ComputationError.__module__ = __name__
 ComputationError.__doc__ = """A computation that failed (no convergence, a model that refused its
 parameters, a run that stopped early). The message is the run's; `result`, where there is one,
 holds what was computed up to there."""
