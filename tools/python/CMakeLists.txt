@@ -11,7 +11,9 @@ endif()
 set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH
     "The Python 3 the opshock module is built for (default: Debian's)")
 find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
-find_package(pybind11 CONFIG QUIET)
+if(Python3_FOUND)  # pybind11's configuration looks for a Python itself otherwise, and fails
+  find_package(pybind11 CONFIG QUIET)
+endif()
 if(NOT Python3_FOUND OR NOT pybind11_FOUND)
   message(STATUS "opshock: the Python module is not built: it needs ${Python3_EXECUTABLE} with "
                  "its headers and pybind11 (apt-get install python3-dev pybind11-dev)")
