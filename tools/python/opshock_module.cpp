@@ -18,6 +18,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <chrono>
 #include <iostream>
 #include <mutex>
 #include <optional>
@@ -75,11 +76,14 @@ struct PendingPython {
   }
 };
 
+// How long a run without a progress callback goes without looking for a signal (Ctrl-C).
+constexpr std::chrono::milliseconds kSignalCheckInterval{20};
+
 // The run of `config` (run_case): with `out`, into that results folder as `opshock run --out`;
 // `progress(time_s, end_time_s, step_s, wall_time_s)` after each accepted step. A signal handler
 // of Python that raises (KeyboardInterrupt on SIGINT) or a progress callback that raises stops
-// the run after its current step; the exception is then returned as "exception" with the
-// result up to there.
+// the run after the step in which it is seen; the exception is then returned as "exception"
+// with the result up to there.
 py::dict run(const Config& config, const std::optional<std::string>& out, py::object progress) {
   cli::check_grid_memory(config);
   PendingPython pending{py::none()};
@@ -94,7 +98,15 @@ py::dict run(const Config& config, const std::optional<std::string>& out, py::ob
         pending.keep(error);
       }
     };
-  controls.stop = [&] {
+  // Python's signal handlers run when the GIL is taken to check them: after every step when a
+  // progress callback takes it anyway, else at most every kSignalCheckInterval, so a busy Python
+  // thread (which keeps the GIL for its switch interval, 5 ms) does not hold up every step.
+  const bool every_step = !progress.is_none();
+  auto last_check = std::chrono::steady_clock::now();
+  controls.stop = [&, every_step] {
+    const auto now = std::chrono::steady_clock::now();
+    if (!every_step && now - last_check < kSignalCheckInterval) return false;
+    last_check = now;
     py::gil_scoped_acquire gil;
     if (!pending.raised() && PyErr_CheckSignals() != 0) {
       py::error_already_set error;
@@ -301,7 +313,8 @@ PYBIND11_MODULE(_opshock, m) {
     attitude.fixed = std::move(fixed);
     attitude.start = std::move(start);
     return python::fly(config, attitude);
-  }, py::arg("config"), py::arg("fixed"), py::arg("start"), "The steady air bearing (opshock fly).");
+  }, py::arg("config"), py::arg("fixed"), py::arg("start"),
+        "The steady air bearing (opshock fly).");
   m.attr("executable") = OPSHOCK_EXECUTABLE_PATH;
   m.def("command", &python::command, py::arg("args"),
         "Runs one subcommand of opshock in this process: (exit status, its standard error).");

@@ -32,8 +32,8 @@ __all__ = ["Case", "ConfigError", "ComputationError", "Progress", "RunResult", "
            "TableResult", "FitResult", "run", "fly", "modes", "sweep", "study", "fit"]
 
 ConfigError = _opshock.ConfigError
-ConfigError.__doc__ = """Bad configuration input: an unknown key, a wrong type, a value out of range,
-inconsistent values. Attributes (of the first problem; None where not known):
+ConfigError.__doc__ = """Bad configuration input: an unknown key, a wrong type, a value out of
+range, inconsistent values. Attributes (of the first problem; None where not known):
   problems  every problem, one line each, as the opshock command prints them
   key       the configuration key, "section.key"
   value     the value given

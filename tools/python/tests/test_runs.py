@@ -170,3 +170,18 @@ def test_without_pandas_the_history_is_the_dict(monkeypatch, coarse):
     result = opshock.run(coarse, shock_g=-100)
     assert result.history is result.arrays
     assert result.summary["shock_g"] == -100
+
+
+def test_keyboard_interrupt_without_a_progress_callback(coarse):
+    # A 3 ms window: a run of seconds; SIGINT from a thread a tenth of a second into it.
+    coarse["shock.duration_s"] = 3e-3
+    timer = threading.Timer(0.1, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt) as caught:
+            opshock.run(coarse)
+    finally:
+        timer.cancel()
+    result = caught.value.result
+    assert result.interrupted and 1 <= len(result.arrays["time_s"])
+    assert result.arrays["time_s"][-1] < 3e-3
