@@ -298,7 +298,8 @@ def run(case, shock_g=None, out=None, progress=None):
               the exception propagates, with the result up to there as its `result`
 
     Returns a RunResult. Ctrl-C (SIGINT, or any signal handler that raises) stops the run after
-    its current step and raises KeyboardInterrupt whose `result` holds the run up to there (and,
+    its current step (signals are looked at after every step with `progress`, else at most every
+    20 ms) and raises KeyboardInterrupt whose `result` holds the run up to there (and,
     with out=..., its folder holds history.csv and summary.json with interrupted true). A run
     that stops early (no convergence) raises ComputationError with the run's message and
     `result`. Bad input raises ConfigError.
