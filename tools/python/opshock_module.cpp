@@ -23,6 +23,7 @@
 #include <mutex>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,35 @@ Config load_case(const std::optional<std::string>& path, const std::optional<std
   cli::check_case_inputs(config);
   return config;
 }
+
+// One computation at a time in this process (run, fly and the subcommands): two shock runs in
+// two threads at once have given a history that differs from the same run alone (one thread of
+// two, in one of three trials), so the libraries underneath are not all safe to use
+// concurrently. Other Python threads still run meanwhile (the GIL is released while waiting
+// and computing). A computation started from a callback of another (which would wait for
+// itself) is refused.
+class OneComputation {
+ public:
+  OneComputation() {
+    if (inside_) throw std::logic_error("an opshock computation cannot start inside another's "
+                                        "callback");
+    mutex().lock();
+    inside_ = true;
+  }
+  ~OneComputation() {
+    inside_ = false;
+    mutex().unlock();
+  }
+  OneComputation(const OneComputation&) = delete;
+  OneComputation& operator=(const OneComputation&) = delete;
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  static inline thread_local bool inside_ = false;
+};
 
 // An exception raised in a callback into Python, kept (with the GIL) until the computation
 // returns, and the callbacks' Python objects; destroyed with the GIL held.
@@ -127,6 +157,7 @@ py::dict run(const Config& config, const std::optional<std::string>& out, py::ob
   cli::RunCaseResult result;
   {
     py::gil_scoped_release released;
+    const OneComputation one;
     result = cli::run_case(config, files, controls);
   }
   const ShockRunResult& r = result.run;
@@ -163,6 +194,7 @@ py::dict fly(const Config& config, const cli::FlyAttitude& attitude) {
   std::vector<double> pressure, gauge, gap, depth;
   {
     py::gil_scoped_release released;
+    const OneComputation one;
     air_bearing.emplace(air_bearing_params(config));
     const HeadDiskContact contact(contact_params(config), air_bearing->reynolds);
     try {
@@ -216,16 +248,14 @@ py::dict fly(const Config& config, const cli::FlyAttitude& attitude) {
 
 // One subcommand of `opshock` run in this process, as the command line `args` (without the
 // program's name) asks: its exit status and what it wrote to std::cerr (captured, not shown).
-// Bad input throws ConfigError, a failure std::exception, as the subcommands do. One at a time:
-// the stop signals and std::cerr are the process's.
-std::mutex command_mutex;
-
+// Bad input throws ConfigError, a failure std::exception, as the subcommands do. One at a time
+// (OneComputation): the stop signals and std::cerr are the process's too.
 py::tuple command(const std::vector<std::string>& args) {
   int status = 0;
   std::ostringstream errors;
   {
     py::gil_scoped_release released;
-    const std::lock_guard<std::mutex> lock(command_mutex);
+    const OneComputation one;
     CLI::App app{"opshock"};
     const std::vector<cli::Command> commands = cli::add_commands(app);
     std::vector<std::string> reversed(args.rbegin(), args.rend());

@@ -185,3 +185,27 @@ def test_keyboard_interrupt_without_a_progress_callback(coarse):
     result = caught.value.result
     assert result.interrupted and 1 <= len(result.arrays["time_s"])
     assert result.arrays["time_s"][-1] < 3e-3
+
+
+def test_runs_in_two_threads_equal_the_run_alone(coarse):
+    alone = opshock.run(coarse, shock_g=300)
+    results = {}
+    threads = [threading.Thread(target=lambda k=k: results.__setitem__(
+        k, opshock.run(coarse, shock_g=300))) for k in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for r in results.values():
+        for name in alone.columns:
+            assert np.array_equal(r.arrays[name], alone.arrays[name], equal_nan=True), name
+
+
+def test_no_computation_inside_a_callback(coarse):
+    def nested(p):
+        opshock.fly(coarse)
+
+    with pytest.raises(opshock.ComputationError) as caught:
+        opshock.run(coarse, progress=nested)
+    assert "inside another" in str(caught.value)
+    assert caught.value.result.interrupted
