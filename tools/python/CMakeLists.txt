@@ -31,7 +31,8 @@ set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/opshock)
 pybind11_add_module(_opshock NO_EXTRAS opshock_module.cpp)
 target_link_libraries(_opshock PRIVATE opshock_frontend)
 # The `opshock` executable that sweeps' and studies' points run (OPSHOCK_EXECUTABLE overrides).
-target_compile_definitions(_opshock PRIVATE OPSHOCK_EXECUTABLE_PATH="$<TARGET_FILE:opshock>")
+target_compile_definitions(_opshock PRIVATE OPSHOCK_EXECUTABLE_PATH="$<TARGET_FILE:opshock>"
+                           OPSHOCK_VERSION="${PROJECT_VERSION}")
 set_target_properties(_opshock PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir}
                       CXX_VISIBILITY_PRESET hidden)
 

@@ -346,6 +346,7 @@ PYBIND11_MODULE(_opshock, m) {
   }, py::arg("config"), py::arg("fixed"), py::arg("start"),
         "The steady air bearing (opshock fly).");
   m.attr("executable") = OPSHOCK_EXECUTABLE_PATH;
+  m.attr("version") = OPSHOCK_VERSION;
   m.def("command", &python::command, py::arg("args"),
         "Runs one subcommand of opshock in this process: (exit status, its standard error).");
 }

@@ -31,6 +31,8 @@ from . import _opshock
 __all__ = ["Case", "ConfigError", "ComputationError", "Progress", "RunResult", "FlyResult",
            "TableResult", "FitResult", "run", "fly", "modes", "sweep", "study", "fit"]
 
+__version__ = _opshock.version  # opshock's, as `opshock --version` prints it
+
 ConfigError = _opshock.ConfigError
 ConfigError.__doc__ = """Bad configuration input: an unknown key, a wrong type, a value out of
 range, inconsistent values. Attributes (of the first problem; None where not known):

@@ -87,3 +87,7 @@ def test_a_tabulated_pulse_refuses_shock_g(tmp_path, coarse):
     with pytest.raises(opshock.ConfigError) as caught:
         opshock.run(coarse, shock_g=300)
     assert "--shock-g" in str(caught.value)
+
+
+def test_the_version_is_the_command_s(cli):
+    assert cli("--version").stdout.strip() == f"opshock {opshock.__version__}"
