@@ -400,9 +400,9 @@ def _read_table(path):
     table = {}
     for k, name in enumerate(columns):
         cells = [row[k] for row in body]
-        numbers_ = [_number(c) for c in cells]
-        if all(v is not None for v in numbers_):
-            table[name] = np.array(numbers_, dtype=float)
+        values = [_number(c) for c in cells]
+        if all(v is not None for v in values):
+            table[name] = np.array(values, dtype=float)
         else:
             table[name] = np.array(cells, dtype=str)
     return columns, table
@@ -447,7 +447,7 @@ class TableResult:
         return f"<opshock.TableResult: {len(self.points)} points>"
 
 
-def _command(args, case=None, key=None, value=None):
+def _command(args):
     """Runs one opshock subcommand in this process; its exit status and standard error. The
     points of sweeps and studies run the `opshock` executable this module was built with, or
     the one the environment variable OPSHOCK_EXECUTABLE names."""
@@ -455,7 +455,7 @@ def _command(args, case=None, key=None, value=None):
     try:
         return _opshock.command(args)
     except ConfigError as error:
-        raise _describe(error, key, value) from None
+        raise _describe(error) from None
 
 
 class _Workspace:
