@@ -3,8 +3,8 @@
 // on success, 1 on a runtime failure, 2 on a bad configuration or bad usage.
 
 #include "core/config_error.hpp"
+#include "tools/command_line.hpp"
 #include "tools/heap_reuse.hpp"
-#include "tools/command.hpp"
 
 #include <cerrno>
 #include <cstdio>
@@ -33,20 +33,6 @@
 namespace {
 
 using opshock::cli::Command;
-
-// Every subcommand, in the order `opshock --help` lists them.
-constexpr Command (*kCommands[])(CLI::App&) = {
-    opshock::cli::add_print_default_command,
-    opshock::cli::add_check_config_command,
-    opshock::cli::add_import_rail_command,
-    opshock::cli::add_fly_command,
-    opshock::cli::add_modes_command,
-    opshock::cli::add_structure_command,
-    opshock::cli::add_fit_command,
-    opshock::cli::add_run_command,
-    opshock::cli::add_sweep_command,
-    opshock::cli::add_study_command,
-};
 
 // The BLAS libraries this process has loaded (UMFPACK's and CHOLMOD's dense kernels), as the
 // files they resolve to: on Debian libblas.so.3 is an alternative (the reference BLAS,
@@ -135,9 +121,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", version_text,
                        "print the version, the git commit, the build type, the BLAS in use and "
                        "whether MPI is in, and exit");
-  app.require_subcommand(1);
-  std::vector<Command> commands;
-  for (const auto add_command : kCommands) commands.push_back(add_command(app));
+  const std::vector<Command> commands = opshock::cli::add_commands(app);
 
   try {
     app.parse(argc, argv);
@@ -145,8 +129,7 @@ int main(int argc, char** argv) {
     const int status = app.exit(error);  // prints help, the version, or the usage error
     return status == 0 ? opshock::cli::kExitSuccess : opshock::cli::kExitBadInput;
   }
-  for (const Command& command : commands) {
-    if (command.app->parsed()) return run_reporting_errors(command);
-  }
+  if (const Command* command = opshock::cli::parsed_command(commands))
+    return run_reporting_errors(*command);
   return opshock::cli::kExitBadInput;  // unreachable: require_subcommand(1)
 }
