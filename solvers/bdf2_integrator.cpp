@@ -28,31 +28,6 @@ Eigen::Vector3d quadratic_weights(const double t[3], double t_eval) {
   return w;
 }
 
-// The accepted past: states, storages and times, newest first (three for the quadratic
-// predictor), the storage's rate dS/dt at the newest (kept only for a trapezoidal weight, and
-// empty at the initial state) and the system's memory after it.
-struct Past {
-  std::vector<Eigen::VectorXd> x;
-  std::vector<Eigen::VectorXd> s;
-  std::vector<double> t;
-  Eigen::VectorXd rate;
-  std::vector<double> memory;
-  void push(double time, const Eigen::VectorXd& state, Eigen::VectorXd storage,
-            Eigen::VectorXd new_rate, std::vector<double> new_memory) {
-    x.insert(x.begin(), state);
-    s.insert(s.begin(), std::move(storage));
-    t.insert(t.begin(), time);
-    rate = std::move(new_rate);
-    memory = std::move(new_memory);
-    if (x.size() > 3) {
-      x.pop_back();
-      s.pop_back();
-      t.pop_back();
-    }
-  }
-  std::size_t size() const { return x.size(); }
-};
-
 // The step boundaries after t0: the breakpoints inside (t0, t_end) and t_end, ascending.
 std::vector<double> step_stops(double t0, double t_end, const std::vector<double>& breakpoints) {
   std::vector<double> stops;
@@ -74,28 +49,30 @@ double step_toward_stop(double h, double remaining) {
   return h;
 }
 
-// The predictor at t_new: the quadratic through the last three accepted states, the line
-// through two, or the one state.
-Eigen::VectorXd predict(const Past& past, double t_new) {
-  if (past.size() >= 3) {
-    const double times[3] = {past.t[0], past.t[1], past.t[2]};
+// The predictor at t_new: the quadratic through the accepted states x at times t (newest
+// first; three or more), the line through two, or the one state.
+Eigen::VectorXd predict(const std::vector<double>& t, const std::vector<Eigen::VectorXd>& x,
+                        double t_new) {
+  if (x.size() >= 3) {
+    const double times[3] = {t[0], t[1], t[2]};
     const Eigen::Vector3d w = quadratic_weights(times, t_new);
-    return w[0] * past.x[0] + w[1] * past.x[1] + w[2] * past.x[2];
+    return w[0] * x[0] + w[1] * x[1] + w[2] * x[2];
   }
-  if (past.size() == 2) {
-    const double f = (t_new - past.t[0]) / (past.t[0] - past.t[1]);
-    return past.x[0] + f * (past.x[0] - past.x[1]);
+  if (x.size() == 2) {
+    const double f = (t_new - t[0]) / (t[0] - t[1]);
+    return x[0] + f * (x[0] - x[1]);
   }
-  return past.x[0];
+  return x[0];
 }
 
-// Milne's estimate of a step's local error (three accepted states needed): the largest
-// |e_i| / (atol_i + rtol |x_i|) over the controlled unknowns, e = E / (E + P) (x_new - x_pred).
-double local_error_norm(const Past& past, double step, const Bdf2Coefficients& c,
+// Milne's estimate of a step's local error from the times t of three accepted states (newest
+// first): the largest |e_i| / (atol_i + rtol min(|x_i|, cap_i)) over the controlled unknowns,
+// e = E / (E + P) (x_new - x_pred).
+double local_error_norm(const std::vector<double>& t, double step, const Bdf2Coefficients& c,
                         const Eigen::VectorXd& x_new, const Eigen::VectorXd& x_pred,
                         const Eigen::VectorXd& tolerance, const Eigen::VectorXd& cap,
                         double rtol) {
-  const double h1 = past.t[0] - past.t[1], h2 = past.t[1] - past.t[2];
+  const double h1 = t[0] - t[1], h2 = t[1] - t[2];
   // Error constants per unit x''': the corrector's E (applied to (t - t_{n+1})^3 / 6 with
   // exact past values and rate) and the predictor's P = h (h + h1) (h + h1 + h2) / 6.
   const double y_n = -std::pow(step, 3) / 6.0, y_nm1 = -std::pow(step + h1, 3) / 6.0;
@@ -113,6 +90,40 @@ double local_error_norm(const Past& past, double step, const Bdf2Coefficients& c
 }
 
 }  // namespace
+
+struct Bdf2Integrator::AcceptedStates {
+  std::vector<Eigen::VectorXd> x;  // states, newest first (three for the quadratic predictor)
+  std::vector<Eigen::VectorXd> s;  // their storages
+  std::vector<double> t;           // their times (s)
+  Eigen::VectorXd rate;            // dS/dt at the newest; empty at the initial state or when
+                                   // no trapezoidal weight asks for it
+  std::vector<double> memory;      // the system's memory after the newest
+  int steps = 0;                   // accepted steps
+  double last_step_s = 0.0;        // the newest step's size
+  bool after_breakpoint = false;   // the newest step landed on a step boundary
+
+  AcceptedStates(double t0, const Eigen::VectorXd& x0, Eigen::VectorXd storage,
+                 std::vector<double> initial_memory)
+      : x{x0}, s{std::move(storage)}, t{t0}, memory(std::move(initial_memory)) {}
+  void push(const StepPlan& plan, const Eigen::VectorXd& state, Eigen::VectorXd storage,
+            Eigen::VectorXd new_rate, std::vector<double> new_memory) {
+    x.insert(x.begin(), state);
+    s.insert(s.begin(), std::move(storage));
+    t.insert(t.begin(), plan.time_s);
+    rate = std::move(new_rate);
+    memory = std::move(new_memory);
+    if (x.size() > 3) {
+      x.pop_back();
+      s.pop_back();
+      t.pop_back();
+    }
+    ++steps;
+    last_step_s = plan.step_s;
+    after_breakpoint = plan.lands;
+  }
+  double time_s() const { return t.front(); }
+  std::size_t size() const { return x.size(); }
+};
 
 void Bdf2Options::validate() const {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
@@ -176,130 +187,163 @@ double Bdf2Integrator::error_shrink(double error_norm) const {
              : options_.min_shrink;
 }
 
+Bdf2Coefficients Bdf2Integrator::step_coefficients(const AcceptedStates& past,
+                                                   const StepPlan& plan) const {
+  const bool blend = past.steps >= 2 && !past.after_breakpoint;
+  return bdf2_coefficients(plan.step_s, past.steps == 0 ? 0.0 : plan.step_s / past.last_step_s,
+                           blend ? options_.trapezoidal_weight : 0.0);
+}
+
+TimeLevel Bdf2Integrator::make_time_level(const AcceptedStates& past, const StepPlan& plan,
+                                          const Bdf2Coefficients& c) {
+  TimeLevel level;
+  level.time_s = plan.time_s;
+  level.c0_per_s = c.c0;
+  level.history_per_s = c.c1 * past.s[0];
+  if (past.steps > 0) level.history_per_s += c.c2 * past.s[1];
+  if (c.d1 != 0.0) level.history_per_s += c.d1 * past.rate;
+  level.memory = past.memory;
+  return level;
+}
+
+Bdf2StepOutcome Bdf2Integrator::try_step(const AcceptedStates& past, const StepPlan& plan,
+                                         Bdf2Summary& summary, StepAttempt& attempt) {
+  const TransientSystem& system = step_.system();
+  attempt.coefficients = step_coefficients(past, plan);
+  step_.set_level(make_time_level(past, plan, attempt.coefficients));
+  attempt.x_pred = predict(past.t, past.x, plan.time_s);
+  attempt.x_new = attempt.x_pred;
+  system.project(attempt.x_new);
+  attempt.solved = step_solver_.solve(attempt.x_new);
+  summary.add(attempt.solved);
+  attempt.error_norm = std::numeric_limits<double>::quiet_NaN();
+  if (!attempt.solved.converged()) return Bdf2StepOutcome::kRejectedByNewton;
+  if (options_.fixed_step || past.size() < 3) return Bdf2StepOutcome::kAccepted;
+  attempt.error_norm = local_error_norm(past.t, plan.step_s, attempt.coefficients, attempt.x_new,
+                                        attempt.x_pred, error_tolerance_, error_scale_cap_,
+                                        options_.rtol);
+  return attempt.error_norm <= 1.0 ? Bdf2StepOutcome::kAccepted
+                                   : Bdf2StepOutcome::kRejectedByErrorTest;
+}
+
+bool Bdf2Integrator::reject_step(Bdf2StepOutcome outcome, const StepAttempt& attempt,
+                                 const StepPlan& plan, const AcceptedStates& past, double& h,
+                                 Bdf2Summary& summary) const {
+  const bool newton_failed = outcome == Bdf2StepOutcome::kRejectedByNewton;
+  if (newton_failed) {
+    ++summary.rejected_newton;
+    summary.last_newton_failure = attempt.solved.newton.message;
+  } else {
+    ++summary.rejected_error;
+  }
+  h = plan.step_s *
+      (newton_failed ? options_.newton_failure_shrink : error_shrink(attempt.error_norm));
+  if (h >= options_.min_step_s) return true;
+  std::ostringstream s;
+  s << "step rejected at t = " << past.time_s() << " s ("
+    << (newton_failed ? "Newton: " + attempt.solved.newton.message : "local error")
+    << ") and the next step " << h
+    << " s would be below Bdf2Options.min_step_s = " << options_.min_step_s << " s";
+  summary.message = s.str();
+  return false;
+}
+
+void Bdf2Integrator::accept_step(const StepAttempt& attempt, const StepPlan& plan,
+                                 Eigen::VectorXd& x, AcceptedStates& past) const {
+  const TransientSystem& system = step_.system();
+  x = attempt.x_new;
+  Eigen::VectorXd storage = system.storage(x);
+  Eigen::VectorXd rate;
+  if (options_.trapezoidal_weight > 0.0)
+    rate = step_.level().c0_per_s * storage + step_.level().history_per_s;
+  past.push(plan, x, std::move(storage), std::move(rate),
+            system.accepted_memory(step_.level(), x));
+}
+
+void Bdf2Integrator::report_step(const StepAttempt& attempt, const StepPlan& plan,
+                                 int rejected_before, const AcceptedStates& past,
+                                 const Eigen::VectorXd& x, const Observer& on_accept) {
+  if (!on_accept) return;
+  Bdf2StepInfo info;
+  info.time_s = past.time_s();
+  info.step_s = plan.step_s;
+  info.order = past.steps == 1 ? 1 : 2;
+  info.error_norm = attempt.error_norm;
+  info.newton_iterations = attempt.solved.newton.iterations;
+  info.partition_iterations = attempt.solved.partition_iterations;
+  info.rejected_before = rejected_before;
+  info.memory = &past.memory;
+  on_accept(info, x);
+}
+
 Bdf2Summary Bdf2Integrator::integrate(double t0, double t_end, Eigen::VectorXd& x,
                                       const std::vector<double>& breakpoints,
                                       const Observer& on_accept, const StopRequest& stop) {
   if (!(t_end > t0)) throw std::invalid_argument("Bdf2Integrator: t_end must exceed t0");
   const std::vector<double> stops = step_stops(t0, t_end, breakpoints);
   const TransientSystem& system = step_.system();
-  const Eigen::VectorXd tolerance = system.error_tolerance();
-  const Eigen::VectorXd cap = system.error_scale_cap();
+  error_tolerance_ = system.error_tolerance();
+  error_scale_cap_ = system.error_scale_cap();
   Bdf2Summary summary;
-  Past past;
-  past.push(t0, x, system.storage(x), Eigen::VectorXd(), system.initial_memory());
-  double t = t0;
-  double h = options_.initial_step_s;
-  double h_previous = 0.0;
+  AcceptedStates past(t0, x, system.storage(x), system.initial_memory());
+  double h = options_.initial_step_s;  // the next step planned
   std::size_t next_stop = 0;
-  bool after_stop = false;  // the last accepted step landed on a breakpoint
-  int rejected_here = 0;
+  int rejected_here = 0;  // rejected attempts of the step being taken
+  StepAttempt attempt;
 
   while (next_stop < stops.size()) {
-    const double remaining = stops[next_stop] - t;
-    const double step = step_toward_stop(h, remaining);
-    const bool lands = step == remaining;
-    const double t_new = lands ? stops[next_stop] : t + step;
+    StepPlan plan;
+    const double remaining = stops[next_stop] - past.time_s();
+    plan.step_s = step_toward_stop(h, remaining);
+    plan.lands = plan.step_s == remaining;
+    plan.time_s = plan.lands ? stops[next_stop] : past.time_s() + plan.step_s;
 
-    // The time level: BDF2 (backward Euler on the first step; blended with the trapezoidal
-    // rule from the third, whose past rate is a BDF2 one, except right after a breakpoint)
-    // over the accepted past.
-    const int accepted = summary.steps;
-    const bool blend = accepted >= 2 && !after_stop;
-    const Bdf2Coefficients c =
-        bdf2_coefficients(step, accepted == 0 ? 0.0 : step / h_previous,
-                          blend ? options_.trapezoidal_weight : 0.0);
-    TimeLevel level;
-    level.time_s = t_new;
-    level.c0_per_s = c.c0;
-    level.history_per_s = c.c1 * past.s[0];
-    if (accepted > 0) level.history_per_s += c.c2 * past.s[1];
-    if (c.d1 != 0.0) level.history_per_s += c.d1 * past.rate;
-    level.memory = past.memory;
-    step_.set_level(std::move(level));
-
-    // Solve from the predictor.
-    const Eigen::VectorXd x_pred = predict(past, t_new);
-    Eigen::VectorXd x_new = x_pred;
-    system.project(x_new);
-    const StepSolveSummary solved = step_solver_.solve(x_new);
-    const NewtonSummary& newton = solved.newton;
-    summary.newton_iterations += newton.iterations;
-    summary.factorizations += newton.factorizations;
-    summary.linear_solves += newton.linear_solves;
-    summary.krylov_iterations += newton.krylov_iterations;
-    summary.assembly_time_s += newton.assembly_time_s;
-    summary.factorization_time_s += newton.factorization_time_s;
-    summary.solve_time_s += newton.solve_time_s;
-    summary.newton_time_s += newton.total_time_s;
-    summary.partition_iterations += solved.partition_iterations;
-
-    // A rejected step is retried at step * factor, unless that is below the smallest step.
-    const auto retry = [&](double factor, const std::string& why) {
-      h = step * factor;
+    const Bdf2StepOutcome outcome = try_step(past, plan, summary, attempt);
+    if (outcome != Bdf2StepOutcome::kAccepted) {
       ++rejected_here;
-      if (h >= options_.min_step_s) return true;
-      std::ostringstream s;
-      s << "step rejected at t = " << t << " s (" << why << ") and the next step " << h
-        << " s would be below Bdf2Options.min_step_s = " << options_.min_step_s << " s";
-      summary.message = s.str();
-      return false;
-    };
-    if (!newton.converged()) {
-      ++summary.rejected_newton;
-      summary.last_newton_failure = newton.message;
-      if (!retry(options_.newton_failure_shrink, "Newton: " + newton.message)) break;
+      if (!reject_step(outcome, attempt, plan, past, h, summary)) break;
       continue;
     }
-    double error_norm = std::numeric_limits<double>::quiet_NaN();
-    if (!options_.fixed_step && past.size() >= 3) {
-      error_norm = local_error_norm(past, step, c, x_new, x_pred, tolerance, cap, options_.rtol);
-      if (!(error_norm <= 1.0)) {
-        ++summary.rejected_error;
-        if (!retry(error_shrink(error_norm), "local error")) break;
-        continue;
-      }
-    }
-
-    // Accept: the state, its storage, their rate and the system's memory after the step join
-    // the past.
-    x = x_new;
-    Eigen::VectorXd storage = system.storage(x_new);
-    Eigen::VectorXd rate;
-    if (options_.trapezoidal_weight > 0.0)
-      rate = step_.level().c0_per_s * storage + step_.level().history_per_s;
-    past.push(t_new, x_new, std::move(storage), std::move(rate),
-              system.accepted_memory(step_.level(), x_new));
-    h_previous = step;
-    t = t_new;
-    ++summary.steps;
-    if (lands) ++next_stop;
-    after_stop = lands;
-    if (on_accept) {
-      Bdf2StepInfo info;
-      info.time_s = t;
-      info.step_s = step;
-      info.order = accepted == 0 ? 1 : 2;
-      info.error_norm = error_norm;
-      info.newton_iterations = newton.iterations;
-      info.partition_iterations = solved.partition_iterations;
-      info.rejected_before = rejected_here;
-      info.memory = &past.memory;
-      on_accept(info, x);
-    }
+    accept_step(attempt, plan, x, past);
+    summary.steps = past.steps;
+    if (plan.lands) ++next_stop;
+    report_step(attempt, plan, rejected_here, past, x, on_accept);
     rejected_here = 0;
-    h = next_step_size(step, error_norm, past.size());
+    h = next_step_size(plan.step_s, attempt.error_norm, past.size());
     if (stop && next_stop < stops.size() && stop()) {
       summary.stopped_on_request = true;
       std::ostringstream s;
-      s << "stopped on request at t = " << t << " s";
+      s << "stopped on request at t = " << past.time_s() << " s";
       summary.message = s.str();
       break;
     }
   }
-  summary.final_time_s = t;
+  summary.final_time_s = past.time_s();
   summary.completed = next_stop == stops.size();
   if (summary.completed) summary.message = "reached the final time";
   return summary;
+}
+
+void Bdf2Summary::add(const StepSolveSummary& attempt) {
+  const NewtonSummary& newton = attempt.newton;
+  newton_iterations += newton.iterations;
+  factorizations += newton.factorizations;
+  linear_solves += newton.linear_solves;
+  krylov_iterations += newton.krylov_iterations;
+  assembly_time_s += newton.assembly_time_s;
+  factorization_time_s += newton.factorization_time_s;
+  solve_time_s += newton.solve_time_s;
+  newton_time_s += newton.total_time_s;
+  partition_iterations += attempt.partition_iterations;
+}
+
+std::string to_string(Bdf2StepOutcome outcome) {
+  switch (outcome) {
+    case Bdf2StepOutcome::kAccepted: return "accepted";
+    case Bdf2StepOutcome::kRejectedByNewton: return "rejected by Newton";
+    case Bdf2StepOutcome::kRejectedByErrorTest: return "rejected by the error test";
+  }
+  return "unknown";
 }
 
 std::string Bdf2Summary::report() const {

@@ -98,8 +98,28 @@ struct Bdf2Summary {
   std::string last_newton_failure;  // the message of the last failed Newton solve, if any
   bool stopped_on_request = false;  // ended by the StopRequest before the final time
   int rejected() const { return rejected_error + rejected_newton; }
+  // Adds one attempt's solver counters and times (accepted or not); the step and rejection
+  // counts are the integrator's.
+  void add(const StepSolveSummary& attempt);
   std::string report() const;  // one line: outcome, steps, rejections, iterations, solves
 };
+
+// What became of one attempt of a step.
+enum class Bdf2StepOutcome {
+  kAccepted,
+  kRejectedByNewton,     // the Newton (or partition) solve did not converge
+  kRejectedByErrorTest,  // the local error estimate exceeded the tolerance
+};
+std::string to_string(Bdf2StepOutcome outcome);
+
+// The coefficients of a step h after a step h / ratio: dS/dt (t_{n+1}) = c0 S_{n+1} + c1 S_n +
+// c2 S_{n-1} + d1 dS/dt (t_n); BDF2 blended with the trapezoidal rule at weight theta (header
+// comment; d1 = -theta), backward Euler when ratio = 0 (c2 = d1 = 0, whatever theta).
+struct Bdf2Coefficients {
+  double c0, c1, c2;
+  double d1 = 0.0;
+};
+Bdf2Coefficients bdf2_coefficients(double step_s, double ratio, double trapezoidal_weight = 0.0);
 
 class Bdf2Integrator {
  public:
@@ -122,6 +142,54 @@ class Bdf2Integrator {
                         const StopRequest& stop = {});
 
  private:
+  // The accepted states the next step builds on (defined in the .cpp): the last three states,
+  // storages and times, the storage's rate at the newest, the system's memory after it, the
+  // number of accepted steps, the last one's size and whether it landed on a breakpoint.
+  struct AcceptedStates;
+  // Where a step goes: to time_s, step_s after the newest accepted state; `lands` when time_s
+  // is the next step boundary (breakpoint or final time) itself.
+  struct StepPlan {
+    double time_s = 0.0;
+    double step_s = 0.0;
+    bool lands = false;
+  };
+  // One attempt of a step: its coefficients, predictor, solved state, the solve's summary and
+  // the error estimate (NaN where none is made).
+  struct StepAttempt {
+    Bdf2Coefficients coefficients{0.0, 0.0, 0.0};
+    Eigen::VectorXd x_pred;
+    Eigen::VectorXd x_new;
+    StepSolveSummary solved;
+    double error_norm = 0.0;
+  };
+
+  // The step's coefficients: backward Euler on the first step, BDF2 at the ratio to the last
+  // step, blended with the trapezoidal rule from the third step on (whose past rate is then a
+  // BDF2 one) except right after a breakpoint.
+  Bdf2Coefficients step_coefficients(const AcceptedStates& past, const StepPlan& plan) const;
+  // The time level of the step: at plan.time_s, c0 and the history term c1 S_n + c2 S_{n-1} +
+  // d1 dS/dt (t_n) of `c` over the accepted states, and the system's memory after the newest.
+  static TimeLevel make_time_level(const AcceptedStates& past, const StepPlan& plan,
+                                   const Bdf2Coefficients& c);
+  // One attempt: sets the step's time level, solves from the predictor (projected by the
+  // system), adds the solve's counters to `summary` and, once the solve converged, makes the
+  // error test (from the third step on, unless fixed_step). `attempt` keeps what the outcome
+  // was decided on. Changes neither `past` nor the step counts.
+  Bdf2StepOutcome try_step(const AcceptedStates& past, const StepPlan& plan,
+                           Bdf2Summary& summary, StepAttempt& attempt);
+  // A rejected attempt: counts it and sets h to the retry step (the attempt's step times
+  // newton_failure_shrink, or the error shrink). False, with summary.message set, when h falls
+  // below min_step_s: the integration ends.
+  bool reject_step(Bdf2StepOutcome outcome, const StepAttempt& attempt, const StepPlan& plan,
+                   const AcceptedStates& past, double& h, Bdf2Summary& summary) const;
+  // An accepted attempt: x becomes its state, which joins `past` with its storage, its rate
+  // (kept only for a trapezoidal weight) and the system's memory after the step.
+  void accept_step(const StepAttempt& attempt, const StepPlan& plan, Eigen::VectorXd& x,
+                   AcceptedStates& past) const;
+  // Calls on_accept (if any) with the step just accepted into `past` and its state x.
+  static void report_step(const StepAttempt& attempt, const StepPlan& plan, int rejected_before,
+                          const AcceptedStates& past, const Eigen::VectorXd& x,
+                          const Observer& on_accept);
   // The step after an accepted one: error_norm^(-1/3) with safety, within the growth limits
   // and max_step_s (the same step while fewer than three states give no estimate).
   double next_step_size(double step, double error_norm, std::size_t past_states) const;
@@ -132,15 +200,9 @@ class Bdf2Integrator {
   std::unique_ptr<StepSolver> owned_step_solver_;  // the monolithic adapter, if constructed so
   StepSolver& step_solver_;
   Bdf2Options options_;
+  // The system's error_tolerance() and error_scale_cap(), read as integrate() starts.
+  Eigen::VectorXd error_tolerance_;
+  Eigen::VectorXd error_scale_cap_;
 };
-
-// The coefficients of a step h after a step h / ratio: dS/dt (t_{n+1}) = c0 S_{n+1} + c1 S_n +
-// c2 S_{n-1} + d1 dS/dt (t_n); BDF2 blended with the trapezoidal rule at weight theta (header
-// comment; d1 = -theta), backward Euler when ratio = 0 (c2 = d1 = 0, whatever theta).
-struct Bdf2Coefficients {
-  double c0, c1, c2;
-  double d1 = 0.0;
-};
-Bdf2Coefficients bdf2_coefficients(double step_s, double ratio, double trapezoidal_weight = 0.0);
 
 }  // namespace opshock
