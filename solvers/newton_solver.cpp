@@ -193,8 +193,10 @@ NewtonSolver::Direction NewtonSolver::newton_direction(Iterate& it, Eigen::Vecto
 }
 
 NewtonSolver::LineSearch NewtonSolver::line_search(const Iterate& it, const Eigen::VectorXd& dx,
-                                                   bool want_jacobian, bool within,
+                                                   TrialJacobian jacobian, SearchStart start,
                                                    NewtonSummary& summary) {
+  const bool within = start == SearchStart::kWithinTolerance;
+  const bool with_jacobian = jacobian == TrialJacobian::kEvaluate;
   LineSearch ls;
   const auto sufficient = [&](double alpha, double norm) {
     return norm <= (1.0 - options_.armijo * alpha) * it.r_norm ||
@@ -203,7 +205,7 @@ NewtonSolver::LineSearch NewtonSolver::line_search(const Iterate& it, const Eige
   for (;;) {
     x_trial_ = it.x + ls.alpha * dx;
     system_->project(x_trial_);
-    evaluate(x_trial_, r_trial_, want_jacobian, summary);
+    evaluate(x_trial_, r_trial_, with_jacobian, summary);
     ls.trial_norm = scaled_residual_norm(r_trial_);
     if (within || sufficient(ls.alpha, ls.trial_norm) ||
         ls.backtracks == options_.max_backtracks)
@@ -250,7 +252,8 @@ NewtonSummary NewtonSolver::solve(Eigen::VectorXd& x) {
   // each line-search trial so it is at hand. The Krylov path evaluates it only when the next
   // iteration needs it (most time steps converge at the first trial point, whose Jacobian
   // would go unused), at the price of evaluating that point's residual again.
-  const bool want_jacobian = !options_.reuse_factorization && !krylov;
+  const TrialJacobian trial_jacobian =
+      !options_.reuse_factorization && !krylov ? TrialJacobian::kEvaluate : TrialJacobian::kSkip;
 
   it.x = x;
   it.r.resize(n);
@@ -282,7 +285,10 @@ NewtonSummary NewtonSolver::solve(Eigen::VectorXd& x) {
     }
     // Within the tolerance only min_iterations asks for this step: the full step is kept when
     // it stays within the tolerance, and the solve ends at the current point otherwise.
-    const LineSearch ls = line_search(it, dx, want_jacobian, within, summary);
+    const LineSearch ls =
+        line_search(it, dx, trial_jacobian,
+                    within ? SearchStart::kWithinTolerance : SearchStart::kOutsideTolerance,
+                    summary);
     summary.backtracks += ls.backtracks;
     if (!ls.accepted && within) {
       ++summary.iterations;
@@ -316,7 +322,7 @@ NewtonSummary NewtonSolver::solve(Eigen::VectorXd& x) {
     it.x.swap(x_trial_);
     it.r.swap(r_trial_);
     it.r_norm = ls.trial_norm;
-    it.jacobian_current = want_jacobian;
+    it.jacobian_current = trial_jacobian == TrialJacobian::kEvaluate;
     ++summary.iterations;
     summary.residual_norms.push_back(it.r_norm);
     summary.step_norms.push_back(step_norm);

@@ -144,6 +144,12 @@ class NewtonSolver {
     bool fresh = false;  // solved with a factorization of the Jacobian at x
     bool krylov = false;  // solved by GMRES
   };
+  // Whether each line-search trial evaluates the Jacobian at its point besides the residual.
+  enum class TrialJacobian { kSkip, kEvaluate };
+  // Where a line search starts: outside the residual tolerance (backtracking on the Armijo
+  // test), or within it, where only min_iterations asks for the step (the full step alone,
+  // accepted when it meets the tolerance too).
+  enum class SearchStart { kOutsideTolerance, kWithinTolerance };
   // The outcome of line_search().
   struct LineSearch {
     bool accepted = false;  // the Armijo test held at alpha
@@ -169,10 +175,10 @@ class NewtonSolver {
   // Backtracking from the full step: the first fraction alpha = backtrack_factor^k,
   // k <= max_backtracks, with ||r(x + alpha dx)|| <= (1 - armijo alpha) ||r(x)||, the trial
   // point projected; x_trial_ and r_trial_ hold the last trial (with its Jacobian in jacobian_
-  // when want_jacobian). `within` (x already meets the residual tolerance): the full step
-  // alone, accepted when it meets the tolerance too.
-  LineSearch line_search(const Iterate& it, const Eigen::VectorXd& dx, bool want_jacobian,
-                         bool within, NewtonSummary& summary);
+  // for TrialJacobian::kEvaluate). From SearchStart::kWithinTolerance: the full step alone,
+  // accepted when it meets the tolerance too.
+  LineSearch line_search(const Iterate& it, const Eigen::VectorXd& dx, TrialJacobian jacobian,
+                         SearchStart start, NewtonSummary& summary);
   // Copies the summary's counters and times from the linear solver's since `before`.
   NewtonSummary& finish(NewtonSummary& summary, NewtonStatus status, const std::string& message,
                         const LinearSolverStats& before,
