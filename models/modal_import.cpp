@@ -63,12 +63,9 @@ SuspensionModalData parse_suspension_modal_csv(std::istream& file, const std::st
   bool have_header = false;
   std::size_t header_fields = 0;
   int header_line = 0;
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 BOM
-    const std::string content = trim_blanks(line);
-    if (content.empty() || content[0] == '#') continue;
+  CsvLines lines(in);
+  for (std::string content; lines.next(content);) {
+    const int number = lines.number();
     const std::vector<std::string> fields = split_csv_fields(content);
 
     if (!have_header) {

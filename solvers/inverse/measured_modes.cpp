@@ -142,108 +142,114 @@ Eigen::RowVectorXd suspension_shape_point(const Suspension& suspension, const st
                               known_points());
 }
 
-MeasuredModes parse_measured_modes_csv(std::istream& file, const std::string& source) {
-  std::istringstream in(read_input_text(file, source, kMeasuredModesFile));
-  const Reporter report(source);
+namespace {
+
+// The header row of a measured-modes file: each column's field position (-1: absent).
+struct MeasuredModesHeader {
+  std::vector<std::string> names;  // every column, in file order
+  int line = 0;
+  int frequency = -1, weight = -1, character = -1;
+  std::vector<int> shape;  // per MeasuredModes::shape_points
+};
+
+// The header at line `number`; data.shape_points gets its shape columns.
+MeasuredModesHeader read_header(const std::vector<std::string>& fields, int number,
+                                const Reporter& report, MeasuredModes& data) {
   const std::vector<std::string>& points = suspension_shape_points();
-  MeasuredModes data;
-  data.source = source;
-  int frequency_column = -1, weight_column = -1, character_column = -1;
-  std::vector<int> shape_columns;
-  std::vector<std::string> header;
-  int header_line = 0;
-  std::vector<std::string> character_text;  // per mode, the raw cell
-  std::map<double, int> line_of_frequency;  // finds a duplicate in log time, not by a scan
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 BOM
-    const std::string content = trim_blanks(line);
-    if (content.empty() || content[0] == '#') continue;
-    const std::vector<std::string> fields = split_fields(content);
-
-    if (header.empty()) {
-      for (std::size_t f = 0; f < fields.size(); ++f) {
-        const std::string& name = fields[f];
-        if (std::find(header.begin(), header.end(), name) != header.end())
-          report.fail_at(number, name, "appears twice in the header");
-        const int column = static_cast<int>(f);
-        if (name == "frequency_Hz") {
-          frequency_column = column;
-        } else if (name == "weight") {
-          weight_column = column;
-        } else if (name == "character") {
-          character_column = column;
-        } else if (std::find(points.begin(), points.end(), name) != points.end()) {
-          shape_columns.push_back(column);
-          data.shape_points.push_back(name);
-        } else {
-          report.fail("line " + std::to_string(number) + " (header), field " +
-                      std::to_string(f + 1) + ": unknown column \"" + name +
-                      "\"; allowed: frequency_Hz (required), weight, character, and shape "
-                      "values at " + known_points());
-        }
-        header.push_back(name);
-      }
-      if (frequency_column < 0)
-        report.fail("line " + std::to_string(number) +
-                    " (header): the required column \"frequency_Hz\" is missing");
-      header_line = number;
-      continue;
+  MeasuredModesHeader header;
+  header.line = number;
+  for (std::size_t f = 0; f < fields.size(); ++f) {
+    const std::string& name = fields[f];
+    if (std::find(header.names.begin(), header.names.end(), name) != header.names.end())
+      report.fail_at(number, name, "appears twice in the header");
+    const int column = static_cast<int>(f);
+    if (name == "frequency_Hz") {
+      header.frequency = column;
+    } else if (name == "weight") {
+      header.weight = column;
+    } else if (name == "character") {
+      header.character = column;
+    } else if (std::find(points.begin(), points.end(), name) != points.end()) {
+      header.shape.push_back(column);
+      data.shape_points.push_back(name);
+    } else {
+      report.fail("line " + std::to_string(number) + " (header), field " +
+                  std::to_string(f + 1) + ": unknown column \"" + name +
+                  "\"; allowed: frequency_Hz (required), weight, character, and shape "
+                  "values at " + known_points());
     }
-
-    if (fields.size() != header.size())
-      report.fail("line " + std::to_string(number) + ": " + std::to_string(fields.size()) +
-                  " fields, the header (line " + std::to_string(header_line) + ") has " +
-                  std::to_string(header.size()));
-    MeasuredMode mode;
-    mode.line = number;
-    mode.frequency_Hz = report.finite_number(number, "frequency_Hz", fields[frequency_column]);
-    if (!(mode.frequency_Hz > 0.0))
-      report.fail_at(number, "frequency_Hz", format_shortest(mode.frequency_Hz) + " must be > 0");
-    const auto [same, fresh] = line_of_frequency.emplace(mode.frequency_Hz, number);
-    if (!fresh)
-      report.fail_at(number, "frequency_Hz",
-                     format_shortest(mode.frequency_Hz) + " Hz duplicates line " +
-                         std::to_string(same->second));
-    if (weight_column >= 0) {
-      mode.weight = report.finite_number(number, "weight", fields[weight_column]);
-      if (!(mode.weight > 0.0))
-        report.fail_at(number, "weight", format_shortest(mode.weight) + " must be > 0");
-    }
-    character_text.push_back(character_column >= 0 ? fields[character_column] : "");
-    if (!character_text.back().empty()) {
-      mode.character = parse_mode_character(character_text.back());
-      if (!mode.character)
-        report.fail_at(number, "character",
-                       "\"" + character_text.back() +
-                           "\" is not a mode character; expected [ordinal] bending, torsion, "
-                           "flexure bending or flexure torsion (e.g. \"first torsion\")");
-    }
-    std::size_t given = 0;
-    for (const int c : shape_columns) given += fields[c].empty() ? 0 : 1;
-    if (given != 0 && given != shape_columns.size())
-      report.fail("line " + std::to_string(number) + ": " + std::to_string(given) + " of " +
-                  std::to_string(shape_columns.size()) +
-                  " shape values given; give all of them or none (no shape for this mode)");
-    if (given > 0) {
-      double norm = 0.0;
-      for (std::size_t k = 0; k < shape_columns.size(); ++k) {
-        mode.shape.push_back(
-            report.finite_number(number, data.shape_points[k], fields[shape_columns[k]]));
-        norm = std::max(norm, std::abs(mode.shape.back()));
-      }
-      if (norm == 0.0)
-        report.fail("line " + std::to_string(number) + ": the shape values are all zero");
-    }
-    data.modes.push_back(mode);
+    header.names.push_back(name);
   }
-  if (header.empty()) report.fail("empty: expected a header row with a frequency_Hz column");
-  if (data.modes.empty())
-    report.fail("no modes: the header (line " + std::to_string(header_line) +
-                ") is not followed by a row");
+  if (header.frequency < 0)
+    report.fail("line " + std::to_string(number) +
+                " (header): the required column \"frequency_Hz\" is missing");
+  return header;
+}
 
-  // Ordinals: a family without one takes the next of its family in ascending frequency.
+// The shape values of the row at line `number`: none or all of the shape columns, not all zero.
+std::vector<double> read_shape(const std::vector<std::string>& fields, int number,
+                               const MeasuredModesHeader& header, const MeasuredModes& data,
+                               const Reporter& report) {
+  std::size_t given = 0;
+  for (const int c : header.shape) given += fields[c].empty() ? 0 : 1;
+  if (given != 0 && given != header.shape.size())
+    report.fail("line " + std::to_string(number) + ": " + std::to_string(given) + " of " +
+                std::to_string(header.shape.size()) +
+                " shape values given; give all of them or none (no shape for this mode)");
+  std::vector<double> shape;
+  if (given == 0) return shape;
+  double norm = 0.0;
+  for (std::size_t k = 0; k < header.shape.size(); ++k) {
+    shape.push_back(report.finite_number(number, data.shape_points[k], fields[header.shape[k]]));
+    norm = std::max(norm, std::abs(shape.back()));
+  }
+  if (norm == 0.0)
+    report.fail("line " + std::to_string(number) + ": the shape values are all zero");
+  return shape;
+}
+
+// The mode of the row at line `number`, its ordinal not yet resolved; `character_text` gets
+// its raw character cell, `line_of_frequency` its frequency (a duplicate is refused).
+MeasuredMode read_mode(const std::vector<std::string>& fields, int number,
+                       const MeasuredModesHeader& header, const MeasuredModes& data,
+                       const Reporter& report, std::string& character_text,
+                       std::map<double, int>& line_of_frequency) {
+  if (fields.size() != header.names.size())
+    report.fail("line " + std::to_string(number) + ": " + std::to_string(fields.size()) +
+                " fields, the header (line " + std::to_string(header.line) + ") has " +
+                std::to_string(header.names.size()));
+  MeasuredMode mode;
+  mode.line = number;
+  mode.frequency_Hz = report.finite_number(number, "frequency_Hz", fields[header.frequency]);
+  if (!(mode.frequency_Hz > 0.0))
+    report.fail_at(number, "frequency_Hz", format_shortest(mode.frequency_Hz) + " must be > 0");
+  const auto [same, fresh] = line_of_frequency.emplace(mode.frequency_Hz, number);
+  if (!fresh)
+    report.fail_at(number, "frequency_Hz",
+                   format_shortest(mode.frequency_Hz) + " Hz duplicates line " +
+                       std::to_string(same->second));
+  if (header.weight >= 0) {
+    mode.weight = report.finite_number(number, "weight", fields[header.weight]);
+    if (!(mode.weight > 0.0))
+      report.fail_at(number, "weight", format_shortest(mode.weight) + " must be > 0");
+  }
+  character_text = header.character >= 0 ? fields[header.character] : "";
+  if (!character_text.empty()) {
+    mode.character = parse_mode_character(character_text);
+    if (!mode.character)
+      report.fail_at(number, "character",
+                     "\"" + character_text +
+                         "\" is not a mode character; expected [ordinal] bending, torsion, "
+                         "flexure bending or flexure torsion (e.g. \"first torsion\")");
+  }
+  mode.shape = read_shape(fields, number, header, data, report);
+  return mode;
+}
+
+// Ordinals: a family without one takes the next of its family in ascending frequency; two
+// modes of one character are refused (character_text: each mode's raw cell).
+void resolve_ordinals(MeasuredModes& data, const std::vector<std::string>& character_text,
+                      const Reporter& report) {
   std::vector<std::size_t> order(data.modes.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
@@ -265,6 +271,34 @@ MeasuredModes parse_measured_modes_csv(std::istream& file, const std::string& so
                          ", as line " + std::to_string(it->second) +
                          "; each character names one mode");
   }
+}
+
+}  // namespace
+
+MeasuredModes parse_measured_modes_csv(std::istream& file, const std::string& source) {
+  std::istringstream in(read_input_text(file, source, kMeasuredModesFile));
+  const Reporter report(source);
+  MeasuredModes data;
+  data.source = source;
+  std::optional<MeasuredModesHeader> header;
+  std::vector<std::string> character_text;  // per mode, the raw cell
+  std::map<double, int> line_of_frequency;  // finds a duplicate in log time, not by a scan
+  CsvLines lines(in);
+  for (std::string content; lines.next(content);) {
+    const std::vector<std::string> fields = split_fields(content);
+    if (!header) {
+      header = read_header(fields, lines.number(), report, data);
+      continue;
+    }
+    character_text.emplace_back();
+    data.modes.push_back(read_mode(fields, lines.number(), *header, data, report,
+                                   character_text.back(), line_of_frequency));
+  }
+  if (!header) report.fail("empty: expected a header row with a frequency_Hz column");
+  if (data.modes.empty())
+    report.fail("no modes: the header (line " + std::to_string(header->line) +
+                ") is not followed by a row");
+  resolve_ordinals(data, character_text, report);
   return data;
 }
 
