@@ -236,36 +236,34 @@ void ReynoldsModel::evaluate(const Eigen::VectorXd& x, const Offsets& at,
     evaluate_rows<false>(x, at, time, residual, nullptr);
 }
 
+// Stencil positions of a row's neighbours.
+enum StencilPosition { kSelf = 0, kWest = 1, kEast = 2, kSouth = 3, kNorth = 4 };
+
+struct ReynoldsModel::RowJacobian {
+  double dp[5] = {0, 0, 0, 0, 0};  // d(residual)/d(P) of self, W, E, S, N
+  double dh[5] = {0, 0, 0, 0, 0};  // d(residual)/d(H) of self, W, E, S, N
+};
+
 template <bool kJacobian>
-void ReynoldsModel::evaluate_rows(const Eigen::VectorXd& x, const Offsets& at,
-                                  const ReynoldsTimeTerm* time, Eigen::VectorXd& residual,
-                                  std::vector<double>* jacobian_values) const {
-  const int nx = grid_.nx(), ny = grid_.ny(), n = cells();
-  std::vector<CellCoefficients> cc;
-  cell_coefficients(x, at, cc);
+struct ReynoldsModel::RowSums {
+  Eigen::VectorXd& residual;
+  int pressure;                   // the rows' offset in residual
+  std::vector<RowJacobian> jacobian;  // per cell; empty without kJacobian
 
-  // Per cell: d(residual)/d(P) of self, W, E, S, N and d(residual)/d(H) of self, W, E, S, N.
-  struct RowJacobian {
-    double dp[5] = {0, 0, 0, 0, 0};
-    double dh[5] = {0, 0, 0, 0, 0};
-  };
-  std::vector<RowJacobian> rj(kJacobian ? static_cast<std::size_t>(n) : 0);
-  for (int c = 0; c < n; ++c) residual[at.pressure + c] = 0.0;
-  enum { kSelf = 0, kWest = 1, kEast = 2, kSouth = 3, kNorth = 4 };
-
-  auto side_of = [&](int c, double distance) {
-    const CellCoefficients& k = cc[static_cast<std::size_t>(c)];
-    return Side{k.p, k.h, k.dh, k.d, k.dd_dp, k.dd_dh, distance};
-  };
+  RowSums(Eigen::VectorXd& r, int offset, int cells)
+      : residual(r), pressure(offset),
+        jacobian(kJacobian ? static_cast<std::size_t>(cells) : 0) {
+    for (int c = 0; c < cells; ++c) residual[pressure + c] = 0.0;
+  }
   // Adds a face flux m (from `left` to `right`) times the face length to both cells' rows:
   // + for the cell it leaves, - for the one it enters. A cell index -1 is the boundary.
-  auto add_face = [&](int left, int right, const FaceFlux& f, double length, int dir_left,
-                      int dir_right) {
-    // dir_left: position of `right` in left's stencil; dir_right: of `left` in right's.
+  // dir_left: the position of `right` in left's stencil; dir_right: of `left` in right's.
+  void add_face(int left, int right, const FaceFlux& f, double length, int dir_left,
+                int dir_right) {
     if (left >= 0) {
-      residual[at.pressure + left] += f.m * length;
+      residual[pressure + left] += f.m * length;
       if constexpr (kJacobian) {
-        RowJacobian& r = rj[static_cast<std::size_t>(left)];
+        RowJacobian& r = jacobian[static_cast<std::size_t>(left)];
         r.dp[kSelf] += f.dm_dp_left * length;
         r.dh[kSelf] += f.dm_dh_left * length;
         if (right >= 0) {
@@ -277,9 +275,9 @@ void ReynoldsModel::evaluate_rows(const Eigen::VectorXd& x, const Offsets& at,
       }
     }
     if (right >= 0) {
-      residual[at.pressure + right] -= f.m * length;
+      residual[pressure + right] -= f.m * length;
       if constexpr (kJacobian) {
-        RowJacobian& r = rj[static_cast<std::size_t>(right)];
+        RowJacobian& r = jacobian[static_cast<std::size_t>(right)];
         r.dp[kSelf] -= f.dm_dp_right * length;
         r.dh[kSelf] -= f.dm_dh_right * length;
         if (left >= 0) {
@@ -290,8 +288,29 @@ void ReynoldsModel::evaluate_rows(const Eigen::VectorXd& x, const Offsets& at,
         }
       }
     }
-  };
+  }
+};
 
+template <bool kJacobian>
+void ReynoldsModel::evaluate_rows(const Eigen::VectorXd& x, const Offsets& at,
+                                  const ReynoldsTimeTerm* time, Eigen::VectorXd& residual,
+                                  std::vector<double>* jacobian_values) const {
+  std::vector<CellCoefficients> cc;
+  cell_coefficients(x, at, cc);
+  RowSums<kJacobian> sums(residual, at.pressure, cells());
+  add_face_fluxes(cc, sums);
+  if (time && time->history_per_s) add_time_term(cc, *time, sums);
+  if constexpr (kJacobian) write_jacobian_values(cc, sums.jacobian, *jacobian_values);
+}
+
+template <bool kJacobian>
+void ReynoldsModel::add_face_fluxes(const std::vector<CellCoefficients>& cc,
+                                    RowSums<kJacobian>& rows) const {
+  const int nx = grid_.nx(), ny = grid_.ny();
+  auto side_of = [&](int c, double distance) {
+    const CellCoefficients& k = cc[static_cast<std::size_t>(c)];
+    return Side{k.p, k.h, k.dh, k.d, k.dd_dp, k.dd_dh, distance};
+  };
   const double inv_l = 1.0 / length_m_;
   // The flux through a face between cells `left` and `right` (-1: the slider's edge).
   auto flux = [&](int left, int right, double half_l, double half_r, double lambda) {
@@ -307,8 +326,9 @@ void ReynoldsModel::evaluate_rows(const Eigen::VectorXd& x, const Offsets& at,
       const int right = i < nx ? grid_.index(i, j) : -1;
       const double half_l = i > 0 ? 0.5 * grid_.x.widths[i - 1] * inv_l : 0.0;
       const double half_r = i < nx ? 0.5 * grid_.x.widths[i] * inv_l : 0.0;
-      add_face(left, right, flux(left, right, half_l, half_r, lambda_x_east_[j * (nx + 1) + i]),
-               len, kEast, kWest);
+      rows.add_face(left, right,
+                    flux(left, right, half_l, half_r, lambda_x_east_[j * (nx + 1) + i]), len,
+                    kEast, kWest);
     }
   }
   // y faces (normal +Y), face length dX.
@@ -319,36 +339,42 @@ void ReynoldsModel::evaluate_rows(const Eigen::VectorXd& x, const Offsets& at,
       const int right = j < ny ? grid_.index(i, j) : -1;
       const double half_l = j > 0 ? 0.5 * grid_.y.widths[j - 1] * inv_l : 0.0;
       const double half_r = j < ny ? 0.5 * grid_.y.widths[j] * inv_l : 0.0;
-      add_face(left, right, flux(left, right, half_l, half_r, lambda_y_north_[j * nx + i]),
-               len, kNorth, kSouth);
+      rows.add_face(left, right, flux(left, right, half_l, half_r, lambda_y_north_[j * nx + i]),
+                    len, kNorth, kSouth);
     }
   }
-  // Time term sigma_t A (c0 P H_T + history), A the non-dimensional cell area.
-  if (time && time->history_per_s) {
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        const int c = grid_.index(i, j);
-        const CellCoefficients& k = cc[static_cast<std::size_t>(c)];
-        const double area = grid_.area(i, j) * inv_l * inv_l;
-        const double coef = sigma_s_ * area;
-        residual[at.pressure + c] += coef * (time->c0_per_s * k.p * k.hs + (*time->history_per_s)[c]);
-        if constexpr (kJacobian) {
-          rj[static_cast<std::size_t>(c)].dp[kSelf] += coef * time->c0_per_s * k.hs;
-          rj[static_cast<std::size_t>(c)].dh[kSelf] += coef * time->c0_per_s * k.p * k.dhs;
-        }
-      }
-  }
-  if constexpr (!kJacobian) return;
+}
 
-  // Write in the order of jacobian_entries(): self, W, E, S, N pressures, then z, pitch, roll,
-  // each attitude derivative summing dR/dH_k dH_k/da over the stencil cells k.
-  std::vector<double>& v = *jacobian_values;
+template <bool kJacobian>
+void ReynoldsModel::add_time_term(const std::vector<CellCoefficients>& cc,
+                                  const ReynoldsTimeTerm& time, RowSums<kJacobian>& rows) const {
+  const double inv_l = 1.0 / length_m_;
+  for (int j = 0; j < grid_.ny(); ++j)
+    for (int i = 0; i < grid_.nx(); ++i) {
+      const int c = grid_.index(i, j);
+      const CellCoefficients& k = cc[static_cast<std::size_t>(c)];
+      const double area = grid_.area(i, j) * inv_l * inv_l;
+      const double coef = sigma_s_ * area;
+      rows.residual[rows.pressure + c] +=
+          coef * (time.c0_per_s * k.p * k.hs + (*time.history_per_s)[c]);
+      if constexpr (kJacobian) {
+        RowJacobian& r = rows.jacobian[static_cast<std::size_t>(c)];
+        r.dp[kSelf] += coef * time.c0_per_s * k.hs;
+        r.dh[kSelf] += coef * time.c0_per_s * k.p * k.dhs;
+      }
+    }
+}
+
+void ReynoldsModel::write_jacobian_values(const std::vector<CellCoefficients>& cc,
+                                          const std::vector<RowJacobian>& rows,
+                                          std::vector<double>& v) const {
+  const int nx = grid_.nx(), ny = grid_.ny();
   v.resize(static_cast<std::size_t>(cells()) * 8);
   std::size_t w = 0;
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
       const int c = grid_.index(i, j);
-      const RowJacobian& r = rj[static_cast<std::size_t>(c)];
+      const RowJacobian& r = rows[static_cast<std::size_t>(c)];
       const int nb[5] = {c, i > 0 ? c - 1 : -1, i < nx - 1 ? c + 1 : -1, j > 0 ? c - nx : -1,
                          j < ny - 1 ? c + nx : -1};
       double da[3] = {0, 0, 0};
@@ -376,20 +402,20 @@ Eigen::VectorXd ReynoldsModel::storage(const Eigen::VectorXd& x, const Offsets& 
 AirBearingLoads ReynoldsModel::loads(const Eigen::VectorXd& x, const Offsets& at,
                                      AirBearingLoadJacobian* jacobian) const {
   const int n = cells(), nx = grid_.nx(), ny = grid_.ny();
-  AirBearingLoads l;
+  AirBearingLoads total;
   for (int c = 0; c < n; ++c) {
     const double dp = x[at.pressure + c] - 1.0;
     const double f = load_gradient_(0, c) * dp;
-    l.force_N += f;
-    (f > 0.0 ? l.positive_force_N : l.negative_force_N) += f;
-    l.pitch_moment_Nm += load_gradient_(1, c) * dp;
-    l.roll_moment_Nm += load_gradient_(2, c) * dp;
+    total.force_N += f;
+    (f > 0.0 ? total.positive_force_N : total.negative_force_N) += f;
+    total.pitch_moment_Nm += load_gradient_(1, c) * dp;
+    total.roll_moment_Nm += load_gradient_(2, c) * dp;
   }
   if (jacobian) {
     jacobian->d_pressure = load_gradient_;
     jacobian->d_attitude.setZero();
   }
-  if (!options_.shear_moments) return l;
+  if (!options_.shear_moments) return total;
 
   // Shear forces and their derivatives with respect to P (dense rows) and the attitude.
   const double pa = air_.ambient_pressure_Pa, mu = air_.viscosity_Pa_s;
@@ -444,19 +470,19 @@ AirBearingLoads ReynoldsModel::loads(const Eigen::VectorXd& x, const Offsets& at
       }
     }
   const double t = slider_.params().thickness_m;
-  l.shear_force_x_N = fx;
-  l.shear_force_y_N = fy;
-  l.shear_pitch_moment_Nm = -t * fx;
-  l.shear_roll_moment_Nm = t * fy;
-  l.pitch_moment_Nm += l.shear_pitch_moment_Nm;
-  l.roll_moment_Nm += l.shear_roll_moment_Nm;
+  total.shear_force_x_N = fx;
+  total.shear_force_y_N = fy;
+  total.shear_pitch_moment_Nm = -t * fx;
+  total.shear_roll_moment_Nm = t * fy;
+  total.pitch_moment_Nm += total.shear_pitch_moment_Nm;
+  total.roll_moment_Nm += total.shear_roll_moment_Nm;
   if (jacobian) {
     jacobian->d_pressure.row(1) += -t * df_dp.row(0);
     jacobian->d_pressure.row(2) += t * df_dp.row(1);
     jacobian->d_attitude.row(1) += -t * df_da.row(0);
     jacobian->d_attitude.row(2) += t * df_da.row(1);
   }
-  return l;
+  return total;
 }
 
 Eigen::VectorXd ReynoldsModel::cell_gaps_m(const Attitude& a) const {

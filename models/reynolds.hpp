@@ -155,10 +155,28 @@ class ReynoldsModel {
 
  private:
   struct CellCoefficients;
-  // evaluate() with and without the Jacobian, so that a residual alone skips the derivatives.
+  // The derivatives of one row by the pressures and gaps of its stencil (defined in the .cpp).
+  struct RowJacobian;
+  // The rows being summed: the residual and, with kJacobian, each row's RowJacobian.
+  template <bool kJacobian>
+  struct RowSums;
+  // evaluate() with and without the Jacobian, so that a residual alone skips the derivatives:
+  // the face fluxes, then the time term, then the Jacobian values.
   template <bool kJacobian>
   void evaluate_rows(const Eigen::VectorXd& x, const Offsets& at, const ReynoldsTimeTerm* time,
                      Eigen::VectorXd& residual, std::vector<double>* jacobian_values) const;
+  // Adds every face's flux times its length to the rows of the two cells it separates: the x
+  // faces row by row, then the y faces.
+  template <bool kJacobian>
+  void add_face_fluxes(const std::vector<CellCoefficients>& cc, RowSums<kJacobian>& rows) const;
+  // Adds the time term sigma_t A (c0 P H_T + history), A the non-dimensional cell area.
+  template <bool kJacobian>
+  void add_time_term(const std::vector<CellCoefficients>& cc, const ReynoldsTimeTerm& time,
+                     RowSums<kJacobian>& rows) const;
+  // The values in the order of jacobian_entries(): self, W, E, S, N pressures, then z, pitch,
+  // roll, each attitude derivative summing dR/dH_k dH_k/da over the stencil cells k.
+  void write_jacobian_values(const std::vector<CellCoefficients>& cc,
+                             const std::vector<RowJacobian>& rows, std::vector<double>& v) const;
   void cell_coefficients(const Eigen::VectorXd& x, const Offsets& at,
                          std::vector<CellCoefficients>& cells) const;
 
