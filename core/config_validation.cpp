@@ -246,37 +246,47 @@ std::optional<DepthPlaneCoefficients> depth_plane_coefficients(
   return DepthPlaneCoefficients{a.depth_m - gx * a.x_m - gy * a.y_m, gx, gy};
 }
 
-std::vector<std::string> find_surface_problems(const SliderConfig& slider,
-                                               const ValueSources& sources) {
-  const std::vector<SurfaceLayer>& layers = slider.layers;
-  const double length_m = slider.length_m, width_m = slider.width_m;
-  const double thickness_m = slider.thickness_m;
-  const std::string key = "slider.layers";
-  std::vector<std::string> problems;
-  const std::string rectangle = slider_rectangle_text(length_m, width_m);
+namespace {
+
+// slider.points_of_interest_m: each on the slider.
+void find_point_problems(const SliderConfig& slider, const ValueSources& sources,
+                         std::vector<std::string>& problems) {
+  const std::string rectangle = slider_rectangle_text(slider.length_m, slider.width_m);
   for (std::size_t i = 0; i < slider.points_of_interest_m.size(); ++i) {
     const Point2D& p = slider.points_of_interest_m[i];
-    if (!inside_slider(p, length_m, width_m)) {
+    if (!inside_slider(p, slider.length_m, slider.width_m)) {
       problems.push_back(sources.of("slider.points_of_interest_m") +
                          ": slider.points_of_interest_m: point " + std::to_string(i + 1) + " " +
                          point_text(p) + " lies outside the slider " + rectangle);
     }
   }
+}
+
+// The taper: both or neither of its length and angle, no longer than the slider, shallower
+// than it is thick at the leading edge.
+void find_taper_problems(const SliderConfig& slider, const ValueSources& sources,
+                         std::vector<std::string>& problems) {
   const std::string taper_where = sources.of("slider.taper_length_m") + ": slider.taper_length_m";
   if ((slider.taper_length_m > 0.0) != (slider.taper_angle_rad > 0.0)) {
     problems.push_back(taper_where + " = " + format_shortest(slider.taper_length_m) +
                        " and slider.taper_angle_rad = " + format_shortest(slider.taper_angle_rad) +
                        " (" + sources.of("slider.taper_angle_rad") +
                        "): a taper needs both > 0, no taper both 0");
-  } else if (slider.taper_length_m > length_m) {
+  } else if (slider.taper_length_m > slider.length_m) {
     problems.push_back(taper_where + " = " + format_shortest(slider.taper_length_m) +
-                       " is longer than slider.length_m = " + format_shortest(length_m));
-  } else if (!(slider.taper_length_m * slider.taper_angle_rad < thickness_m)) {
+                       " is longer than slider.length_m = " + format_shortest(slider.length_m));
+  } else if (!(slider.taper_length_m * slider.taper_angle_rad < slider.thickness_m)) {
     problems.push_back(taper_where + " * slider.taper_angle_rad = " +
                        format_shortest(slider.taper_length_m * slider.taper_angle_rad) +
                        " m, the taper's depth at the leading edge, must be less than "
-                       "slider.thickness_m = " + format_shortest(thickness_m));
+                       "slider.thickness_m = " + format_shortest(slider.thickness_m));
   }
+}
+
+// slider.walls: each profile as many distances (finite, >= 0, increasing) as depths (>= 0,
+// less than the thickness), at least two.
+void find_wall_profile_problems(const SliderConfig& slider, const ValueSources& sources,
+                                std::vector<std::string>& problems) {
   for (std::size_t w = 0; w < slider.walls.size(); ++w) {
     const WallProfile& wall = slider.walls[w];
     const std::string where = sources.of_element("slider.walls", w) + ": slider.walls: wall " +
@@ -293,94 +303,123 @@ std::vector<std::string> find_surface_problems(const SliderConfig& slider,
         problems.push_back(where + ": distances_m[" + std::to_string(i + 1) + "] = " +
                            format_shortest(s) + "; distances must be finite, >= 0 and increasing");
       }
-      if (!std::isfinite(d) || d < 0.0 || !(d < thickness_m)) {
+      if (!std::isfinite(d) || d < 0.0 || !(d < slider.thickness_m)) {
         problems.push_back(where + ": depths_m[" + std::to_string(i + 1) + "] = " +
                            format_shortest(d) + " must be >= 0 and less than slider.thickness_m = " +
-                           format_shortest(thickness_m));
+                           format_shortest(slider.thickness_m));
       }
     }
   }
+}
+
+// A layer's depth: a ramp's plane through three non-collinear points (and no walls), else a
+// step's depth in range and less than the thickness. The ramp's plane, if it has a valid one.
+std::optional<DepthPlaneCoefficients> find_layer_depth_problems(
+    const SliderConfig& slider, const SurfaceLayer& layer, const std::string& where,
+    std::vector<std::string>& problems) {
+  std::optional<DepthPlaneCoefficients> plane;
+  if (!layer.depth_plane.empty()) {
+    plane = depth_plane_coefficients(layer.depth_plane, slider.length_m, slider.width_m);
+    if (!plane) {
+      problems.push_back(where + ": depth_plane_m: the three points must not be collinear "
+                                 "(and be finite): they define the ramp's plane");
+    }
+    if (!layer.walls.empty()) {
+      problems.push_back(where + ": walls on a ramp (depth_plane_m) are not supported; only "
+                                 "a step's edges can carry sloped walls");
+    }
+  } else if (const NumberRange depth_range = layer_depth_range();
+             !depth_range.contains(layer.depth_m)) {
+    problems.push_back(where + ": depth_m = " + format_shortest(layer.depth_m) +
+                       " is out of range; allowed: a finite number " + depth_range.describe());
+  } else if (!(layer.depth_m < slider.thickness_m)) {
+    problems.push_back(where + ": depth_m = " + format_shortest(layer.depth_m) +
+                       " must be less than slider.thickness_m = " +
+                       format_shortest(slider.thickness_m) + " (a recess through the slider)");
+  }
+  return plane;
+}
+
+// Polygon p of a layer: its vertices finite and on the slider, then (when they are) the
+// polygon itself sound, a ramp's depth at each vertex >= 0 and less than the thickness, and its
+// walls list one existing profile (or 0) per edge.
+void find_polygon_problems(const SliderConfig& slider, const SurfaceLayer& layer, std::size_t p,
+                           const std::optional<DepthPlaneCoefficients>& plane,
+                           const std::string& polygon_where, std::vector<std::string>& problems) {
+  const Polygon& polygon = layer.polygons[p];
+  const double length_m = slider.length_m, width_m = slider.width_m;
+  bool all_inside = true;
+  for (std::size_t v = 0; v < polygon.size(); ++v) {
+    const Point2D& vertex = polygon[v];
+    if (!std::isfinite(vertex.x_m) || !std::isfinite(vertex.y_m)) {
+      problems.push_back(polygon_where + ", " + vertex_label(polygon, v) + " is not finite");
+      all_inside = false;
+    } else if (!inside_slider(vertex, length_m, width_m)) {
+      problems.push_back(polygon_where + ", " + vertex_label(polygon, v) +
+                         " lies outside the slider " + slider_rectangle_text(length_m, width_m) +
+                         " (tolerance " + format_shortest(kSliderOutlineTolerance_m) + " m)");
+      all_inside = false;
+    }
+  }
+  if (!all_inside) return;
+  if (const auto defect = find_polygon_defect(polygon)) {
+    problems.push_back(polygon_where + " " + defect_text(*defect, polygon));
+  }
+  if (plane) {  // a plane's extremes over a polygon are at its vertices
+    // A depth of 0 given at a vertex comes back as -1e-23 m or so: round-off.
+    const double round_off = depth_plane_round_off_m(*plane, length_m, width_m);
+    for (std::size_t v = 0; v < polygon.size(); ++v) {
+      const double d = plane->at_origin_m + plane->slope_x * polygon[v].x_m +
+                       plane->slope_y * polygon[v].y_m;
+      if (d < -round_off || !(d < slider.thickness_m)) {
+        problems.push_back(polygon_where + ", " + vertex_label(polygon, v) +
+                           ": the ramp's depth there, " + format_shortest(d) +
+                           " m, must be >= 0 and less than slider.thickness_m = " +
+                           format_shortest(slider.thickness_m));
+      }
+    }
+  }
+  if (p >= layer.walls.size()) return;
+  const std::vector<int>& per_edge = layer.walls[p];
+  if (per_edge.size() != polygon.size()) {
+    problems.push_back(polygon_where + ": walls lists " + std::to_string(per_edge.size()) +
+                       " edges; the polygon has " + std::to_string(polygon.size()));
+  }
+  for (std::size_t e = 0; e < per_edge.size(); ++e) {
+    if (per_edge[e] < 0 || per_edge[e] > static_cast<int>(slider.walls.size())) {
+      problems.push_back(polygon_where + ": walls names wall " + std::to_string(per_edge[e]) +
+                         " for edge " + std::to_string(e + 1) + "; slider.walls has " +
+                         std::to_string(slider.walls.size()) + " (0: a vertical edge)");
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> find_surface_problems(const SliderConfig& slider,
+                                               const ValueSources& sources) {
+  const std::vector<SurfaceLayer>& layers = slider.layers;
+  const std::string key = "slider.layers";
+  std::vector<std::string> problems;
+  find_point_problems(slider, sources, problems);
+  find_taper_problems(slider, sources, problems);
+  find_wall_profile_problems(slider, sources, problems);
   if (layers.empty()) {
     problems.push_back(sources.of(key) + ": " + key +
                        ": no layers; the surface needs at least one (start with one covering "
                        "the whole slider)");
   }
-  const NumberRange depth_range = layer_depth_range();
   for (std::size_t l = 0; l < layers.size(); ++l) {
     const SurfaceLayer& layer = layers[l];
     const std::string where = sources.of_element(key, l) + ": " + key + ": " + layer_label(layers, l);
-    std::optional<DepthPlaneCoefficients> plane;
-    if (!layer.depth_plane.empty()) {
-      plane = depth_plane_coefficients(layer.depth_plane, length_m, width_m);
-      if (!plane) {
-        problems.push_back(where + ": depth_plane_m: the three points must not be collinear "
-                                   "(and be finite): they define the ramp's plane");
-      }
-      if (!layer.walls.empty()) {
-        problems.push_back(where + ": walls on a ramp (depth_plane_m) are not supported; only "
-                                   "a step's edges can carry sloped walls");
-      }
-    } else if (!depth_range.contains(layer.depth_m)) {
-      problems.push_back(where + ": depth_m = " + format_shortest(layer.depth_m) +
-                         " is out of range; allowed: a finite number " + depth_range.describe());
-    } else if (!(layer.depth_m < thickness_m)) {
-      problems.push_back(where + ": depth_m = " + format_shortest(layer.depth_m) +
-                         " must be less than slider.thickness_m = " +
-                         format_shortest(thickness_m) + " (a recess through the slider)");
-    }
+    const std::optional<DepthPlaneCoefficients> plane =
+        find_layer_depth_problems(slider, layer, where, problems);
     if (layer.polygons.empty()) {
       problems.push_back(where + ": no polygons; a layer needs at least one");
     }
     for (std::size_t p = 0; p < layer.polygons.size(); ++p) {
-      const Polygon& polygon = layer.polygons[p];
-      const std::string polygon_where = where + ", polygon " + std::to_string(p + 1);
-      bool all_inside = true;
-      for (std::size_t v = 0; v < polygon.size(); ++v) {
-        const Point2D& vertex = polygon[v];
-        if (!std::isfinite(vertex.x_m) || !std::isfinite(vertex.y_m)) {
-          problems.push_back(polygon_where + ", " + vertex_label(polygon, v) +
-                             " is not finite");
-          all_inside = false;
-        } else if (!inside_slider(vertex, length_m, width_m)) {
-          problems.push_back(polygon_where + ", " + vertex_label(polygon, v) +
-                             " lies outside the slider " + slider_rectangle_text(length_m, width_m) +
-                             " (tolerance " + format_shortest(kSliderOutlineTolerance_m) + " m)");
-          all_inside = false;
-        }
-      }
-      if (!all_inside) continue;
-      if (const auto defect = find_polygon_defect(polygon)) {
-        problems.push_back(polygon_where + " " + defect_text(*defect, polygon));
-      }
-      if (plane) {  // a plane's extremes over a polygon are at its vertices
-        // A depth of 0 given at a vertex comes back as -1e-23 m or so: round-off.
-        const double round_off = depth_plane_round_off_m(*plane, length_m, width_m);
-        for (std::size_t v = 0; v < polygon.size(); ++v) {
-          const double d = plane->at_origin_m + plane->slope_x * polygon[v].x_m +
-                           plane->slope_y * polygon[v].y_m;
-          if (d < -round_off || !(d < thickness_m)) {
-            problems.push_back(polygon_where + ", " + vertex_label(polygon, v) +
-                               ": the ramp's depth there, " + format_shortest(d) +
-                               " m, must be >= 0 and less than slider.thickness_m = " +
-                               format_shortest(thickness_m));
-          }
-        }
-      }
-      if (p < layer.walls.size()) {
-        const std::vector<int>& per_edge = layer.walls[p];
-        if (per_edge.size() != polygon.size()) {
-          problems.push_back(polygon_where + ": walls lists " + std::to_string(per_edge.size()) +
-                             " edges; the polygon has " + std::to_string(polygon.size()));
-        }
-        for (std::size_t e = 0; e < per_edge.size(); ++e) {
-          if (per_edge[e] < 0 || per_edge[e] > static_cast<int>(slider.walls.size())) {
-            problems.push_back(polygon_where + ": walls names wall " +
-                               std::to_string(per_edge[e]) + " for edge " + std::to_string(e + 1) +
-                               "; slider.walls has " + std::to_string(slider.walls.size()) +
-                               " (0: a vertical edge)");
-          }
-        }
-      }
+      find_polygon_problems(slider, layer, p, plane, where + ", polygon " + std::to_string(p + 1),
+                            problems);
     }
     if (!layer.walls.empty() && layer.walls.size() != layer.polygons.size()) {
       problems.push_back(where + ": walls has " + std::to_string(layer.walls.size()) +
