@@ -19,7 +19,7 @@
 #include "models/shock_system.hpp"
 #include "solvers/heap_reuse.hpp"
 #include "solvers/analysis/case_setup.hpp"
-#include "solvers/analysis/modal_structures.hpp"
+#include "solvers/analysis/structure_builders.hpp"
 #include "solvers/analysis/shock_partition.hpp"
 #include "solvers/analysis/shock_run.hpp"
 #include "solvers/subsystem_view.hpp"

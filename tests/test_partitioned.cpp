@@ -7,7 +7,7 @@
 #include "core/jacobian_check.hpp"
 #include "models/shock_system.hpp"
 #include "solvers/analysis/case_setup.hpp"
-#include "solvers/analysis/modal_structures.hpp"
+#include "solvers/analysis/structure_builders.hpp"
 #include "solvers/analysis/shock_partition.hpp"
 #include "solvers/analysis/shock_run.hpp"
 #include "solvers/bdf2_integrator.hpp"

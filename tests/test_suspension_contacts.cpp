@@ -11,7 +11,7 @@
 #include "models/shock_pulse.hpp"
 #include "models/structure_contact_system.hpp"
 #include "models/suspension_contacts.hpp"
-#include "solvers/analysis/modal_structures.hpp"
+#include "solvers/analysis/structure_builders.hpp"
 #include "solvers/bdf2_integrator.hpp"
 #include "solvers/newton_solver.hpp"
 

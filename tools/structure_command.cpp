@@ -9,7 +9,7 @@
 #include "core/output.hpp"
 #include "solvers/analysis/case_setup.hpp"
 #include "solvers/analysis/modal_response.hpp"
-#include "solvers/analysis/modal_structures.hpp"
+#include "solvers/analysis/structure_builders.hpp"
 #include "tools/cli_options.hpp"
 #include "tools/command.hpp"
 #include "tools/plot.hpp"

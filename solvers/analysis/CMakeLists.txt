@@ -9,7 +9,7 @@ add_library(opshock_analysis
   suspension_modes.cpp
   disk_modes.cpp
   modal_response.cpp
-  modal_structures.cpp
+  structure_builders.cpp
   shock_partition.cpp
   shock_run.cpp
 )

@@ -14,7 +14,7 @@
 #include "models/steady_air_bearing_system.hpp"
 #include "models/suspension.hpp"
 #include "solvers/analysis/air_bearing_case.hpp"
-#include "solvers/analysis/modal_structures.hpp"
+#include "solvers/analysis/structure_builders.hpp"
 #include "solvers/analysis/shock_run.hpp"
 #include "solvers/analysis/steady_flying.hpp"
 #include "solvers/analysis/suspension_modes.hpp"

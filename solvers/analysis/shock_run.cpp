@@ -3,7 +3,7 @@
 #include "core/scoped_timer.hpp"
 #include "models/head_disk_contact.hpp"
 #include "models/shock_system.hpp"
-#include "solvers/analysis/modal_structures.hpp"
+#include "solvers/analysis/structure_builders.hpp"
 #include "solvers/analysis/shock_partition.hpp"
 #include "solvers/step_solver.hpp"
 

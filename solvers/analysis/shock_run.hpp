@@ -12,7 +12,7 @@
 #include "models/shock_pulse.hpp"
 #include "models/steady_air_bearing_system.hpp"
 #include "solvers/analysis/air_bearing_case.hpp"
-#include "solvers/analysis/modal_structures.hpp"
+#include "solvers/analysis/structure_builders.hpp"
 #include "solvers/analysis/steady_flying.hpp"
 #include "solvers/bdf2_integrator.hpp"
 #include "solvers/partitioned_step_solver.hpp"

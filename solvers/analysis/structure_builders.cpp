@@ -1,4 +1,4 @@
-#include "solvers/analysis/modal_structures.hpp"
+#include "solvers/analysis/structure_builders.hpp"
 
 #include "models/disk_plane.hpp"
 #include "solvers/analysis/disk_modes.hpp"
@@ -55,7 +55,7 @@ SuspensionContacts suspension_contacts(const SuspensionContactsParams& params,
                             {suspension.point_index("dimple_z"), -1.0}};
     dimple.stiffness_N_per_m = params.dimple_stiffness_N_per_m;
     dimple.closure_at_rest_m = params.preload_N / params.dimple_stiffness_N_per_m;
-    // The bilateral dimple is the former model: the modes' spring and nothing else.
+    // The bilateral dimple is the modes' linear spring and nothing else: no dashpot.
     dimple.restitution = params.dimple_separation ? params.dimple_restitution : 1.0;
     dimple.effective_mass_kg = params.slider_mass_kg;
     dimple.linear_stiffness_N_per_m = params.dimple_stiffness_N_per_m;

@@ -6,7 +6,7 @@
 #include "core/config.hpp"
 #include "models/shock_system.hpp"
 #include "solvers/analysis/case_setup.hpp"
-#include "solvers/analysis/modal_structures.hpp"
+#include "solvers/analysis/structure_builders.hpp"
 #include "solvers/analysis/steady_flying.hpp"
 
 #include <Eigen/Core>
