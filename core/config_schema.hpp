@@ -87,7 +87,4 @@ const std::vector<std::string>& rail_file_keys();
 // Allowed layer depths (m).
 NumberRange layer_depth_range();
 
-// Largest distance a polygon vertex may lie outside the slider rectangle (round-off).
-constexpr double kSliderOutlineTolerance_m = 1e-12;
-
 }  // namespace opshock

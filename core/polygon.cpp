@@ -19,6 +19,12 @@ bool on_segment(const Point2D& a, const Point2D& b, const Point2D& c) {
          std::min(a.y_m, b.y_m) <= c.y_m && c.y_m <= std::max(a.y_m, b.y_m);
 }
 
+// a and b are one vertex under `rules`.
+bool same_vertex(const Point2D& a, const Point2D& b, const PolygonRules& rules) {
+  const double dx = b.x_m - a.x_m, dy = b.y_m - a.y_m;
+  return a == b || std::sqrt(dx * dx + dy * dy) <= rules.vertex_tolerance_m;
+}
+
 }  // namespace
 
 double signed_area_m2(const Polygon& polygon) {
@@ -43,16 +49,24 @@ bool segments_intersect(const Point2D& a, const Point2D& b, const Point2D& c, co
          (o3 == 0 && on_segment(c, d, a)) || (o4 == 0 && on_segment(c, d, b));
 }
 
-std::optional<PolygonDefect> find_polygon_defect(const Polygon& polygon) {
+bool segments_cross(const Point2D& a, const Point2D& b, const Point2D& c, const Point2D& d) {
+  return sign(orientation(a, b, c)) * sign(orientation(a, b, d)) < 0 &&
+         sign(orientation(c, d, a)) * sign(orientation(c, d, b)) < 0;
+}
+
+std::optional<PolygonDefect> find_polygon_defect(const Polygon& polygon,
+                                                 const PolygonRules& rules) {
   using Kind = PolygonDefect::Kind;
   const std::size_t n = polygon.size();
   if (n < 3) return PolygonDefect{Kind::kTooFewVertices, n, 0};
   for (std::size_t i = 0; i < n; ++i) {
-    if (polygon[i] == polygon[(i + 1) % n]) return PolygonDefect{Kind::kRepeatedVertex, i, (i + 1) % n};
+    if (same_vertex(polygon[i], polygon[(i + 1) % n], rules))
+      return PolygonDefect{Kind::kRepeatedVertex, i, (i + 1) % n};
   }
+  const bool touching_refused = rules.edge_touching == EdgeTouching::kRefused;
   // Adjacent edges share a vertex; they are defective only when the second folds back along
-  // the first (collinear, opposite directions).
-  for (std::size_t i = 0; i < n; ++i) {
+  // the first (collinear, opposite directions), which is touching.
+  for (std::size_t i = 0; touching_refused && i < n; ++i) {
     const Point2D& p = polygon[i];
     const Point2D& q = polygon[(i + 1) % n];
     const Point2D& r = polygon[(i + 2) % n];
@@ -64,12 +78,15 @@ std::optional<PolygonDefect> find_polygon_defect(const Polygon& polygon) {
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 2; j < n; ++j) {
       if (i == 0 && j == n - 1) continue;  // adjacent through the closing vertex
-      if (segments_intersect(polygon[i], polygon[(i + 1) % n], polygon[j], polygon[(j + 1) % n])) {
+      const Point2D &a = polygon[i], &b = polygon[(i + 1) % n];
+      const Point2D &c = polygon[j], &d = polygon[(j + 1) % n];
+      if (touching_refused ? segments_intersect(a, b, c, d) : segments_cross(a, b, c, d)) {
         return PolygonDefect{Kind::kSelfIntersecting, i, j};
       }
     }
   }
-  if (signed_area_m2(polygon) == 0.0) return PolygonDefect{Kind::kZeroArea, 0, 0};
+  const double zero_area_m2 = rules.vertex_tolerance_m * rules.vertex_tolerance_m;
+  if (std::abs(signed_area_m2(polygon)) <= zero_area_m2) return PolygonDefect{Kind::kZeroArea, 0, 0};
   return std::nullopt;
 }
 

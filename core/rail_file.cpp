@@ -462,33 +462,28 @@ class RailParser {
     }
   }
 
-  // What the slider geometry refuses besides find_polygon_defect's defects
-  // (models/slider_geometry.cpp, to kAbsVertexTolerance_m, the value of
-  // kSliderOutlineTolerance_m): a vertex within the tolerance of the next, an area within its
-  // square of zero. Computed as the geometry computes them.
+  // What the slider geometry's rules (kSliderGeometryPolygonRules) refuse besides the
+  // default rules' defects: a vertex within the outline tolerance of the next, an area within
+  // its square of zero.
   void check_vertex_tolerance(const std::string& rail, const RailOutline& outline) const {
     const Polygon& polygon = outline.polygon;
-    const std::size_t n = polygon.size();
-    constexpr double tol = kSliderOutlineTolerance_m;
-    for (std::size_t v = 0; v < n; ++v) {
-      const std::size_t next = (v + 1) % n;
-      const double dx = polygon[next].x_m - polygon[v].x_m;
-      const double dy = polygon[next].y_m - polygon[v].y_m;
-      if (std::sqrt(dx * dx + dy * dy) <= tol) {
-        const std::size_t later = next == 0 ? v : next;
-        const std::size_t other = next == 0 ? 0 : v;
-        in_.fail(outline.lines[later],
-                 rail + ", vertex " + std::to_string(later + 1) + " lies within " +
-                     format_shortest(tol) + " m of vertex " + std::to_string(other + 1) +
-                     " (on the slider, vertices that close are one; drop one of them)");
-      }
+    const std::optional<PolygonDefect> defect =
+        find_polygon_defect(polygon, kSliderGeometryPolygonRules);
+    if (!defect) return;
+    constexpr double tol = kSliderGeometryPolygonRules.vertex_tolerance_m;
+    if (defect->kind == PolygonDefect::Kind::kRepeatedVertex) {
+      // Vertex `second` is within the tolerance of `first`; when it is vertex 1, the last is.
+      const std::size_t later = defect->second == 0 ? defect->first : defect->second;
+      const std::size_t other = defect->second == 0 ? 0 : defect->first;
+      in_.fail(outline.lines[later],
+               rail + ", vertex " + std::to_string(later + 1) + " lies within " +
+                   format_shortest(tol) + " m of vertex " + std::to_string(other + 1) +
+                   " (on the slider, vertices that close are one; drop one of them)");
     }
-    const double area = signed_area_m2(polygon);
-    if (std::abs(area) <= tol * tol) {
-      in_.fail(outline.header_line, rail + " has an area of " + format_shortest(std::abs(area)) +
-                                        " m^2, not more than (" + format_shortest(tol) +
-                                        " m)^2: zero on the slider");
-    }
+    // The default rules refused every other defect but a tiny area.
+    in_.fail(outline.header_line,
+             rail + " has an area of " + format_shortest(std::abs(signed_area_m2(polygon))) +
+                 " m^2, not more than (" + format_shortest(tol) + " m)^2: zero on the slider");
   }
 
   void check_ramp_vertices(const std::string& rail, const RailOutline& outline) const {

@@ -46,10 +46,12 @@ ContactSurface::ContactSurface(const SliderGeometry& slider, double blend_m, int
   ny_ = std::max(1, static_cast<int>(std::ceil(width_m_ / cell_m_ - 1e-9)));
 
   // The polygon edges and, per cell, those within the blend radius of it.
-  for (const AbsLayer& layer : slider.params().layers)
-    for (const AbsPolygon& poly : layer.polygons)
-      for (std::size_t k = 0; k < poly.size(); ++k)
-        segments_.push_back({poly[k], poly[(k + 1) % poly.size()]});
+  for (const RecessLayer& layer : slider.params().layers)
+    for (const Polygon& poly : layer.polygons)
+      for (std::size_t k = 0; k < poly.size(); ++k) {
+        const Point2D &a = poly[k], &b = poly[(k + 1) % poly.size()];
+        segments_.push_back({Eigen::Vector2d(a.x_m, a.y_m), Eigen::Vector2d(b.x_m, b.y_m)});
+      }
   cell_segments_.assign(static_cast<std::size_t>(nx_ * ny_), {});
   if (blend_m_ > 0.0) {
     for (std::size_t s = 0; s < segments_.size(); ++s) {

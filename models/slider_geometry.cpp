@@ -31,32 +31,42 @@ std::string where(std::size_t layer, std::size_t polygon) {
   return "layer " + std::to_string(layer) + ", polygon " + std::to_string(polygon);
 }
 
-// Twice the signed area of (a, b, c): > 0 when c lies left of a -> b.
-double orientation(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
-  return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
-}
-
-int sign(double v) { return (v > 0.0) - (v < 0.0); }
-
-// The segments cross at a point interior to both (no touching, no collinear overlap).
-bool cross_properly(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
-                    const Eigen::Vector2d& d) {
-  const int o1 = sign(orientation(a, b, c));
-  const int o2 = sign(orientation(a, b, d));
-  const int o3 = sign(orientation(c, d, a));
-  const int o4 = sign(orientation(c, d, b));
-  return o1 * o2 < 0 && o3 * o4 < 0;
-}
-
-double signed_area_m2(const AbsPolygon& poly) {
-  double twice = 0.0;
-  for (std::size_t i = 0; i < poly.size(); ++i) {
-    const Eigen::Vector2d& p = poly[i];
-    const Eigen::Vector2d& q = poly[(i + 1) % poly.size()];
-    twice += p.x() * q.y() - q.x() * p.y();
+// Clamps q onto the slider [0, L] x [0, W]; throws, naming it `what`, unless it lies there to
+// the outline tolerance.
+void put_on_slider(Eigen::Vector2d& q, double L, double W, const std::string& what) {
+  const double tol = kSliderOutlineTolerance_m;
+  if (!q.allFinite() || q.x() < -tol || q.x() > L + tol || q.y() < -tol || q.y() > W + tol) {
+    fail(what + " (" + num(q.x()) + ", " + num(q.y()) + ") m must lie on the slider [0, " +
+         num(L) + "] x [0, " + num(W) + "] m");
   }
-  return 0.5 * twice;
+  q.x() = std::clamp(q.x(), 0.0, L);
+  q.y() = std::clamp(q.y(), 0.0, W);
 }
+
+// What follows where() in the message of a defect (vertices and edges counted from 0).
+std::string defect_text(const PolygonDefect& defect, const Polygon& poly) {
+  using Kind = PolygonDefect::Kind;
+  const std::size_t n = poly.size();
+  const auto edge = [n](std::size_t e) {
+    return "edge from vertex " + std::to_string(e) + " to " + std::to_string((e + 1) % n);
+  };
+  switch (defect.kind) {
+    case Kind::kTooFewVertices:
+      return ": has " + std::to_string(n) + " vertices, a polygon needs at least 3";
+    case Kind::kRepeatedVertex:
+      return ", vertex " + std::to_string(defect.second) + " repeats vertex " +
+             std::to_string(defect.first) + " (" + num(poly[defect.first].x_m) + ", " +
+             num(poly[defect.first].y_m) + ") m";
+    case Kind::kSelfIntersecting:
+      return " is self-intersecting: " + edge(defect.first) + " crosses " + edge(defect.second);
+    case Kind::kZeroArea:
+      return " has zero area (its vertices are collinear)";
+  }
+  return " is not a valid polygon";
+}
+
+Eigen::Vector2d vec(const Point2D& p) { return {p.x_m, p.y_m}; }
+Point2D point(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
 
 double distance_to_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
                            const Eigen::Vector2d& b) {
@@ -66,15 +76,15 @@ double distance_to_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
   return (p - (a + t * ab)).norm();
 }
 
-// Even-odd containment, boundary (within kAbsVertexTolerance_m) inside.
-bool contains(const AbsPolygon& poly, double x, double y) {
+// Even-odd containment, boundary (within kSliderOutlineTolerance_m) inside.
+bool contains(const Polygon& poly, double x, double y) {
   const Eigen::Vector2d p(x, y);
   const std::size_t n = poly.size();
   bool inside = false;
   for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-    const Eigen::Vector2d& a = poly[j];
-    const Eigen::Vector2d& b = poly[i];
-    if (distance_to_segment(p, a, b) <= kAbsVertexTolerance_m) return true;
+    const Eigen::Vector2d a = vec(poly[j]);
+    const Eigen::Vector2d b = vec(poly[i]);
+    if (distance_to_segment(p, a, b) <= kSliderOutlineTolerance_m) return true;
     if ((a.y() > y) != (b.y() > y)) {
       const double x_cross = a.x() + (y - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
       if (x < x_cross) inside = !inside;
@@ -124,76 +134,41 @@ SliderGeometry::SliderGeometry(SliderGeometryParams p) : p_(std::move(p)) {
 
   const double L = p_.length_m;
   const double W = p_.width_m;
-  const double tol = kAbsVertexTolerance_m;
+  const double tol = kSliderOutlineTolerance_m;
   Eigen::Vector2d& nominal = p_.nominal_point_m;
-  if (std::isnan(nominal.x()) && std::isnan(nominal.y())) {
-    nominal = Eigen::Vector2d(L, 0.5 * W);
-  } else if (!nominal.allFinite() || nominal.x() < -tol || nominal.x() > L + tol ||
-             nominal.y() < -tol || nominal.y() > W + tol) {
-    fail("nominal_point_m (" + num(nominal.x()) + ", " + num(nominal.y()) +
-         ") m must lie on the slider [0, " + num(L) + "] x [0, " + num(W) + "] m");
-  }
-  nominal.x() = std::clamp(nominal.x(), 0.0, L);
-  nominal.y() = std::clamp(nominal.y(), 0.0, W);
-  for (std::size_t k = 0; k < p_.points_of_interest_m.size(); ++k) {
-    Eigen::Vector2d& q = p_.points_of_interest_m[k];
-    if (!q.allFinite() || q.x() < -tol || q.x() > L + tol || q.y() < -tol || q.y() > W + tol) {
-      fail("point of interest " + std::to_string(k + 1) + " (" + num(q.x()) + ", " + num(q.y()) +
-           ") m must lie on the slider [0, " + num(L) + "] x [0, " + num(W) + "] m");
-    }
-    q.x() = std::clamp(q.x(), 0.0, L);
-    q.y() = std::clamp(q.y(), 0.0, W);
-  }
+  if (std::isnan(nominal.x()) && std::isnan(nominal.y())) nominal = Eigen::Vector2d(L, 0.5 * W);
+  put_on_slider(nominal, L, W, "nominal_point_m");
+  for (std::size_t k = 0; k < p_.points_of_interest_m.size(); ++k)
+    put_on_slider(p_.points_of_interest_m[k], L, W, "point of interest " + std::to_string(k + 1));
 
   for (std::size_t l = 0; l < p_.layers.size(); ++l) {
-    AbsLayer& layer = p_.layers[l];
+    RecessLayer& layer = p_.layers[l];
     if (!std::isfinite(layer.depth_m) || !std::isfinite(layer.depth_slope_x) ||
         !std::isfinite(layer.depth_slope_y)) {
       fail("layer " + std::to_string(l) + ": depth_m = " + num(layer.depth_m) + ", slopes (" +
            num(layer.depth_slope_x) + ", " + num(layer.depth_slope_y) + ") must be finite");
     }
     for (std::size_t k = 0; k < layer.polygons.size(); ++k) {
-      AbsPolygon& poly = layer.polygons[k];
-      const std::size_t n = poly.size();
-      if (n < 3) {
-        fail(where(l, k) + ": has " + std::to_string(n) + " vertices, a polygon needs at least 3");
-      }
-      for (std::size_t v = 0; v < n; ++v) {
-        Eigen::Vector2d& q = poly[v];
-        if (!q.allFinite() || q.x() < -tol || q.x() > L + tol || q.y() < -tol || q.y() > W + tol) {
-          fail(where(l, k) + ", vertex " + std::to_string(v) + " (" + num(q.x()) + ", " +
-               num(q.y()) + ") m lies outside the slider rectangle [0, " + num(L) + "] x [0, " +
+      Polygon& poly = layer.polygons[k];
+      for (std::size_t v = 0; v < poly.size(); ++v) {
+        Point2D& q = poly[v];
+        if (!std::isfinite(q.x_m) || !std::isfinite(q.y_m) || q.x_m < -tol || q.x_m > L + tol ||
+            q.y_m < -tol || q.y_m > W + tol) {
+          fail(where(l, k) + ", vertex " + std::to_string(v) + " (" + num(q.x_m) + ", " +
+               num(q.y_m) + ") m lies outside the slider rectangle [0, " + num(L) + "] x [0, " +
                num(W) + "] m");
         }
-        q.x() = std::clamp(q.x(), 0.0, L);
-        q.y() = std::clamp(q.y(), 0.0, W);
+        q.x_m = std::clamp(q.x_m, 0.0, L);
+        q.y_m = std::clamp(q.y_m, 0.0, W);
       }
-      for (std::size_t v = 0; v < n; ++v) {
-        const std::size_t next = (v + 1) % n;
-        if ((poly[next] - poly[v]).norm() <= tol) {
-          fail(where(l, k) + ", vertex " + std::to_string(next) + " repeats vertex " +
-               std::to_string(v) + " (" + num(poly[v].x()) + ", " + num(poly[v].y()) + ") m");
-        }
-      }
-      for (std::size_t e = 0; e < n; ++e) {
-        for (std::size_t f = e + 2; f < n; ++f) {
-          if (e == 0 && f == n - 1) continue;  // adjacent through vertex 0
-          if (cross_properly(poly[e], poly[(e + 1) % n], poly[f], poly[(f + 1) % n])) {
-            fail(where(l, k) + " is self-intersecting: edge from vertex " + std::to_string(e) +
-                 " to " + std::to_string((e + 1) % n) + " crosses edge from vertex " +
-                 std::to_string(f) + " to " + std::to_string((f + 1) % n));
-          }
-        }
-      }
-      if (std::abs(signed_area_m2(poly)) <= tol * tol) {
-        fail(where(l, k) + " has zero area (its vertices are collinear)");
-      }
+      if (const auto defect = find_polygon_defect(poly, kSliderGeometryPolygonRules))
+        fail(where(l, k) + defect_text(*defect, poly));
       // A plane's extremes over a polygon are at its vertices; a plane through a depth of 0
       // (a flush ramp, a wall from a flush pad) gives there -1e-21 m or so: round-off.
       const double round_off = depth_plane_round_off_m(
           {layer.depth_m, layer.depth_slope_x, layer.depth_slope_y}, L, W);
-      for (std::size_t v = 0; v < n; ++v) {
-        const double d = layer.depth_at(poly[v].x(), poly[v].y());
+      for (std::size_t v = 0; v < poly.size(); ++v) {
+        const double d = layer.depth_at(poly[v].x_m, poly[v].y_m);
         if (d < -round_off || d >= p_.thickness_m) {
           fail(where(l, k) + ", vertex " + std::to_string(v) + ": the depth there, " + num(d) +
                " m, must be >= 0 and less than the slider thickness " + num(p_.thickness_m) +
@@ -201,11 +176,11 @@ SliderGeometry::SliderGeometry(SliderGeometryParams p) : p_(std::move(p)) {
         }
       }
       PolygonRef ref{static_cast<int>(l), static_cast<int>(k), L, 0.0, W, 0.0};
-      for (const Eigen::Vector2d& q : poly) {
-        ref.x_min = std::min(ref.x_min, q.x());
-        ref.x_max = std::max(ref.x_max, q.x());
-        ref.y_min = std::min(ref.y_min, q.y());
-        ref.y_max = std::max(ref.y_max, q.y());
+      for (const Point2D& q : poly) {
+        ref.x_min = std::min(ref.x_min, q.x_m);
+        ref.x_max = std::max(ref.x_max, q.x_m);
+        ref.y_min = std::min(ref.y_min, q.y_m);
+        ref.y_max = std::max(ref.y_max, q.y_m);
       }
       polygons_.push_back(ref);
     }
@@ -219,7 +194,7 @@ double SliderGeometry::recess_depth_m(double x_m, double y_m) const {
   for (const PolygonRef& ref : polygons_) {
     if (ref.layer == last_layer) continue;  // the layer is applied once
     if (!contains(polygon(ref), x_m, y_m)) continue;
-    const AbsLayer& layer = p_.layers[static_cast<std::size_t>(ref.layer)];
+    const RecessLayer& layer = p_.layers[static_cast<std::size_t>(ref.layer)];
     const double d = layer.depth_at(x_m, y_m);
     switch (layer.rule) {
       case LayerRule::kOverride: depth = d; break;
@@ -238,7 +213,7 @@ int SliderGeometry::layer_among(double x_m, double y_m, const std::vector<int>& 
   for (int idx : candidates) {
     const PolygonRef& ref = polygons_[static_cast<std::size_t>(idx)];
     if (ref.layer == last_layer || !contains(polygon(ref), x_m, y_m)) continue;
-    const AbsLayer& layer = p_.layers[static_cast<std::size_t>(ref.layer)];
+    const RecessLayer& layer = p_.layers[static_cast<std::size_t>(ref.layer)];
     const double d = layer.depth_at(x_m, y_m);
     const bool wins = layer.rule == LayerRule::kOverride ||
                       (layer.rule == LayerRule::kDeeper && d > depth) ||
@@ -265,7 +240,7 @@ double SliderGeometry::geometric_gap_m(double x_m, double y_m) const {
 
 void SliderGeometry::pieces(double x0, double x1, double y0, double y1,
                             std::vector<int>& candidates, std::vector<Piece>& out) const {
-  const double tol = kAbsVertexTolerance_m;
+  const double tol = kSliderOutlineTolerance_m;
   out.clear();
   candidates.clear();
   for (int idx = 0; idx < static_cast<int>(polygons_.size()); ++idx) {
@@ -285,26 +260,26 @@ void SliderGeometry::pieces(double x0, double x1, double y0, double y1,
   auto add_break = [&](double x) {
     if (x > x0 && x < x1) breaks.push_back(x);
   };
-  auto add_line = [&](const Eigen::Vector2d& left, const Eigen::Vector2d& right) {
-    Edge e{left.x(), right.x(), left.y(), (right.y() - left.y()) / (right.x() - left.x())};
+  auto add_line = [&](const Point2D& left, const Point2D& right) {
+    Edge e{left.x_m, right.x_m, left.y_m, (right.y_m - left.y_m) / (right.x_m - left.x_m)};
     for (double yc : {y0, y1}) {  // crossings of the box's bottom and top
-      if ((left.y() - yc) * (right.y() - yc) < 0.0) add_break(left.x() + (yc - left.y()) / e.slope);
+      if ((left.y_m - yc) * (right.y_m - yc) < 0.0) add_break(left.x_m + (yc - left.y_m) / e.slope);
     }
     edges.push_back(e);
   };
   for (int idx : candidates) {
-    const AbsPolygon& poly = polygon(polygons_[static_cast<std::size_t>(idx)]);
+    const Polygon& poly = polygon(polygons_[static_cast<std::size_t>(idx)]);
     const std::size_t n = poly.size();
     for (std::size_t v = 0; v < n; ++v) {
-      const Eigen::Vector2d& a = poly[v];
-      const Eigen::Vector2d& b = poly[(v + 1) % n];
-      const double ex_lo = std::min(a.x(), b.x()), ex_hi = std::max(a.x(), b.x());
-      const double ey_lo = std::min(a.y(), b.y()), ey_hi = std::max(a.y(), b.y());
+      const Point2D& a = poly[v];
+      const Point2D& b = poly[(v + 1) % n];
+      const double ex_lo = std::min(a.x_m, b.x_m), ex_hi = std::max(a.x_m, b.x_m);
+      const double ey_lo = std::min(a.y_m, b.y_m), ey_hi = std::max(a.y_m, b.y_m);
       if (ex_hi < x0 || ex_lo > x1 || ey_hi < y0 || ey_lo > y1) continue;
-      add_break(a.x());
-      add_break(b.x());
-      if (a.x() == b.x()) continue;  // vertical: only its breakpoint matters
-      add_line(a.x() < b.x() ? a : b, a.x() < b.x() ? b : a);
+      add_break(a.x_m);
+      add_break(b.x_m);
+      if (a.x_m == b.x_m) continue;  // vertical: only its breakpoint matters
+      add_line(a.x_m < b.x_m ? a : b, a.x_m < b.x_m ? b : a);
     }
   }
   // Where a kDeeper or kShallower layer's plane equals another plane that may lie under it
@@ -315,11 +290,11 @@ void SliderGeometry::pieces(double x0, double x1, double y0, double y1,
     if (layer != layers.back()) layers.push_back(layer);
   }
   for (std::size_t a = 1; a < layers.size(); ++a) {
-    const AbsLayer& la = p_.layers[static_cast<std::size_t>(layers[a])];
+    const RecessLayer& la = p_.layers[static_cast<std::size_t>(layers[a])];
     if (la.rule == LayerRule::kOverride) continue;
     for (std::size_t b = 0; b < a; ++b) {
       // (plane a - plane b)(x, y) = c + gx x + gy y = 0
-      const AbsLayer* lb = layers[b] < 0 ? nullptr : &p_.layers[static_cast<std::size_t>(layers[b])];
+      const RecessLayer* lb = layers[b] < 0 ? nullptr : &p_.layers[static_cast<std::size_t>(layers[b])];
       const double c = la.depth_m - (lb ? lb->depth_m : 0.0);
       const double gx = la.depth_slope_x - (lb ? lb->depth_slope_x : 0.0);
       const double gy = la.depth_slope_y - (lb ? lb->depth_slope_y : 0.0);
@@ -330,8 +305,8 @@ void SliderGeometry::pieces(double x0, double x1, double y0, double y1,
         const double xa = -(c + gy * y0) / gx, xb = -(c + gy * y1) / gx;
         add_break(xa);
         add_break(xb);
-        if (xa != xb) add_line(xa < xb ? Eigen::Vector2d(xa, y0) : Eigen::Vector2d(xb, y1),
-                               xa < xb ? Eigen::Vector2d(xb, y1) : Eigen::Vector2d(xa, y0));
+        if (xa != xb) add_line(xa < xb ? Point2D{xa, y0} : Point2D{xb, y1},
+                               xa < xb ? Point2D{xb, y1} : Point2D{xa, y0});
       }
     }
   }
@@ -442,20 +417,20 @@ double SliderGeometry::min_geometric_gap_m(double x0, double x1, double y0, doub
 std::vector<double> SliderGeometry::feature_x_m() const {
   std::vector<double> xs;
   for (const PolygonRef& r : polygons_) {
-    for (const Eigen::Vector2d& q : polygon(r)) xs.push_back(q.x());
+    for (const Point2D& q : polygon(r)) xs.push_back(q.x_m);
   }
-  return merged_sorted(std::move(xs), kAbsVertexTolerance_m);
+  return merged_sorted(std::move(xs), kSliderOutlineTolerance_m);
 }
 
 std::vector<double> SliderGeometry::feature_y_m() const {
   std::vector<double> ys;
   for (const PolygonRef& r : polygons_) {
-    for (const Eigen::Vector2d& q : polygon(r)) ys.push_back(q.y());
+    for (const Point2D& q : polygon(r)) ys.push_back(q.y_m);
   }
-  return merged_sorted(std::move(ys), kAbsVertexTolerance_m);
+  return merged_sorted(std::move(ys), kSliderOutlineTolerance_m);
 }
 
-AbsLayer taper_layer(double slider_length_m, double slider_width_m, double length_m,
+RecessLayer taper_layer(double slider_length_m, double slider_width_m, double length_m,
                      double angle_rad) {
   if (!(length_m > 0.0 && length_m <= slider_length_m)) {
     fail("the taper length " + num(length_m) + " m must be in (0, " + num(slider_length_m) +
@@ -464,9 +439,9 @@ AbsLayer taper_layer(double slider_length_m, double slider_width_m, double lengt
   if (!(angle_rad > 0.0 && angle_rad < 0.5 * M_PI)) {
     fail("the taper angle " + num(angle_rad) + " rad must be in (0, pi/2)");
   }
-  AbsLayer layer;
+  RecessLayer layer;
   layer.rule = LayerRule::kDeeper;
-  layer.depth_m = length_m * angle_rad;  // the small-angle form: recess xt * ht at x = 0
+  layer.depth_m = length_m * angle_rad;  // small-angle form (tan ht ~ ht): recess xt ht at x = 0
   layer.depth_slope_x = -angle_rad;
   layer.polygons = {{{0.0, 0.0}, {length_m, 0.0}, {length_m, slider_width_m}, {0.0, slider_width_m}}};
   return layer;
@@ -474,29 +449,32 @@ AbsLayer taper_layer(double slider_length_m, double slider_width_m, double lengt
 
 namespace {
 
-// The polygon without vertices repeating the one before (within kAbsVertexTolerance_m), the
+// The polygon without vertices repeating the one before (within kSliderOutlineTolerance_m), the
 // last compared with the first.
-AbsPolygon without_repeats(const AbsPolygon& poly) {
-  AbsPolygon merged;
-  for (const Eigen::Vector2d& q : poly) {
-    if (merged.empty() || (q - merged.back()).norm() > kAbsVertexTolerance_m) merged.push_back(q);
+Polygon without_repeats(const Polygon& poly) {
+  Polygon merged;
+  for (const Point2D& q : poly) {
+    if (merged.empty() || (vec(q) - vec(merged.back())).norm() > kSliderOutlineTolerance_m)
+      merged.push_back(q);
   }
-  while (merged.size() > 1 && (merged.front() - merged.back()).norm() <= kAbsVertexTolerance_m) {
+  while (merged.size() > 1 &&
+         (vec(merged.front()) - vec(merged.back())).norm() <= kSliderOutlineTolerance_m) {
     merged.pop_back();
   }
   return merged;
 }
 
 // Keeps the part of a polygon where a + b x + c y >= 0 (Sutherland-Hodgman, one plane).
-AbsPolygon clip(const AbsPolygon& poly, double a, double b, double c) {
-  AbsPolygon out;
-  const auto f = [&](const Eigen::Vector2d& q) { return a + b * q.x() + c * q.y(); };
+Polygon clip(const Polygon& poly, double a, double b, double c) {
+  Polygon out;
+  const auto f = [&](const Point2D& q) { return a + b * q.x_m + c * q.y_m; };
   for (std::size_t i = 0; i < poly.size(); ++i) {
-    const Eigen::Vector2d& p0 = poly[i];
-    const Eigen::Vector2d& p1 = poly[(i + 1) % poly.size()];
+    const Point2D& p0 = poly[i];
+    const Point2D& p1 = poly[(i + 1) % poly.size()];
     const double f0 = f(p0), f1 = f(p1);
     if (f0 >= 0.0) out.push_back(p0);
-    if ((f0 >= 0.0) != (f1 >= 0.0)) out.push_back(p0 + (p1 - p0) * (f0 / (f0 - f1)));
+    if ((f0 >= 0.0) != (f1 >= 0.0))
+      out.push_back(point(vec(p0) + (vec(p1) - vec(p0)) * (f0 / (f0 - f1))));
   }
   return without_repeats(out);
 }
@@ -507,7 +485,7 @@ constexpr double kMiterLimit = 0.5;
 
 }  // namespace
 
-std::vector<AbsLayer> wall_layers(const AbsPolygon& polygon, double step_depth_m,
+std::vector<RecessLayer> wall_layers(const Polygon& polygon, double step_depth_m,
                                   const std::vector<const WallShape*>& walls,
                                   double slider_length_m, double slider_width_m) {
   const std::size_t n = polygon.size();
@@ -518,7 +496,7 @@ std::vector<AbsLayer> wall_layers(const AbsPolygon& polygon, double step_depth_m
   const double orientation_sign = signed_area_m2(polygon) > 0.0 ? 1.0 : -1.0;
   std::vector<Eigen::Vector2d> normal(n);  // outward unit normal of edge e
   for (std::size_t e = 0; e < n; ++e) {
-    const Eigen::Vector2d t = (polygon[(e + 1) % n] - polygon[e]).normalized();
+    const Eigen::Vector2d t = (vec(polygon[(e + 1) % n]) - vec(polygon[e])).normalized();
     normal[e] = orientation_sign * Eigen::Vector2d(t.y(), -t.x());
   }
   // Direction along which the offset lines of edge e end at vertex v (distance s -> s * dir).
@@ -526,7 +504,7 @@ std::vector<AbsLayer> wall_layers(const AbsPolygon& polygon, double step_depth_m
     const double c = 1.0 + normal[e].dot(normal[other]);
     return c < kMiterLimit ? normal[e] : Eigen::Vector2d((normal[e] + normal[other]) / c);
   };
-  std::vector<AbsLayer> out;
+  std::vector<RecessLayer> out;
   for (std::size_t e = 0; e < n; ++e) {
     const WallShape* wall = walls[e];
     if (wall == nullptr) continue;
@@ -554,33 +532,35 @@ std::vector<AbsLayer> wall_layers(const AbsPolygon& polygon, double step_depth_m
       s_last = s_in[k];
       r_last = r_in[k];
     }
-    const Eigen::Vector2d& a = polygon[e];
-    const Eigen::Vector2d& b = polygon[(e + 1) % n];
+    const Eigen::Vector2d a = vec(polygon[e]);
+    const Eigen::Vector2d b = vec(polygon[(e + 1) % n]);
     const Eigen::Vector2d da = end_direction(e, (e + n - 1) % n);
     const Eigen::Vector2d db = end_direction(e, (e + 1) % n);
     const Eigen::Vector2d& nn = normal[e];
     for (std::size_t k = 0; k + 1 < s.size(); ++k) {
-      const AbsPolygon quad{a + s[k] * da, b + s[k] * db, b + s[k + 1] * db, a + s[k + 1] * da};
+      const Polygon quad{point(a + s[k] * da), point(b + s[k] * db), point(b + s[k + 1] * db),
+                         point(a + s[k + 1] * da)};
       // The strip folds over when its ends cross: the wall is wider than the corners allow.
-      if (cross_properly(quad[1], quad[2], quad[3], quad[0]) ||
-          (b - a).dot(quad[1] - quad[0]) <= 0.0 || (b - a).dot(quad[2] - quad[3]) <= 0.0) {
+      if (segments_cross(quad[1], quad[2], quad[3], quad[0]) ||
+          (b - a).dot(vec(quad[1]) - vec(quad[0])) <= 0.0 ||
+          (b - a).dot(vec(quad[2]) - vec(quad[3])) <= 0.0) {
         fail("the wall outside the edge from vertex " + std::to_string(e + 1) + " to " +
              std::to_string((e + 1) % n + 1) + " (counted from 1) reaches " + num(s[k + 1]) +
              " m from it, more than the corners of that edge allow");
       }
-      AbsPolygon piece = clip(quad, 0.0, 1.0, 0.0);
+      Polygon piece = clip(quad, 0.0, 1.0, 0.0);
       piece = clip(piece, slider_length_m, -1.0, 0.0);
       piece = clip(piece, 0.0, 0.0, 1.0);
       piece = clip(piece, slider_width_m, 0.0, -1.0);
       // Onto the slider as the SliderGeometry constructor puts its vertices (the clipping
       // leaves them there but for its round-off), which may bring two within the tolerance.
-      for (Eigen::Vector2d& q : piece) {
-        q.x() = std::clamp(q.x(), 0.0, slider_length_m);
-        q.y() = std::clamp(q.y(), 0.0, slider_width_m);
+      for (Point2D& q : piece) {
+        q.x_m = std::clamp(q.x_m, 0.0, slider_length_m);
+        q.y_m = std::clamp(q.y_m, 0.0, slider_width_m);
       }
       piece = without_repeats(piece);
-      if (piece.size() < 3 || std::abs(signed_area_m2(piece)) <= kAbsVertexTolerance_m * kAbsVertexTolerance_m) continue;
-      AbsLayer layer;
+      if (piece.size() < 3 || std::abs(signed_area_m2(piece)) <= kSliderOutlineTolerance_m * kSliderOutlineTolerance_m) continue;
+      RecessLayer layer;
       layer.rule = LayerRule::kShallower;
       // depth = r_k + k (n . (p - a) - s_k), k the profile's slope
       const double slope = (r[k + 1] - r[k]) / (s[k + 1] - s[k]);
@@ -594,8 +574,7 @@ std::vector<AbsLayer> wall_layers(const AbsPolygon& polygon, double step_depth_m
       const double lowest_allowed = std::min(r[k], r[k + 1]);
       for (int attempt = 0; attempt < 8; ++attempt) {
         double lowest = std::numeric_limits<double>::infinity();
-        for (const Eigen::Vector2d& q : piece)
-          lowest = std::min(lowest, layer.depth_at(q.x(), q.y()));
+        for (const Point2D& q : piece) lowest = std::min(lowest, layer.depth_at(q.x_m, q.y_m));
         if (!(lowest < lowest_allowed)) break;
         layer.depth_m =
             std::max(layer.depth_m + (lowest_allowed - lowest),
@@ -615,7 +594,7 @@ TensorGrid make_abs_grid(const SliderGeometry& geometry, int nx, int ny,
   auto interior = [](std::vector<double> features, double extent) {
     std::vector<double> out;
     for (double s : features) {
-      if (s > kAbsVertexTolerance_m && s < extent - kAbsVertexTolerance_m) out.push_back(s);
+      if (s > kSliderOutlineTolerance_m && s < extent - kSliderOutlineTolerance_m) out.push_back(s);
     }
     return out;
   };

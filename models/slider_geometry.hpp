@@ -8,14 +8,10 @@
 #include <limits>
 #include <vector>
 
+#include "core/polygon.hpp"
 #include "core/tensor_grid.hpp"
 
 namespace opshock {
-
-// Vertices (x, y) in order, slider frame, metres; the closing edge runs from the last vertex
-// back to the first. Named AbsPolygon, not Polygon: core/polygon.hpp's opshock::Polygon (a
-// configuration type over Point2D) would clash in any file that includes both.
-using AbsPolygon = std::vector<Eigen::Vector2d>;
 
 // How a layer's depth combines with the depth the layers before it give, where it covers.
 enum class LayerRule {
@@ -24,14 +20,14 @@ enum class LayerRule {
   kShallower,  // the shallower of the two (a sloped wall)
 };
 
-// One recess level: the region covered by its polygons lies
+// One recess level: the region covered by its polygons (core/polygon.hpp, slider frame) lies
 //   depth(x, y) = depth_m + depth_slope_x x + depth_slope_y y
 // below the ABS's reference (top) surface, away from the disk, combined with the layers
 // before it by `rule`. A step has no slope (depth_m is its depth); a ramp's depth_m is its
 // plane's depth at the slider-frame origin.
-struct AbsLayer {
+struct RecessLayer {
   double depth_m = 0.0;
-  std::vector<AbsPolygon> polygons;
+  std::vector<Polygon> polygons;
   double depth_slope_x = 0.0;  // m per m
   double depth_slope_y = 0.0;
   LayerRule rule = LayerRule::kOverride;
@@ -52,19 +48,19 @@ struct SliderGeometryParams {
   // centre (L, W/2); SliderGeometry stores the resolved point.
   Eigen::Vector2d nominal_point_m =
       Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
-  std::vector<AbsLayer> layers;  // applied in order; a later layer overrides where they overlap
+  std::vector<RecessLayer> layers;  // applied in order; a later layer overrides where they overlap
   // Points whose gaps are reported besides the nominal point's (on the slider).
   std::vector<Eigen::Vector2d> points_of_interest_m;
 };
 
-// Polygon validity and containment, to the vertex tolerance kAbsVertexTolerance_m:
+// Polygon validity and containment, to the vertex tolerance kSliderOutlineTolerance_m
+// (core/polygon.hpp):
 // - every vertex lies in [0, L] x [0, W] up to the tolerance (and is then clamped into it);
-// - no vertex repeats the previous one, the area is not zero;
-// - no two non-adjacent edges cross properly (a crossing interior to both). Touching and
-//   collinear overlap are accepted, so a keyhole polygon can describe a region with a hole;
-//   containment uses the even-odd rule.
+// - find_polygon_defect under kSliderGeometryPolygonRules finds nothing: no vertex repeats the
+//   previous one, no two edges cross at a point interior to both, the area is not zero.
+//   Touching and collinear overlap are accepted, so a keyhole polygon can describe a region
+//   with a hole; containment uses the even-odd rule.
 // A point within the tolerance of a polygon's boundary is inside it.
-inline constexpr double kAbsVertexTolerance_m = 1e-12;
 
 class SliderGeometry {
  public:
@@ -142,7 +138,7 @@ class SliderGeometry {
   // and the depth between consecutive ones is one plane.
   void pieces(double x0, double x1, double y0, double y1, std::vector<int>& candidates,
               std::vector<Piece>& out) const;
-  const AbsPolygon& polygon(const PolygonRef& ref) const {
+  const Polygon& polygon(const PolygonRef& ref) const {
     return p_.layers[ref.layer].polygons[ref.polygon];
   }
 
@@ -155,7 +151,7 @@ class SliderGeometry {
 // 0 at x = length_m, across the whole width, kept where deeper than the layers before it.
 // Throws std::invalid_argument for a length outside (0, slider_length_m] or an angle outside
 // (0, pi/2).
-AbsLayer taper_layer(double slider_length_m, double slider_width_m, double length_m,
+RecessLayer taper_layer(double slider_length_m, double slider_width_m, double length_m,
                      double angle_rad);
 
 // A sloped wall's profile: at distance distances_m[i] outward from the edge (increasing, the
@@ -175,7 +171,7 @@ struct WallShape {
 // is sharper than 60 degrees; its depth is the profile clamped to >= step_depth_m, and it is
 // clipped to the slider [0, L] x [0, W]. Throws std::invalid_argument naming the edge where
 // a wall is wider than its corners allow (its strip would fold over).
-std::vector<AbsLayer> wall_layers(const AbsPolygon& polygon, double step_depth_m,
+std::vector<RecessLayer> wall_layers(const Polygon& polygon, double step_depth_m,
                                   const std::vector<const WallShape*>& walls,
                                   double slider_length_m, double slider_width_m);
 

@@ -830,15 +830,15 @@ TEST(ContactSurface, ScreeningBoundsHoldOnRampsTapersAndWalls) {
   // surface's lowest gap (sampled on 401 x 401 points) and within the attitude's slack of it.
   SliderGeometryParams p = slider_geometry_params(default_config());
   p.crown_m = p.camber_m = 0.0;
-  AbsLayer ramp;
+  RecessLayer ramp;
   ramp.depth_m = 0.3e-6;
   ramp.depth_slope_x = -0.4e-3;  // 0.3 um at x = 0 to 0.14 um at 0.4 mm
   ramp.polygons = {{{0.0, 0.1e-3}, {0.4e-3, 0.05e-3}, {0.4e-3, 0.65e-3}, {0.0, 0.6e-3}}};
   p.layers.push_back(ramp);
-  const AbsPolygon pad{{0.45e-3, 0.2e-3}, {0.6e-3, 0.2e-3}, {0.6e-3, 0.5e-3}, {0.45e-3, 0.5e-3}};
+  const Polygon pad{{0.45e-3, 0.2e-3}, {0.6e-3, 0.2e-3}, {0.6e-3, 0.5e-3}, {0.45e-3, 0.5e-3}};
   p.layers.push_back({0.0, {pad}});
   const WallShape wall{{0.0, 15e-6}, {0.0, 2.3e-6}};
-  for (AbsLayer& l : wall_layers(pad, 0.0, {&wall, &wall, &wall, &wall}, p.length_m, p.width_m))
+  for (RecessLayer& l : wall_layers(pad, 0.0, {&wall, &wall, &wall, &wall}, p.length_m, p.width_m))
     p.layers.push_back(std::move(l));
   p.layers.push_back(taper_layer(p.length_m, p.width_m, 40e-6, 0.02));
   const SliderGeometry slider(p);

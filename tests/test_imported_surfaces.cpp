@@ -76,7 +76,7 @@ double incompressible_load(const std::vector<Knot>& knots) {
 // The finite-volume load per unit width of the centre row, (P - 1) / Lambda integrated over
 // X, of a slider kPlaneLength x kWidth with these layers at the flat attitude z = kFlatGap,
 // on nx uniform cells along x and 9 across.
-double fv_load(const std::vector<AbsLayer>& layers, int nx, Attitude attitude = {kFlatGap, 0, 0}) {
+double fv_load(const std::vector<RecessLayer>& layers, int nx, Attitude attitude = {kFlatGap, 0, 0}) {
   SliderGeometryParams p;
   p.length_m = kPlaneLength;
   p.width_m = kWidth;
@@ -103,7 +103,7 @@ double fv_load(const std::vector<AbsLayer>& layers, int nx, Attitude attitude = 
   return w;
 }
 
-AbsPolygon whole(double x0 = 0.0, double x1 = kPlaneLength) {
+Polygon whole(double x0 = 0.0, double x1 = kPlaneLength) {
   return {{x0, 0.0}, {x1, 0.0}, {x1, kWidth}, {x0, kWidth}};
 }
 
@@ -113,7 +113,7 @@ constexpr double kLoadTolerance = 1e-3;
 TEST(ImportedSurfaces, ARampIsTheInclinedPlaneSlider) {
   // A ramp over the whole slider, 100 nm deep at the leading edge to 0 at the trailing edge:
   // H = 2 - X at zero pitch, the plane slider with K = 1, W = ln 2 - 2/3.
-  AbsLayer ramp;
+  RecessLayer ramp;
   ramp.depth_m = kFlatGap;
   ramp.depth_slope_x = -kFlatGap / kPlaneLength;
   ramp.polygons = {whole()};
@@ -131,13 +131,13 @@ TEST(ImportedSurfaces, ATaperedLeadingEdgeMatchesTheTaperFlatSlider) {
   // A taper 0.25 L long, 100 nm deep at the leading edge, on a flat slider: H from 2 at X = 0
   // to 1 at X = 0.25, then 1. On 200 cells the taper's end is a face.
   const double xt = 0.25 * kPlaneLength;
-  const AbsLayer taper = taper_layer(kPlaneLength, kWidth, xt, kFlatGap / xt);
+  const RecessLayer taper = taper_layer(kPlaneLength, kWidth, xt, kFlatGap / xt);
   const double exact = incompressible_load({{0.0, 2.0}, {0.25, 1.0}, {1.0, 1.0}});
   std::printf("taper-flat slider: W / Lambda = %.6f (1-D)\n", exact);
   EXPECT_NEAR(fv_load({taper}, 200), exact, kLoadTolerance * exact);
   // Under a shallower surface the taper is kept where deeper: on a 40 nm step everywhere it
   // takes over from X = 0.15 (H = 1.4 there).
-  AbsLayer step;
+  RecessLayer step;
   step.depth_m = 0.4 * kFlatGap;
   step.polygons = {whole()};
   const double under = incompressible_load({{0.0, 2.0}, {0.15, 1.4}, {1.0, 1.4}});
@@ -150,15 +150,15 @@ TEST(ImportedSurfaces, ASlopedWallFlattensAStepSmoothlyAndConvergesAtSecondOrder
   // by a linear slope w wide (0 at the edge to 100 nm at w). As w -> 0 the load tends to the
   // vertical step's.
   const double xs = 0.6 * kPlaneLength;
-  AbsLayer recess;
+  RecessLayer recess;
   recess.depth_m = kFlatGap;
   recess.polygons = {whole()};
-  const AbsPolygon pad = whole(xs, kPlaneLength);  // edge 3 runs along x = xs
+  const Polygon pad = whole(xs, kPlaneLength);  // edge 3 runs along x = xs
   const auto layers_for = [&](double w) {
-    std::vector<AbsLayer> layers{recess, AbsLayer{0.0, {pad}}};
+    std::vector<RecessLayer> layers{recess, RecessLayer{0.0, {pad}}};
     if (w > 0.0) {
       const WallShape wall{{0.0, w}, {0.0, kFlatGap}};
-      for (AbsLayer& l : wall_layers(pad, 0.0, {nullptr, nullptr, nullptr, &wall}, kPlaneLength,
+      for (RecessLayer& l : wall_layers(pad, 0.0, {nullptr, nullptr, nullptr, &wall}, kPlaneLength,
                                      kWidth)) {
         layers.push_back(std::move(l));
       }

@@ -192,12 +192,12 @@ SliderGeometry small_abs() {
   p.camber_m = 3e-9;
   p.twist_m = 1e-9;
   auto rect = [](double x0, double x1, double y0, double y1) {
-    return AbsPolygon{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+    return Polygon{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
   };
   p.layers.push_back({2.0e-6, {rect(0, 0.85e-3, 0, 0.70e-3)}});
   p.layers.push_back({0.2e-6, {rect(0, 0.2e-3, 0, 0.70e-3), rect(0.66e-3, 0.8e-3, 0.25e-3, 0.45e-3)}});
   p.layers.push_back({0.0, {rect(0.05e-3, 0.2e-3, 0.03e-3, 0.67e-3),
-                            AbsPolygon{{0.72e-3, 0.28e-3}, {0.85e-3, 0.30e-3}, {0.85e-3, 0.40e-3}, {0.72e-3, 0.42e-3}}}});
+                            Polygon{{0.72e-3, 0.28e-3}, {0.85e-3, 0.30e-3}, {0.85e-3, 0.40e-3}, {0.72e-3, 0.42e-3}}}});
   return SliderGeometry(p);
 }
 
@@ -342,8 +342,8 @@ TEST(Reynolds, JacobianThroughTheRoughnessMatchesFiniteDifferencesNearAndInConta
 // penetrating slider: at a fixed attitude with the trailing edge on the disk or 50 nm into it,
 // halving the floor from 0.4 to 0.2 summit height stds moves the air-bearing force by a few
 // per cent and the peak pressure by much less than the factor 2 of a film that compressed air
-// into the floor (the former 0.1 nm floor of the gap gave 25 MPa at the default case's corner,
-// 3 MPa now).
+// into the floor (a fixed floor of the gap itself, 0.1 nm, would give 25 MPa at the default
+// case's corner, where the flow's floor gives 3 MPa).
 constexpr double kFloorForceSensitivity = 0.05;
 constexpr double kFloorPeakPressureRatio = 1.25;
 TEST(Reynolds, PenetratingSliderLoadDoesNotHingeOnTheFlowFloor) {

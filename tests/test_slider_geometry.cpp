@@ -31,7 +31,7 @@ constexpr double kExactAverageTolerance = 1e-12;
 // Positions computed by the grid generator agree to a few ulps of the length.
 constexpr double kPositionTolerance = 1e-14;
 
-AbsPolygon rect(double x0, double y0, double x1, double y1) {
+Polygon rect(double x0, double y0, double x1, double y1) {
   return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
 }
 
@@ -223,8 +223,8 @@ TEST(SliderGeometry, PointDepthsOfAMultiLayerSurface) {
 
 TEST(SliderGeometry, LaterLayersOverrideEarlierOnes) {
   SliderGeometryParams p = box_params();
-  const AbsPolygon a = rect(0.1e-3, 0.1e-3, 0.5e-3, 0.5e-3);
-  const AbsPolygon b = rect(0.3e-3, 0.3e-3, 0.7e-3, 0.6e-3);
+  const Polygon a = rect(0.1e-3, 0.1e-3, 0.5e-3, 0.5e-3);
+  const Polygon b = rect(0.3e-3, 0.3e-3, 0.7e-3, 0.6e-3);
   p.layers = {{1e-6, {a}}, {2e-6, {b}}};
   const SliderGeometry ab(p);
   std::swap(p.layers[0], p.layers[1]);
@@ -259,7 +259,7 @@ double area_below_line(double k, double x0, double x1, double y0, double y1) {
 TEST(SliderGeometry, CellAverageExactForADiagonalEdge) {
   SliderGeometryParams p = box_params();
   const double depth = 1e-6;
-  p.layers = {{depth, {AbsPolygon{{0.0, 0.0}, {kL, 0.0}, {kL, 0.8 * kW}}}}};  // below y = k x
+  p.layers = {{depth, {Polygon{{0.0, 0.0}, {kL, 0.0}, {kL, 0.8 * kW}}}}};  // below y = k x
   const SliderGeometry g(p);
   TensorGrid grid;
   grid.x = make_uniform_grid(kL, 7);
@@ -282,7 +282,7 @@ TEST(SliderGeometry, CellAverageExactForADiagonalEdge) {
   // The square's diagonal halves the diagonal cells exactly.
   SliderGeometryParams q = box_params();
   q.width_m = q.length_m;
-  q.layers = {{depth, {AbsPolygon{{0.0, 0.0}, {kL, 0.0}, {0.0, kL}}}}};
+  q.layers = {{depth, {Polygon{{0.0, 0.0}, {kL, 0.0}, {0.0, kL}}}}};
   const SliderGeometry tri(q);
   TensorGrid square;
   square.x = make_uniform_grid(kL, 4);
@@ -303,20 +303,23 @@ TEST(SliderGeometry, CellAverageExactForADiagonalEdge) {
 // centroid): a computation independent of the slab decomposition.
 
 // Keeps the part of `poly` where a + b x + c y >= 0.
-AbsPolygon clip_half_plane(const AbsPolygon& poly, double a, double b, double c) {
-  AbsPolygon out;
-  const auto f = [&](const Eigen::Vector2d& q) { return a + b * q.x() + c * q.y(); };
+Polygon clip_half_plane(const Polygon& poly, double a, double b, double c) {
+  Polygon out;
+  const auto f = [&](const Point2D& q) { return a + b * q.x_m + c * q.y_m; };
   for (std::size_t i = 0; i < poly.size(); ++i) {
-    const Eigen::Vector2d& p0 = poly[i];
-    const Eigen::Vector2d& p1 = poly[(i + 1) % poly.size()];
+    const Point2D& p0 = poly[i];
+    const Point2D& p1 = poly[(i + 1) % poly.size()];
     const double f0 = f(p0), f1 = f(p1);
     if (f0 >= 0.0) out.push_back(p0);
-    if ((f0 >= 0.0) != (f1 >= 0.0)) out.push_back(p0 + (p1 - p0) * (f0 / (f0 - f1)));
+    if ((f0 >= 0.0) != (f1 >= 0.0)) {
+      const double t = f0 / (f0 - f1);
+      out.push_back({p0.x_m + (p1.x_m - p0.x_m) * t, p0.y_m + (p1.y_m - p0.y_m) * t});
+    }
   }
   return out;
 }
 
-AbsPolygon clip_to_box(AbsPolygon poly, double x0, double x1, double y0, double y1) {
+Polygon clip_to_box(Polygon poly, double x0, double x1, double y0, double y1) {
   poly = clip_half_plane(poly, -x0, 1.0, 0.0);
   poly = clip_half_plane(poly, x1, -1.0, 0.0);
   poly = clip_half_plane(poly, -y0, 0.0, 1.0);
@@ -324,15 +327,15 @@ AbsPolygon clip_to_box(AbsPolygon poly, double x0, double x1, double y0, double 
 }
 
 // Integral of the plane d0 + gx x + gy y over a polygon (any orientation).
-double plane_integral(const AbsPolygon& poly, double d0, double gx, double gy) {
+double plane_integral(const Polygon& poly, double d0, double gx, double gy) {
   double twice_area = 0.0, cx = 0.0, cy = 0.0;
   for (std::size_t i = 0; i < poly.size(); ++i) {
-    const Eigen::Vector2d& p = poly[i];
-    const Eigen::Vector2d& q = poly[(i + 1) % poly.size()];
-    const double cross = p.x() * q.y() - q.x() * p.y();
+    const Point2D& p = poly[i];
+    const Point2D& q = poly[(i + 1) % poly.size()];
+    const double cross = p.x_m * q.y_m - q.x_m * p.y_m;
     twice_area += cross;
-    cx += (p.x() + q.x()) * cross;
-    cy += (p.y() + q.y()) * cross;
+    cx += (p.x_m + q.x_m) * cross;
+    cy += (p.y_m + q.y_m) * cross;
   }
   if (twice_area == 0.0) return 0.0;
   cx /= 3.0 * twice_area;
@@ -344,7 +347,7 @@ TEST(SliderGeometry, CellAverageOfARampIsExact) {
   // A ramp on a triangle over a cavity: depth 0.2 um at the leading corner rising... a plane
   // sloped in x and y; on a clustered grid whose cells the triangle's edges cut.
   SliderGeometryParams p = box_params();
-  const AbsPolygon triangle{{0.1e-3, 0.05e-3}, {0.8e-3, 0.2e-3}, {0.3e-3, 0.65e-3}};
+  const Polygon triangle{{0.1e-3, 0.05e-3}, {0.8e-3, 0.2e-3}, {0.3e-3, 0.65e-3}};
   const double d0 = 0.9e-6, gx = -0.8e-3, gy = 0.3e-3;  // m, m/m
   p.layers = {{kCavity_m, {rect(0.0, 0.0, kL, kW)}}, {d0, {triangle}, gx, gy}};
   const SliderGeometry g(p);
@@ -358,7 +361,7 @@ TEST(SliderGeometry, CellAverageOfARampIsExact) {
     for (int i = 0; i < grid.nx(); ++i) {
       const double x0 = grid.x.faces[i], x1 = grid.x.faces[i + 1];
       const double y0 = grid.y.faces[j], y1 = grid.y.faces[j + 1];
-      const AbsPolygon in = clip_to_box(triangle, x0, x1, y0, y1);
+      const Polygon in = clip_to_box(triangle, x0, x1, y0, y1);
       const double in_area = in.size() < 3 ? 0.0 : plane_integral(in, 1.0, 0.0, 0.0);
       const double ramp = in.size() < 3 ? 0.0 : plane_integral(in, d0, gx, gy);
       const double exact = (ramp + kCavity_m * (grid.area(i, j) - in_area)) / grid.area(i, j);
@@ -375,13 +378,13 @@ TEST(SliderGeometry, DeeperAndShallowerRulesAreExactAtTheirKinks) {
   const double D = 0.5e-6;
   const double t0 = 1.5e-6, tgx = -4e-3, tgy = 0.5e-3;  // deeper than D for small x
   const double w0 = -0.2e-6, wgx = 1.2e-3, wgy = 1.0e-3;  // shallower than D near the origin
-  const AbsPolygon box = rect(0.0, 0.0, kL, kW);
+  const Polygon box = rect(0.0, 0.0, kL, kW);
   for (const LayerRule rule : {LayerRule::kDeeper, LayerRule::kShallower}) {
     const bool deeper = rule == LayerRule::kDeeper;
     const double c0 = deeper ? t0 : w0, cgx = deeper ? tgx : wgx, cgy = deeper ? tgy : wgy;
     // The plane must stay in [0, thickness) at the polygon's vertices: cover the region where
     // it is >= 0 only (a quadrilateral, clipped by its zero line).
-    const AbsPolygon where = clip_half_plane(box, c0, cgx, cgy);
+    const Polygon where = clip_half_plane(box, c0, cgx, cgy);
     ASSERT_GE(where.size(), 3u);
     SliderGeometryParams p = box_params();
     p.layers = {{D, {box}}, {c0, {where}, cgx, cgy, rule}};
@@ -395,10 +398,10 @@ TEST(SliderGeometry, DeeperAndShallowerRulesAreExactAtTheirKinks) {
       for (int i = 0; i < grid.nx(); ++i) {
         const double x0 = grid.x.faces[i], x1 = grid.x.faces[i + 1];
         const double y0 = grid.y.faces[j], y1 = grid.y.faces[j + 1];
-        const AbsPolygon cell = clip_to_box(where, x0, x1, y0, y1);
+        const Polygon cell = clip_to_box(where, x0, x1, y0, y1);
         // Where the plane wins: plane - D >= 0 (deeper) or D - plane >= 0 (shallower).
         const double s = deeper ? 1.0 : -1.0;
-        const AbsPolygon wins = clip_half_plane(cell, s * (c0 - D), s * cgx, s * cgy);
+        const Polygon wins = clip_half_plane(cell, s * (c0 - D), s * cgx, s * cgy);
         const double win_area = wins.size() < 3 ? 0.0 : plane_integral(wins, 1.0, 0.0, 0.0);
         const double plane = wins.size() < 3 ? 0.0 : plane_integral(wins, c0, cgx, cgy);
         const double exact = (plane + D * (grid.area(i, j) - win_area)) / grid.area(i, j);
@@ -408,7 +411,7 @@ TEST(SliderGeometry, DeeperAndShallowerRulesAreExactAtTheirKinks) {
         // The lowest gap over the cell: the plane's minimum over the cell's corners where
         // it wins, D elsewhere (no profile here).
         double lowest = std::numeric_limits<double>::infinity();
-        for (const Eigen::Vector2d& q : wins) lowest = std::min(lowest, c0 + cgx * q.x() + cgy * q.y());
+        for (const Point2D& q : wins) lowest = std::min(lowest, c0 + cgx * q.x_m + cgy * q.y_m);
         if (win_area < grid.area(i, j) * (1.0 - 1e-12)) lowest = std::min(lowest, D);
         EXPECT_NEAR(g.min_geometric_gap_m(x0, x1, y0, y1), lowest, 1e-12 * D) << i << ", " << j;
       }
@@ -422,7 +425,7 @@ TEST(SliderGeometry, ANearlyVerticalKinkLineIsKept) {
   // x = const must still cut the cells (the y(x) form would overflow).
   const double D = 0.5e-6;
   SliderGeometryParams p = box_params();
-  AbsLayer deeper{1.5e-6, {rect(0.0, 0.0, 0.3e-3, kW)}, -4e-3, 5e-324, LayerRule::kDeeper};
+  RecessLayer deeper{1.5e-6, {rect(0.0, 0.0, 0.3e-3, kW)}, -4e-3, 5e-324, LayerRule::kDeeper};
   p.layers = {{D, {rect(0.0, 0.0, kL, kW)}}, deeper};
   const SliderGeometry g(p);
   TensorGrid grid;
@@ -446,15 +449,15 @@ TEST(SliderGeometry, SlopedWallsAroundAStep) {
   // trapezoid l .. l + 2w, and the volume the walls fill is sum_edges (C - D)(l w / 2 + w^2 / 3).
   const double D = 0.2e-6, C = 2.0e-6, w = 20e-6;
   const double x0 = 0.3e-3, x1 = 0.6e-3, y0 = 0.2e-3, y1 = 0.45e-3;
-  const AbsPolygon step = rect(x0, y0, x1, y1);
+  const Polygon step = rect(x0, y0, x1, y1);
   const WallShape profile{{0.0, w}, {D, C}};
   for (bool clockwise : {false, true}) {
-    AbsPolygon poly = step;
+    Polygon poly = step;
     if (clockwise) std::reverse(poly.begin(), poly.end());
     SliderGeometryParams p = box_params();
     p.layers = {{C, {rect(0.0, 0.0, kL, kW)}}, {D, {poly}}};
     const std::vector<const WallShape*> walls(4, &profile);
-    for (AbsLayer& l : wall_layers(poly, D, walls, kL, kW)) p.layers.push_back(std::move(l));
+    for (RecessLayer& l : wall_layers(poly, D, walls, kL, kW)) p.layers.push_back(std::move(l));
     const SliderGeometry g(p);
     // Across the middle of the leading edge, and on the corner's bisector.
     for (double sd : {0.0, 0.25 * w, 0.5 * w, 0.9 * w, 1.5 * w}) {
@@ -480,7 +483,7 @@ TEST(SliderGeometry, SlopedWallsAroundAStep) {
   const WallShape lip{{0.0, w}, {0.0, C}};
   SliderGeometryParams p = box_params();
   p.layers = {{C, {rect(0.0, 0.0, kL, kW)}}, {D, {step}}};
-  for (AbsLayer& l : wall_layers(step, D, {&lip, nullptr, nullptr, nullptr}, kL, kW))
+  for (RecessLayer& l : wall_layers(step, D, {&lip, nullptr, nullptr, nullptr}, kL, kW))
     p.layers.push_back(std::move(l));
   const SliderGeometry g(p);
   const double xm = 0.5 * (x0 + x1);  // edge 0 runs along y = y0, outward is -y
@@ -489,16 +492,16 @@ TEST(SliderGeometry, SlopedWallsAroundAStep) {
   EXPECT_EQ(g.recess_depth_m(x0 - 0.5 * w, 0.5 * (y0 + y1)), C);  // a vertical edge
   // Walls from a flush pad with slanted edges: their planes give -1e-21 m at some strip
   // vertices (round-off), which is accepted.
-  const AbsPolygon slanted{{0.3e-3, 0.2e-3}, {0.6e-3, 0.21e-3}, {0.61e-3, 0.5e-3}, {0.29e-3, 0.49e-3}};
+  const Polygon slanted{{0.3e-3, 0.2e-3}, {0.6e-3, 0.21e-3}, {0.61e-3, 0.5e-3}, {0.29e-3, 0.49e-3}};
   const WallShape flush{{0.0, 15e-6}, {0.0, 2.3e-6}};
   SliderGeometryParams q = box_params();
   q.layers = {{2.3e-6, {rect(0.0, 0.0, kL, kW)}}, {0.0, {slanted}}};
-  for (AbsLayer& l : wall_layers(slanted, 0.0, {&flush, &flush, &flush, &flush}, kL, kW))
+  for (RecessLayer& l : wall_layers(slanted, 0.0, {&flush, &flush, &flush, &flush}, kL, kW))
     q.layers.push_back(std::move(l));
   EXPECT_NO_THROW(SliderGeometry{q});
   // A wall wider than a notch's corners allow is refused: the bottom of a U notch 0.1 mm
   // wide, its ends moving inward as the wall's distance grows.
-  const AbsPolygon u{{0.3e-3, 0.2e-3}, {0.6e-3, 0.2e-3}, {0.6e-3, 0.45e-3}, {0.5e-3, 0.45e-3},
+  const Polygon u{{0.3e-3, 0.2e-3}, {0.6e-3, 0.2e-3}, {0.6e-3, 0.45e-3}, {0.5e-3, 0.45e-3},
                      {0.5e-3, 0.3e-3},  {0.4e-3, 0.3e-3}, {0.4e-3, 0.45e-3}, {0.3e-3, 0.45e-3}};
   const WallShape narrow{{0.0, 0.04e-3}, {D, C}};
   const WallShape wide{{0.0, 0.06e-3}, {D, C}};
@@ -517,18 +520,18 @@ TEST(SliderGeometry, WallFromDepthZeroOnAnObliqueEdgeBuilds) {
   // origin, put a vertex of its first strip a round-off below 0 (-8.5e-22 m), which the
   // constructor refused; the walls are raised by that round-off, never below the step.
   const double C = 2.3e-6;
-  const AbsPolygon pad{{0.05e-3, 0.03e-3}, {0.25e-3, 0.03e-3}, {0.55e-3, 0.08e-3},
+  const Polygon pad{{0.05e-3, 0.03e-3}, {0.25e-3, 0.03e-3}, {0.55e-3, 0.08e-3},
                        {0.05e-3, 0.67e-3}};
   const WallShape wall{{0.0, 5e-6, 10e-6}, {0.0, 1.0e-6, C}};
   SliderGeometryParams p = box_params();
   p.layers = {{C, {rect(0.0, 0.0, kL, kW)}}, {0.0, {pad}}};
-  const std::vector<AbsLayer> walls =
+  const std::vector<RecessLayer> walls =
       wall_layers(pad, 0.0, {nullptr, &wall, nullptr, nullptr}, kL, kW);
   ASSERT_EQ(walls.size(), 2u);
-  for (const AbsLayer& l : walls) {
-    for (const Eigen::Vector2d& q : l.polygons.front()) {
-      EXPECT_GE(l.depth_at(q.x(), q.y()), 0.0);
-      EXPECT_LT(l.depth_at(q.x(), q.y()), C * (1.0 + 1e-12));
+  for (const RecessLayer& l : walls) {
+    for (const Point2D& q : l.polygons.front()) {
+      EXPECT_GE(l.depth_at(q.x_m, q.y_m), 0.0);
+      EXPECT_LT(l.depth_at(q.x_m, q.y_m), C * (1.0 + 1e-12));
     }
     p.layers.push_back(l);
   }
@@ -548,15 +551,15 @@ TEST(SliderGeometry, WallFromDepthZeroOnAnObliqueEdgeBuilds) {
 }
 
 TEST(SliderGeometry, WallStripsAreClippedOntoTheSliderWithoutRepeatedVertices) {
-  // A slider 0.6 nm long with a walled pad across it (found by the rail_file fuzz target):
-  // a strip clipped at x = L kept a vertex a round-off off the slider, which the constructor
-  // clamps onto it, within 1e-12 m of its neighbour: "vertex 0 repeats vertex 5". The strips
-  // are now clamped and merged as they are made.
+  // A slider 0.6 nm long with a walled pad across it (a rail_file fuzz input): clipping a
+  // strip at x = L leaves a vertex a round-off off the slider, which the constructor would
+  // clamp onto it within 1e-12 m of its neighbour ("vertex 0 repeats vertex 5"). The strips
+  // are clamped and merged as they are made, so none reaches the constructor so.
   SliderGeometryParams p = box_params();
   p.length_m = 6.176859466361827e-10;
   p.width_m = 0.004736067637285533;
   p.thickness_m = 2.052264678018156e-06;
-  const AbsPolygon pad{{4.3611939652846437e-10, 0.0031869166961719995},
+  const Polygon pad{{4.3611939652846437e-10, 0.0031869166961719995},
                        {2.7502445504501976e-10, 0.0031869169211967145},
                        {4.361193965284644e-10, 0.0031869171462214295},
                        {6.166859466361827e-10, 0.0031869169211967145}};
@@ -566,16 +569,18 @@ TEST(SliderGeometry, WallStripsAreClippedOntoTheSliderWithoutRepeatedVertices) {
                           0.00038361160959700483, 0.002663528964407844},
                          {0.0, 0.0, 1.4053172375412556e-06, 0.0}};
   p.layers = {{2.673447821323891e-07, {rect(0.0, 0.0, p.length_m, p.width_m)}}, {0.0, {pad}}};
-  const std::vector<AbsLayer> walls =
+  const std::vector<RecessLayer> walls =
       wall_layers(pad, 0.0, {&first, &second, &second, &second}, p.length_m, p.width_m);
-  for (const AbsLayer& l : walls) {
-    const AbsPolygon& piece = l.polygons.front();
+  for (const RecessLayer& l : walls) {
+    const Polygon& piece = l.polygons.front();
     for (std::size_t v = 0; v < piece.size(); ++v) {
-      EXPECT_GE(piece[v].x(), 0.0);
-      EXPECT_LE(piece[v].x(), p.length_m);
-      EXPECT_GE(piece[v].y(), 0.0);
-      EXPECT_LE(piece[v].y(), p.width_m);
-      EXPECT_GT((piece[(v + 1) % piece.size()] - piece[v]).norm(), kAbsVertexTolerance_m);
+      EXPECT_GE(piece[v].x_m, 0.0);
+      EXPECT_LE(piece[v].x_m, p.length_m);
+      EXPECT_GE(piece[v].y_m, 0.0);
+      EXPECT_LE(piece[v].y_m, p.width_m);
+      const Point2D& next = piece[(v + 1) % piece.size()];
+      EXPECT_GT(std::hypot(next.x_m - piece[v].x_m, next.y_m - piece[v].y_m),
+                kSliderOutlineTolerance_m);
     }
     p.layers.push_back(l);
   }
@@ -591,7 +596,7 @@ TEST(SliderGeometry, CellAverageOfANonConvexKeyholePolygon) {
   p.width_m = 4 * u;
   const double depth = 2e-6;
   p.layers = {{depth,
-               {AbsPolygon{{0, 0},
+               {Polygon{{0, 0},
                            {4 * u, 0},
                            {4 * u, 4 * u},
                            {0, 4 * u},
@@ -630,13 +635,13 @@ TEST(SliderGeometry, CellAverageMatchesFineSamplingWithOverrides) {
   // Overlapping layers with slanted, non-convex polygons on a grid that snaps to nothing.
   SliderGeometryParams p = box_params();
   p.layers.push_back({kCavity_m,
-                      {AbsPolygon{{0.1e-3, 0.05e-3},
+                      {Polygon{{0.1e-3, 0.05e-3},
                                   {0.8e-3, 0.1e-3},
                                   {0.6e-3, 0.65e-3},
                                   {0.4e-3, 0.3e-3},
                                   {0.15e-3, 0.6e-3}}}});
   p.layers.push_back(
-      {kStep_m, {AbsPolygon{{0.3e-3, 0.2e-3}, {0.7e-3, 0.35e-3}, {0.35e-3, 0.55e-3}}}});
+      {kStep_m, {Polygon{{0.3e-3, 0.2e-3}, {0.7e-3, 0.35e-3}, {0.35e-3, 0.55e-3}}}});
   p.layers.push_back({0.0, {rect(0.33e-3, 0.13e-3, 0.52e-3, 0.33e-3)}});
   const SliderGeometry g(p);
   TensorGrid grid;
@@ -666,10 +671,10 @@ TEST(SliderGeometry, CellAverageMatchesFineSamplingWithOverrides) {
 TEST(SliderGeometry, CellAveragesConservePolygonAreasOnAClusteredGrid) {
   // Disjoint polygons, one slanted and non-convex: the area-weighted sum of the cell depths
   // is sum depth * (shoelace area), whatever the cells cut.
-  const AbsPolygon notched{{0.05e-3, 0.08e-3}, {0.18e-3, 0.08e-3}, {0.18e-3, 0.3e-3},
+  const Polygon notched{{0.05e-3, 0.08e-3}, {0.18e-3, 0.08e-3}, {0.18e-3, 0.3e-3},
                            {0.12e-3, 0.35e-3}, {0.18e-3, 0.4e-3},  {0.18e-3, 0.62e-3},
                            {0.05e-3, 0.62e-3}};
-  const AbsPolygon slanted{
+  const Polygon slanted{
       {0.74e-3, 0.28e-3}, {0.83e-3, 0.3e-3}, {0.83e-3, 0.4e-3}, {0.74e-3, 0.42e-3}};
   SliderGeometryParams p = box_params();
   p.layers = {{kStep_m, {notched}}, {kCavity_m, {slanted}}};
@@ -683,12 +688,12 @@ TEST(SliderGeometry, CellAveragesConservePolygonAreasOnAClusteredGrid) {
   for (int j = 0; j < grid.ny(); ++j) {
     for (int i = 0; i < grid.nx(); ++i) integral += d[grid.index(i, j)] * grid.area(i, j);
   }
-  auto shoelace = [](const AbsPolygon& poly) {
+  auto shoelace = [](const Polygon& poly) {
     double twice = 0.0;
     for (std::size_t v = 0; v < poly.size(); ++v) {
-      const Eigen::Vector2d& a = poly[v];
-      const Eigen::Vector2d& b = poly[(v + 1) % poly.size()];
-      twice += a.x() * b.y() - b.x() * a.y();
+      const Point2D& a = poly[v];
+      const Point2D& b = poly[(v + 1) % poly.size()];
+      twice += a.x_m * b.y_m - b.x_m * a.y_m;
     }
     return 0.5 * std::abs(twice);
   };
@@ -783,9 +788,9 @@ TEST(SliderGeometry, RejectsInvalidParameters) {
                  "nominal_point_m");
   // Vertices within the tolerance of the rectangle are accepted and clamped onto it.
   SliderGeometryParams p = test_abs_params();
-  p.layers[0].polygons[0][1].x() = kL + 0.5 * kAbsVertexTolerance_m;
+  p.layers[0].polygons[0][1].x_m = kL + 0.5 * kSliderOutlineTolerance_m;
   const SliderGeometry g(p);
-  EXPECT_EQ(g.params().layers[0].polygons[0][1].x(), kL);
+  EXPECT_EQ(g.params().layers[0].polygons[0][1].x_m, kL);
 }
 
 // ---------------------------------------------------------------- rigid body, profile

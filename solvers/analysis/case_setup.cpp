@@ -26,7 +26,7 @@ SliderGeometryParams slider_geometry_params(const Config& config) {
   std::vector<WallShape> walls;
   for (const WallProfile& w : s.walls) walls.push_back({w.distances_m, w.depths_m});
   for (const SurfaceLayer& layer : s.layers) {
-    AbsLayer l;
+    RecessLayer l;
     l.depth_m = layer.depth_m;
     if (!layer.depth_plane.empty()) {
       const auto plane = depth_plane_coefficients(layer.depth_plane, s.length_m, s.width_m);
@@ -35,21 +35,17 @@ SliderGeometryParams slider_geometry_params(const Config& config) {
       l.depth_slope_x = plane->slope_x;
       l.depth_slope_y = plane->slope_y;
     }
-    for (const Polygon& polygon : layer.polygons) {
-      AbsPolygon q;
-      for (const Point2D& v : polygon) q.emplace_back(v.x_m, v.y_m);
-      l.polygons.push_back(std::move(q));
-    }
+    l.polygons = layer.polygons;
     // The layer's walls follow it: they fill what lies deeper around it, and a later layer
     // overrides them like any earlier surface.
-    std::vector<AbsLayer> layer_walls;
+    std::vector<RecessLayer> layer_walls;
     for (std::size_t k = 0; k < layer.walls.size() && k < l.polygons.size(); ++k) {
       std::vector<const WallShape*> per_edge;
       for (int index : layer.walls[k]) {
         per_edge.push_back(index == 0 ? nullptr : &walls.at(static_cast<std::size_t>(index - 1)));
       }
       try {
-        for (AbsLayer& w : wall_layers(l.polygons[k], l.depth_m, per_edge, s.length_m, s.width_m))
+        for (RecessLayer& w : wall_layers(l.polygons[k], l.depth_m, per_edge, s.length_m, s.width_m))
           layer_walls.push_back(std::move(w));
       } catch (const std::invalid_argument& error) {
         const auto index = static_cast<std::size_t>(&layer - s.layers.data());
@@ -58,7 +54,7 @@ SliderGeometryParams slider_geometry_params(const Config& config) {
       }
     }
     p.layers.push_back(std::move(l));
-    for (AbsLayer& w : layer_walls) p.layers.push_back(std::move(w));
+    for (RecessLayer& w : layer_walls) p.layers.push_back(std::move(w));
   }
   if (s.taper_length_m > 0.0) {
     p.layers.push_back(taper_layer(s.length_m, s.width_m, s.taper_length_m, s.taper_angle_rad));
