@@ -739,6 +739,40 @@ TEST(SliderGeometry, CellDepthsRejectAForeignGrid) {
 
 // ---------------------------------------------------------------- validation
 
+TEST(SliderGeometry, PolygonRulesAllowTouchingEdgesAndMergeCloseVertices) {
+  using Kind = PolygonDefect::Kind;
+  const PolygonRules& rules = kSliderGeometryPolygonRules;
+  // A keyhole (a square ring whose bridge edges overlap): refused by the default rules,
+  // accepted by the geometry's.
+  const Polygon keyhole{{0, 0}, {4, 0}, {4, 4}, {0, 4}, {0, 2}, {1, 2},
+                        {1, 3}, {3, 3}, {3, 1}, {1, 1}, {1, 2}, {0, 2}};
+  EXPECT_EQ(find_polygon_defect(keyhole)->kind, Kind::kSelfIntersecting);
+  EXPECT_FALSE(find_polygon_defect(keyhole, rules).has_value());
+  // An edge folding back along the previous one is touching too.
+  EXPECT_EQ(find_polygon_defect({{0, 0}, {2, 0}, {1, 0}, {1, 1}})->kind, Kind::kSelfIntersecting);
+  EXPECT_FALSE(find_polygon_defect({{0, 0}, {2, 0}, {1, 0}, {1, 1}}, rules).has_value());
+  // Crossing edges are refused by both, with the edges named.
+  const std::optional<PolygonDefect> bow = find_polygon_defect({{0, 0}, {1, 1}, {1, 0}, {0, 1}}, rules);
+  ASSERT_TRUE(bow.has_value());
+  EXPECT_EQ(bow->kind, Kind::kSelfIntersecting);
+  EXPECT_EQ(bow->first, 0u);
+  EXPECT_EQ(bow->second, 2u);
+  EXPECT_FALSE(segments_cross({0, 0}, {2, 0}, {1, 0}, {1, 5}));  // T junction: touching
+  EXPECT_TRUE(segments_cross({0, 0}, {1, 1}, {0, 1}, {1, 0}));
+  // Vertices within the tolerance are one; an area within its square is zero.
+  const double t = rules.vertex_tolerance_m;
+  const Polygon close{{0, 0}, {1e-3, 0}, {1e-3 + 0.5 * t, 0.5 * t}, {0, 1e-3}};
+  EXPECT_FALSE(find_polygon_defect(close).has_value());
+  const std::optional<PolygonDefect> merged = find_polygon_defect(close, rules);
+  ASSERT_TRUE(merged.has_value());
+  EXPECT_EQ(merged->kind, Kind::kRepeatedVertex);
+  EXPECT_EQ(merged->first, 1u);
+  EXPECT_EQ(merged->second, 2u);
+  const Polygon sliver{{0, 0}, {1e-3, 0}, {2e-3, t * t / 1e-3}};  // area t^2 / 2
+  EXPECT_FALSE(find_polygon_defect(sliver).has_value());
+  EXPECT_EQ(find_polygon_defect(sliver, rules)->kind, Kind::kZeroArea);
+}
+
 TEST(SliderGeometry, RejectsInvalidParameters) {
   auto with = [](const std::function<void(SliderGeometryParams&)>& edit) {
     SliderGeometryParams p = test_abs_params();
