@@ -19,9 +19,9 @@
 #include "models/shock_system.hpp"
 #include "solvers/analysis/case_setup.hpp"
 #include "solvers/analysis/history_difference.hpp"
-#include "solvers/analysis/modal_structures.hpp"
 #include "solvers/analysis/shock_partition.hpp"
 #include "solvers/analysis/shock_run.hpp"
+#include "solvers/analysis/structure_builders.hpp"
 #include "solvers/subsystem_view.hpp"
 #include "tools/heap_reuse.hpp"
 

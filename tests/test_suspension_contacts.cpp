@@ -10,7 +10,7 @@
 #include "models/modal_structure.hpp"
 #include "models/shock_pulse.hpp"
 #include "models/suspension_contacts.hpp"
-#include "solvers/analysis/modal_structures.hpp"
+#include "solvers/analysis/structure_builders.hpp"
 #include "solvers/bdf2_integrator.hpp"
 #include "solvers/newton_solver.hpp"
 #include "support/structure_contact_system.hpp"
