@@ -714,14 +714,9 @@ Config load(const std::optional<std::string>& toml_text, const std::string& sour
 Config load_config(const std::optional<std::filesystem::path>& path,
                    const std::vector<std::string>& overrides) {
   if (!path) return load(std::nullopt, "", fs::path(), overrides);
-  std::ifstream file(*path, std::ios::binary);
-  if (!file) {
-    throw ConfigError({path->string() + ": cannot read the configuration file (" +
-                       (fs::exists(*path) ? "not readable" : "no such file") + ")"});
-  }
   std::string text;
   try {
-    text = read_input_text(file, path->string(), kConfigFile);
+    text = read_input_file(*path, kConfigFile);
   } catch (const std::invalid_argument& error) {
     throw ConfigError({error.what()});
   }

@@ -181,7 +181,9 @@ KeySpec points(std::string_view s, std::string_view k, S Config::*sm,
 std::vector<KeySpec> build_keys() {
   std::vector<KeySpec> keys = {
       // [operating]
-      real(OPSHOCK_FIELD(operating, rpm), 3600.0, left_open(0.0, 30000.0),
+      // The physical scales' floors (rpm, pulse width, duration, summit heights) refuse values
+      // far below any drive's, whose computation would underflow (a subnormal width).
+      real(OPSHOCK_FIELD(operating, rpm), 3600.0, closed(1.0, 30000.0),
            "disk rotational speed (rev/min)"),
       real(OPSHOCK_FIELD(operating, radius_m), 10e-3, left_open(0.0, 0.1),
            "radial position of the slider centre (m), between disk.clamp_radius_m and "
@@ -339,18 +341,18 @@ std::vector<KeySpec> build_keys() {
       choice(OPSHOCK_FIELD(shock, shape), ShockShape::kHalfSine, "shape of the shock pulse"),
       real(OPSHOCK_FIELD(shock, amplitude_G), 200.0, closed(-1e5, 1e5),
            "peak base acceleration (G); > 0 pulls the head away from the disk"),
-      real(OPSHOCK_FIELD(shock, width_s), 0.5e-3, left_open(0.0, 1.0), "pulse width (s)"),
+      real(OPSHOCK_FIELD(shock, width_s), 0.5e-3, closed(1e-6, 1.0), "pulse width (s)"),
       path(OPSHOCK_FIELD(shock, table_file), "",
            "CSV of time (s) and acceleration (G), needed when shape = \"tabulated\"; relative "
            "to this file's folder"),
-      real(OPSHOCK_FIELD(shock, duration_s), 3e-3, left_open(0.0, 10.0),
+      real(OPSHOCK_FIELD(shock, duration_s), 3e-3, closed(1e-6, 10.0),
            "total simulated time from the pulse start (s)"),
 
       // [contact]  Defaults: a smooth disk (summit height std 1 nm) with
       // density * radius * std = 0.04, inside Greenwood-Williamson's typical 0.03-0.05; an AlTiC
       // slider (E 400 GPa, nu 0.23) on a NiP/aluminium disk (E 110 GPa, nu 0.30): E' = 94 GPa
       // (1/E' = (1 - nu1^2)/E1 + (1 - nu2^2)/E2); the hardness of NiP, about 8 GPa.
-      real(OPSHOCK_FIELD(contact, summit_height_std_m), 1.0e-9, left_open(0.0, 1e-6),
+      real(OPSHOCK_FIELD(contact, summit_height_std_m), 1.0e-9, closed(1e-12, 1e-6),
            "standard deviation of the asperity summit heights (m)"),
       real(OPSHOCK_FIELD(contact, summit_density_per_m2), 2.0e12, left_open(0.0, 1e18),
            "asperity summits per unit area (1/m^2)"),

@@ -1,6 +1,7 @@
 #include "core/config_validation.hpp"
 
 #include "core/config_schema.hpp"
+#include "core/input_file.hpp"
 #include "core/number_format.hpp"
 
 #include <algorithm>
@@ -28,6 +29,20 @@ std::string slider_rectangle_text(double length_m, double width_m) {
 
 }  // namespace
 
+namespace {
+
+// A subnormal value (nonzero, below the smallest normal double, 2.2e-308) of a real key: no
+// physical scale is that small, and products and quotients of it underflow or overflow (a
+// residual that is not finite), as the rail reader refuses them too. "" when `v` is normal or 0.
+std::string subnormal_problem(const std::string& head, double v) {
+  if (v == 0.0 || std::fpclassify(v) != FP_SUBNORMAL) return {};
+  return head + format_shortest(v) + " is a subnormal number (nonzero but below " +
+         format_shortest(std::numeric_limits<double>::min()) +
+         "), far below any physical scale of the key";
+}
+
+}  // namespace
+
 std::string find_value_problem(const KeySpec& spec, const ConfigValue& value,
                                const std::string& source) {
   const std::string head = source + ": " + spec.name() + " = ";
@@ -37,7 +52,7 @@ std::string find_value_problem(const KeySpec& spec, const ConfigValue& value,
       if (!spec.range.contains(v)) {
         return head + format_shortest(v) + " is out of range; allowed: " + spec.allowed();
       }
-      return {};
+      return subnormal_problem(head, v);
     }
     case ValueType::kInteger: {
       const auto v = std::get<std::int64_t>(value);
@@ -156,10 +171,10 @@ class CrossChecks {
                           "acceleration (G)");
       return;
     }
-    std::error_code error;
-    if (!std::filesystem::is_regular_file(shock.table_file, error)) {
-      fail("shock.table_file", " = \"" + shock.table_file +
-                                   "\": no such file (needed by shock.shape = \"tabulated\")");
+    const std::string problem = input_file_problem(shock.table_file);
+    if (!problem.empty()) {
+      fail("shock.table_file", " = \"" + shock.table_file + "\": " + problem +
+                                   " (needed by shock.shape = \"tabulated\")");
     }
   }
 
@@ -426,6 +441,28 @@ void find_limiter_problems(const std::vector<LimiterConfig>& limiters,
   }
 }
 
+// Each limiter on the structure it names: it catches the flexure's tongue, which carries the
+// slider and moves with it rigidly (the closure's u_slider(x, y)), on the load beam above it,
+// so its point must lie over the slider (|x_m| <= length_m / 2, |y_m| <= width_m / 2 from its
+// centre).
+void find_limiter_placement_problems(const Config& config, const ValueSources& sources,
+                                     std::vector<std::string>& problems) {
+  const std::string key = "suspension.limiters";
+  const double half_length_m = 0.5 * config.slider.length_m;
+  const double half_width_m = 0.5 * config.slider.width_m;
+  for (std::size_t k = 0; k < config.suspension.limiters.size(); ++k) {
+    const LimiterConfig& l = config.suspension.limiters[k];
+    if (std::abs(l.x_m) <= half_length_m && std::abs(l.y_m) <= half_width_m) continue;
+    problems.push_back(sources.of_element(key, k) + ": " + key + ": limiter " +
+                       std::to_string(k + 1) + " (\"" + l.name + "\"): x_m = " +
+                       format_shortest(l.x_m) + ", y_m = " + format_shortest(l.y_m) +
+                       " lies off the slider (|x_m| <= " + format_shortest(half_length_m) +
+                       ", |y_m| <= " + format_shortest(half_width_m) + " from its centre): a "
+                       "limiter catches the flexure's tongue, which carries the slider, on the "
+                       "load beam above it");
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> find_config_problems(const Config& config, const ValueSources& sources) {
@@ -436,7 +473,9 @@ std::vector<std::string> find_config_problems(const Config& config, const ValueS
   }
   find_limiter_problems(config.suspension.limiters, sources, problems);
   if (!problems.empty()) return problems;
-  return CrossChecks(config, sources).run();
+  problems = CrossChecks(config, sources).run();
+  find_limiter_placement_problems(config, sources, problems);
+  return problems;
 }
 
 void validate_config(const Config& config) {

@@ -2,9 +2,14 @@
 
 #include "core/number_format.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <fstream>
 #include <stdexcept>
 #include <vector>
 
@@ -30,7 +35,45 @@ std::streamoff bytes_left(std::istream& in) {
   return end == std::streampos(-1) ? -1 : std::streamoff(end - here);
 }
 
+// The reason of a failed open(2), in words.
+std::string open_error_text(int error_number) {
+  switch (error_number) {
+    case ENOENT: return "no such file";
+    case ELOOP: return "a loop of symbolic links, or too many links in a row";
+    case EACCES:
+    case EPERM: return "not readable (permission denied)";
+    case ENOTDIR: return "a part of the path is not a folder";
+    case ENAMETOOLONG: return "the path is too long";
+    case EISDIR: return "a folder, not a file";
+    default: return std::strerror(error_number);
+  }
+}
+
 }  // namespace
+
+std::string input_file_problem(const std::filesystem::path& path) {
+  if (path.empty()) return "an empty path";
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) return open_error_text(errno);
+  struct stat status {};
+  const bool folder = ::fstat(fd, &status) == 0 && S_ISDIR(status.st_mode);
+  ::close(fd);
+  return folder ? open_error_text(EISDIR) : std::string();
+}
+
+std::string read_input_file(const std::filesystem::path& path, const InputFileKind& kind) {
+  const std::string source = path.string();
+  std::string problem = input_file_problem(path);
+  std::ifstream file;
+  if (problem.empty()) {
+    file.open(path, std::ios::binary);
+    if (!file) problem = "it cannot be opened";
+  }
+  if (!problem.empty())
+    throw std::invalid_argument(source + ": cannot read the " + std::string(kind.what) + " (" +
+                                problem + ")");
+  return read_input_text(file, source, kind);
+}
 
 std::string read_input_text(std::istream& in, const std::string& source,
                             const InputFileKind& kind) {

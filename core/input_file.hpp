@@ -5,6 +5,7 @@
 // the measured modes) reads through read_input_text.
 
 #include <cstddef>
+#include <filesystem>
 #include <istream>
 #include <string>
 #include <string_view>
@@ -35,6 +36,16 @@ inline constexpr InputFileKind kMeasuredModesFile{"measured-modes file", std::si
 // std::invalid_argument "SOURCE: ..." naming the limit and the kind when `in` holds more than
 // kind.max_bytes, and "SOURCE: read error (REASON)" when reading fails (badbit; a directory).
 std::string read_input_text(std::istream& in, const std::string& source, const InputFileKind& kind);
+
+// Why the file at `path` cannot be opened for reading, in words ("no such file", "a loop of
+// symbolic links", "a folder, not a file", "not readable (permission denied)", ...); empty when
+// it can be opened.
+std::string input_file_problem(const std::filesystem::path& path);
+
+// The file at `path`, read whole as read_input_text reads it. Throws std::invalid_argument
+// "PATH: cannot read the KIND (REASON)" when it cannot be opened or read (input_file_problem),
+// and read_input_text's errors.
+std::string read_input_file(const std::filesystem::path& path, const InputFileKind& kind);
 
 
 }  // namespace opshock

@@ -755,14 +755,9 @@ RailDesign parse_rail_text(std::string_view text, std::string_view source_name) 
 
 RailDesign read_rail_file(const std::filesystem::path& path) {
   const std::string source = path.string();
-  std::ifstream file(path, std::ios::binary);
-  if (!file) {
-    throw RailFileError(source + ": cannot read the rail file (" +
-                        (std::filesystem::exists(path) ? "not readable" : "no such file") + ")");
-  }
   std::string text;
   try {
-    text = read_input_text(file, source, kRailFile);
+    text = read_input_file(path, kRailFile);
   } catch (const std::invalid_argument& error) {
     throw RailFileError(error.what());
   }

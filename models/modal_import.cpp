@@ -141,6 +141,10 @@ SuspensionModalData parse_suspension_modal_csv(std::istream& file, const std::st
 }
 
 SuspensionModalData read_suspension_modal_csv(const std::filesystem::path& path) {
+  const std::string problem = input_file_problem(path);
+  if (!problem.empty())
+    throw std::invalid_argument(path.string() + ": cannot read the suspension modal file (" +
+                                problem + ")");
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw std::invalid_argument(path.string() + ": cannot open the suspension modal file");

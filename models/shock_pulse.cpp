@@ -92,6 +92,10 @@ ShockPulse ShockPulse::tabulated(std::vector<double> time_s, std::vector<double>
 }
 
 ShockPulse ShockPulse::from_csv(const std::filesystem::path& file) {
+  const std::string problem = input_file_problem(file);
+  if (!problem.empty())
+    throw std::invalid_argument("shock table \"" + file.string() + "\": cannot be read (" +
+                                problem + ")");
   std::ifstream in(file, std::ios::binary);
   if (!in)
     throw std::invalid_argument("shock table \"" + file.string() +

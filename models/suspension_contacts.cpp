@@ -1,5 +1,6 @@
 #include "models/suspension_contacts.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -79,6 +80,11 @@ SuspensionContacts::SuspensionContacts(std::vector<SuspensionContactParams> cont
     rest_extra_[index(k)] = state_at(k, contacts_[index(k)].closure_at_rest_m, 0.0).extra_load_N;
 }
 
+double SuspensionContacts::smoothing_width_N(int k) const {
+  return std::min(contacts_[index(k)].stiffness_N_per_m * kSuspensionContactSmoothing_m,
+                  kSuspensionContactMaxSmoothing_N);
+}
+
 SuspensionContacts::State SuspensionContacts::state_at(int k, double closure,
                                                        double rate) const {
   const SuspensionContactParams& c = contacts_[index(k)];
@@ -93,11 +99,12 @@ SuspensionContacts::State SuspensionContacts::state_at(int k, double closure,
   double slope = 1.0, tail = 0.0;
   const double linear_N = c.stiffness_N_per_m * closure + d * rate;
   if (c.unilateral) {
-    const double width = c.stiffness_N_per_m * kSuspensionContactSmoothing_m;
+    const double width = smoothing_width_N(k);
     contact_ramp(linear_N, width, &slope);
     tail = width * std::log1p(std::exp(-std::abs(linear_N) / width));
   }
   const bool touching = !c.unilateral || linear_N >= 0.0;
+  s.touching = touching;
   s.force_N = (touching ? linear_N : 0.0) + tail;
   s.extra_load_N = (touching ? tail + d * rate +
                                    (c.stiffness_N_per_m - c.linear_stiffness_N_per_m) * closure

@@ -14,8 +14,12 @@
 //
 // Contact force, compressive (N >= 0), a spring and dashpot that cannot pull:
 //   N = ramp(k c + d dc/dt),  ramp(s) = s + e ln(1 + exp(-s / e))  (softplus),
-// e = k * kSuspensionContactSmoothing_m: the force is the linear law to machine precision once
-// it exceeds about 40 e, and its derivative is continuous for Newton. The dashpot d follows from
+// e = min(k * kSuspensionContactSmoothing_m, kSuspensionContactMaxSmoothing_N): the force is the
+// linear law to machine precision once it exceeds about 40 e, and its derivative is continuous
+// for Newton. The cap keeps a stiff contact from carrying force while apart: the force at a gap
+// g > 0 (no closing speed) is e ln(1 + exp(-k g / e)) <= e ln 2, at most 69 uN, whatever k. The
+// contact touches (State::touching) where its linear law k c + d dc/dt is >= 0: its force is
+// then at least e ln 2, and below that while it does not. The dashpot d follows from
 // the coefficient of restitution for a body of the contact's effective mass m hitting a rigid
 // one (restitution_damping_ratio: exact for this no-tension law, whose contact ends where the
 // force, not the closure, returns to zero).
@@ -36,8 +40,11 @@
 
 namespace opshock {
 
-// The force's smoothing length: e = k times it (a tenth of a nanometre of closure).
+// The force's smoothing length: e = k times it (a tenth of a nanometre of closure), at most
+// kSuspensionContactMaxSmoothing_N (0.1 mN, 0.7 % of the default 1.5 gf gram load), so the force a
+// contact carries apart stays below e ln 2.
 inline constexpr double kSuspensionContactSmoothing_m = 0.1e-9;
+inline constexpr double kSuspensionContactMaxSmoothing_N = 1e-4;
 
 struct SuspensionContactParams {
   std::string name;  // "dimple", "limiter <name>"
@@ -83,10 +90,13 @@ class SuspensionContacts {
     double closure_m = 0.0;
     double closure_rate_m_per_s = 0.0;
     double force_N = 0.0;       // N, the whole compressive force
+    bool touching = false;      // its linear law k c + d dc/dt >= 0 (always for a bilateral one)
     double extra_load_N = 0.0;  // h = N - k_lin c - h_rest, the part the modes do not carry
     double d_extra_d_closure_N_per_m = 0.0;
     double d_extra_d_rate_N_s_per_m = 0.0;
   };
+  // The force law's smoothing width e (N) of contact k.
+  double smoothing_width_N(int k) const;
   // At modal coordinates q and velocities v (relative to the loaded equilibrium).
   State state(int k, const Eigen::Ref<const Eigen::VectorXd>& q,
               const Eigen::Ref<const Eigen::VectorXd>& v) const;

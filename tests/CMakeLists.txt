@@ -62,7 +62,9 @@ opshock_add_test(test_shock_and_modal_response SOURCES test_shock_and_modal_resp
 foreach(cli_case help default-via-file default-via-stdin set-overrides bad-key bad-value
                  bad-usage fly fly-fixed modes structure run run-interrupt plot-failure
                  referenced-files input-limits write-errors results-folder full-disk
-                 memory-limit dense-table rail-file)
+                 memory-limit dense-table rail-file out-reserved stdout-failure
+                 stdin-unreadable input-paths out-holds-input limiter-contact signals
+                 read-only-folder physical-scales study-point-checks out-rules-every-command)
   add_test(NAME cli_${cli_case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:opshock> ${cli_case}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli/${cli_case})

@@ -418,6 +418,255 @@ TOML
     mkdir stopped.partial && touch stopped.partial/.opshock-results stopped.partial/config.toml
     expect_status 0 "$opshock" modes --out stopped
     ;;
+  out-reserved)
+    # DIR.partial, DIR.failed and DIR.lock of a results folder are never an --out, nor anything
+    # inside them: a second command can neither mix its files into a running command's work
+    # folder nor wipe a killed command's kept one.
+    tiny="--set grid.nx=24 --set grid.ny=20 --set shock.duration_s=0.1e-3"
+    for name in X.partial X.failed X.lock; do
+      expect_status 2 "$opshock" modes --out "$name"
+      expect_in err.txt "--out $name: a name ending in .${name#X.} is what opshock gives"
+      [ ! -e "$name" ] || fail "a refused --out $name was created"
+    done
+    "$opshock" run --set grid.nx=40 --set grid.ny=36 --out R --quiet > run.txt 2>&1 &
+    pid=$!
+    tries=0
+    until [ -f R.partial/history.csv ] && [ "$(wc -l < R.partial/history.csv)" -ge 5 ]; do
+      tries=$((tries + 1))
+      [ "$tries" -lt 600 ] || { kill -KILL "$pid"; fail "no history rows after 60 s"; }
+      sleep 0.1
+    done
+    expect_status 2 "$opshock" run $tiny --out R.partial --quiet
+    expect_status 2 "$opshock" run $tiny --out R.partial/inner --quiet
+    expect_in err.txt "lies inside"
+    kill -KILL "$pid"
+    wait "$pid"
+    expect_in R.partial/config.toml "nx = 40"
+    [ ! -e R.partial/inner ] && [ ! -e R.partial/history.csv.partial ] || fail "a run nested in R.partial"
+    rows=$(wc -l < R.partial/history.csv)
+    expect_status 2 "$opshock" run $tiny --out R.partial --quiet
+    [ "$(wc -l < R.partial/history.csv)" -eq "$rows" ] || fail "the kept R.partial was replaced"
+    # A running study's work folder: no run by hand inside it.
+    mkdir -p S.partial && touch S.partial/.opshock-results
+    expect_status 2 "$opshock" run $tiny --out S.partial/point --quiet
+    expect_in err.txt "lies inside"
+    ;;
+  stdout-failure)
+    # A command whose report on standard output cannot be written (a full disk, a closed
+    # stdout) fails without replacing earlier results: its files go to DIR.failed.
+    tiny="--set grid.nx=24 --set grid.ny=20 --set shock.duration_s=0.1e-3"
+    expect_status 0 "$opshock" run $tiny --out R --quiet
+    cp R/summary.json first.json
+    "$opshock" run $tiny --set shock.amplitude_G=300 --out R --quiet > /dev/full 2> err.txt &&
+        fail "a run with stdout on /dev/full exited 0"
+    expect_in err.txt "cannot write standard output"
+    cmp -s R/summary.json first.json || fail "a failed report replaced the earlier results"
+    expect_in R.failed/config.toml "amplitude_G = 300"
+    rm -rf R.failed
+    "$opshock" run $tiny --set shock.amplitude_G=300 --out R --quiet >&- 2> err.txt &&
+        fail "a run with stdout closed exited 0"
+    cmp -s R/summary.json first.json || fail "a run with stdout closed replaced the earlier results"
+    [ -f R.failed/history.csv ] || fail "no R.failed after a run with stdout closed"
+    expect_status 0 "$opshock" modes --out M
+    "$opshock" modes --set operating.rpm=5400 --out M > /dev/full 2> err.txt &&
+        fail "modes > /dev/full exited 0"
+    [ -f M.failed/modes.json ] && ! grep -q "rpm = 5400" M/config.toml ||
+        fail "modes > /dev/full replaced the earlier results"
+    ;;
+  stdin-unreadable)
+    # A configuration on standard input that cannot be read is bad input, never the default
+    # case.
+    mkdir somedir
+    "$opshock" run - --out R --quiet <&- > out.txt 2> err.txt; got=$?
+    [ "$got" -eq 2 ] || fail "run - with stdin closed: exit $got"
+    expect_in err.txt "<stdin>: the configuration on standard input ('-') cannot be read"
+    "$opshock" run - --out R --quiet < somedir > out.txt 2> err.txt; got=$?
+    [ "$got" -eq 2 ] || fail "run - < a folder: exit $got"
+    expect_in err.txt "cannot be read (Is a directory)"
+    "$opshock" check-config - < somedir > out.txt 2> err.txt; got=$?
+    [ "$got" -eq 2 ] || fail "check-config - < a folder: exit $got"
+    [ ! -e R ] && [ ! -e R.partial ] || fail "an unreadable case left results"
+    ;;
+  input-paths)
+    # Every input path that cannot be opened is bad input naming the key, the path and why.
+    ln -s loop1 loop2 && ln -s loop2 loop1 && mkdir folder
+    examples=$(cd "$(dirname "$0")/../tools/examples" && pwd) || fail "no tools/examples"
+    why="a loop of symbolic links"
+    expect_status 2 "$opshock" check-config loop1
+    expect_in err.txt "loop1: cannot read the configuration file ($why"
+    expect_status 2 "$opshock" check-config --set slider.rail_file=loop1
+    expect_in err.txt "slider.rail_file: $PWD/loop1: cannot read the rail file ($why"
+    expect_status 2 "$opshock" check-config --set shock.shape=tabulated --set shock.table_file=loop1
+    expect_in err.txt "shock.table_file = \"$PWD/loop1\": $why"
+    expect_status 2 "$opshock" check-config --set suspension.modal_file=loop1
+    expect_in err.txt "suspension.modal_file: $PWD/loop1: cannot read the suspension modal file ($why"
+    expect_status 2 "$opshock" fit --modes loop1 --out f
+    expect_in err.txt "--modes: loop1: cannot read the measured-modes file ($why"
+    expect_status 2 "$opshock" check-config --set slider.rail_file=folder
+    expect_in err.txt "cannot read the rail file (a folder, not a file)"
+    expect_status 2 "$opshock" check-config folder
+    expect_in err.txt "folder: cannot read the configuration file (a folder, not a file)"
+    expect_status 2 "$opshock" check-config --set suspension.modal_file=folder
+    expect_in err.txt "(a folder, not a file)"
+    expect_status 2 "$opshock" check-config --set slider.rail_file=missing.dat
+    expect_in err.txt "missing.dat: cannot read the rail file (no such file)"
+    ;;
+  out-holds-input)
+    # An --out that holds a file the case reads is refused: replacing it would delete the input.
+    tiny="--set grid.nx=24 --set grid.ny=20 --set shock.duration_s=0.1e-3"
+    expect_status 0 "$opshock" run $tiny --out R --quiet
+    printf 'time_s,acceleration_G\n0,0\n1e-5,100\n2e-5,0\n' > R/table.csv
+    expect_status 2 "$opshock" run $tiny --set shock.shape=tabulated --set shock.table_file=R/table.csv \
+        --out R --quiet
+    expect_in err.txt "holds shock.table_file"
+    [ -f R/table.csv ] || fail "the input table was deleted"
+    expect_status 2 "$opshock" run R/config.toml --out R --quiet
+    expect_in err.txt "holds the configuration file"
+    expect_status 2 "$opshock" sweep R/config.toml --g 0 --out R --quiet
+    expect_in err.txt "holds the configuration file"
+    ;;
+  limiter-contact)
+    # A limiter lies over the slider; a stiff one carries no force apart, and its force, its
+    # first contact time and its gap agree.
+    lim='[[suspension.limiters]]\nname = "t"\n'
+    printf "${lim}x_m = -9.9e-3\ny_m = 0.0\nclearance_m = 1e-9\nstiffness_N_per_m = 1e10\n" > far.toml
+    expect_status 2 "$opshock" check-config far.toml
+    expect_in err.txt 'limiter 1 ("t"): x_m = -0.0099, y_m = 0 lies off the slider'
+    printf "${lim}x_m = 9e-3\ny_m = 9e-3\nclearance_m = 1e-9\nstiffness_N_per_m = 1e10\n" > far2.toml
+    expect_status 2 "$opshock" check-config far2.toml
+    expect_in err.txt "lies off the slider"
+    printf "${lim}x_m = 0.0\ny_m = 0.0\nclearance_m = 1e-9\nstiffness_N_per_m = 1e10\n" > stiff.toml
+    expect_status 0 "$opshock" run stiff.toml --shock-g 600 --set grid.nx=24 --set grid.ny=20 \
+        --set shock.duration_s=0.4e-3 --out L --quiet
+    # Columns limiter_t_force_N and limiter_t_gap_m: a force above the smoothing's 69 uN only
+    # with the gap closed (restitution 1: no dashpot), and a contact time exactly when one is.
+    awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) { if ($i == "limiter_t_force_N") f = i; if ($i == "limiter_t_gap_m") g = i } }
+             NR > 1 && $f > 7e-5 { touched = 1; if ($g > 0) bad = 1 }
+             END { if (bad) exit 1; if (touched) exit 2 }' L/history.csv; touched=$?
+    [ "$touched" -ne 1 ] || fail "a limiter force above 69 uN with its gap open"
+    if [ "$touched" -eq 2 ]; then
+      grep -q '"first_limiter_contact_time_s": null' L/summary.json &&
+          fail "the limiter carried force, and first_limiter_contact_time_s is null"
+    else
+      expect_in L/summary.json '"first_limiter_contact_time_s": null'
+    fi
+    ;;
+  signals)
+    # SIGHUP, SIGUSR1 and SIGPIPE stop a run as SIGTERM does; a second stop signal ends it at
+    # once with a message; a work folder with nothing computed does not block the next run.
+    for plan in HUP:129 USR1:138 PIPE:141; do
+      sig=${plan%%:*}; want=${plan#*:}
+      "$opshock" run --set grid.nx=40 --set grid.ny=36 --out "r$sig" --quiet > out.txt 2> err.txt &
+      pid=$!
+      tries=0
+      until [ -f "r$sig.partial/history.csv" ] && [ "$(wc -l < "r$sig.partial/history.csv")" -ge 5 ]; do
+        tries=$((tries + 1))
+        [ "$tries" -lt 600 ] || { kill -KILL "$pid"; fail "no history rows after 60 s"; }
+        sleep 0.1
+      done
+      kill -"$sig" "$pid"
+      wait "$pid"
+      got=$?
+      [ "$got" -eq "$want" ] || { cat err.txt >&2; fail "SIG$sig: exit $got, expected $want"; }
+      [ ! -e "r$sig.partial" ] && [ ! -e "r$sig.lock" ] || fail "SIG$sig left a work folder or lock"
+      expect_in "r$sig/summary.json" "interrupted by SIG$sig"
+    done
+    # Two signals at once (held while stopped): the first stops the run, the second ends it.
+    "$opshock" run --set grid.nx=40 --set grid.ny=36 --out two --quiet > out.txt 2> err.txt &
+    pid=$!
+    tries=0
+    until [ -f two.partial/history.csv ] && [ "$(wc -l < two.partial/history.csv)" -ge 5 ]; do
+      tries=$((tries + 1))
+      [ "$tries" -lt 600 ] || { kill -KILL "$pid"; fail "no history rows after 60 s"; }
+      sleep 0.1
+    done
+    kill -STOP "$pid" && kill -INT "$pid" && kill -TERM "$pid" && kill -CONT "$pid"
+    wait "$pid"
+    got=$?
+    # The kernel delivers the held signals in its own order: the second one's status.
+    [ "$got" -eq 143 ] || [ "$got" -eq 130 ] ||
+        { cat err.txt >&2; fail "a second stop signal: exit $got, expected 130 or 143"; }
+    expect_in err.txt "a second stop signal: ending at once"
+    expect_in err.txt "move or remove that folder"
+    expect_status 2 "$opshock" run --set grid.nx=24 --set grid.ny=20 --out two --quiet
+    expect_in err.txt "'two.partial' holds the results of an earlier opshock command"
+    expect_in err.txt "look at them, then move that folder away or remove it"
+    # Killed before its first step: config.toml and a history.csv of its header alone.
+    mkdir early.partial && touch early.partial/.opshock-results early.partial/config.toml
+    echo "time_s,shock_acceleration_G" > early.partial/history.csv
+    expect_status 0 "$opshock" modes --out early
+    ;;
+  read-only-folder)
+    # A results folder the user made read-only is refused before anything is computed, and
+    # keeps its results (the superuser may remove anything: nothing to test then).
+    expect_status 0 "$opshock" modes --out RO
+    chmod 555 RO
+    if [ "$(id -u)" -ne 0 ]; then
+      expect_status 2 "$opshock" modes --set operating.rpm=5400 --out RO
+      expect_in err.txt "is not writable"
+      [ ! -e RO.partial ] || fail "a read-only folder left RO.partial"
+      grep -q "rpm = 5400" RO/config.toml && fail "the read-only folder was replaced"
+    else
+      echo "read-only-folder: running as root, which may remove anything; not tested"
+    fi
+    chmod 755 RO
+    ;;
+  physical-scales)
+    # Values far below any physical scale (subnormal, or under a key's floor) are refused by
+    # validation, not left to fail the computation.
+    for key in shock.width_s shock.duration_s contact.summit_height_std_m operating.rpm \
+               air.viscosity_Pa_s slider.length_m disk.thickness_m solver.min_step_s; do
+      expect_status 2 "$opshock" check-config --set "$key=5e-324"
+      expect_in err.txt "$key = 5e-324"
+    done
+    expect_in err.txt "a subnormal number"
+    expect_status 2 "$opshock" check-config --set shock.width_s=1e-9
+    expect_in err.txt "allowed: a finite number in [1e-06, 1]"
+    ;;
+  study-point-checks)
+    # Every point of a study goes through the checks of check-config with its --set.
+    examples=$(cd "$(dirname "$0")/../tools/examples" && pwd) || fail "no tools/examples"
+    expect_status 2 "$opshock" check-config --set slider.rail_file="$examples/femto_rail.dat" \
+        --set slider.crown_m=1e-9
+    expect_status 2 "$opshock" study --set grid.nx=24 --set grid.ny=20 \
+        --set slider.rail_file="$examples/femto_rail.dat" --vary slider.crown_m=1e-9,2e-9 --out st
+    expect_in err.txt "point crown_m+1e-09: --set slider.crown_m=1e-09: slider.crown_m is set, and so is slider.rail_file"
+    [ ! -e st ] && [ ! -e st.partial ] || fail "a refused study left a folder"
+    ;;
+  out-rules-every-command)
+    # The results-folder rules hold for every subcommand with --out, and for a point run of a
+    # sweep or a study: a reserved name, a folder inside another results folder or inside a
+    # work folder, and an --out holding the configuration file are refused with exit 2, and
+    # nothing is created.
+    examples=$(cd "$(dirname "$0")/../tools/examples" && pwd) || fail "no tools/examples"
+    tiny="--set grid.nx=24 --set grid.ny=20 --set shock.duration_s=0.1e-3"
+    expect_status 0 "$opshock" modes --out kept
+    "$opshock" print-default > kept/case.toml
+    mkdir -p work.partial && touch work.partial/.opshock-results
+    for command in fly modes structure fit run sweep study; do
+      case $command in
+        fit) args="--modes $examples/suspension_modes_1inch.csv" ;;
+        sweep) args="--g 0" ;;
+        study) args="--vary shock.amplitude_G=0,100" ;;
+        *) args="" ;;
+      esac
+      for out in new.partial new.failed new.lock kept/inner work.partial/inner; do
+        expect_status 2 "$opshock" $command $args $tiny --out "$out" --quiet
+        [ ! -e "$out" ] || fail "$command --out $out was created"
+      done
+      expect_status 2 "$opshock" $command kept/case.toml $args $tiny --out kept --quiet
+      expect_in err.txt "holds the configuration file"
+      [ -f kept/case.toml ] || fail "$command deleted its configuration file"
+    done
+    # A point run of a sweep writes inside the sweep's work folder, and a run by hand there is
+    # refused: the rules hold for the points too (each point's folder a results folder).
+    expect_status 0 "$opshock" sweep $tiny --g 0 --out sw --quiet
+    [ -f sw/g+0/.opshock-results ] && [ -f sw/g+0/summary.json ] || fail "the sweep's point has no results folder"
+    expect_status 0 "$opshock" study $tiny --vary shock.amplitude_G=0 --out st --quiet
+    [ -f st/amplitude_G+0/.opshock-results ] || fail "the study's point has no results folder"
+    expect_status 2 "$opshock" run $tiny --out sw/g+0 --quiet
+    expect_in err.txt "lies inside the results folder"
+    ;;
   full-disk)
     # Results onto a nearly full file system (a small tmpfs if this process may mount one,
     # else a file-size limit): every command either succeeds with whole files, or exits
@@ -602,7 +851,7 @@ TOML
       --params hinge_stiffness_Nm_per_rad,load_beam_bending_stiffness_Nm2
     expect_in err.txt '2 parameters to fit but one.csv gives only 1 measured frequencies'
     expect_status 2 "$opshock" fit --modes no-such-file.csv --out badfit
-    expect_in err.txt 'no-such-file.csv: cannot open'
+    expect_in err.txt '--modes: no-such-file.csv: cannot read the measured-modes file (no such file)'
     expect_status 2 "$opshock" fit --out badfit
     ;;
   sweep)

@@ -145,7 +145,7 @@ TEST(ConfigRoundTrip, EveryKeyIsPrintedAfterItsDocAndAllowedValues) {
 
 TEST(ConfigRoundTrip, NumbersThatNeedAllDigitsSurvive) {
   Config config = default_config();
-  config.operating.rpm = 0.1 + 0.2;                 // 0.30000000000000004
+  config.operating.rpm = (0.1 + 0.2) * 1e4;         // 3000.0000000000005
   config.air.viscosity_Pa_s = 1.0 / 3.0 * 1e-4;
   config.shock.amplitude_G = -std::nextafter(200.0, 0.0);
   config.contact.summit_density_per_m2 = 1.2345678901234567e15;
@@ -153,7 +153,7 @@ TEST(ConfigRoundTrip, NumbersThatNeedAllDigitsSurvive) {
   config.slider.layers[1].name = "a \"quoted\"\tname\\";
   const Config reread = load_config_from_text(config_to_toml(config), "round trip");
   EXPECT_EQ(reread, config);
-  EXPECT_EQ(reread.operating.rpm, 0.1 + 0.2);
+  EXPECT_EQ(reread.operating.rpm, (0.1 + 0.2) * 1e4);
 }
 
 TEST(ConfigRoundTrip, RampsWallsTaperAndPointsOfInterestSurvive) {
@@ -332,7 +332,7 @@ TEST(ConfigRoundTrip, LimitersSurviveAndAreChecked) {
 TEST(ConfigFile, WrongTypeNamesKeyValueAndExpectedType) {
   const std::string message = load_error("[operating]\nrpm = \"fast\"\n");
   EXPECT_CONTAINS(message, ("case.toml:2:7: operating.rpm: expected a finite number in "
-                                 "(0, 30000], got string \"fast\""));
+                                 "[1, 30000], got string \"fast\""));
   EXPECT_CONTAINS(load_error("[grid]\nnx = 96.5\n"),
               ("grid.nx: expected an integer in [8, 4096], got number 96.5"));
   EXPECT_CONTAINS(load_error("[solver]\nreuse_factorization = 1\n"),
@@ -512,7 +512,7 @@ TEST(ConfigOverrides, BadOverridesAreRejected) {
   EXPECT_CONTAINS(set_error({"operatin.rpm=5400"}), ("did you mean [operating]?"));
   EXPECT_CONTAINS(set_error({"operating.rpm=fast"}),
               ("--set operating.rpm=fast: operating.rpm: 'fast' is not a TOML value; "
-                        "allowed: a finite number in (0, 30000]"));
+                        "allowed: a finite number in [1, 30000]"));
   EXPECT_CONTAINS(set_error({"operating.rpm=-1"}),
               ("--set operating.rpm=-1: operating.rpm = -1 is out of range"));
   EXPECT_CONTAINS(set_error({"grid.nx=1.5"}), ("grid.nx: expected an integer"));

@@ -628,7 +628,7 @@ TEST_F(ModalCsv, MissingFileIsNamed) {
     read_suspension_modal_csv(path);
     ADD_FAILURE() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& error) {
-    EXPECT_MESSAGE(error.what(), path.string() + ": cannot open");
+    EXPECT_MESSAGE(error.what(), path.string() + ": cannot read the suspension modal file (no such file)");
   }
 }
 

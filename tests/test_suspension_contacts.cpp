@@ -111,6 +111,43 @@ TEST(SuspensionContacts, RampIsTheLinearLawAwayFromZeroWithAContinuousSlope) {
   }
 }
 
+// A stiff contact (k = 1e10 N/m, 1 nm clearance) carries no force worth the name while apart: its
+// smoothing width is capped (kSuspensionContactMaxSmoothing_N), so the force at a gap of 0.27 nm
+// is nil (it was 64 mN, four gram loads, with the width k times 0.1 nm), and at the gap's close
+// at most e ln 2; it touches exactly where its force reaches e ln 2.
+TEST(SuspensionContacts, AStiffContactCarriesNoForceApartAndTouchesWhereItsForceDoes) {
+  SuspensionContactParams limiter;
+  limiter.name = "limiter stiff";
+  limiter.point_weights = {{0, 1.0}};
+  limiter.closure_at_rest_m = -1e-9;
+  limiter.stiffness_N_per_m = 1e10;
+  limiter.effective_mass_kg = 1.6e-6;
+  const SuspensionContacts contacts({limiter}, Eigen::MatrixXd::Identity(1, 1));
+  const double e = contacts.smoothing_width_N(0);
+  EXPECT_EQ(e, kSuspensionContactMaxSmoothing_N);
+  const auto at_gap = [&](double gap_m) {
+    Eigen::VectorXd q(1), v = Eigen::VectorXd::Zero(1);
+    q << 1e-9 - gap_m;  // closure = -1 nm + q
+    return contacts.state(0, q, v);
+  };
+  const SuspensionContacts::State apart = at_gap(0.27e-9);
+  EXPECT_FALSE(apart.touching);
+  EXPECT_LT(apart.force_N, 1e-12);
+  const SuspensionContacts::State edge = at_gap(0.0);
+  EXPECT_TRUE(edge.touching);
+  EXPECT_NEAR(edge.force_N, e * std::log(2.0), 1e-18);
+  const SuspensionContacts::State just_apart = at_gap(1e-18);
+  EXPECT_FALSE(just_apart.touching);
+  EXPECT_LE(just_apart.force_N, e * std::log(2.0));
+  const SuspensionContacts::State closed = at_gap(-1e-9);
+  EXPECT_TRUE(closed.touching);
+  EXPECT_NEAR(closed.force_N, 1e10 * 1e-9, 1e-15);
+  // A soft contact keeps its width of k times 0.1 nm (the default dimple's 50 uN).
+  limiter.stiffness_N_per_m = 5e5;
+  EXPECT_EQ(SuspensionContacts({limiter}, Eigen::MatrixXd::Identity(1, 1)).smoothing_width_N(0),
+            5e5 * kSuspensionContactSmoothing_m);
+}
+
 // The lumped drive: the load-beam tip M on its spring K to the casing, the slider m on an
 // air-bearing spring k_a to the disk and on the dimple k_d with preload F_p between them;
 // displacements from the loaded equilibrium, the shock a body force +m a(t).

@@ -5,8 +5,15 @@
 #include "core/output.hpp"
 #include "solvers/analysis/case_setup.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <csignal>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <stdexcept>
 
@@ -33,24 +40,34 @@ void add_run_options(CLI::App& command, RunOptions& options) {
 
 namespace {
 
+// The configuration on standard input: a read that fails (standard input closed, a folder) is
+// bad input, never an empty case.
+std::string read_standard_input() {
+  std::clearerr(stdin);
+  std::string text;
+  try {
+    text = read_input_text(std::cin, "<stdin>", kConfigFile);
+  } catch (const std::invalid_argument& error) {
+    throw ConfigError({error.what()});
+  }
+  if (std::ferror(stdin) || std::cin.bad()) {
+    const int read_error = errno;
+    throw ConfigError({"<stdin>: the configuration on standard input ('-') cannot be read (" +
+                       std::string(read_error != 0 ? std::strerror(read_error) : "read error") +
+                       "): give a configuration file, or pipe one in"});
+  }
+  return text;
+}
+
 Config load_from_options(const ConfigOptions& options) {
   if (options.config_path.empty()) return opshock::load_config(std::nullopt, options.overrides);
-  if (options.config_path == "-") {
-    std::string text;
-    try {
-      text = read_input_text(std::cin, "<stdin>", kConfigFile);
-    } catch (const std::invalid_argument& error) {
-      throw ConfigError({error.what()});
-    }
-    return load_config_from_text(text, "<stdin>", options.overrides);
-  }
+  if (options.config_path == "-")
+    return load_config_from_text(read_standard_input(), "<stdin>", options.overrides);
   return opshock::load_config(std::filesystem::path(options.config_path), options.overrides);
 }
 
-}  // namespace
-
-Config config_from_options(const ConfigOptions& options) {
-  Config config = load_from_options(options);
+// What only the case's files and its built surface can tell, as bad input.
+void check_case(const Config& config) {
   check_referenced_files(config);
   // The surface as the models build it: what only the built geometry can tell (a wall wider
   // than its corners allow) is bad input too.
@@ -59,7 +76,40 @@ Config config_from_options(const ConfigOptions& options) {
   } catch (const std::invalid_argument& error) {
     throw ConfigError({std::string("the slider's surface: ") + error.what()});
   }
+}
+
+}  // namespace
+
+Config config_from_options(const ConfigOptions& options) {
+  Config config = load_from_options(options);
+  check_case(config);
   return config;
+}
+
+Config point_config_from_options(const ConfigOptions& options,
+                                 const std::vector<std::string>& point_overrides,
+                                 const std::string& base_toml) {
+  if (options.config_path == "-") {
+    Config config = load_config_from_text(base_toml, "the study's case", point_overrides);
+    check_case(config);
+    return config;
+  }
+  ConfigOptions point = options;
+  point.overrides.insert(point.overrides.end(), point_overrides.begin(), point_overrides.end());
+  return config_from_options(point);
+}
+
+std::vector<ResultsFolder::Input> case_inputs(const ConfigOptions& options, const Config& config) {
+  std::vector<ResultsFolder::Input> inputs;
+  if (!options.config_path.empty() && options.config_path != "-")
+    inputs.push_back({"the configuration file", options.config_path});
+  if (!config.slider.rail_file.empty())
+    inputs.push_back({"slider.rail_file", config.slider.rail_file});
+  if (config.shock.shape == ShockShape::kTabulated && !config.shock.table_file.empty())
+    inputs.push_back({"shock.table_file", config.shock.table_file});
+  if (!config.suspension.modal_file.empty())
+    inputs.push_back({"suspension.modal_file", config.suspension.modal_file});
+  return inputs;
 }
 
 double check_grid_memory(const Config& config) {
@@ -113,9 +163,12 @@ std::string describe_config_source(const ConfigOptions& options) {
   return text;
 }
 
-std::unique_ptr<ResultsFolder> open_results_folder(const RunOptions& options,
-                                                   const Config& config,
-                                                   const std::string& command) {
+std::unique_ptr<ResultsFolder> open_results_folder(
+    const RunOptions& options, const Config& config, const std::string& command,
+    const std::vector<ResultsFolder::Input>& more_inputs) {
+  std::vector<ResultsFolder::Input> inputs = case_inputs(options.config, config);
+  inputs.insert(inputs.end(), more_inputs.begin(), more_inputs.end());
+  ResultsFolder::check_inputs_outside(std::filesystem::path(options.out_dir), inputs);
   auto folder = std::make_unique<ResultsFolder>(std::filesystem::path(options.out_dir), command);
   try {
     write_config_toml(folder->work() / "config.toml", config);
@@ -123,6 +176,31 @@ std::unique_ptr<ResultsFolder> open_results_folder(const RunOptions& options,
     throw ConfigError({"--out " + options.out_dir + ": " + e.what()});
   }
   return folder;
+}
+
+void prepare_standard_streams() {
+  for (int fd = STDIN_FILENO; fd <= STDERR_FILENO; ++fd) {
+    if (::fcntl(fd, F_GETFD) >= 0 || errno != EBADF) continue;
+    const int opened = ::open("/dev/null", fd == STDIN_FILENO ? O_WRONLY : O_RDONLY);
+    if (opened >= 0 && opened != fd) {
+      ::dup2(opened, fd);
+      ::close(opened);
+    }
+  }
+  std::signal(SIGPIPE, SIG_IGN);
+}
+
+void publish_after_report(ResultsFolder& folder) {
+  std::cout.flush();
+  errno = 0;
+  if (std::fflush(stdout) != 0 || std::ferror(stdout) || !std::cout) {
+    const int write_error = errno;
+    throw std::runtime_error(
+        "cannot write standard output (" +
+        std::string(write_error != 0 ? std::strerror(write_error) : "write error") +
+        ")");
+  }
+  folder.publish();
 }
 
 }  // namespace opshock::cli

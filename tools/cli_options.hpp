@@ -35,6 +35,19 @@ void add_run_options(CLI::App& command, RunOptions& options);
 // (walls that fold over are found there). Throws ConfigError.
 Config config_from_options(const ConfigOptions& options);
 
+// The same for a point of a study or sweep: the case of `options` with `point_overrides` after
+// its own --set, through the same checks as check-config (config_from_options), so a point is
+// refused exactly where check-config with those --set refuses. A case read from standard input
+// ("-") cannot be read again: `base_toml` (the effective case, as the point runs read it) stands
+// for it then.
+Config point_config_from_options(const ConfigOptions& options,
+                                 const std::vector<std::string>& point_overrides,
+                                 const std::string& base_toml);
+
+// The files the case reads (the configuration file, slider.rail_file, shock.table_file,
+// suspension.modal_file), each with its key, for ResultsFolder::check_inputs_outside.
+std::vector<ResultsFolder::Input> case_inputs(const ConfigOptions& options, const Config& config);
+
 // Refuses (ConfigError, as throw_grid_too_large) a grid whose factorization is predicted to
 // need more memory than opshock may use (predicted_grid_lu_bytes, memory_limit()), before
 // anything of its size is built; returns the prediction (bytes). A malformed
@@ -63,9 +76,23 @@ std::string describe_config_source(const ConfigOptions& options);
 
 // Opens the results folder of --out (ResultsFolder: locked, written in a work folder beside
 // it and moved into place by publish()) and saves the effective configuration in the work
-// folder as config.toml, so the run can be reproduced. `command` names the writer.
-std::unique_ptr<ResultsFolder> open_results_folder(const RunOptions& options,
-                                                   const Config& config,
-                                                   const std::string& command);
+// folder as config.toml, so the run can be reproduced. `command` names the writer. An --out
+// that holds one of the case's input files (case_inputs) or of `more_inputs` is refused first.
+std::unique_ptr<ResultsFolder> open_results_folder(
+    const RunOptions& options, const Config& config, const std::string& command,
+    const std::vector<ResultsFolder::Input>& more_inputs = {});
+
+// Before anything else in main: a standard stream the caller closed (0, 1 or 2) is opened on
+// /dev/null the wrong way round (standard input for writing, the outputs for reading), so the
+// next file opened (a lock, a history) cannot take its number and receive what is meant for the
+// stream, and its reads or writes fail as on a closed stream. SIGPIPE is ignored outside the
+// stop signals' watch (tools/stop_signals.hpp), so a write to a closed pipe fails with EPIPE,
+// which the writer reports.
+void prepare_standard_streams();
+
+// Publishes the folder once standard output has taken the command's report (call it after the
+// last print): a report that cannot be written is a failure (std::runtime_error naming the
+// reason), so the results go to DIR.failed and earlier results in DIR stay.
+void publish_after_report(ResultsFolder& folder);
 
 }  // namespace opshock::cli

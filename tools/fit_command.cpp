@@ -135,14 +135,21 @@ int run_fit(const FitCommandOptions& o) {
                        "\": opshock fit fits the built-in suspension model; leave "
                        "suspension.modal_file empty"});
   // The results folder first: a refused --out must not cost the fit.
-  const std::unique_ptr<ResultsFolder> folder = open_results_folder(o.run, config, "fit");
+  const std::unique_ptr<ResultsFolder> folder =
+      open_results_folder(o.run, config, "fit", {{"--modes", o.modes_path}});
   SuspensionFitOptions options;
   SuspensionFitSummary fit;
   try {
     for (const std::string& given : o.parameters) options.parameters.push_back(parameter_name(given));
     options.bound_factor = o.bound_factor;
     options.regularization = o.regularization;
-    const MeasuredModes measured = read_measured_modes_csv(o.modes_path);
+    const MeasuredModes measured = [&] {
+      try {
+        return read_measured_modes_csv(o.modes_path);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument("--modes: " + std::string(e.what()));
+      }
+    }();
     fit = fit_suspension(suspension_params(config), measured, options);
   } catch (const std::invalid_argument& error) {
     std::cerr << "opshock fit: error: " << error.what() << "\n";
@@ -156,9 +163,9 @@ int run_fit(const FitCommandOptions& o) {
 
   write_config_toml(folder->work() / "fitted.toml", fitted);
   write_json(folder->work() / "fit_report.json", report_json(o, fit));
-  folder->publish();
   const std::filesystem::path& dir = folder->final();
   print_report(fit);
+  publish_after_report(*folder);
   if (!o.run.quiet)
     std::fprintf(stderr, "opshock fit: wrote %s and %s\n", (dir / "fitted.toml").string().c_str(),
                  (dir / "fit_report.json").string().c_str());

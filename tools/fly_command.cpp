@@ -198,17 +198,17 @@ int run_fly(const FlyOptions& o) {
   write_fields(dir, s, c.reynolds);
   write_json(dir / "steady.json", steady_json(s, c.reynolds, flying));
   plot_fields(dir, s, c.reynolds, o.run.quiet);
-  folder->publish();
   print_table(s, c.reynolds, flying);
-  if (!s.converged) {
-    std::cerr << "opshock fly: the solve did not converge: " << s.message << "\n";
-    return kExitFailure;
-  }
-  if (flying && s.contact.in_contact())
+  if (s.converged && flying && s.contact.in_contact())
     std::cout << "opshock fly: the air bearing alone cannot carry the gram load clear of the "
                  "disk; the slider rests partly on the asperities ("
               << (s.contact.asperity_force_N + s.contact.impact_force_N) * 1e3
               << " mN of contact, minimum gap " << s.min_gap.gap_m * 1e9 << " nm)\n";
+  publish_after_report(*folder);
+  if (!s.converged) {
+    std::cerr << "opshock fly: the solve did not converge: " << s.message << "\n";
+    return kExitFailure;
+  }
   return kExitSuccess;
 }
 

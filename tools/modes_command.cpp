@@ -87,7 +87,7 @@ int run_modes(const RunOptions& o) {
   }
   j["suspension"] = sj;
   write_json(dir / "modes.json", j);
-  folder->publish();
+  publish_after_report(*folder);
   return kExitSuccess;
 }
 

@@ -4,6 +4,7 @@
 
 #include "core/config_error.hpp"
 #include "solvers/heap_reuse.hpp"
+#include "tools/cli_options.hpp"
 #include "tools/command.hpp"
 
 #include <cerrno>
@@ -61,6 +62,7 @@ int run_reporting_errors(const Command& command) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  opshock::cli::prepare_standard_streams();
   // Freed factorizations stay in the heap for the next one (solvers/heap_reuse.hpp); a C
   // library that refuses costs time, not results.
   (void)opshock::keep_freed_heap_memory();

@@ -11,7 +11,9 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <iostream>
 #include <stdexcept>
 #include <string_view>
@@ -61,19 +63,73 @@ fs::path parent_of(const fs::path& dir) {
   return dir.has_parent_path() ? dir.parent_path() : fs::path(".");
 }
 
-bool only_marker_and_config(const fs::path& dir) {
+fs::path with_suffix(const fs::path& path, const char* suffix) {
+  fs::path p = path;
+  p += suffix;
+  return p;
+}
+
+// The names opshock gives the files beside a results folder DIR: its work folder, the files
+// of a failed command, its lock, and the earlier results while they are replaced.
+constexpr const char* kReservedSuffixes[] = {".partial", ".failed", ".lock", ".earlier"};
+
+// The suffix of kReservedSuffixes that `name` ends with (after at least one character), or
+// nullptr.
+const char* reserved_suffix(const std::string& name) {
+  for (const char* suffix : kReservedSuffixes) {
+    const std::string_view s(suffix);
+    if (name.size() > s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0)
+      return suffix;
+  }
+  return nullptr;
+}
+
+// A work folder holds nothing computed when it holds only the marker, config.toml and a
+// history.csv of at most its header line (a command stopped before its first step).
+bool nothing_computed(const fs::path& dir) {
   std::error_code error;
   fs::directory_iterator it(dir, error), end;
   for (; !error && it != end; it.increment(error)) {
     const std::string file = it->path().filename().string();
-    if (file != ResultsFolder::kMarker && file != "config.toml") return false;
+    if (file == ResultsFolder::kMarker || file == "config.toml") continue;
+    if (file != "history.csv" || !it->is_regular_file(error)) return false;
+    std::ifstream in(it->path(), std::ios::binary);
+    std::string line;
+    std::getline(in, line);  // the header
+    if (in.peek() != std::ifstream::traits_type::eof()) return false;
   }
   return !error;
 }
 
+// DIR's name may not be one opshock gives the files beside another results folder: writing
+// there would mix with, or replace, what that folder's command keeps.
+void check_name(const fs::path& dir, const std::string& name) {
+  const std::string file = dir.filename().string();
+  const char* suffix = reserved_suffix(file);
+  if (suffix == nullptr) return;
+  const std::string base = file.substr(0, file.size() - std::strlen(suffix));
+  throw ConfigError({name + ": a name ending in " + suffix + " is what opshock gives the " +
+                     (std::string_view(suffix) == ".partial"  ? "work folder"
+                      : std::string_view(suffix) == ".failed" ? "files of a failed command"
+                      : std::string_view(suffix) == ".lock"   ? "lock"
+                                                              : "earlier results") +
+                     " of the results folder '" + base + "', and is never a results folder "
+                     "itself: choose another --out"});
+}
+
+// Whether `folder` (an absolute, normal path) is the work folder of the study or sweep that
+// started this process (a point run of it): the one it names in kStudyFolderVariable.
+bool is_own_study_folder(const fs::path& folder) {
+  const char* study = std::getenv(kStudyFolderVariable);
+  if (study == nullptr || *study == '\0') return false;
+  std::error_code error;
+  return fs::weakly_canonical(fs::absolute(study), error) == folder;
+}
+
 // The refusals that do not depend on the lock: DIR must not be (or contain) the current folder,
-// lie inside another results folder (which its next command replaces as a whole) or be a
-// mount point (it cannot be renamed).
+// lie inside another results folder (which its next command replaces as a whole) or inside
+// one's work folder, failed files or lock (except a point run in its own study's work folder),
+// or be a mount point (it cannot be renamed).
 void check_placement(const fs::path& dir, const std::string& name) {
   std::error_code error;
   const fs::path absolute = fs::weakly_canonical(fs::absolute(dir), error);
@@ -87,11 +143,13 @@ void check_placement(const fs::path& dir, const std::string& name) {
   for (fs::path up = absolute.parent_path(); !up.empty() && up != up.root_path();
        up = up.parent_path()) {
     const std::string upper = up.filename().string();
-    const std::string_view suffix = ".partial";
-    const bool work_folder =
-        upper.size() > suffix.size() &&
-        upper.compare(upper.size() - suffix.size(), suffix.size(), suffix) == 0;
-    if (!work_folder && exists_no_follow(up / ResultsFolder::kMarker))
+    const char* suffix = reserved_suffix(upper);
+    if (suffix != nullptr && !(std::string_view(suffix) == ".partial" && is_own_study_folder(up)))
+      throw ConfigError({name + ": lies inside " + quoted(up) + ", which opshock keeps beside "
+                         "the results folder '" + upper.substr(0, upper.size() -
+                         std::strlen(suffix)) + "' (another command writes or keeps it): "
+                         "choose a folder outside it"});
+    if (suffix == nullptr && exists_no_follow(up / ResultsFolder::kMarker))
       throw ConfigError({name + ": lies inside the results folder " + quoted(up) +
                          ", which the next opshock command on it replaces as a whole: choose a "
                          "folder outside it"});
@@ -103,11 +161,29 @@ void check_placement(const fs::path& dir, const std::string& name) {
                               "a folder inside it, e.g. --out " + (dir / "results").string()});
 }
 
-fs::path with_suffix(const fs::path& path, const char* suffix) {
-  fs::path p = path;
-  p += suffix;
-  return p;
+// The folder that holds DIR, created if missing.
+void create_parent(const fs::path& dir, const std::string& name) {
+  if (!dir.has_parent_path()) return;
+  std::error_code error;
+  fs::create_directories(dir.parent_path(), error);
+  if (error)
+    throw ConfigError({name + ": cannot create the folder " + quoted(dir.parent_path()) + ": " +
+                       error.message()});
 }
+
+// The first folder in `dir` (itself included) whose entries this process may not remove (not
+// writable), empty when every one may be removed: replacing `dir` removes them all.
+fs::path first_unremovable_folder(const fs::path& dir) {
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) return dir;
+  std::error_code error;
+  for (fs::recursive_directory_iterator it(dir, error), end; !error && it != end;
+       it.increment(error))
+    if (it->is_directory(error) && !it->is_symlink(error) &&
+        ::access(it->path().c_str(), W_OK | X_OK) != 0)
+      return it->path();
+  return {};
+}
+
 
 // The text of a lock file (its holder's process id), at most 31 characters.
 std::string lock_holder(int fd) {
@@ -126,17 +202,24 @@ ResultsFolder::ResultsFolder(const fs::path& out_dir, const std::string& command
       work_(with_suffix(final_, ".partial")),
       lock_path_(with_suffix(final_, ".lock")) {
   const std::string name = "--out " + out_dir.string();
-  std::error_code error;
+  check_name(final_, name);
   check_placement(final_, name);
-  if (final_.has_parent_path()) {
-    fs::create_directories(final_.parent_path(), error);
-    if (error)
-      throw ConfigError({name + ": cannot create the folder " + quoted(final_.parent_path()) +
-                         ": " + error.message()});
+  create_parent(final_, name);
+  take_lock(name);
+  try {
+    remove_work_folder_with_nothing_computed(name);
+    if (mode == Mode::kResume && find_earlier_results()) return;
+    check_replaceable(name);
+    create_work_folder(command, name);
+  } catch (...) {
+    release_lock();
+    throw;
   }
+}
 
-  // The lock: open (create) DIR.lock and take flock on it. A holder removes the file when it
-  // ends, so the file locked must still be the one at the path (else retry on the new one).
+void ResultsFolder::take_lock(const std::string& name) {
+  // Open (create) DIR.lock and take flock on it. A holder removes the file when it ends, so the
+  // file locked must still be the one at the path (else retry on the new one).
   for (;;) {
     const int fd = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
     if (fd < 0)
@@ -174,62 +257,71 @@ ResultsFolder::ResultsFolder(const fs::path& out_dir, const std::string& command
                            std::strerror(write_error)});
       }
       lock_fd_ = fd;
-      break;
+      return;
     }
     ::close(fd);  // the holder removed it meanwhile: lock the file now at the path
   }
+}
 
+void ResultsFolder::remove_work_folder_with_nothing_computed(const std::string& name) {
+  // This process holds the lock, so no other one writes the work folder.
+  std::error_code error;
+  if (fs::is_directory(work_, error) && !fs::is_symlink(work_, error) &&
+      nothing_computed(work_))
+    fs::remove_all(work_, error);
+  if (exists_no_follow(work_) && !fs::is_directory(work_, error))
+    throw ConfigError({name + ": " + quoted(work_) + " exists and is not opshock's work "
+                       "folder; move it away or choose another --out"});
+}
+
+bool ResultsFolder::find_earlier_results() {
+  std::error_code error;
+  if (exists_no_follow(work_) && exists_no_follow(work_ / kMarker))
+    earlier_ = work_;  // a killed command's: continued in place
+  else if (!exists_no_follow(work_) && fs::is_directory(final_, error) &&
+           exists_no_follow(final_ / kMarker))
+    earlier_ = final_;
+  if (earlier_.empty()) return false;
+  done_ = true;  // until take_over_earlier(), nothing is moved
+  return true;
+}
+
+void ResultsFolder::check_replaceable(const std::string& name) const {
+  if (exists_no_follow(work_))
+    throw ConfigError({name + ": " + quoted(work_) +
+                       " holds the results of an earlier opshock command into this folder "
+                       "that did not end (killed?); they are kept: look at them, then move "
+                       "that folder away or remove it and run again (a study's or sweep's: "
+                       "--resume continues it)"});
+  if (!exists_no_follow(final_)) return;
+  std::error_code error;
+  if (!fs::is_directory(final_, error))
+    throw ConfigError({name + ": " + quoted(final_) + " exists and is not a folder"});
+  if (!replaceable(final_))
+    throw ConfigError({name + ": the folder holds files opshock did not write (it has no " +
+                       std::string(kMarker) + "), and a results folder is replaced as a "
+                       "whole: choose another --out, or empty that folder"});
+  const fs::path locked = first_unremovable_folder(final_);
+  if (!locked.empty())
+    throw ConfigError({name + ": " + quoted(locked) + " is not writable, so the earlier "
+                       "results could not be removed when the new ones replace them: make it "
+                       "writable (chmod -R u+w " + final_.string() + ") or choose another --out"});
+}
+
+void ResultsFolder::create_work_folder(const std::string& command, const std::string& name) {
+  std::error_code error;
+  fs::create_directory(work_, error);
+  if (error)
+    throw ConfigError({name + ": cannot create the folder " + quoted(work_) + ": " +
+                       error.message()});
   try {
-    // A work folder left with nothing computed in it (a command stopped before it computed)
-    // is removed: this process holds the lock, so no other one writes it.
-    if (fs::is_directory(work_, error) && !fs::is_symlink(work_, error) &&
-        only_marker_and_config(work_))
-      fs::remove_all(work_, error);
-    if (exists_no_follow(work_) && !fs::is_directory(work_, error))
-      throw ConfigError({name + ": " + quoted(work_) + " exists and is not opshock's work "
-                         "folder; move it away or choose another --out"});
-    if (mode == Mode::kResume && exists_no_follow(work_) &&
-        exists_no_follow(work_ / kMarker)) {
-      earlier_ = work_;  // a killed command's: continued in place
-      done_ = true;      // until take_over_earlier(), nothing is moved
-      return;
-    }
-    if (exists_no_follow(work_))
-      throw ConfigError({name + ": " + quoted(work_) +
-                         " holds the results of an earlier opshock command into this folder "
-                         "that did not end (killed?); they are kept: move that folder away or "
-                         "remove it, then run again (a study's or sweep's: --resume continues "
-                         "it)"});
-    if (mode == Mode::kResume && fs::is_directory(final_, error) &&
-        exists_no_follow(final_ / kMarker)) {
-      earlier_ = final_;
-      done_ = true;
-      return;
-    }
-    if (exists_no_follow(final_)) {
-      if (!fs::is_directory(final_, error))
-        throw ConfigError({name + ": " + quoted(final_) + " exists and is not a folder"});
-      if (!replaceable(final_))
-        throw ConfigError({name + ": the folder holds files opshock did not write (it has no " +
-                           std::string(kMarker) + "), and a results folder is replaced as a "
-                           "whole: choose another --out, or empty that folder"});
-    }
-    fs::create_directory(work_, error);
-    if (error)
-      throw ConfigError({name + ": cannot create the folder " + quoted(work_) + ": " +
-                         error.message()});
-    try {
-      write_text_file_atomically(
-          work_ / kMarker, "written by 'opshock " + command +
-                               "'; the next opshock command with --out on this folder replaces "
-                               "it as a whole\n");
-    } catch (const std::runtime_error& e) {
-      fs::remove_all(work_, error);
-      throw ConfigError({name + ": " + e.what()});
-    }
-  } catch (...) {
-    release_lock();
-    throw;
+    write_text_file_atomically(
+        work_ / kMarker, "written by 'opshock " + command +
+                             "'; the next opshock command with --out on this folder replaces "
+                             "it as a whole\n");
+  } catch (const std::runtime_error& e) {
+    fs::remove_all(work_, error);
+    throw ConfigError({name + ": " + e.what()});
   }
 }
 
@@ -239,7 +331,7 @@ ResultsFolder::~ResultsFolder() {
     // files are kept, in DIR if DIR held nothing before, else in DIR.failed: a failed command
     // never replaces earlier results.
     std::error_code error;
-    if (only_marker_and_config(work_)) {
+    if (nothing_computed(work_)) {
       fs::remove_all(work_, error);
     } else {
       const bool earlier = exists_no_follow(final_) && !fs::is_empty(final_, error);
@@ -255,6 +347,28 @@ ResultsFolder::~ResultsFolder() {
     }
   }
   release_lock();
+}
+
+void ResultsFolder::check_inputs_outside(const fs::path& out_dir,
+                                         const std::vector<Input>& inputs) {
+  const fs::path dir = folder_path(out_dir);
+  std::error_code error;
+  const auto inside = [](const fs::path& file, const fs::path& folder) {
+    const auto [f, d] = std::mismatch(file.begin(), file.end(), folder.begin(), folder.end());
+    return d == folder.end();
+  };
+  for (const char* suffix : {"", ".partial", ".failed"}) {
+    const fs::path folder = fs::weakly_canonical(fs::absolute(with_suffix(dir, suffix)), error);
+    for (const Input& input : inputs) {
+      if (input.path.empty()) continue;
+      const fs::path file = fs::weakly_canonical(fs::absolute(input.path), error);
+      if (!folder.empty() && !file.empty() && inside(file, folder))
+        throw ConfigError({"--out " + out_dir.string() + ": " + quoted(folder) + " holds " +
+                           input.key + " " + quoted(input.path) + ", which this command reads "
+                           "and which replacing the results folder would delete: move that "
+                           "file out of it, or choose another --out"});
+    }
+  }
 }
 
 bool ResultsFolder::in_use(const fs::path& out_dir, std::string& holder) {
@@ -291,6 +405,12 @@ void ResultsFolder::move_into_place(const fs::path& target) {
     if (fs::is_directory(target, error) && !replaceable(target))
       throw std::runtime_error(quoted(target) + " received files opshock did not write while "
                                "the command worked, so it is not replaced: the results are in " +
+                               quoted(work_));
+    const fs::path locked = fs::is_directory(target, error) ? first_unremovable_folder(target)
+                                                            : fs::path();
+    if (!locked.empty())
+      throw std::runtime_error(quoted(locked) + " became read-only while the command worked, so " +
+                               quoted(target) + " is not replaced: the results are in " +
                                quoted(work_));
     // One rename exchanges the folders; the earlier results are then at the work path.
     if (::renameat2(AT_FDCWD, work_.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) != 0) {

@@ -9,11 +9,17 @@
 //   readers of DIR see the earlier results whole until the new ones are whole.
 // - DIR is replaced only if it is missing, an empty folder, or a folder opshock wrote (it holds
 //   the marker file .opshock-results): a folder with other files is never deleted. DIR may not
-//   be (or hold) the current folder, lie inside another results folder (except a sweep's work
-//   folder) or be a mount point; a symbolic link to a folder stands for that folder.
+//   be (or hold) the current folder, lie inside another results folder or inside the work
+//   folder, failed files or lock beside one (except a point run of a study or sweep in that
+//   study's own work folder, kStudyFolderVariable), or be a mount point; a symbolic link to a
+//   folder stands for that folder. Its name may not end in .partial, .failed, .lock or
+//   .earlier, the names opshock gives those files beside a results folder.
+// - DIR is replaced only if this process may remove every file in it (each folder in it
+//   writable), so a replaced folder never leaves its earlier results half removed.
 // - A DIR.partial left by a process that was killed (SIGKILL) holds that run's results up to
 //   its end; it is never deleted: the next command on DIR refuses to start until the user
-//   moves or removes it. One with nothing computed in it (config.toml alone) is removed.
+//   moves or removes it. One with nothing computed in it (config.toml, and history.csv with
+//   its header line alone) is removed.
 // - A command that fails with an exception never replaces earlier results: its files go to
 //   DIR.failed when DIR held results.
 //
@@ -25,8 +31,13 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace opshock::cli {
+
+// The environment variable a study or sweep sets in every point run it starts: its work
+// folder (absolute), inside which the point runs write their own results folders.
+inline constexpr char kStudyFolderVariable[] = "OPSHOCK_STUDY_FOLDER";
 
 class ResultsFolder {
  public:
@@ -65,6 +76,17 @@ class ResultsFolder {
   // computed). An earlier DIR stays as it was.
   void discard();
 
+  // An input file of the command: the key or option that names it, and its path.
+  struct Input {
+    std::string key;  // "slider.rail_file", "the configuration file", "--modes"
+    std::filesystem::path path;
+  };
+  // Refuses (ConfigError) an --out DIR that holds, or whose work folder or failed files hold,
+  // one of `inputs`: replacing DIR would delete a file the case reads. Call before the
+  // ResultsFolder of DIR is made.
+  static void check_inputs_outside(const std::filesystem::path& out_dir,
+                                   const std::vector<Input>& inputs);
+
   // Whether a process holds DIR's lock now (it is writing DIR); its pid in `holder` if known.
   static bool in_use(const std::filesystem::path& out_dir, std::string& holder);
 
@@ -72,6 +94,16 @@ class ResultsFolder {
   static constexpr const char* kMarker = ".opshock-results";
 
  private:
+  // The steps of the constructor, in order after the checks of DIR's name and place: the lock
+  // (ConfigError when another process holds it or DIR.lock is not opshock's), the removal of a
+  // work folder with nothing computed in it, with kResume the earlier results to continue
+  // (true when there are some: earlier_ set), the refusals of a DIR that may not be replaced,
+  // and the new work folder with the marker.
+  void take_lock(const std::string& name);
+  void remove_work_folder_with_nothing_computed(const std::string& name);
+  bool find_earlier_results();
+  void check_replaceable(const std::string& name) const;
+  void create_work_folder(const std::string& command, const std::string& name);
   void release_lock() noexcept;
   // Moves the work folder to `target`, replacing an earlier folder there as a whole.
   void move_into_place(const std::filesystem::path& target);

@@ -2,7 +2,9 @@
 // (solvers/analysis/shock_run.hpp). Writes DIR/history.csv (one row per accepted step, as the
 // run goes), DIR/summary.json and PNG plots of attitudes, fly heights and forces; a progress
 // line on stderr. The files are written into DIR.partial and moved into place as DIR when the
-// run ends (tools/results_folder.hpp). SIGINT or SIGTERM stops the run after its current step:
+// run ends (tools/results_folder.hpp), once the summary printed on stdout was written. SIGINT,
+// SIGTERM, SIGHUP, SIGUSR1 or SIGPIPE (tools/stop_signals.hpp) stops the run after its current
+// step:
 // the summary says so (completed false, interrupted true) and the exit status is 128 + the
 // signal's number.
 
@@ -237,7 +239,7 @@ std::vector<std::string> plot_history(const std::filesystem::path& dir,
 
 void print_summary(const ShockRunResult& r) { std::fputs(r.summary.report().c_str(), stdout); }
 
-int run_run(const RunCommandOptions& o) {
+int run_shock_command(const RunCommandOptions& o) {
   Config config = config_from_options(o.run.config);
   if (o.shock_g) {
     if (config.shock.shape == ShockShape::kTabulated)
@@ -286,8 +288,8 @@ int run_run(const RunCommandOptions& o) {
   if (r.interrupted) {
     write_json(dir / "summary.json", summary_json(r, {}));
     history.close();
-    folder->publish();
     print_summary(r);
+    publish_after_report(*folder);
     std::cerr << "opshock run: " << r.message << "; the results up to there are in "
               << folder->final() << "\n";
     return 128 + stop_signal;
@@ -300,8 +302,8 @@ int run_run(const RunCommandOptions& o) {
       r.history.size() > 1 ? plot_history(dir, r.summary, config.suspension.limiters, o.run.quiet)
                            : std::vector<std::string>{"no time steps: no plot written"};
   if (!warnings.empty()) write_json(dir / "summary.json", summary_json(r, warnings));
-  folder->publish();
   print_summary(r);
+  publish_after_report(*folder);
   if (!r.completed) {
     std::cerr << "opshock run: the run stopped: " << r.message << "\n";
     return kExitFailure;
@@ -323,7 +325,7 @@ Command add_run_command(CLI::App& parent) {
       ->check([](const std::string& text) {
         return text.empty() ? std::string("an empty --shock-g is no shock level") : std::string();
       });
-  return {command, [options] { return run_run(*options); }};
+  return {command, [options] { return run_shock_command(*options); }};
 }
 
 }  // namespace opshock::cli

@@ -1,13 +1,17 @@
 #pragma once
-// SIGINT and SIGTERM while a run or a sweep works: the handler records the signal (and
-// restores the default action, so a second one ends the process at once); the work stops at
-// its next safe point (a run after its current step, a sweep after forwarding the signal to
-// its level runs and waiting for them).
+// The stop signals while a run or a sweep works: SIGINT and SIGTERM, and the ones a terminal or
+// a pipe sends (SIGHUP when the terminal closes, SIGPIPE when a reader of its output goes away,
+// SIGUSR1 as a user's own). The handler records the first; the work stops at its next safe
+// point (a run after its current step, a sweep after forwarding the signal to its level runs
+// and waiting for them) and keeps its results. A second one ends the process at once, saying
+// on standard error where the results so far are and what to do; a second SIGPIPE is ignored
+// (the write that raised it fails with EPIPE, which the writer reports).
 
 #include <signal.h>
 #include <sys/prctl.h>
 #include <unistd.h>
 
+#include <array>
 #include <csignal>
 #include <cstdlib>
 #include <string>
@@ -16,9 +20,24 @@ namespace opshock::cli {
 
 inline volatile std::sig_atomic_t g_stop_signal = 0;
 
-extern "C" inline void record_stop_signal(int signal_number) { g_stop_signal = signal_number; }
+inline constexpr std::array<int, 5> kStopSignals{SIGINT, SIGTERM, SIGHUP, SIGUSR1, SIGPIPE};
 
-// Installs record_stop_signal for SIGINT and SIGTERM while it lives.
+extern "C" inline void record_stop_signal(int signal_number) {
+  if (g_stop_signal == 0) {
+    g_stop_signal = signal_number;
+    return;
+  }
+  if (signal_number == SIGPIPE) return;
+  static const char kMessage[] =
+      "\nopshock: a second stop signal: ending at once. The results so far stay in the work "
+      "folder DIR.partial beside --out DIR: look at them, then move or remove that folder before "
+      "the next command on DIR (a study's or sweep's: --resume continues it)\n";
+  [[maybe_unused]] const ssize_t written = write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+  signal(signal_number, SIG_DFL);
+  raise(signal_number);
+}
+
+// Installs record_stop_signal for kStopSignals while it lives.
 class StopSignals {
  public:
   StopSignals() {
@@ -26,13 +45,13 @@ class StopSignals {
     struct sigaction action {};
     action.sa_handler = record_stop_signal;
     sigemptyset(&action.sa_mask);
-    action.sa_flags = SA_RESETHAND;
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
+    action.sa_flags = 0;
+    for (std::size_t k = 0; k < kStopSignals.size(); ++k)
+      sigaction(kStopSignals[k], &action, &old_[k]);
   }
   ~StopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
+    for (std::size_t k = 0; k < kStopSignals.size(); ++k)
+      sigaction(kStopSignals[k], &old_[k], nullptr);
   }
   StopSignals(const StopSignals&) = delete;
   StopSignals& operator=(const StopSignals&) = delete;
@@ -40,7 +59,7 @@ class StopSignals {
   static int received() { return g_stop_signal; }
 
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  std::array<struct sigaction, kStopSignals.size()> old_{};
 };
 
 // The environment variable a study or sweep sets in every point run it starts: its own pid.
@@ -58,7 +77,14 @@ inline void stop_with_study() {
 }
 
 inline const char* signal_name(int signal_number) {
-  return signal_number == SIGINT ? "SIGINT" : signal_number == SIGTERM ? "SIGTERM" : "a signal";
+  switch (signal_number) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    case SIGHUP: return "SIGHUP";
+    case SIGUSR1: return "SIGUSR1";
+    case SIGPIPE: return "SIGPIPE";
+    default: return "a signal";
+  }
 }
 
 }  // namespace opshock::cli

@@ -157,7 +157,6 @@ int run_structure(const StructureOptions& o) {
                    {"slider_peak_roll_rad", peak(slider.col(2))}};
   write_json(dir / "structure.json", j);
   plot_all(dir, o.run.quiet);  // a view of the results written above
-  folder->publish();
   std::printf("opshock structure: %s, %.1f ms\n", pulse.describe().c_str(), o.duration_s * 1e3);
   std::printf("  disk outer diameter peak  %.4f um spinning, %.4f um at rest (%+.2f %%)\n",
               od_s * 1e6, od_r * 1e6, 100.0 * (od_s - od_r) / od_r);
@@ -165,6 +164,7 @@ int run_structure(const StructureOptions& o) {
               peak(spinning.col(1)) * 1e6, peak(spinning.col(2)) * 1e6, peak(spinning.col(3)) * 1e6);
   std::printf("  slider centre peak        z %.4f um, pitch %.3f urad, roll %.3f urad\n",
               peak(slider.col(0)) * 1e6, peak(slider.col(1)) * 1e6, peak(slider.col(2)) * 1e6);
+  publish_after_report(*folder);
   return kExitSuccess;
 }
 

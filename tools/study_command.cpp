@@ -169,11 +169,11 @@ int run_study(const StudyOptions& o) {
       point.run_args.insert(point.run_args.end(), {"--set", sets.back()});
       point.fields.push_back(value);
     }
-    // Every point must be a valid case before anything runs: its run reads the study's
-    // config.toml with these --set.
+    // Every point must be a valid case before anything runs, by the checks of check-config
+    // with these --set after the study's own (its run reads the study's config.toml with them).
     Config point_config;
     try {
-      point_config = load_config_from_text(base_toml, "the study's case", sets);
+      point_config = point_config_from_options(o.run.config, sets, base_toml);
     } catch (const ConfigError& e) {
       std::vector<std::string> problems;
       for (const std::string& problem : e.problems())

@@ -85,6 +85,11 @@ pid_t spawn_point(const fs::path& exe, const fs::path& study_dir, const StudyPoi
   for (char** v = environ; *v != nullptr; ++v)
     if (std::string_view(*v).rfind(prefix, 0) != 0) variables.emplace_back(*v);
   variables.push_back(prefix + std::to_string(getpid()));
+  const std::string folder_prefix = std::string(kStudyFolderVariable) + "=";
+  variables.erase(std::remove_if(variables.begin(), variables.end(),
+                                 [&](const std::string& v) { return v.rfind(folder_prefix, 0) == 0; }),
+                  variables.end());
+  variables.push_back(folder_prefix + study_dir.string());
   std::vector<char*> envp;
   for (std::string& v : variables) envp.push_back(v.data());
   envp.push_back(nullptr);
@@ -449,6 +454,272 @@ int run_worker(StudyCluster& cluster, const StudyPlan& plan, std::size_t jobs) {
   return kExitSuccess;
 }
 
+
+// --- Rank 0's parts: the jobs, the folder, the dispatcher and the end report -----------------
+
+// The points at a time in this process: --jobs, else the cores (1 per rank under MPI), no more
+// than there are points locally, and no more than fit together in opshock's memory (said on
+// standard error by rank 0 when that is fewer).
+std::size_t jobs_that_fit(const StudyPlan& plan, const StudyCluster* cluster) {
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  std::size_t jobs = plan.jobs > 0 ? plan.jobs : cluster ? 1 : cores;
+  if (!cluster) jobs = std::min(jobs, plan.points.size());
+  if (plan.point_bytes <= 0.0) return jobs;
+  const auto fitting =
+      static_cast<std::size_t>(std::max(1.0, memory_limit().bytes / plan.point_bytes));
+  if (jobs <= fitting) return jobs;
+  if (!cluster || cluster->rank() == 0)
+    std::cerr << "opshock " << plan.command << ": " << fitting << " " << plan.noun
+              << " at a time, not " << jobs << ": each needs about "
+              << describe_bytes_approximately(plan.point_bytes) << " of the "
+              << describe_bytes_approximately(memory_limit().bytes) << " opshock may use ("
+              << memory_limit().source << ")\n";
+  return fitting;
+}
+
+// The study's results folder, prepared: its work folder (absolute) and the points that ended
+// before (resuming).
+struct StudyFolder {
+  std::unique_ptr<ResultsFolder> folder;
+  fs::path dir;
+  std::vector<PointResult> results;
+};
+
+// Opens the results folder (refused when it holds one of the case's inputs), takes over an
+// earlier study when resuming (after checking it is this study), and writes config.toml,
+// study.json and the CSV of the points that ended before. Under MPI every other rank then gets
+// the folder's path, or an empty one when this failed (it then ends, and the error is thrown).
+StudyFolder prepare_study_folder(const StudyPlan& plan, StudyCluster* cluster) {
+  const int ranks = cluster ? cluster->size() : 1;
+  StudyFolder study;
+  try {
+    ResultsFolder::check_inputs_outside(fs::path(plan.run.out_dir),
+                                        case_inputs(plan.run.config, plan.config));
+    study.folder = std::make_unique<ResultsFolder>(
+        fs::path(plan.run.out_dir), plan.command,
+        plan.resume ? ResultsFolder::Mode::kResume : ResultsFolder::Mode::kStartAnew);
+    study.dir = fs::absolute(study.folder->work());
+    const std::string config_toml = config_to_toml(plan.config);
+    if (!study.folder->earlier().empty()) {
+      check_resumable(study.folder->earlier(), plan, config_toml);
+      study.folder->take_over_earlier();
+      study.results = keep_final_points(study.dir, plan);
+    }
+    write_text_file_atomically(study.dir / "config.toml", config_toml);
+    write_text_file_atomically(study.dir / kRecordFile, record_of(plan).dump(2) + "\n");
+    write_csv(study.dir / plan.csv_name, plan, study.results);
+  } catch (...) {
+    if (cluster)
+      for (int r = 1; r < ranks; ++r)
+        cluster->send(r, cluster_message(0, ClusterMessage::kFolder, -1, 0, ""));
+    throw;
+  }
+  if (cluster)
+    for (int r = 1; r < ranks; ++r)
+      cluster->send(r, cluster_message(0, ClusterMessage::kFolder, -1, 0, study.dir.string()));
+  return study;
+}
+
+// Rank 0's loop: starts the points that have not ended in this process (up to `jobs` at a
+// time), hands them out to the other ranks on request, reaps the ended ones (their rows
+// rewritten in the CSV as they end) and shows the progress; on a stop signal it forwards it
+// once to the running points (and ranks) and starts no more.
+class PointDispatcher {
+ public:
+  PointDispatcher(const StudyPlan& plan, StudyCluster* cluster, std::size_t jobs,
+                  StudyFolder& study)
+      : plan_(plan),
+        cluster_(cluster),
+        jobs_(jobs),
+        ranks_(cluster ? cluster->size() : 1),
+        study_(study),
+        local_(this_executable(), study.dir, plan),
+        workers_left_(ranks_ - 1) {
+    std::vector<bool> ended(plan.points.size(), false);
+    for (const PointResult& r : study.results) ended[r.index] = true;
+    for (std::size_t k = 0; k < plan.points.size(); ++k)
+      if (!ended[k]) queue_.push_back(k);
+    already_ = study.results.size();
+  }
+
+  // The line on standard error that says what runs where (not with --quiet).
+  void announce() const {
+    if (plan_.run.quiet) return;
+    const std::string who = "opshock " + plan_.command;
+    std::fprintf(stderr, "%s: %zu %s", who.c_str(), plan_.points.size(), plan_.noun.c_str());
+    if (plan_.resume)
+      std::fprintf(stderr, " (%zu ended before, %zu to run)", already_, queue_.size());
+    if (cluster_) std::fprintf(stderr, ", %d MPI ranks with %zu at a time each", ranks_, jobs_);
+    else std::fprintf(stderr, ", %zu at a time", jobs_);
+    std::fprintf(stderr, ", in %s (moved to %s at the end)\n",
+                 study_.folder->work().string().c_str(),
+                 study_.folder->final().string().c_str());
+  }
+
+  // Until every point ended, or a stop signal's points ended; returns the signal (0: none).
+  // An error stops the local points (and, under MPI, aborts the ranks) and is thrown on.
+  int run() {
+    start_ = Clock::now();
+    const StopSignals signals;
+    try {
+      for (;;) {
+        forward_stop_signal();
+        bool busy = start_local();
+        busy = serve_ranks() || busy;
+        busy = reap_local() || busy;
+        if (local_.running() == 0 && remote_running_ == 0 && workers_left_ == 0 &&
+            (next_ == queue_.size() || stop_signal_ != 0))
+          break;
+        if (!busy) {
+          show_progress(false);
+          pause_briefly();
+        }
+      }
+    } catch (const std::exception& e) {
+      local_.stop_and_wait();
+      if (cluster_) {
+        std::cerr << "opshock " << plan_.command << ": " << e.what() << "\n";
+        cluster_->abort(kExitFailure);  // the other ranks stop their points as they end
+      }
+      throw;
+    }
+    if (!plan_.run.quiet) std::fprintf(stderr, "\n");
+    return stop_signal_;
+  }
+
+ private:
+  void forward_stop_signal() {
+    if (stop_signal_ != 0 || StopSignals::received() == 0) return;
+    stop_signal_ = StopSignals::received();
+    local_.forward(stop_signal_);
+    if (cluster_)
+      for (int r = 1; r < ranks_; ++r)
+        cluster_->send(r, cluster_message(0, ClusterMessage::kStop, -1, stop_signal_));
+  }
+
+  bool start_local() {
+    bool busy = false;
+    while (stop_signal_ == 0 && local_.running() < jobs_ && next_ < queue_.size()) {
+      const std::size_t k = queue_[next_++];
+      std::string error;
+      if (!local_.start(k, error)) finish(k, 0, error);
+      busy = true;
+    }
+    return busy;
+  }
+
+  bool serve_ranks() {
+    bool busy = false;
+    ClusterMessage m;
+    while (cluster_ && cluster_->poll(m)) {
+      busy = true;
+      switch (m.kind) {
+        case ClusterMessage::kRequest:
+          if (stop_signal_ == 0 && next_ < queue_.size()) {
+            cluster_->send(m.source,
+                           cluster_message(0, ClusterMessage::kAssign, long(queue_[next_++])));
+            ++remote_running_;
+          } else {
+            cluster_->send(m.source, cluster_message(0, ClusterMessage::kAssign, -1));
+          }
+          break;
+        case ClusterMessage::kDone:
+          --remote_running_;
+          finish(static_cast<std::size_t>(m.point), m.wait_status, m.text);
+          break;
+        case ClusterMessage::kDeclined:
+          --remote_running_;
+          break;
+        case ClusterMessage::kBye:
+          --workers_left_;
+          break;
+        default:
+          throw std::runtime_error("MPI: an unexpected study message from rank " +
+                                   std::to_string(m.source));
+      }
+    }
+    return busy;
+  }
+
+  bool reap_local() {
+    std::size_t k = 0;
+    int status = 0;
+    if (!local_.reap(k, status)) return false;
+    finish(k, status, "");
+    return true;
+  }
+
+  void finish(std::size_t k, int wait_status, const std::string& spawn_error) {
+    study_.results.push_back(collect(study_.dir, plan_, k, wait_status, spawn_error));
+    ++done_;
+    if (!study_.results.back().ok) ++failed_;
+    write_csv(study_.dir / plan_.csv_name, plan_, study_.results);
+    show_progress(true);
+  }
+
+  void show_progress(bool force) {
+    if (plan_.run.quiet) return;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    if (!force && elapsed - last_shown_ < 1.0) return;
+    last_shown_ = elapsed;
+    const std::size_t to_run = queue_.size();
+    std::string eta = "-";
+    if (done_ > 0 && done_ < to_run)
+      eta = duration_text(elapsed / double(done_) * double(to_run - done_));
+    std::fprintf(stderr, "\r  %s: %zu/%zu %s done, %zu running, %zu failed, %s elapsed, ETA %s   ",
+                 plan_.command.c_str(), already_ + done_, plan_.points.size(),
+                 plan_.noun.c_str(), local_.running() + remote_running_, failed_,
+                 duration_text(elapsed).c_str(), eta.c_str());
+  }
+
+  const StudyPlan& plan_;
+  StudyCluster* cluster_;
+  std::size_t jobs_;
+  int ranks_;
+  StudyFolder& study_;
+  LocalPoints local_;
+  std::vector<std::size_t> queue_;  // the points to run, in the plan's order
+  std::size_t already_ = 0;         // points that ended before (resuming)
+  std::size_t next_ = 0, done_ = 0, failed_ = 0, remote_running_ = 0;
+  int workers_left_;
+  int stop_signal_ = 0;
+  Clock::time_point start_;
+  double last_shown_ = -1.0;
+};
+
+// After the dispatcher: publishes the folder (after the plots and the table, when every point
+// ran), reports the points that did not complete, and returns the exit status.
+int report_study_end(const StudyPlan& plan, ResultsFolder& folder,
+                     std::vector<PointResult>& results, int stop_signal) {
+  const std::string who = "opshock " + plan.command;
+  if (stop_signal != 0) {
+    publish_after_report(folder);
+    std::cerr << who << ": interrupted by " << signal_name(stop_signal) << ": "
+              << results.size() << " of " << plan.points.size() << " " << plan.noun
+              << " ended or were stopped (those keep their results up to there), "
+              << plan.points.size() - results.size() << " not started; the CSV lists the "
+              << "ended ones, and --resume runs the stopped and the missing ones\n";
+    return 128 + stop_signal;
+  }
+  std::sort(results.begin(), results.end(),
+            [](const PointResult& a, const PointResult& b) { return a.index < b.index; });
+  if (plan.plot) plan.plot(fs::absolute(folder.work()), results);
+  if (plan.print_table) plan.print_table(results);
+  publish_after_report(folder);
+  const auto not_ok = std::count_if(results.begin(), results.end(),
+                                    [](const PointResult& r) { return !r.ok; });
+  if (not_ok > 0) {
+    std::cerr << who << ": " << not_ok << " of " << results.size() << " " << plan.noun
+              << " did not complete:\n";
+    for (const PointResult& r : results)
+      if (!r.ok)
+        std::cerr << "  " << plan.points[r.index].name << ": " << r.status << " (see "
+                  << (folder.final() / r.log).string() << ")\n";
+    return kExitFailure;
+  }
+  return kExitSuccess;
+}
+
 }  // namespace
 
 const std::vector<std::string>& study_result_columns() {
@@ -499,192 +770,15 @@ std::string point_outcome(const PointResult& r) {
 
 int run_study_plan(const StudyPlan& plan) {
   const std::unique_ptr<StudyCluster> cluster = StudyCluster::join_if_launched();
-  const int ranks = cluster ? cluster->size() : 1;
-  const std::string who = "opshock " + plan.command;
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  std::size_t jobs = plan.jobs > 0 ? plan.jobs : cluster ? 1 : cores;
-  if (!cluster) jobs = std::min(jobs, plan.points.size());
-  // Points at a time on this machine share its memory: no more of them than fit in it together.
-  if (plan.point_bytes > 0.0) {
-    const auto fitting =
-        static_cast<std::size_t>(std::max(1.0, memory_limit().bytes / plan.point_bytes));
-    if (jobs > fitting) {
-      if (!cluster || cluster->rank() == 0)
-        std::cerr << who << ": " << fitting << " " << plan.noun << " at a time, not " << jobs
-                  << ": each needs about " << describe_bytes_approximately(plan.point_bytes)
-                  << " of the " << describe_bytes_approximately(memory_limit().bytes)
-                  << " opshock may use (" << memory_limit().source << ")\n";
-      jobs = fitting;
-    }
-  }
+  const std::size_t jobs = jobs_that_fit(plan, cluster.get());
   if (cluster && cluster->rank() != 0) return run_worker(*cluster, plan, jobs);
 
   // Rank 0, or the one process of a local study.
-  std::unique_ptr<ResultsFolder> folder;
-  std::vector<PointResult> results;
-  fs::path dir;
-  try {
-    folder = std::make_unique<ResultsFolder>(
-        fs::path(plan.run.out_dir), plan.command,
-        plan.resume ? ResultsFolder::Mode::kResume : ResultsFolder::Mode::kStartAnew);
-    dir = fs::absolute(folder->work());
-    const std::string config_toml = config_to_toml(plan.config);
-    if (!folder->earlier().empty()) {
-      check_resumable(folder->earlier(), plan, config_toml);
-      folder->take_over_earlier();
-      results = keep_final_points(dir, plan);
-    }
-    write_text_file_atomically(dir / "config.toml", config_toml);
-    write_text_file_atomically(dir / kRecordFile, record_of(plan).dump(2) + "\n");
-    write_csv(dir / plan.csv_name, plan, results);
-  } catch (...) {
-    if (cluster)
-      for (int r = 1; r < ranks; ++r)
-        cluster->send(r, cluster_message(0, ClusterMessage::kFolder, -1, 0, ""));
-    throw;
-  }
-  if (cluster)
-    for (int r = 1; r < ranks; ++r)
-      cluster->send(r, cluster_message(0, ClusterMessage::kFolder, -1, 0, dir.string()));
-
-  std::vector<bool> ended(plan.points.size(), false);
-  for (const PointResult& r : results) ended[r.index] = true;
-  std::vector<std::size_t> queue;
-  for (std::size_t k = 0; k < plan.points.size(); ++k)
-    if (!ended[k]) queue.push_back(k);
-  const std::size_t already = results.size();
-  const std::size_t to_run = queue.size();
-  if (!plan.run.quiet) {
-    std::fprintf(stderr, "%s: %zu %s", who.c_str(), plan.points.size(), plan.noun.c_str());
-    if (plan.resume) std::fprintf(stderr, " (%zu ended before, %zu to run)", already, to_run);
-    if (cluster) std::fprintf(stderr, ", %d MPI ranks with %zu at a time each", ranks, jobs);
-    else std::fprintf(stderr, ", %zu at a time", jobs);
-    std::fprintf(stderr, ", in %s (moved to %s at the end)\n", folder->work().string().c_str(),
-                 folder->final().string().c_str());
-  }
-
-  const Clock::time_point start = Clock::now();
-  std::size_t next = 0, done = 0, failed = 0, remote_running = 0;
-  int workers_left = ranks - 1;
-  double last_shown = -1.0;
-  LocalPoints local(this_executable(), dir, plan);
-  const auto show_progress = [&](bool force) {
-    if (plan.run.quiet) return;
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
-    if (!force && elapsed - last_shown < 1.0) return;
-    last_shown = elapsed;
-    std::string eta = "-";
-    if (done > 0 && done < to_run)
-      eta = duration_text(elapsed / double(done) * double(to_run - done));
-    std::fprintf(stderr, "\r  %s: %zu/%zu %s done, %zu running, %zu failed, %s elapsed, ETA %s   ",
-                 plan.command.c_str(), already + done, plan.points.size(), plan.noun.c_str(),
-                 local.running() + remote_running, failed, duration_text(elapsed).c_str(),
-                 eta.c_str());
-  };
-  const auto finish = [&](std::size_t k, int wait_status, const std::string& spawn_error) {
-    results.push_back(collect(dir, plan, k, wait_status, spawn_error));
-    ++done;
-    if (!results.back().ok) ++failed;
-    write_csv(dir / plan.csv_name, plan, results);
-    show_progress(true);
-  };
-
-  const StopSignals signals;
-  int stop_signal = 0;
-  try {
-    for (;;) {
-      if (stop_signal == 0 && StopSignals::received() != 0) {
-        stop_signal = StopSignals::received();
-        local.forward(stop_signal);
-        if (cluster)
-          for (int r = 1; r < ranks; ++r)
-            cluster->send(r, cluster_message(0, ClusterMessage::kStop, -1, stop_signal));
-      }
-      bool busy = false;
-      while (stop_signal == 0 && local.running() < jobs && next < queue.size()) {
-        const std::size_t k = queue[next++];
-        std::string error;
-        if (!local.start(k, error)) finish(k, 0, error);
-        busy = true;
-      }
-      ClusterMessage m;
-      while (cluster && cluster->poll(m)) {
-        busy = true;
-        switch (m.kind) {
-          case ClusterMessage::kRequest:
-            if (stop_signal == 0 && next < queue.size()) {
-              cluster->send(m.source,
-                            cluster_message(0, ClusterMessage::kAssign, long(queue[next++])));
-              ++remote_running;
-            } else {
-              cluster->send(m.source, cluster_message(0, ClusterMessage::kAssign, -1));
-            }
-            break;
-          case ClusterMessage::kDone:
-            --remote_running;
-            finish(static_cast<std::size_t>(m.point), m.wait_status, m.text);
-            break;
-          case ClusterMessage::kDeclined:
-            --remote_running;
-            break;
-          case ClusterMessage::kBye:
-            --workers_left;
-            break;
-          default:
-            throw std::runtime_error("MPI: an unexpected study message from rank " +
-                                     std::to_string(m.source));
-        }
-      }
-      std::size_t k = 0;
-      int status = 0;
-      if (local.reap(k, status)) {
-        finish(k, status, "");
-        busy = true;
-      }
-      if (local.running() == 0 && remote_running == 0 && workers_left == 0 &&
-          (next == queue.size() || stop_signal != 0))
-        break;
-      if (!busy) {
-        show_progress(false);
-        pause_briefly();
-      }
-    }
-  } catch (const std::exception& e) {
-    local.stop_and_wait();
-    if (cluster) {
-      std::cerr << who << ": " << e.what() << "\n";
-      cluster->abort(kExitFailure);  // the other ranks stop their points as they end
-    }
-    throw;
-  }
-  if (!plan.run.quiet) std::fprintf(stderr, "\n");
-  if (stop_signal != 0) {
-    folder->publish();
-    std::cerr << who << ": interrupted by " << signal_name(stop_signal) << ": "
-              << results.size() << " of " << plan.points.size() << " " << plan.noun
-              << " ended or were stopped (those keep their results up to there), "
-              << plan.points.size() - results.size() << " not started; the CSV lists the "
-              << "ended ones, and --resume runs the stopped and the missing ones\n";
-    return 128 + stop_signal;
-  }
-
-  std::sort(results.begin(), results.end(),
-            [](const PointResult& a, const PointResult& b) { return a.index < b.index; });
-  if (plan.plot) plan.plot(dir, results);
-  folder->publish();
-  if (plan.print_table) plan.print_table(results);
-  const auto not_ok = std::count_if(results.begin(), results.end(),
-                                    [](const PointResult& r) { return !r.ok; });
-  if (not_ok > 0) {
-    std::cerr << who << ": " << not_ok << " of " << results.size() << " " << plan.noun
-              << " did not complete:\n";
-    for (const PointResult& r : results)
-      if (!r.ok)
-        std::cerr << "  " << plan.points[r.index].name << ": " << r.status << " (see "
-                  << (folder->final() / r.log).string() << ")\n";
-    return kExitFailure;
-  }
-  return kExitSuccess;
+  StudyFolder study = prepare_study_folder(plan, cluster.get());
+  PointDispatcher dispatcher(plan, cluster.get(), jobs, study);
+  dispatcher.announce();
+  const int stop_signal = dispatcher.run();
+  return report_study_end(plan, *study.folder, study.results, stop_signal);
 }
 
 }  // namespace opshock::cli

@@ -48,6 +48,7 @@ ShockHistoryRow history_row(const ShockSystem& system, const ShockPulse& pulse, 
     } else {
       row.limiter_force_N.push_back(c.force_N);
       row.limiter_gap_m.push_back(-c.closure_m);
+      row.limiter_touching.push_back(c.touching);
     }
   }
   return row;
@@ -146,7 +147,7 @@ ShockRunSummary summarize_history(const std::vector<ShockHistoryRow>& history,
       s.first_dimple_separation_time_s = r.time_s;
     for (std::size_t k = 0; k < r.limiter_force_N.size(); ++k) {
       s.max_limiter_force_N = std::max(s.max_limiter_force_N, r.limiter_force_N[k]);
-      if (r.limiter_gap_m[k] < 0.0 && std::isnan(s.first_limiter_contact_time_s))
+      if (r.limiter_touching[k] && std::isnan(s.first_limiter_contact_time_s))
         s.first_limiter_contact_time_s = r.time_s;
     }
     if (!s.air_bearing_broke && r.nominal_fly_height_m > kLiftOffFlyHeightRatio * steady_fh) {

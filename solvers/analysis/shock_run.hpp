@@ -74,9 +74,13 @@ struct ShockHistoryRow {
   // and its opening (0 while it touches; for the bilateral dimple the stretch it would open by).
   double dimple_force_N = 0.0;
   double dimple_separation_m = 0.0;
-  // Each limiter's force and remaining clearance (< 0: engaged), in the configuration's order.
+  // Each limiter's force, remaining clearance (< 0: closed) and whether it touches (its force
+  // law's linear part k c + d dc/dt >= 0, SuspensionContacts::State::touching: its force is then
+  // at least its smoothing's e ln 2, and below that while it does not), in the configuration's
+  // order.
   std::vector<double> limiter_force_N;
   std::vector<double> limiter_gap_m;
+  std::vector<bool> limiter_touching;
   double step_s = 0.0;
   int newton_iterations = 0;
 };
@@ -110,6 +114,7 @@ struct ShockRunSummary {
   double max_dimple_separation_m = 0.0;
   double first_dimple_separation_time_s = std::numeric_limits<double>::quiet_NaN();  // NaN: none
   double max_limiter_force_N = 0.0;  // the largest of every limiter's
+  // The first step at which a limiter touches (ShockHistoryRow::limiter_touching); NaN: none.
   double first_limiter_contact_time_s = std::numeric_limits<double>::quiet_NaN();
   // false: the bilateral dimple, whose "separation" is where its spring is stretched.
   bool dimple_unilateral = true;

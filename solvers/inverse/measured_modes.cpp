@@ -269,6 +269,10 @@ MeasuredModes parse_measured_modes_csv(std::istream& file, const std::string& so
 }
 
 MeasuredModes read_measured_modes_csv(const std::filesystem::path& path) {
+  const std::string problem = input_file_problem(path);
+  if (!problem.empty())
+    throw std::invalid_argument(path.string() + ": cannot read the measured-modes file (" +
+                                problem + ")");
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(path.string() + ": cannot open the measured-modes file");
   return parse_measured_modes_csv(in, path.string());
