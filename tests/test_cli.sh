@@ -597,18 +597,23 @@ TOML
     expect_status 0 "$opshock" modes --out early
     ;;
   read-only-folder)
-    # A results folder the user made read-only is refused before anything is computed, and
-    # keeps its results (the superuser may remove anything: nothing to test then).
-    expect_status 0 "$opshock" modes --out RO
-    chmod 555 RO
-    if [ "$(id -u)" -ne 0 ]; then
-      expect_status 2 "$opshock" modes --set operating.rpm=5400 --out RO
-      expect_in err.txt "is not writable"
-      [ ! -e RO.partial ] || fail "a read-only folder left RO.partial"
-      grep -q "rpm = 5400" RO/config.toml && fail "the read-only folder was replaced"
-    else
-      echo "read-only-folder: running as root, which may remove anything; not tested"
+    # A results folder the user made read-only (mode 555) is refused before anything is
+    # computed, and keeps its results. The superuser may write anything: as root the commands
+    # run as the user nobody (setpriv), or the case is skipped.
+    as_user=""
+    if [ "$(id -u)" -eq 0 ]; then
+      command -v setpriv > /dev/null || { echo "read-only-folder: root without setpriv: skipped"; exit 0; }
+      as_user="setpriv --reuid=65534 --regid=65534 --clear-groups"
+      chmod 777 . && $as_user test -w . ||
+          { echo "read-only-folder: nobody cannot write here: skipped"; exit 0; }
     fi
+    expect_status 0 $as_user "$opshock" modes --out RO
+    chmod 555 RO
+    expect_status 2 $as_user "$opshock" modes --set operating.rpm=5400 --out RO
+    expect_in err.txt "'RO' is not writable"
+    [ ! -e RO.partial ] || fail "a read-only folder left RO.partial"
+    grep -q "rpm = 5400" RO/config.toml && fail "the read-only folder was replaced"
+    [ -f RO/modes.json ] || fail "the read-only folder lost its results"
     chmod 755 RO
     ;;
   physical-scales)
