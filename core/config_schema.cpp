@@ -181,8 +181,9 @@ KeySpec points(std::string_view s, std::string_view k, S Config::*sm,
 std::vector<KeySpec> build_keys() {
   std::vector<KeySpec> keys = {
       // [operating]
-      // The physical scales' floors (rpm, pulse width, duration, summit heights) refuse values
-      // far below any drive's, whose computation would underflow (a subnormal width).
+      // The physical scales' floors (rpm, pressure, densities, pulse width, duration, summit
+      // heights) refuse values far below any drive's, whose computation would fail on them (a
+      // non-finite residual at 1e-300 Pa, an eigen solve at 1e-300 kg/m^3).
       real(OPSHOCK_FIELD(operating, rpm), 3600.0, closed(1.0, 30000.0),
            "disk rotational speed (rev/min)"),
       real(OPSHOCK_FIELD(operating, radius_m), 10e-3, left_open(0.0, 0.1),
@@ -196,7 +197,7 @@ std::vector<KeySpec> build_keys() {
            "dynamic viscosity of the air (Pa s)"),
       real(OPSHOCK_FIELD(air, mean_free_path_m), 63.5e-9, left_open(0.0, 1e-6),
            "molecular mean free path at the ambient pressure (m)"),
-      real(OPSHOCK_FIELD(air, ambient_pressure_Pa), 101325.0, left_open(0.0, 1e7),
+      real(OPSHOCK_FIELD(air, ambient_pressure_Pa), 101325.0, closed(1.0, 1e7),
            "ambient pressure, also at the slider's edges (Pa)"),
       choice(OPSHOCK_FIELD(air, slip_model), SlipModel::kFukuiKaneko,
              "rarefaction flow factor of the Reynolds equation"),
@@ -217,7 +218,7 @@ std::vector<KeySpec> build_keys() {
            "slider width (m)"),
       real(OPSHOCK_FIELD(slider, thickness_m), 0.23e-3, left_open(0.0, 10e-3),
            "slider thickness, air-bearing surface to the load point (m)"),
-      real(OPSHOCK_FIELD(slider, density_kg_per_m3), 4250.0, left_open(0.0, 30000.0),
+      real(OPSHOCK_FIELD(slider, density_kg_per_m3), 4250.0, closed(1.0, 30000.0),
            "slider density (kg/m^3), AlTiC; mass and inertias follow from it and the size"),
       real(OPSHOCK_FIELD(slider, crown_m), 25e-9, closed(-1e-6, 1e-6),
            "crown, profile 4 crown (x/L)(1 - x/L), > 0 convex (m)"),
@@ -326,7 +327,7 @@ std::vector<KeySpec> build_keys() {
       real(OPSHOCK_FIELD(disk, youngs_modulus_Pa), 70e9, left_open(0.0, 1e12),
            "Young's modulus (Pa); default aluminium, about 80e9 for a glass substrate"),
       real(OPSHOCK_FIELD(disk, poisson_ratio), 0.33, open(-1.0, 0.5), "Poisson's ratio (1)"),
-      real(OPSHOCK_FIELD(disk, density_kg_per_m3), 2700.0, left_open(0.0, 30000.0),
+      real(OPSHOCK_FIELD(disk, density_kg_per_m3), 2700.0, closed(1.0, 30000.0),
            "disk density (kg/m^3)"),
       real(OPSHOCK_FIELD(disk, modal_damping_ratio), 0.01, right_open(0.0, 1.0),
            "damping ratio of every disk mode (1)"),

@@ -627,6 +627,13 @@ TOML
     expect_in err.txt "a subnormal number"
     expect_status 2 "$opshock" check-config --set shock.width_s=1e-9
     expect_in err.txt "allowed: a finite number in [1e-06, 1]"
+    # Tiny but normal values that failed the computation (exit 1): a non-finite residual, a
+    # failed eigen solve.
+    for kv in air.ambient_pressure_Pa=1e-300 slider.density_kg_per_m3=1e-300 \
+              disk.density_kg_per_m3=1e-300; do
+      expect_status 2 "$opshock" fly --set grid.nx=16 --set grid.ny=16 --set "$kv" --out f --quiet
+      expect_in err.txt "is out of range"
+    done
     ;;
   study-point-checks)
     # Every point of a study goes through the checks of check-config with its --set.
