@@ -69,17 +69,22 @@ fs::path with_suffix(const fs::path& path, const char* suffix) {
   return p;
 }
 
-// The names opshock gives the files beside a results folder DIR: its work folder, the files
-// of a failed command, its lock, and the earlier results while they are replaced.
-constexpr const char* kReservedSuffixes[] = {".partial", ".failed", ".lock", ".earlier"};
+// The names opshock gives the files beside a results folder DIR, and what each holds.
+struct ReservedName {
+  const char* suffix;
+  const char* what;
+};
+constexpr ReservedName kReservedNames[] = {{".partial", "work folder"},
+                                           {".failed", "files of a failed command"},
+                                           {".lock", "lock"},
+                                           {".earlier", "earlier results while they are replaced"}};
 
-// The suffix of kReservedSuffixes that `name` ends with (after at least one character), or
-// nullptr.
-const char* reserved_suffix(const std::string& name) {
-  for (const char* suffix : kReservedSuffixes) {
-    const std::string_view s(suffix);
+// The reserved name that `name` ends with (after at least one character), or nullptr.
+const ReservedName* reserved_name(const std::string& name) {
+  for (const ReservedName& reserved : kReservedNames) {
+    const std::string_view s(reserved.suffix);
     if (name.size() > s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0)
-      return suffix;
+      return &reserved;
   }
   return nullptr;
 }
@@ -105,16 +110,12 @@ bool nothing_computed(const fs::path& dir) {
 // there would mix with, or replace, what that folder's command keeps.
 void check_name(const fs::path& dir, const std::string& name) {
   const std::string file = dir.filename().string();
-  const char* suffix = reserved_suffix(file);
-  if (suffix == nullptr) return;
-  const std::string base = file.substr(0, file.size() - std::strlen(suffix));
-  throw ConfigError({name + ": a name ending in " + suffix + " is what opshock gives the " +
-                     (std::string_view(suffix) == ".partial"  ? "work folder"
-                      : std::string_view(suffix) == ".failed" ? "files of a failed command"
-                      : std::string_view(suffix) == ".lock"   ? "lock"
-                                                              : "earlier results") +
-                     " of the results folder '" + base + "', and is never a results folder "
-                     "itself: choose another --out"});
+  const ReservedName* reserved = reserved_name(file);
+  if (reserved == nullptr) return;
+  const std::string base = file.substr(0, file.size() - std::strlen(reserved->suffix));
+  throw ConfigError({name + ": a name ending in " + reserved->suffix + " is what opshock gives "
+                     "the " + reserved->what + " of the results folder '" + base + "', and is "
+                     "never a results folder itself: choose another --out"});
 }
 
 // Whether `folder` (an absolute, normal path) is the work folder of the study or sweep that
@@ -143,13 +144,15 @@ void check_placement(const fs::path& dir, const std::string& name) {
   for (fs::path up = absolute.parent_path(); !up.empty() && up != up.root_path();
        up = up.parent_path()) {
     const std::string upper = up.filename().string();
-    const char* suffix = reserved_suffix(upper);
-    if (suffix != nullptr && !(std::string_view(suffix) == ".partial" && is_own_study_folder(up)))
-      throw ConfigError({name + ": lies inside " + quoted(up) + ", which opshock keeps beside "
-                         "the results folder '" + upper.substr(0, upper.size() -
-                         std::strlen(suffix)) + "' (another command writes or keeps it): "
-                         "choose a folder outside it"});
-    if (suffix == nullptr && exists_no_follow(up / ResultsFolder::kMarker))
+    const ReservedName* reserved = reserved_name(upper);
+    const bool own_study = reserved == &kReservedNames[0] && is_own_study_folder(up);
+    if (reserved != nullptr && !own_study)
+      throw ConfigError({name + ": lies inside " + quoted(up) + ", the " + reserved->what +
+                         " of the results folder '" +
+                         upper.substr(0, upper.size() - std::strlen(reserved->suffix)) +
+                         "', which another command writes or keeps: choose a folder outside "
+                         "it"});
+    if (reserved == nullptr && exists_no_follow(up / ResultsFolder::kMarker))
       throw ConfigError({name + ": lies inside the results folder " + quoted(up) +
                          ", which the next opshock command on it replaces as a whole: choose a "
                          "folder outside it"});
