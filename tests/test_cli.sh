@@ -644,6 +644,13 @@ TOML
         --set slider.rail_file="$examples/femto_rail.dat" --vary slider.crown_m=1e-9,2e-9 --out st
     expect_in err.txt "point crown_m+1e-09: --set slider.crown_m=1e-09: slider.crown_m is set, and so is slider.rail_file"
     [ ! -e st ] && [ ! -e st.partial ] || fail "a refused study left a folder"
+    # The same with the case on standard input: read once, each point checked against it.
+    printf '[slider]
+rail_file = "%s"
+' "$examples/femto_rail.dat" > rail.toml
+    "$opshock" study - --set grid.nx=24 --set grid.ny=20 --vary slider.crown_m=1e-9,2e-9         --out st < rail.toml > out.txt 2> err.txt; got=$?
+    [ "$got" -eq 2 ] || { cat err.txt >&2; fail "study - with rail_file and --vary crown: exit $got"; }
+    expect_in err.txt "slider.crown_m is set, and so is slider.rail_file"
     ;;
   out-rules-every-command)
     # The results-folder rules hold for every subcommand with --out, and for a point run of a

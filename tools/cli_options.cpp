@@ -62,7 +62,9 @@ std::string read_standard_input() {
 Config load_from_options(const ConfigOptions& options) {
   if (options.config_path.empty()) return opshock::load_config(std::nullopt, options.overrides);
   if (options.config_path == "-")
-    return load_config_from_text(read_standard_input(), "<stdin>", options.overrides);
+    return load_config_from_text(options.standard_input_text ? *options.standard_input_text
+                                                             : read_standard_input(),
+                                 "<stdin>", options.overrides);
   return opshock::load_config(std::filesystem::path(options.config_path), options.overrides);
 }
 
@@ -86,14 +88,15 @@ Config config_from_options(const ConfigOptions& options) {
   return config;
 }
 
+void keep_standard_input(ConfigOptions& options) {
+  if (options.config_path == "-" && !options.standard_input_text)
+    options.standard_input_text = read_standard_input();
+}
+
 Config point_config_from_options(const ConfigOptions& options,
-                                 const std::vector<std::string>& point_overrides,
-                                 const std::string& base_toml) {
-  if (options.config_path == "-") {
-    Config config = load_config_from_text(base_toml, "the study's case", point_overrides);
-    check_case(config);
-    return config;
-  }
+                                 const std::vector<std::string>& point_overrides) {
+  if (options.config_path == "-" && !options.standard_input_text)
+    throw std::logic_error("point_config_from_options: standard input's case was not kept");
   ConfigOptions point = options;
   point.overrides.insert(point.overrides.end(), point_overrides.begin(), point_overrides.end());
   return config_from_options(point);

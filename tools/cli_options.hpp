@@ -11,6 +11,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,9 @@ namespace opshock::cli {
 struct ConfigOptions {
   std::string config_path;         // "" = the embedded default case, "-" = standard input
   std::vector<std::string> overrides;  // "section.key=value", applied in order
+  // "-": standard input's text once read (keep_standard_input), so that a study's points
+  // re-read the same case; not set: read standard input when the case is loaded.
+  std::optional<std::string> standard_input_text;
 };
 
 struct RunOptions {
@@ -35,14 +39,16 @@ void add_run_options(CLI::App& command, RunOptions& options);
 // (walls that fold over are found there). Throws ConfigError.
 Config config_from_options(const ConfigOptions& options);
 
+// With config_path "-": reads standard input now (bad input when it cannot be read) and keeps
+// its text in the options, so that every later load reads the same case.
+void keep_standard_input(ConfigOptions& options);
+
 // The same for a point of a study or sweep: the case of `options` with `point_overrides` after
 // its own --set, through the same checks as check-config (config_from_options), so a point is
-// refused exactly where check-config with those --set refuses. A case read from standard input
-// ("-") cannot be read again: `base_toml` (the effective case, as the point runs read it) stands
-// for it then.
+// refused exactly where check-config with those --set refuses. With config_path "-" the text
+// must have been kept (keep_standard_input; std::logic_error otherwise).
 Config point_config_from_options(const ConfigOptions& options,
-                                 const std::vector<std::string>& point_overrides,
-                                 const std::string& base_toml);
+                                 const std::vector<std::string>& point_overrides);
 
 // The files the case reads (the configuration file, slider.rail_file, shock.table_file,
 // suspension.modal_file), each with its key, for ResultsFolder::check_inputs_outside.

@@ -149,7 +149,8 @@ int run_study(const StudyOptions& o) {
   plan.command = "study";
   plan.noun = "points";
   plan.run = o.run;
-  plan.config = config_from_options(o.run.config);
+  keep_standard_input(plan.run.config);
+  plan.config = config_from_options(plan.run.config);
   if (plan.config.shock.shape == ShockShape::kTabulated)
     for (const Variation& v : vars)
       if (v.key == "shock.amplitude_G" || v.key == "shock.width_s")
@@ -157,7 +158,6 @@ int run_study(const StudyOptions& o) {
                            "\"tabulated\") does not use " + v.key});
   if (o.samples > 0) plan.leading_columns.push_back("sample");
   for (const Variation& v : vars) plan.leading_columns.push_back(v.key);
-  const std::string base_toml = config_to_toml(plan.config);
   for (std::size_t p = 0; p < values.size(); ++p) {
     StudyPoint point;
     point.name = point_name(vars, values[p], o.samples > 0 ? p + 1 : 0);
@@ -173,7 +173,7 @@ int run_study(const StudyOptions& o) {
     // with these --set after the study's own (its run reads the study's config.toml with them).
     Config point_config;
     try {
-      point_config = point_config_from_options(o.run.config, sets, base_toml);
+      point_config = point_config_from_options(plan.run.config, sets);
     } catch (const ConfigError& e) {
       std::vector<std::string> problems;
       for (const std::string& problem : e.problems())
