@@ -195,7 +195,6 @@ void prepare_standard_streams() {
 
 void publish_after_report(ResultsFolder& folder) {
   std::cout.flush();
-  errno = 0;
   if (std::fflush(stdout) != 0 || std::ferror(stdout) || !std::cout) {
     const int write_error = errno;
     throw std::runtime_error(
