@@ -1,6 +1,7 @@
 // Input files read with a size limit (core/input_file.hpp): streams and files up to the limit
 // read whole, one byte more refused naming the source, the kind and the limit, endless devices
-// stopped at the limit, a regular file too large refused unread, a directory a read error.
+// stopped at the limit, a regular file too large refused unread, a directory a read error; a
+// path that cannot be opened named with the reason in words.
 
 #include "core/input_file.hpp"
 #include "core/number_format.hpp"
@@ -85,6 +86,31 @@ TEST_F(InputFiles, DirectoryIsAReadError) {
   std::ifstream in(dir_, std::ios::binary);
   if (!in) GTEST_SKIP() << "this platform does not open a directory as a file";
   EXPECT_NE(error_of(in).find("src: read error"), std::string::npos) << error_of(in);
+}
+
+// read_input_file: why a path cannot be opened, in words, after the path and the kind.
+TEST_F(InputFiles, PathsThatCannotBeOpenedSayWhy) {
+  const fs::path loop_a = dir_ / "loop_a", loop_b = dir_ / "loop_b";
+  fs::create_symlink(loop_b, loop_a);
+  fs::create_symlink(loop_a, loop_b);
+  const auto error_reading = [](const fs::path& path) {
+    try {
+      read_input_file(path, kTiny);
+    } catch (const std::invalid_argument& error) {
+      return std::string(error.what());
+    }
+    return std::string("(read)");
+  };
+  EXPECT_EQ(error_reading(loop_a),
+            loop_a.string() + ": cannot read the test table (a loop of symbolic links, or too "
+                              "many links in a row)");
+  EXPECT_EQ(error_reading(dir_), dir_.string() + ": cannot read the test table (a folder, not a file)");
+  EXPECT_EQ(error_reading(dir_ / "missing.csv"),
+            (dir_ / "missing.csv").string() + ": cannot read the test table (no such file)");
+  EXPECT_EQ(input_file_problem(write("ok.csv", "0123")), "");
+  EXPECT_EQ(read_input_file(dir_ / "ok.csv", kTiny), "0123");
+  EXPECT_EQ(input_file_problem(dir_ / "ok.csv" / "below"), "a part of the path is not a folder");
+  EXPECT_EQ(input_file_problem(""), "an empty path");
 }
 
 }  // namespace
