@@ -327,6 +327,18 @@ TEST(ConfigRoundTrip, LimitersSurviveAndAreChecked) {
   EXPECT_CONTAINS(message, "x_m = 0.02 is not allowed");
   EXPECT_CONTAINS(message, "clearance_m = 0 is not allowed; allowed: in (0, 0.001]");
   EXPECT_CONTAINS(message, "restitution = 0.1 is not allowed");
+  // On the structure it names: over the slider (0.85 x 0.7 mm), its edge included.
+  const auto at = [&](const char* x, const char* y) {
+    return table + "name = \"t\"\nx_m = " + x + "\ny_m = " + y +
+           "\nclearance_m = 5e-5\nstiffness_N_per_m = 1e5\n";
+  };
+  EXPECT_CONTAINS(load_error(at("-9.9e-3", "0.0")),
+                  "case.toml:1:1: suspension.limiters: limiter 1 (\"t\"): x_m = -0.0099, y_m = 0 "
+                  "lies off the slider (|x_m| <= 0.000425, |y_m| <= 0.00035 from its centre)");
+  EXPECT_CONTAINS(load_error(at("9e-3", "9e-3")), "lies off the slider");
+  EXPECT_CONTAINS(load_error(at("0.0", "0.36e-3")), "lies off the slider");
+  EXPECT_EQ(load_config_from_text(at("-0.425e-3", "0.35e-3"), "case.toml").suspension.limiters.size(),
+            1u);
 }
 
 TEST(ConfigFile, WrongTypeNamesKeyValueAndExpectedType) {
