@@ -3,6 +3,7 @@
 // on success, 1 on a runtime failure, 2 on a bad configuration or bad usage.
 
 #include "core/config_error.hpp"
+#include "tools/cli_options.hpp"
 #include "tools/command_line.hpp"
 #include "tools/heap_reuse.hpp"
 
@@ -113,6 +114,7 @@ int run_reporting_errors(const Command& command) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  opshock::cli::prepare_standard_streams();
   // Freed factorizations stay in the heap for the next one (tools/heap_reuse.hpp); a C
   // library that refuses costs time, not results.
   (void)opshock::keep_freed_heap_memory();

@@ -33,6 +33,10 @@ struct RunCaseControls {
   std::function<bool()> stop;  // asked after each accepted step: true stops the run; may be empty
   // What stopped an interrupted run ("SIGINT"): its message becomes "interrupted by WHAT: ...".
   std::function<std::string()> stop_cause;
+  // With `files`: prints the run's report once its files are written, before they are moved
+  // into place; a report that cannot be written then fails the command (publish_after_report)
+  // and the files go to DIR.failed. May be empty.
+  std::function<void(const ShockRunResult&)> report;
 };
 
 struct RunCaseResult {

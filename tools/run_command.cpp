@@ -2,7 +2,9 @@
 // (solvers/analysis/shock_run.hpp). Writes DIR/history.csv (one row per accepted step, as the
 // run goes), DIR/summary.json and PNG plots of attitudes, fly heights and forces; a progress
 // line on stderr. The files are written into DIR.partial and moved into place as DIR when the
-// run ends (tools/results_folder.hpp). SIGINT or SIGTERM stops the run after its current step:
+// run ends (tools/results_folder.hpp), once the summary printed on stdout was written. SIGINT,
+// SIGTERM, SIGHUP, SIGUSR1 or SIGPIPE (tools/stop_signals.hpp) stops the run after its current
+// step:
 // the summary says so (completed false, interrupted true) and the exit status is 128 + the
 // signal's number.
 
@@ -307,14 +309,21 @@ RunCaseResult run_case(const Config& config, const std::optional<RunOptions>& fi
             : std::vector<std::string>{"no time steps: no plot written"};
     if (!warnings.empty()) write_json(dir / "summary.json", summary_json(r, warnings));
   }
-  folder->publish();
+  // The report goes out before the results move into place: a report that cannot be written
+  // is a failed command, whose files go to DIR.failed (publish_after_report).
+  if (controls.report) {
+    controls.report(r);
+    publish_after_report(*folder);
+  } else {
+    folder->publish();
+  }
   result.folder = folder->final();
   return result;
 }
 
 namespace {
 
-int run_run(const RunCommandOptions& o) {
+int run_shock_command(const RunCommandOptions& o) {
   Config config = config_from_options(o.run.config);
   if (o.shock_g) config = with_shock_level(std::move(config), *o.shock_g);
   check_grid_memory(config);
@@ -334,10 +343,12 @@ int run_run(const RunCommandOptions& o) {
   stop_with_study();
   controls.stop = [] { return StopSignals::received() != 0; };
   controls.stop_cause = [] { return std::string(signal_name(StopSignals::received())); };
+  controls.report = [&progress](const ShockRunResult& r) {
+    progress.finish();
+    print_summary(r);
+  };
   const RunCaseResult result = run_case(config, o.run, controls);
-  progress.finish();
   const ShockRunResult& r = result.run;
-  print_summary(r);
   if (r.interrupted) {
     std::cerr << "opshock run: " << r.message << "; the results up to there are in "
               << result.folder << "\n";
@@ -364,7 +375,7 @@ Command add_run_command(CLI::App& parent) {
       ->check([](const std::string& text) {
         return text.empty() ? std::string("an empty --shock-g is no shock level") : std::string();
       });
-  return {command, [options] { return run_run(*options); }};
+  return {command, [options] { return run_shock_command(*options); }};
 }
 
 }  // namespace opshock::cli
