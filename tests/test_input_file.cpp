@@ -91,7 +91,7 @@ TEST_F(InputFile, DirectoryIsAReadError) {
 }
 
 // read_input_file: why a path cannot be opened, in words, after the path and the kind.
-TEST_F(InputFiles, PathsThatCannotBeOpenedSayWhy) {
+TEST_F(InputFile, PathsThatCannotBeOpenedSayWhy) {
   const fs::path loop_a = dir_ / "loop_a", loop_b = dir_ / "loop_b";
   fs::create_symlink(loop_b, loop_a);
   fs::create_symlink(loop_a, loop_b);
