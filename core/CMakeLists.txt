@@ -20,6 +20,7 @@ add_library(opshock_core
   state_layout.cpp
   modal_basis.cpp
   tensor_grid.cpp
+  quadrature.cpp
   amplitude_spectrum.cpp
 )
 target_include_directories(opshock_core PUBLIC ${PROJECT_SOURCE_DIR})

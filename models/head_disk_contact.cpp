@@ -37,36 +37,9 @@ double clip(double q, double b, double f, double* d_dq) {
   return f + (s + b) * (s + b) / (4.0 * b);
 }
 
-// Gauss-Legendre nodes and weights on [0, 1] (Newton on the Legendre polynomial P_n).
-void gauss_legendre_unit(int n, std::vector<double>& nodes, std::vector<double>& weights) {
-  nodes.assign(static_cast<std::size_t>(n), 0.0);
-  weights.assign(static_cast<std::size_t>(n), 0.0);
-  for (int i = 0; i < n; ++i) {
-    double x = std::cos(M_PI * (i + 0.75) / (n + 0.5));
-    double dp = 0.0;
-    for (int it = 0; it < 100; ++it) {
-      double p0 = 1.0, p1 = x;
-      for (int k = 2; k <= n; ++k) {
-        const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = n * (x * p1 - p0) / (x * x - 1.0);
-      const double dx = p1 / dp;
-      x -= dx;
-      if (std::abs(dx) < 1e-16) break;
-    }
-    double p0 = 1.0, p1 = x;
-    for (int k = 2; k <= n; ++k) {
-      const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
-      p0 = p1;
-      p1 = p2;
-    }
-    dp = n * (x * p1 - p0) / (x * x - 1.0);
-    nodes[static_cast<std::size_t>(i)] = 0.5 * (1.0 - x);
-    weights[static_cast<std::size_t>(i)] = 1.0 / ((1.0 - x * x) * dp * dp);  // 2/(..) * 1/2
-  }
-}
+// Gauss-Legendre points of the calibration's integral over the clip's blend (a smooth, positive
+// integrand over a fraction of the phase plane: exact to rounding).
+constexpr int kBlendQuadraturePoints = 48;
 
 // The phase-plane integral of the calibration impact (header):
 //   F(c, e) = integral_{-e}^{1} V / g(1 + c V) dV,
@@ -97,21 +70,27 @@ double phase_integral(double c, double b, double f, double e) {
   }
   // The blend piece: V in [max(lo, v_floor), v_blend].
   if (lo < v_blend) {
-    static const std::pair<std::vector<double>, std::vector<double>> rule = [] {
-      std::pair<std::vector<double>, std::vector<double>> r;
-      gauss_legendre_unit(48, r.first, r.second);
-      return r;
-    }();
+    static const QuadratureRule rule = gauss_legendre_unit(kBlendQuadraturePoints);
     const double v0 = std::max(lo, v_floor), span = v_blend - v0;
-    for (std::size_t k = 0; k < rule.first.size(); ++k) {
-      const double v = v0 + span * rule.first[k];
+    for (std::size_t k = 0; k < rule.nodes.size(); ++k) {
+      const double v = v0 + span * rule.nodes[k];
       double dg;
-      sum += span * rule.second[k] * v / clip(1.0 + c * v, b, f, &dg);
+      sum += span * rule.weights[k] * v / clip(1.0 + c * v, b, f, &dg);
     }
   }
   // The floor piece: V in [lo, v_floor].
   if (lo < v_floor) sum += (v_floor * v_floor - lo * lo) / (2.0 * f);
   return sum;
+}
+
+// The rigid gaps of a patch's elements at attitude a [m].
+Eigen::VectorXd element_gaps(const ContactPatchGeometry& g, const Attitude& a) {
+  Eigen::VectorXd h(g.grid.size());
+  for (int e = 0; e < g.grid.size(); ++e) {
+    const std::size_t u = static_cast<std::size_t>(e);
+    h[e] = gap_m(g.surface_gap_m[u], a, g.arm_x_m[u], g.arm_y_m[u]);
+  }
+  return h;
 }
 
 // Root of a decreasing f on [lo, hi], f(lo) > 0 > f(hi) (f(hi) may be -inf): regula falsi
@@ -219,7 +198,7 @@ ContactLaw::ContactLaw(const ContactParams& params) : params_(params) {
   asperity_floor_m_ = -kSummitSpanStd * sigma;
   damping_coefficient_ = hunt_crossley_damping_for_restitution(
       params_.coefficient_of_restitution, params_.damping_clip_width, params_.damping_floor);
-  gauss_legendre_unit(params_.quadrature_points, nodes_, weights_);
+  rule_ = gauss_legendre_unit(params_.quadrature_points);
   at_mean_plane_ = asperity(0.0);
 }
 
@@ -240,10 +219,10 @@ ContactLaw::Asperity ContactLaw::asperity(double h) const {
   const double inv_two_var = 0.5 / (params_.summit_height_std_m * params_.summit_height_std_m);
   // p = K * int 2 u^4 n(h + u^2) du, dp/dh = -3 K int u^2 n(h + u^2) du, n = exp(-s^2/2sigma^2).
   double i4 = 0.0, i2 = 0.0;
-  for (std::size_t q = 0; q < nodes_.size(); ++q) {
-    const double u = u_lo + span * nodes_[q];
+  for (std::size_t q = 0; q < rule_.nodes.size(); ++q) {
+    const double u = u_lo + span * rule_.nodes[q];
     const double s = h + u * u;
-    const double w = weights_[q] * std::exp(-s * s * inv_two_var);
+    const double w = rule_.weights[q] * std::exp(-s * s * inv_two_var);
     const double u2 = u * u;
     i2 += w * u2;
     i4 += w * u2 * u2;
@@ -335,10 +314,10 @@ HeadDiskContact::CachedPatch& HeadDiskContact::cached(const ScreeningCluster& k,
   return *c.entries.back();
 }
 
-template <class Gaps>
 HeadDiskContact::CachedPatch& HeadDiskContact::refine(const ScreeningCluster& k,
-                                                      CachedPatch* refined, Eigen::VectorXd& h,
-                                                      Gaps&& gaps) const {
+                                                      CachedPatch* refined, const Attitude& a,
+                                                      Eigen::VectorXd& h,
+                                                      LowestGap& lowest) const {
   // From the cluster's box, refine to the box of the interpenetrating elements (one element of
   // margin, snapped to the elements) while that is at most half as wide or long.
   for (int level = 0; level < kMaxRefinements && h.minCoeff() < 0.0; ++level) {
@@ -359,9 +338,18 @@ HeadDiskContact::CachedPatch& HeadDiskContact::refine(const ScreeningCluster& k,
     refined = &cached(k, g.x0_m + i0 * g.grid.dx_m, g.y0_m + j0 * g.grid.dy_m,
                       i1 + 1 == g.grid.nx ? refined->x1_m : g.x0_m + (i1 + 1) * g.grid.dx_m,
                       j1 + 1 == g.grid.ny ? refined->y1_m : g.y0_m + (j1 + 1) * g.grid.dy_m);
-    h = gaps(refined->geometry);
+    h = element_gaps(refined->geometry, a);
+    lowest.add(refined->geometry, h);
   }
   return *refined;
+}
+
+void HeadDiskContact::LowestGap::add(const ContactPatchGeometry& g, const Eigen::VectorXd& h) {
+  for (int e = 0; e < g.grid.size(); ++e)
+    if (h[e] < gap_m) {
+      gap_m = h[e];
+      point_m = g.element_center_m(e);
+    }
 }
 
 int HeadDiskContact::holding_box(const ContactPatchGeometry& g, const Eigen::VectorXd& h,
@@ -407,37 +395,9 @@ double HeadDiskContact::fastest_approach_m_per_s(const CachedPatch& patch, const
   return fastest;
 }
 
-HeadDiskContact::Loads HeadDiskContact::evaluate(const Attitude& a, const Attitude* rate,
-                                                 double impact_speed,
-                                                 const std::vector<KeptBox>* frozen,
-                                                 Eigen::Matrix3d* d_attitude,
-                                                 Eigen::Matrix3d* d_rate) const {
-  Loads l;
-  if (d_attitude) d_attitude->setZero();
-  if (d_rate) d_rate->setZero();
+void HeadDiskContact::add_asperity_loads(const Attitude& a, Loads& out,
+                                         Eigen::Matrix3d* d_attitude) const {
   const double onset = law_.asperity_onset_gap_m();
-  // Asperity patches: the cells below the asperity onset (GW is smooth in the gap, so their
-  // elements may be coarse); impact patches: the cells that may interpenetrate, a tighter box
-  // and finer elements where the slider is lowest.
-  const std::vector<ScreeningCluster> near = surface_.clusters(a, std::max(onset, 0.0));
-  l.patches = static_cast<int>(near.size());
-  if (near.empty()) return l;
-  const auto gaps = [&](const ContactPatchGeometry& g) {
-    Eigen::VectorXd h(g.grid.size());
-    for (int e = 0; e < g.grid.size(); ++e) {
-      const std::size_t u = static_cast<std::size_t>(e);
-      h[e] = gap_m(g.surface_gap_m[u], a, g.arm_x_m[u], g.arm_y_m[u]);
-      if (h[e] < l.min_gap_m) {
-        l.min_gap_m = h[e];
-        l.min_gap_point_m = g.element_center_m(e);
-      }
-    }
-    return h;
-  };
-  // The near patches' elements locate the lowest point; the asperity pressure acts on the
-  // fixed lattice of the screening cells (a cluster's patch moves and changes its elements
-  // when a cell joins it, and the pressure, steep in the gap, with them).
-  for (const ScreeningCluster& k : near) gaps(cached(k).geometry);
   std::vector<int>& cells = cache_->cells;
   surface_.cells_below(a, onset, cells);
   for (int c : cells) {
@@ -446,163 +406,211 @@ HeadDiskContact::Loads HeadDiskContact::evaluate(const Attitude& a, const Attitu
     if (!(h < onset)) continue;
     const ContactLaw::Asperity p = law_.asperity_on_slider(h);
     const Eigen::Vector3d dh = gap_attitude_gradient(cell.arm_x_m, cell.arm_y_m);
-    l.asperity += cell.area_m2 * p.pressure_Pa * dh;
-    l.max_asperity_pressure_Pa = std::max(l.max_asperity_pressure_Pa, p.pressure_Pa);
+    out.asperity += cell.area_m2 * p.pressure_Pa * dh;
+    out.max_asperity_pressure_Pa = std::max(out.max_asperity_pressure_Pa, p.pressure_Pa);
     if (d_attitude) *d_attitude += (cell.area_m2 * p.dp_dgap_Pa_per_m) * dh * dh.transpose();
   }
-  const std::vector<ScreeningCluster> inside = surface_.clusters(a, 0.0);
-  if (inside.empty()) {
-    l.asperity_force_N = l.asperity[0];
-    return l;
-  }
-  // The impact speed each patch's Hunt-Crossley factor divides by: the largest of the speed
-  // recorded at the asperity onset (the lowest point's), the speed its kept box recorded, and
-  // the current approach speed of its fastest interpenetrating element (a function of the
-  // rate: no speed recorded yet, or a stale one of an earlier, slower approach, or another
-  // part of the slider coming down faster than the lowest point did), so that no element's
-  // factor exceeds 1 + c while it approaches.
-  const Eigen::Vector3d w = rate ? Eigen::Vector3d(rate->z_m, rate->pitch_rad, rate->roll_rad)
-                                 : Eigen::Vector3d::Zero();
-  std::vector<char> used(frozen ? frozen->size() : 0, 0);
-  for (const ScreeningCluster& k : inside) {
-    CachedPatch* refined = &cached(k);
-    Eigen::VectorXd h = gaps(refined->geometry);
-    // A box kept from the last accepted step that holds every interpenetrating element of the
-    // cluster's patch: within a step the discretization then stays put and the loads smooth.
-    const double recorded_speed =
-        frozen ? std::max(impact_speed, recorded_impact_speed(*refined, *frozen)) : impact_speed;
-    const int b = frozen ? holding_box(refined->geometry, h, *frozen, used) : -1;
-    const bool kept = b >= 0;
-    if (kept) {
-      used[static_cast<std::size_t>(b)] = 1;
-      const KeptBox& box = (*frozen)[static_cast<std::size_t>(b)];
-      refined = &cached(k, box.x0_m, box.y0_m, box.x1_m, box.y1_m);
-      h = gaps(refined->geometry);
-    }
-    if (!kept) refined = &refine(k, refined, h, gaps);
-    CachedPatch& patch = *refined;
-    const ContactPatchGeometry& g = patch.geometry;
-    const int n = g.grid.size();
-    const double area = g.grid.element_area_m2();
-    if (!(h.minCoeff() < 0.0)) continue;
-    Eigen::Vector3d dv_drate = Eigen::Vector3d::Zero();
-    const double v_now = rate ? fastest_approach_m_per_s(patch, h, w, &dv_drate) : 0.0;
-    const bool speed_from_rate = rate && !(recorded_speed >= v_now);
-    const double v_impact = speed_from_rate ? v_now : recorded_speed;
-    l.impact_boxes_m.emplace_back(g.x0_m, g.y0_m, patch.x1_m, patch.y1_m);
-    if (!patch.solver)
-      patch.solver = std::make_unique<ElasticPatchSolver>(
-          g.grid, ElasticPlasticPair{law_.params().composite_modulus_Pa, law_.params().hardness_Pa});
-    if (!(patch.solved && patch.last_gap_m.size() == h.size() && patch.last_gap_m == h)) {
-      patch.last = patch.solver->solve(h, patch.solved ? &patch.last : nullptr);
-      patch.solved = true;
-      patch.last_gap_m = h;
-      patch.last_dp.resize(0, 0);
-    }
-    const ElasticPatchSolver::Solution& s = patch.last;
-    l.converged = l.converged && s.converged;
-    if (d_attitude && patch.last_dp.size() == 0)
-      patch.last_dp = patch.solver->pressure_derivative(s, patch.gap_gradient);
-    const Eigen::MatrixXd& dp = patch.last_dp;
-    for (int e = 0; e < n; ++e) {
-      if (-h[e] > l.max_penetration_m) {
-        l.max_penetration_m = -h[e];
-        l.penetration_point_m = g.element_center_m(e);
-      }
-      const double p = s.pressure_Pa[e];
-      if (!(p > 0.0)) continue;
-      const Eigen::Vector3d dh = patch.gap_gradient.row(e).transpose();
-      const ContactLaw::Damping damping = law_.damping(dh.dot(w), v_impact);
-      const double pd = p * damping.factor;
-      l.impact += area * pd * dh;
-      l.max_impact_pressure_Pa = std::max(l.max_impact_pressure_Pa, p);
-      l.contact_area_m2 += area;
-      ++l.elements_in_contact;
-      if (s.state[static_cast<std::size_t>(e)] == ElasticPatchSolver::ElementState::kPlastic)
-        ++l.plastic_elements;
-      if (d_attitude) *d_attitude += (area * damping.factor) * dh * dp.row(e);
-      if (d_rate && rate) {
-        *d_rate += (area * p * damping.dfactor_drate) * dh * dh.transpose();
-        if (speed_from_rate) *d_rate += (area * p * damping.dfactor_dspeed) * dh * dv_drate.transpose();
-      }
-    }
-  }
-  l.asperity_force_N = l.asperity[0];
-  l.impact_force_N = l.impact[0];
-  return l;
 }
 
-double HeadDiskContact::approach_speed_m_per_s(const Attitude& a, const Attitude& rate,
-                                               Eigen::Vector3d* d_rate) const {
-  const ContactSurface::LowestCell low = surface_.lowest_cell(a);
-  if (d_rate) *d_rate = -gap_attitude_gradient(low.arm_x_m, low.arm_y_m);
-  return -gap_rate_m_per_s(rate, low.arm_x_m, low.arm_y_m);
+HeadDiskContact::ImpactPatch HeadDiskContact::impact_patch(const ScreeningCluster& k,
+                                                           const Attitude& a,
+                                                           const ContactHistory& history,
+                                                           std::vector<char>& used_boxes,
+                                                           LowestGap& lowest) const {
+  ImpactPatch impact{&cached(k), Eigen::VectorXd(), 0.0};
+  impact.gap_m = element_gaps(impact.patch->geometry, a);
+  lowest.add(impact.patch->geometry, impact.gap_m);
+  impact.recorded_speed_m_per_s = std::max(history.impact_speed_m_per_s,
+                                           recorded_impact_speed(*impact.patch, history.boxes));
+  // A box kept from the last accepted step that holds every interpenetrating element of the
+  // cluster's patch: within a step the discretization then stays put and the loads smooth.
+  const int b = holding_box(impact.patch->geometry, impact.gap_m, history.boxes, used_boxes);
+  if (b < 0) {
+    impact.patch = &refine(k, impact.patch, a, impact.gap_m, lowest);
+    return impact;
+  }
+  used_boxes[static_cast<std::size_t>(b)] = 1;
+  const KeptBox& box = history.boxes[static_cast<std::size_t>(b)];
+  impact.patch = &cached(k, box.x0_m, box.y0_m, box.x1_m, box.y1_m);
+  impact.gap_m = element_gaps(impact.patch->geometry, a);
+  lowest.add(impact.patch->geometry, impact.gap_m);
+  return impact;
+}
+
+HeadDiskContact::ImpactSpeed HeadDiskContact::impact_speed(const ImpactPatch& impact,
+                                                           const Eigen::Vector3d& w) {
+  // The largest of the recorded speed and the current approach of the fastest interpenetrating
+  // element (no speed recorded yet, a stale one of an earlier, slower approach, or another part
+  // of the slider coming down faster than the lowest point did), so that no element's factor
+  // exceeds 1 + c while it approaches.
+  ImpactSpeed v;
+  const double now = fastest_approach_m_per_s(*impact.patch, impact.gap_m, w, &v.d_rate);
+  v.from_rate = !(impact.recorded_speed_m_per_s >= now);
+  v.speed_m_per_s = v.from_rate ? now : impact.recorded_speed_m_per_s;
+  return v;
+}
+
+const ElasticPatchSolver::Solution& HeadDiskContact::solve_patch(CachedPatch& patch,
+                                                                 const Eigen::VectorXd& h) const {
+  if (!patch.solver)
+    patch.solver = std::make_unique<ElasticPatchSolver>(
+        patch.geometry.grid,
+        ElasticPlasticPair{law_.params().composite_modulus_Pa, law_.params().hardness_Pa});
+  if (!(patch.solved && patch.last_gap_m.size() == h.size() && patch.last_gap_m == h)) {
+    patch.last = patch.solver->solve(h, patch.solved ? &patch.last : nullptr);
+    patch.solved = true;
+    patch.last_gap_m = h;
+    patch.last_dp.resize(0, 0);
+  }
+  return patch.last;
+}
+
+const Eigen::MatrixXd& HeadDiskContact::pressure_derivative(CachedPatch& patch) const {
+  if (patch.last_dp.size() == 0)
+    patch.last_dp = patch.solver->pressure_derivative(patch.last, patch.gap_gradient);
+  return patch.last_dp;
+}
+
+void HeadDiskContact::add_impact_loads(const CachedPatch& patch, const Eigen::VectorXd& h,
+                                       const ElasticPatchSolver::Solution& s,
+                                       const Eigen::Vector3d& w, const ImpactSpeed& speed,
+                                       Loads& out, Eigen::Matrix3d* d_attitude,
+                                       Eigen::Matrix3d* d_rate) const {
+  const ContactPatchGeometry& g = patch.geometry;
+  const double area = g.grid.element_area_m2();
+  for (int e = 0; e < g.grid.size(); ++e) {
+    if (-h[e] > out.max_penetration_m) {
+      out.max_penetration_m = -h[e];
+      out.penetration_point_m = g.element_center_m(e);
+    }
+    const double p = s.pressure_Pa[e];
+    if (!(p > 0.0)) continue;
+    const Eigen::Vector3d dh = patch.gap_gradient.row(e).transpose();
+    const ContactLaw::Damping damping = law_.damping(dh.dot(w), speed.speed_m_per_s);
+    const double pd = p * damping.factor;
+    out.impact += area * pd * dh;
+    out.max_impact_pressure_Pa = std::max(out.max_impact_pressure_Pa, p);
+    out.contact_area_m2 += area;
+    ++out.elements_in_contact;
+    if (s.state[static_cast<std::size_t>(e)] == ElasticPatchSolver::ElementState::kPlastic)
+      ++out.plastic_elements;
+    if (d_attitude) *d_attitude += (area * damping.factor) * dh * patch.last_dp.row(e);
+    if (d_rate) {
+      *d_rate += (area * p * damping.dfactor_drate) * dh * dh.transpose();
+      if (speed.from_rate)
+        *d_rate += (area * p * damping.dfactor_dspeed) * dh * speed.d_rate.transpose();
+    }
+  }
 }
 
 HeadDiskContact::Loads HeadDiskContact::loads(const Attitude& a, const Attitude& a_rate,
-                                              const std::vector<double>& memory,
+                                              const ContactHistory& history,
                                               Eigen::Matrix3d* d_attitude,
                                               Eigen::Matrix3d* d_rate) const {
-  const std::vector<KeptBox> boxes = kept_boxes(memory);
-  return evaluate(a, &a_rate, memory[0], &boxes, d_attitude, d_rate);
-}
-
-std::vector<HeadDiskContact::KeptBox> HeadDiskContact::kept_boxes(
-    const std::vector<double>& memory) {
-  if (memory.empty() || (memory.size() - 1) % kValuesPerBox != 0)
-    throw std::invalid_argument("HeadDiskContact: a memory of " + std::to_string(memory.size()) +
-                                " values; 1 + " + std::to_string(kValuesPerBox) +
-                                " k (impact speed, k boxes) expected");
-  std::vector<KeptBox> boxes;
-  for (std::size_t b = 1; b + kValuesPerBox - 1 < memory.size(); b += kValuesPerBox)
-    boxes.push_back({memory[b], memory[b + 1], memory[b + 2], memory[b + 3], memory[b + 4]});
-  return boxes;
+  Loads out;
+  if (d_attitude) d_attitude->setZero();
+  if (d_rate) d_rate->setZero();
+  // Asperity patches: the cells below the asperity onset (GW is smooth in the gap, so their
+  // elements may be coarse); impact patches: the cells that may interpenetrate, a tighter box
+  // and finer elements where the slider is lowest.
+  const std::vector<ScreeningCluster> near =
+      surface_.clusters(a, std::max(law_.asperity_onset_gap_m(), 0.0));
+  out.patches = static_cast<int>(near.size());
+  if (near.empty()) return out;
+  // The near patches' elements locate the lowest point; the asperity pressure acts on the
+  // fixed lattice of the screening cells (a cluster's patch moves and changes its elements
+  // when a cell joins it, and the pressure, steep in the gap, with them).
+  LowestGap lowest;
+  for (const ScreeningCluster& k : near) {
+    const ContactPatchGeometry& g = cached(k).geometry;
+    lowest.add(g, element_gaps(g, a));
+  }
+  add_asperity_loads(a, out, d_attitude);
+  const Eigen::Vector3d w(a_rate.z_m, a_rate.pitch_rad, a_rate.roll_rad);
+  std::vector<char> used_boxes(history.boxes.size(), 0);
+  for (const ScreeningCluster& k : surface_.clusters(a, 0.0)) {
+    ImpactPatch impact = impact_patch(k, a, history, used_boxes, lowest);
+    if (!(impact.gap_m.minCoeff() < 0.0)) continue;
+    const ImpactSpeed speed = impact_speed(impact, w);
+    CachedPatch& patch = *impact.patch;
+    out.impact_boxes_m.emplace_back(patch.geometry.x0_m, patch.geometry.y0_m, patch.x1_m,
+                                    patch.y1_m);
+    const ElasticPatchSolver::Solution& s = solve_patch(patch, impact.gap_m);
+    out.converged = out.converged && s.converged;
+    if (d_attitude) pressure_derivative(patch);
+    add_impact_loads(patch, impact.gap_m, s, w, speed, out, d_attitude, d_rate);
+  }
+  out.min_gap_m = lowest.gap_m;
+  out.min_gap_point_m = lowest.point_m;
+  out.asperity_force_N = out.asperity[0];
+  out.impact_force_N = out.impact[0];
+  return out;
 }
 
 HeadDiskContact::Loads HeadDiskContact::loads(const Attitude& a, Eigen::Matrix3d* d_attitude) const {
-  return evaluate(a, nullptr, 0.0, nullptr, d_attitude, nullptr);
+  return loads(a, Attitude{}, ContactHistory{}, d_attitude, nullptr);
 }
 
-void HeadDiskContact::update_impact_speeds(const Attitude& a, const Attitude& a_rate,
-                                           std::vector<double>& memory) const {
-  const std::vector<KeptBox> previous =
-      memory.empty() ? std::vector<KeptBox>{} : kept_boxes(memory);
-  memory.resize(1);
-  const double lowest = surface_.lowest_bound_m(a);
+double HeadDiskContact::approach_speed_m_per_s(const Attitude& a, const Attitude& rate) const {
+  const ContactSurface::LowestCell low = surface_.lowest_cell(a);
+  return -gap_rate_m_per_s(rate, low.arm_x_m, low.arm_y_m);
+}
+
+std::vector<double> ContactHistory::to_memory() const {
+  std::vector<double> memory{impact_speed_m_per_s};
+  for (const KeptBox& b : boxes)
+    memory.insert(memory.end(), {b.x0_m, b.y0_m, b.x1_m, b.y1_m, b.impact_speed_m_per_s});
+  return memory;
+}
+
+ContactHistory ContactHistory::from_memory(const std::vector<double>& memory) {
+  constexpr std::size_t kValuesPerBox = 5;
+  if (memory.empty() || (memory.size() - 1) % kValuesPerBox != 0)
+    throw std::invalid_argument("ContactHistory: a memory of " + std::to_string(memory.size()) +
+                                " values; 1 + " + std::to_string(kValuesPerBox) +
+                                " k (impact speed, k boxes) expected");
+  ContactHistory history;
+  history.impact_speed_m_per_s = memory[0];
+  for (std::size_t b = 1; b < memory.size(); b += kValuesPerBox)
+    history.boxes.push_back(
+        {memory[b], memory[b + 1], memory[b + 2], memory[b + 3], memory[b + 4]});
+  return history;
+}
+
+ContactHistory HeadDiskContact::accepted_history(const Attitude& a, const Attitude& a_rate,
+                                                 const ContactHistory& previous) const {
+  ContactHistory next;
+  next.impact_speed_m_per_s = previous.impact_speed_m_per_s;
+  const double lowest_bound = surface_.lowest_bound_m(a);
   const double approach = approach_speed_m_per_s(a, a_rate);
-  if (lowest >= std::max(law_.asperity_onset_gap_m(), 0.0) || (lowest >= 0.0 && approach < 0.0)) {
-    memory[0] = 0.0;  // clear of the disk, or out of it and leaving: the impact is over
-  } else if (memory[0] == 0.0 && approach > 0.0) {
-    memory[0] = std::max(approach, law_.params().min_impact_speed_m_per_s);
+  if (lowest_bound >= std::max(law_.asperity_onset_gap_m(), 0.0) ||
+      (lowest_bound >= 0.0 && approach < 0.0)) {
+    next.impact_speed_m_per_s = 0.0;  // clear of the disk, or out of it and leaving: over
+  } else if (next.impact_speed_m_per_s == 0.0 && approach > 0.0) {
+    next.impact_speed_m_per_s = std::max(approach, law_.params().min_impact_speed_m_per_s);
   }
   // The impact patches' boxes at this state, widened by a tenth of their size on each side
   // (within the cluster's box) for the contact to grow into during the next step, each with
   // the fastest approach its contact has shown at an accepted state (the kept boxes over the
   // cluster's box carry it from step to step).
-  const auto gaps = [&](const ContactPatchGeometry& g) {
-    Eigen::VectorXd h(g.grid.size());
-    for (int e = 0; e < g.grid.size(); ++e) {
-      const std::size_t u = static_cast<std::size_t>(e);
-      h[e] = gap_m(g.surface_gap_m[u], a, g.arm_x_m[u], g.arm_y_m[u]);
-    }
-    return h;
-  };
   const Eigen::Vector3d w(a_rate.z_m, a_rate.pitch_rad, a_rate.roll_rad);
+  LowestGap unused;
   for (const ScreeningCluster& k : surface_.clusters(a, 0.0)) {
     CachedPatch* parent = &cached(k);
-    Eigen::VectorXd h = gaps(parent->geometry);
+    Eigen::VectorXd h = element_gaps(parent->geometry, a);
     if (!(h.minCoeff() < 0.0)) continue;
     const double cx0 = parent->geometry.x0_m, cy0 = parent->geometry.y0_m;
     const double cx1 = parent->x1_m, cy1 = parent->y1_m;
-    const double recorded = recorded_impact_speed(*parent, previous);
-    const CachedPatch& p = refine(k, parent, h, gaps);
+    const double recorded = recorded_impact_speed(*parent, previous.boxes);
+    const CachedPatch& p = refine(k, parent, a, h, unused);
     const double speed = std::max(recorded, fastest_approach_m_per_s(p, h, w, nullptr));
     const double wx = kKeptBoxWidening * (p.x1_m - p.geometry.x0_m);
     const double wy = kKeptBoxWidening * (p.y1_m - p.geometry.y0_m);
-    memory.insert(memory.end(), {std::max(p.geometry.x0_m - wx, cx0), std::max(p.geometry.y0_m - wy, cy0),
-                                 std::min(p.x1_m + wx, cx1), std::min(p.y1_m + wy, cy1),
-                                 std::max(speed, 0.0)});
+    next.boxes.push_back({std::max(p.geometry.x0_m - wx, cx0), std::max(p.geometry.y0_m - wy, cy0),
+                          std::min(p.x1_m + wx, cx1), std::min(p.y1_m + wy, cy1),
+                          std::max(speed, 0.0)});
   }
+  return next;
 }
 
 }  // namespace opshock

@@ -26,16 +26,16 @@
 //  - alpha = c(e) / v_impact, v_impact for each patch (each contact) the largest of: the
 //    approach speed of the lowest point recorded when it came within the asperity onset of the
 //    disk, approaching (at least min_impact_speed_m_per_s); the fastest approach the patch's
-//    contact showed at the accepted steps since it began (both the memory, kept by
-//    update_impact_speeds); and the current approach speed of the patch's fastest
+//    contact showed at the accepted steps since it began (both in the ContactHistory that
+//    accepted_history keeps); and the current approach speed of the patch's fastest
 //    interpenetrating element (none recorded yet: a step that jumps from clear flight into
 //    interpenetration; a stale speed of an earlier, slower approach; or a part of the slider
 //    that comes down faster than its lowest point did, as when it rotates onto a second edge),
 //    then a function of the rate (and so in the rate derivative); so no element's factor
-//    exceeds 1 + c while it approaches. (With one slider-wide speed, that of the lowest point, a
-//    slider that touched slowly and then rotated on its contact, parts of it coming down at 30
-//    times that speed, put factors of up to about 40 on those parts' elastic force: spikes of up
-//    to 20 times the elastic force in the +550 G slap.)
+//    exceeds 1 + c while it approaches. The speed is each contact's, not one for the whole
+//    slider: a slider that touched slowly and then rotates on its contact brings other parts
+//    down many times faster than its lowest point came, and dividing their approach by the
+//    lowest point's speed would multiply their elastic force by far more than 1 + c.
 //  - g(q) a smooth clip of the damping factor at a small floor f > 0, so that the damping never
 //    pulls (no tension) and a slider inside the disk always feels a force, also while it leaves
 //    faster than the surfaces recover:
@@ -70,6 +70,7 @@
 // Not thread-safe: the patches' geometry, influence tables and last active sets are cached
 // (results do not depend on the cache).
 
+#include "core/quadrature.hpp"
 #include "models/contact_surface.hpp"
 #include "models/elastic_contact.hpp"
 #include "models/reynolds.hpp"
@@ -150,9 +151,28 @@ class ContactLaw {
   double asperity_onset_m_;    // upper limit of the summit heights integrated
   double asperity_floor_m_;    // lower limit, -8 sigma_s
   double damping_coefficient_;
-  std::vector<double> nodes_;    // Gauss-Legendre on [0, 1]
-  std::vector<double> weights_;
+  QuadratureRule rule_;         // Gauss-Legendre on [0, 1], quadrature_points
   Asperity at_mean_plane_{0.0, 0.0};  // asperity(0): where asperity_on_slider saturates from
+};
+
+// What the head-disk contact remembers between time steps: it changes only when a step is
+// accepted (HeadDiskContact::accepted_history), so the stepper keeps it with its record of
+// accepted steps and a rejected step or a restart sees it unchanged.
+struct ContactHistory {
+  // An impact patch's box at the last accepted step (x0, y0)-(x1, y1) [m, slider frame] and the
+  // impact speed of its contact.
+  struct KeptBox {
+    double x0_m, y0_m, x1_m, y1_m;
+    double impact_speed_m_per_s;
+  };
+  double impact_speed_m_per_s = 0.0;  // the lowest point's at the asperity onset; 0: no impact
+  std::vector<KeptBox> boxes;
+
+  // As the stepper's generic memory (TimeLevel::memory): the impact speed, then each box's
+  // five values in KeptBox's order.
+  std::vector<double> to_memory() const;
+  // The inverse of to_memory (std::invalid_argument for a memory of the wrong size).
+  static ContactHistory from_memory(const std::vector<double>& memory);
 };
 
 class HeadDiskContact {
@@ -186,31 +206,30 @@ class HeadDiskContact {
     static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   };
 
-  // Loads for the relative attitude a (slider minus disk plane) and its rate a_rate (d/dt of
-  // z, pitch, roll); memory as kept by update_impact_speeds (size memory_size()).
-  // d_attitude, d_rate (when not null): 3 x 3 Jacobians of the total (asperity + impact)
-  // loads, rows force / pitch / roll moment, columns z / pitch / roll and their rates.
-  Loads loads(const Attitude& a, const Attitude& a_rate, const std::vector<double>& memory,
+  // Loads for the relative attitude a (slider minus disk plane), its rate a_rate (d/dt of z,
+  // pitch, roll) and the history kept by accepted_history. d_attitude, d_rate (when not null):
+  // 3 x 3 Jacobians of the total (asperity + impact) loads, rows force / pitch / roll moment,
+  // columns z / pitch / roll and their rates.
+  Loads loads(const Attitude& a, const Attitude& a_rate, const ContactHistory& history,
               Eigen::Matrix3d* d_attitude, Eigen::Matrix3d* d_rate) const;
-  // Static loads (zero rate: the damping factor is 1, no impact speed needed).
+  // Static loads: the loads at rest (zero rate: the damping factor is 1) with no history.
   Loads loads(const Attitude& a, Eigen::Matrix3d* d_attitude = nullptr) const;
 
-  // The memory: the impact speed [m/s] (0 between impacts), then the boxes (x0, y0, x1, y1)
-  // [m] of the impact patches at the last accepted step with their contacts' impact speeds
-  // [m/s], kValuesPerBox values each.
-  int memory_size() const { return 1; }  // at the start: the speed 0, no boxes
-  // After an accepted time step, with the lowest point the centre of the lowest screening cell:
-  // the impact is over (0) when the slider is clear of the disk by the asperity onset, or out
-  // of it (no cell can interpenetrate) and leaving; otherwise, with no speed recorded and the
-  // lowest point approaching, record max(its approach speed, min_impact_speed_m_per_s). The
-  // boxes of the impact patches at this state, each widened by kKeptBoxWidening of its size per side
-  // (within its cluster's box), are kept: during the next step a cluster whose interpenetrating
-  // elements lie in a kept box uses it, so the discretization does not change within a step's
-  // Newton solve (a new contact, or one that outgrows its box, takes a fresh box). Each box
-  // keeps its contact's impact speed: the largest of the speeds recorded by the kept boxes that
-  // overlap its cluster's box and the fastest approach of its interpenetrating elements now.
-  void update_impact_speeds(const Attitude& a, const Attitude& a_rate,
-                            std::vector<double>& memory) const;
+  // The history after an accepted time step at attitude a and rate a_rate, from the one before
+  // it; the lowest point is the centre of the lowest screening cell.
+  //  - The impact speed: 0 (the impact is over) when the slider is clear of the disk by the
+  //    asperity onset, or out of it (no cell can interpenetrate) and leaving; otherwise, with no
+  //    speed recorded and the lowest point approaching, max(its approach speed,
+  //    min_impact_speed_m_per_s); else unchanged.
+  //  - The boxes of the impact patches at this state, each widened by kKeptBoxWidening of its
+  //    size per side (within its cluster's box): during the next step a cluster whose
+  //    interpenetrating elements lie in a kept box uses it, so the discretization does not
+  //    change within a step's Newton solve (a new contact, or one that outgrows its box, takes
+  //    a fresh box). Each box keeps its contact's impact speed: the largest of the speeds of the
+  //    previous boxes that overlap its cluster's box and the fastest approach of its
+  //    interpenetrating elements now.
+  ContactHistory accepted_history(const Attitude& a, const Attitude& a_rate,
+                                  const ContactHistory& previous) const;
 
   const ContactLaw& law() const { return law_; }
   const ContactSurface& surface() const { return surface_; }
@@ -225,14 +244,28 @@ class HeadDiskContact {
   static constexpr int kMaxRefinements = 3;
   // A kept box is the refined box widened by this fraction of its size on each side.
   static constexpr double kKeptBoxWidening = 0.1;
-  // An impact patch's box kept from the last accepted step [m] and its contact's impact speed.
-  struct KeptBox {
-    double x0_m, y0_m, x1_m, y1_m;
-    double impact_speed_m_per_s;
+  using KeptBox = ContactHistory::KeptBox;
+  // The lowest gap met over the patches' elements and where (slider frame).
+  struct LowestGap {
+    double gap_m = std::numeric_limits<double>::infinity();
+    Eigen::Vector2d point_m = Eigen::Vector2d::Constant(Loads::kNaN);
+    void add(const ContactPatchGeometry& g, const Eigen::VectorXd& h);
   };
-  static constexpr std::size_t kValuesPerBox = 5;
-  // The boxes of a memory (std::invalid_argument for a memory of the wrong size).
-  static std::vector<KeptBox> kept_boxes(const std::vector<double>& memory);
+  // An impact patch to solve: the patch, its elements' rigid gaps, and the impact speed its
+  // contact has recorded (the history's, or the kept boxes' over its cluster's box).
+  struct ImpactPatch {
+    CachedPatch* patch;
+    Eigen::VectorXd gap_m;
+    double recorded_speed_m_per_s;
+  };
+  // The impact speed a patch's damping divides by, and whether (then with its gradient with
+  // respect to the attitude rate) it is the current approach of the fastest element.
+  struct ImpactSpeed {
+    double speed_m_per_s = 0.0;
+    bool from_rate = false;
+    Eigen::Vector3d d_rate = Eigen::Vector3d::Zero();
+  };
+
   // The first of `boxes` not yet used that holds every interpenetrating element (h < 0) of the
   // patch g; -1 if none.
   static int holding_box(const ContactPatchGeometry& g, const Eigen::VectorXd& h,
@@ -245,17 +278,31 @@ class HeadDiskContact {
   // rate w, and its gradient with respect to the rate (when not null).
   static double fastest_approach_m_per_s(const CachedPatch& patch, const Eigen::VectorXd& h,
                                          const Eigen::Vector3d& w, Eigen::Vector3d* d_rate);
-  // `frozen` (or null): impact patch boxes kept from the last accepted step.
-  Loads evaluate(const Attitude& a, const Attitude* rate, double impact_speed_m_per_s,
-                 const std::vector<KeptBox>* frozen, Eigen::Matrix3d* d_attitude,
-                 Eigen::Matrix3d* d_rate) const;
-  template <class Gaps>
-  CachedPatch& refine(const ScreeningCluster& cluster, CachedPatch* start,
-                      Eigen::VectorXd& h, Gaps&& gaps) const;
+
+  // The steps of loads(): the Greenwood-Williamson loads on the asperity lattice's cells below
+  // the onset; for each cluster that may interpenetrate, its impact patch (a kept box that
+  // holds its contact, else the cluster's box refined), the patch's impact speed, its
+  // elastic-plastic solve and its damped loads.
+  void add_asperity_loads(const Attitude& a, Loads& out, Eigen::Matrix3d* d_attitude) const;
+  ImpactPatch impact_patch(const ScreeningCluster& cluster, const Attitude& a,
+                           const ContactHistory& history, std::vector<char>& used_boxes,
+                           LowestGap& lowest) const;
+  static ImpactSpeed impact_speed(const ImpactPatch& impact, const Eigen::Vector3d& w);
+  const ElasticPatchSolver::Solution& solve_patch(CachedPatch& patch,
+                                                  const Eigen::VectorXd& h) const;
+  // The pressure's derivative with respect to the attitude (elements x 3) of the last solve.
+  const Eigen::MatrixXd& pressure_derivative(CachedPatch& patch) const;
+  void add_impact_loads(const CachedPatch& patch, const Eigen::VectorXd& h,
+                        const ElasticPatchSolver::Solution& solution, const Eigen::Vector3d& w,
+                        const ImpactSpeed& speed, Loads& out, Eigen::Matrix3d* d_attitude,
+                        Eigen::Matrix3d* d_rate) const;
+  // From the cluster's patch `start`, with its gaps h at attitude a, the patch refined to the
+  // box of its interpenetrating elements; h becomes the refined patch's gaps.
+  CachedPatch& refine(const ScreeningCluster& cluster, CachedPatch* start, const Attitude& a,
+                      Eigen::VectorXd& h, LowestGap& lowest) const;
   // The approach speed -dh/dt of the lowest point (the centre of the lowest screening cell) at
-  // attitude a and rate, and its gradient with respect to the rate (when not null).
-  double approach_speed_m_per_s(const Attitude& a, const Attitude& rate,
-                                Eigen::Vector3d* d_rate = nullptr) const;
+  // attitude a and rate.
+  double approach_speed_m_per_s(const Attitude& a, const Attitude& rate) const;
 
   ContactLaw law_;
   ContactSurface surface_;

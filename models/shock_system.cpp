@@ -184,7 +184,7 @@ void ShockSystem::contact_loads(const Eigen::VectorXd& x, const std::vector<doub
     return;
   }
   loads = contact_->loads(attitude_at(x, layout_.relative), attitude_at(x, layout_.rate),
-                          memory, d_attitude, d_rate);
+                          ContactHistory::from_memory(memory), d_attitude, d_rate);
 }
 
 void ShockSystem::evaluate(const TimeLevel& level, const Eigen::VectorXd& x,
@@ -356,16 +356,16 @@ Eigen::VectorXd ShockSystem::error_scale_cap() const {
 
 std::vector<double> ShockSystem::initial_memory() const {
   if (!contact_) return {};
-  return std::vector<double>(static_cast<std::size_t>(contact_->memory_size()), 0.0);
+  return ContactHistory{}.to_memory();
 }
 
 std::vector<double> ShockSystem::accepted_memory(const TimeLevel& level,
                                                  const Eigen::VectorXd& x) const {
-  std::vector<double> memory = level.memory;
-  if (contact_)
-    contact_->update_impact_speeds(attitude_at(x, layout_.relative), attitude_at(x, layout_.rate),
-                                   memory);
-  return memory;
+  if (!contact_) return level.memory;
+  return contact_
+      ->accepted_history(attitude_at(x, layout_.relative), attitude_at(x, layout_.rate),
+                         ContactHistory::from_memory(level.memory))
+      .to_memory();
 }
 
 Eigen::VectorXd ShockSystem::initial_state() const {

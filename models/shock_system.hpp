@@ -85,7 +85,7 @@ class ShockSystem final : public TransientSystem {
   int size() const override { return layout_.size; }
   void declare_pattern(SparsityPatternBuilder& pattern) const override;
   void bind_jacobian(const CscMatrix& jacobian) override;
-  // The step to `level` (its time, BDF coefficients and the contact's impact speeds).
+  // The step to `level` (its time, BDF coefficients and the contact's history).
   void evaluate(const TimeLevel& level, const Eigen::VectorXd& x, Eigen::VectorXd& residual,
                 CscMatrix* jacobian) const override;
   Eigen::VectorXd residual_scale() const override;
@@ -106,8 +106,8 @@ class ShockSystem final : public TransientSystem {
   // excursions, e.g. the disk's ringing, are controlled relative to their size). Infinity
   // (the default) caps nothing.
   Eigen::VectorXd error_scale_cap() const override;
-  // The memory: the contact's impact speed (HeadDiskContact::update_impact_speeds), none
-  // without a contact model.
+  // The memory: the contact's history (ContactHistory::to_memory, kept by
+  // HeadDiskContact::accepted_history), none without a contact model.
   std::vector<double> initial_memory() const override;
   std::vector<double> accepted_memory(const TimeLevel& level,
                                       const Eigen::VectorXd& x) const override;

@@ -22,6 +22,7 @@ add_test(NAME layers COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.sh ${PR
 set_tests_properties(layers PROPERTIES LABELS fast)
 
 opshock_add_test(test_sparse_core SOURCES test_sparse_core.cpp)
+opshock_add_test(test_quadrature SOURCES test_quadrature.cpp)
 opshock_add_test(test_linear_solvers SOURCES test_linear_solvers.cpp)
 opshock_add_test(test_newton SOURCES test_newton.cpp)
 opshock_add_test(test_flow_factor SOURCES test_flow_factor.cpp)

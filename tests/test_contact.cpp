@@ -4,7 +4,7 @@
 // at the glide height; the damping factor's slope; the loads on the slider against a direct sum
 // over the contact patches, a force wherever the slider is inside the disk, and their Jacobians
 // against finite differences, also inside the steady flying system; the Hunt-Crossley
-// restitution of a point mass on a Hertzian contact at several speeds; the impact-speed memory;
+// restitution of a point mass on a Hertzian contact at several speeds; the contact history;
 // bad parameters.
 
 #include "core/jacobian_check.hpp"
@@ -336,8 +336,7 @@ TEST(Contact, LoadsAreTheSumsOverThePatchesWithTheSignsOfTheAirBearing) {
   EXPECT_GT(l.penetration_point_m.x(), 0.9 * c.slider.params().length_m);
 
   // The dynamic loads at zero rate are the static ones.
-  const std::vector<double> memory(1, 0.0);
-  const HeadDiskContact::Loads d = contact.loads(a, Attitude{}, memory, nullptr, nullptr);
+  const HeadDiskContact::Loads d = contact.loads(a, Attitude{}, ContactHistory{}, nullptr, nullptr);
   EXPECT_EQ((d.total() - l.total()).norm(), 0.0);
 }
 
@@ -411,14 +410,13 @@ TEST(Contact, LoadJacobiansMatchFiniteDifferences) {
   const Attitude a = touching_attitude(c.reynolds);
   // Approaching and pitching: the damping acts.
   const Attitude rate{-0.02, 30.0, -5.0};
-  std::vector<double> memory;
-  contact.update_impact_speeds(a, {-0.05, 0.0, 0.0}, memory);
+  const ContactHistory history = contact.accepted_history(a, {-0.05, 0.0, 0.0}, ContactHistory{});
 
   Eigen::Matrix3d j_att, j_rate;
-  const HeadDiskContact::Loads l0 = contact.loads(a, rate, memory, &j_att, &j_rate);
+  const HeadDiskContact::Loads l0 = contact.loads(a, rate, history, &j_att, &j_rate);
   ASSERT_GT(l0.elements_in_contact, 0);
   auto total = [&](const Attitude& at, const Attitude& rt) {
-    return contact.loads(at, rt, memory, nullptr, nullptr).total();
+    return contact.loads(at, rt, history, nullptr, nullptr).total();
   };
   auto shifted = [](Attitude x, int k, double d) {
     (k == 0 ? x.z_m : k == 1 ? x.pitch_rad : x.roll_rad) += d;
@@ -456,10 +454,12 @@ TEST(Contact, LoadJacobiansMatchFiniteDifferences) {
       EXPECT_NEAR(j_rate(row, col), fd_rate(row, col), kJacobianTolerance * s_rate);
     }
   // The static loads' Jacobian is the dynamic one at zero rate (on the same, fresh patches:
-  // a memory without kept boxes).
+  // a history without kept boxes).
   Eigen::Matrix3d j_static, j_zero;
   contact.loads(a, &j_static);
-  contact.loads(a, Attitude{}, std::vector<double>{memory[0]}, &j_zero, nullptr);
+  ContactHistory speed_only;
+  speed_only.impact_speed_m_per_s = history.impact_speed_m_per_s;
+  contact.loads(a, Attitude{}, speed_only, &j_zero, nullptr);
   EXPECT_LT((j_static - j_zero).norm(), 1e-14 * j_zero.norm());
 }
 
@@ -502,42 +502,63 @@ TEST(Contact, ImpactSpeedMemoryRecordsTheApproachSpeedAsTheSliderComesNear) {
   const Attitude a = touching_attitude(c.reynolds);
   const double floor = contact.law().params().min_impact_speed_m_per_s;
 
-  std::vector<double> memory;
-  contact.update_impact_speeds(a, {-0.04, 0.0, 0.0}, memory);  // approaching at 4 cm/s
-  ASSERT_GE(memory.size(), 1u);
-  // The speed, then the impact patches' boxes (x0, y0, x1, y1) with their contacts' speeds.
-  ASSERT_EQ((memory.size() - 1) % 5, 0u);
-  ASSERT_GT(memory.size(), 1u);
-  EXPECT_DOUBLE_EQ(memory[0], 0.04);
-  for (std::size_t b = 1; b < memory.size(); b += 5) EXPECT_DOUBLE_EQ(memory[b + 4], 0.04);
+  ContactHistory h = contact.accepted_history(a, {-0.04, 0.0, 0.0}, {});  // approaching at 4 cm/s
+  // The speed, and the impact patches' boxes with their contacts' speeds.
+  ASSERT_FALSE(h.boxes.empty());
+  EXPECT_DOUBLE_EQ(h.impact_speed_m_per_s, 0.04);
+  for (const ContactHistory::KeptBox& b : h.boxes) EXPECT_DOUBLE_EQ(b.impact_speed_m_per_s, 0.04);
   // Still near a step later, now separating: the recorded speeds stay.
-  contact.update_impact_speeds(a, {0.01, 0.0, 0.0}, memory);
-  EXPECT_DOUBLE_EQ(memory[0], 0.04);
-  ASSERT_GT(memory.size(), 1u);
-  for (std::size_t b = 1; b < memory.size(); b += 5) EXPECT_DOUBLE_EQ(memory[b + 4], 0.04);
+  h = contact.accepted_history(a, {0.01, 0.0, 0.0}, h);
+  EXPECT_DOUBLE_EQ(h.impact_speed_m_per_s, 0.04);
+  ASSERT_FALSE(h.boxes.empty());
+  for (const ContactHistory::KeptBox& b : h.boxes) EXPECT_DOUBLE_EQ(b.impact_speed_m_per_s, 0.04);
   // Approaching faster than recorded: each contact keeps the fastest approach it has shown.
-  contact.update_impact_speeds(a, {-0.07, 0.0, 0.0}, memory);
-  EXPECT_DOUBLE_EQ(memory[0], 0.04);
-  for (std::size_t b = 1; b < memory.size(); b += 5) EXPECT_DOUBLE_EQ(memory[b + 4], 0.07);
+  h = contact.accepted_history(a, {-0.07, 0.0, 0.0}, h);
+  EXPECT_DOUBLE_EQ(h.impact_speed_m_per_s, 0.04);
+  for (const ContactHistory::KeptBox& b : h.boxes) EXPECT_DOUBLE_EQ(b.impact_speed_m_per_s, 0.07);
   // Lifted clear: cleared; back in while separating: nothing recorded (the loads then take the
   // current approach speed); approaching slower than the floor: the floor.
   Attitude up = a;
   up.z_m += 20e-9;
-  contact.update_impact_speeds(up, {0.01, 0.0, 0.0}, memory);
-  EXPECT_EQ(memory[0], 0.0);
-  contact.update_impact_speeds(a, {0.01, 0.0, 0.0}, memory);
-  EXPECT_EQ(memory[0], 0.0);
-  contact.update_impact_speeds(a, {-0.1 * floor, 0.0, 0.0}, memory);
-  EXPECT_EQ(memory[0], floor);
+  h = contact.accepted_history(up, {0.01, 0.0, 0.0}, h);
+  EXPECT_EQ(h.impact_speed_m_per_s, 0.0);
+  h = contact.accepted_history(a, {0.01, 0.0, 0.0}, h);
+  EXPECT_EQ(h.impact_speed_m_per_s, 0.0);
+  h = contact.accepted_history(a, {-0.1 * floor, 0.0, 0.0}, h);
+  EXPECT_EQ(h.impact_speed_m_per_s, floor);
   // Out of the disk but near it (no cell can interpenetrate, within the asperity onset) and
   // leaving: the impact is over; still approaching there: kept.
   Attitude near = a;
   near.z_m -= contact.surface().lowest_bound_m(a) - 0.5 * contact.law().asperity_onset_gap_m();
   ASSERT_GT(contact.surface().lowest_bound_m(near), 0.0);
-  contact.update_impact_speeds(near, {-0.02, 0.0, 0.0}, memory);
-  EXPECT_EQ(memory[0], floor);
-  contact.update_impact_speeds(near, {0.02, 0.0, 0.0}, memory);
-  EXPECT_EQ(memory[0], 0.0);
+  h = contact.accepted_history(near, {-0.02, 0.0, 0.0}, h);
+  EXPECT_EQ(h.impact_speed_m_per_s, floor);
+  h = contact.accepted_history(near, {0.02, 0.0, 0.0}, h);
+  EXPECT_EQ(h.impact_speed_m_per_s, 0.0);
+}
+
+// The stepper keeps the history as plain numbers: to_memory and from_memory are inverses.
+TEST(Contact, HistoryRoundTripsThroughTheSteppersMemory) {
+  ContactHistory h;
+  h.impact_speed_m_per_s = 0.25;
+  h.boxes.push_back({1e-4, 2e-4, 3e-4, 4e-4, 0.5});
+  h.boxes.push_back({5e-4, 6e-4, 7e-4, 8e-4, 0.75});
+  const std::vector<double> memory = h.to_memory();
+  ASSERT_EQ(memory.size(), 11u);
+  EXPECT_EQ(memory[0], 0.25);
+  const ContactHistory back = ContactHistory::from_memory(memory);
+  EXPECT_EQ(back.impact_speed_m_per_s, h.impact_speed_m_per_s);
+  ASSERT_EQ(back.boxes.size(), 2u);
+  for (std::size_t b = 0; b < 2; ++b) {
+    EXPECT_EQ(back.boxes[b].x0_m, h.boxes[b].x0_m);
+    EXPECT_EQ(back.boxes[b].y0_m, h.boxes[b].y0_m);
+    EXPECT_EQ(back.boxes[b].x1_m, h.boxes[b].x1_m);
+    EXPECT_EQ(back.boxes[b].y1_m, h.boxes[b].y1_m);
+    EXPECT_EQ(back.boxes[b].impact_speed_m_per_s, h.boxes[b].impact_speed_m_per_s);
+  }
+  EXPECT_EQ(ContactHistory{}.to_memory(), std::vector<double>{0.0});
+  EXPECT_THROW(ContactHistory::from_memory({}), std::invalid_argument);
+  EXPECT_THROW(ContactHistory::from_memory(std::vector<double>(3, 0.0)), std::invalid_argument);
 }
 
 // A slider that touched slowly (the recorded speed at the floor) and now swings about its
@@ -557,12 +578,13 @@ TEST(Contact, AContactComingDownFasterThanItsLowestPointIsDampedAtMostOnePlusC) 
   ASSERT_GT(undamped, 0.0);
   const double one_plus_c = 1.0 + contact.law().damping_coefficient();
   const ContactSurface::LowestCell low = contact.surface().lowest_cell(a);
-  const std::vector<double> memory{contact.law().params().min_impact_speed_m_per_s};
+  ContactHistory history;
+  history.impact_speed_m_per_s = contact.law().params().min_impact_speed_m_per_s;
   double largest = 0.0;
   for (const double roll_rate : {-100.0, 100.0}) {
     // gap rate z - pitch_rate arm_x + roll_rate arm_y, zero at the lowest point.
     const Attitude rate{-roll_rate * low.arm_y_m, 0.0, roll_rate};
-    const double damped = contact.loads(a, rate, memory, nullptr, nullptr).impact_force_N;
+    const double damped = contact.loads(a, rate, history, nullptr, nullptr).impact_force_N;
     std::printf("roll rate %+.0f rad/s: impact %.6e N, undamped %.6e N (ratio %.4f, 1 + c = %.4f)\n",
                 roll_rate, damped, undamped, damped / undamped, one_plus_c);
     EXPECT_LE(damped, one_plus_c * undamped * (1.0 + 1e-12));
@@ -729,11 +751,6 @@ TEST(Contact, BadParametersAreRejectedNamingTheField) {
   EXPECT_EQ(p.coefficient_of_restitution, 0.7);
   EXPECT_EQ(p.glide_height_m, 5e-9);
   EXPECT_EQ(p.summit_density_per_m2, config.contact.summit_density_per_m2);
-  const AirBearingCase c(air_bearing_params(coarse_default()));
-  std::vector<double> wrong(3, 0.0);
-  const HeadDiskContact contact(p, c.reynolds);
-  EXPECT_THROW(contact.loads(Attitude{}, Attitude{}, wrong, nullptr, nullptr),
-               std::invalid_argument);
 }
 
 }  // namespace

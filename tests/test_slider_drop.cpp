@@ -35,7 +35,7 @@ SliderGeometryParams plain_slider() {
 
 // RK4 on the attitude and its rate, M a'' = loads(a, a'), M = diag(m, I_pitch, I_roll),
 // starting with the lowest point 1 nm above the disk and approaching at 0.1 m/s (the attitude's
-// angles fixed, its rate a translation); the impact-speed memory is updated after each step.
+// angles fixed, its rate a translation); the contact history is updated after each step.
 // Ends when the lowest point is 1 nm clear again, moving away.
 Drop drop(const SliderGeometry& slider, const ContactParams& params, double pitch_rad,
           double roll_rad) {
@@ -61,7 +61,7 @@ Drop drop(const SliderGeometry& slider, const ContactParams& params, double pitc
   const double v = 0.1;
   Eigen::Matrix<double, 6, 1> s;
   s << a.z_m, a.pitch_rad, a.roll_rad, -v, 0.0, 0.0;
-  std::vector<double> memory(1, 0.0);
+  ContactHistory history;
   Drop d;
   d.in_speed_m_per_s = v;
   const auto attitude = [](const Eigen::Matrix<double, 6, 1>& x, int k) {
@@ -69,7 +69,7 @@ Drop drop(const SliderGeometry& slider, const ContactParams& params, double pitc
   };
   const auto rhs = [&](const Eigen::Matrix<double, 6, 1>& x) {
     const HeadDiskContact::Loads l =
-        contact.loads(attitude(x, 0), attitude(x, 3), memory, nullptr, nullptr);
+        contact.loads(attitude(x, 0), attitude(x, 3), history, nullptr, nullptr);
     Eigen::Matrix<double, 6, 1> f;
     f.head<3>() = x.tail<3>();
     f.tail<3>() = l.total().cwiseQuotient(mass);
@@ -84,11 +84,11 @@ Drop drop(const SliderGeometry& slider, const ContactParams& params, double pitc
     const Eigen::Matrix<double, 6, 1> k1 = rhs(s), k2 = rhs(s + 0.5 * dt * k1),
                                       k3 = rhs(s + 0.5 * dt * k2), k4 = rhs(s + dt * k3);
     s += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-    const HeadDiskContact::Loads l = contact.loads(attitude(s, 0), attitude(s, 3), memory, nullptr, nullptr);
+    const HeadDiskContact::Loads l = contact.loads(attitude(s, 0), attitude(s, 3), history, nullptr, nullptr);
     d.peak_force_N = std::max(d.peak_force_N, l.impact_force_N);
     d.max_penetration_m = std::max(d.max_penetration_m, l.max_penetration_m);
     d.patches = std::max(d.patches, l.patches);
-    contact.update_impact_speeds(attitude(s, 0), attitude(s, 3), memory);
+    history = contact.accepted_history(attitude(s, 0), attitude(s, 3), history);
     const double h = gap_m(contact.surface().surface_gap_m(arm.x() + c.x(), arm.y() + c.y()),
                            attitude(s, 0), arm.x(), arm.y());
     if (d.peak_force_N > 0.0 && h > 1e-9 && normal_rate(s) > 0.0) {
