@@ -1,5 +1,7 @@
 #include "models/annular_plate.hpp"
 
+#include "core/quadrature.hpp"
+
 #include <Eigen/Core>
 
 #include <algorithm>
@@ -23,32 +25,6 @@ void check_n(int n, const char* where) {
     throw std::invalid_argument(std::string("AnnularPlate::") + where +
                                 ": nodal-diameter count n = " + std::to_string(n) +
                                 " must be >= 0");
-}
-
-// Gauss-Legendre rule with `count` points mapped to [0, 1] (weights sum to 1): Newton on
-// P_count from the Tricomi initial guesses, to rounding.
-void gauss_legendre_unit(int count, std::vector<double>& points, std::vector<double>& weights) {
-  points.assign(static_cast<size_t>(count), 0.0);
-  weights.assign(static_cast<size_t>(count), 0.0);
-  for (int i = 0; i < count; ++i) {
-    double x = std::cos(M_PI * (i + 0.75) / (count + 0.5));
-    double dp = 1.0;
-    for (int iteration = 0; iteration < 100; ++iteration) {
-      double p0 = 1.0, p1 = x;  // P_0, P_1; recurrence up to P_count
-      for (int k = 2; k <= count; ++k) {
-        const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = count * (x * p1 - p0) / (x * x - 1.0);
-      const double dx = p1 / dp;
-      x -= dx;
-      if (std::abs(dx) < 1e-16) break;
-    }
-    const auto j = static_cast<size_t>(i);
-    points[j] = 0.5 * (1.0 - x);
-    weights[j] = 1.0 / ((1.0 - x * x) * dp * dp);  // 2 / ((1 - x^2) P'^2), halved for [0, 1]
-  }
 }
 
 // Hermite cubic shape functions on an element of length len at xi in [0, 1], DOF order
@@ -93,7 +69,7 @@ AnnularPlate::AnnularPlate(const AnnularPlateParams& params) : params_(params) {
   for (int i = 0; i <= e; ++i)
     node_radii_[static_cast<size_t>(i)] = params_.clamp_radius_m + span * i / e;
   node_radii_.back() = params_.outer_radius_m;
-  gauss_legendre_unit(kQuadraturePoints, gauss_points_, gauss_weights_);
+  gauss_ = gauss_legendre_unit(kQuadraturePoints);
 }
 
 double AnnularPlate::flexural_rigidity_Nm() const {
@@ -155,10 +131,10 @@ Eigen::MatrixXd AnnularPlate::assemble_full(Matrix which, int n) const {
     const double ra = node_radii_[static_cast<size_t>(e)];
     const double len = node_radii_[static_cast<size_t>(e) + 1] - ra;
     Eigen::Matrix4d ke = Eigen::Matrix4d::Zero();
-    for (size_t g = 0; g < gauss_points_.size(); ++g) {
-      const double r = ra + len * gauss_points_[g];
-      const double wr = len * gauss_weights_[g] * r;  // dr and the area element's r
-      const Hermite h(gauss_points_[g], len);
+    for (size_t g = 0; g < gauss_.nodes.size(); ++g) {
+      const double r = ra + len * gauss_.nodes[g];
+      const double wr = len * gauss_.weights[g] * r;  // dr and the area element's r
+      const Hermite h(gauss_.nodes[g], len);
       switch (which) {
         case Matrix::kStiffness: {
           Eigen::Matrix<double, 3, 4> bm;

@@ -29,6 +29,8 @@
 // prestress's b / r^2 part are smooth rational functions on r >= r_i > 0, integrated to about
 // (h_e / 2 r)^16 relative: far below the discretization error for any mesh with h_e < r_i.
 
+#include "core/quadrature.hpp"
+
 #include <Eigen/Core>
 
 #include <vector>
@@ -116,8 +118,7 @@ class AnnularPlate {
 
   AnnularPlateParams params_;
   std::vector<double> node_radii_;
-  std::vector<double> gauss_points_;   // on [0, 1]
-  std::vector<double> gauss_weights_;  // sum 1
+  QuadratureRule gauss_;  // kQuadraturePoints Gauss-Legendre points on [0, 1]
 };
 
 }  // namespace opshock
