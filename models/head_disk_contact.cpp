@@ -556,6 +556,72 @@ double HeadDiskContact::approach_speed_m_per_s(const Attitude& a, const Attitude
   return -gap_rate_m_per_s(rate, low.arm_x_m, low.arm_y_m);
 }
 
+HeadDiskContact::SurfaceGap HeadDiskContact::lowest_surface_gap(const Attitude& a) const {
+  const Eigen::Vector2d center = surface_.slider().center_m();
+  const double length = surface_.slider().params().length_m;
+  const double width = surface_.slider().params().width_m;
+  const double cell = surface_.screening_cell_m();
+  const int nx = surface_.screening_nx();
+  const auto gap_at = [&](double x, double y) {
+    return gap_m(surface_.surface_gap_m(x, y), a, x - center.x(), y - center.y());
+  };
+  SurfaceGap best{std::numeric_limits<double>::infinity(), Eigen::Vector2d::Zero()};
+  // The lowest gap in cell c's box: a 5 x 5 grid, then a 3 x 3 pattern about the best point,
+  // halved until finer than the resolution, each point clipped to the box.
+  const auto search_cell = [&](int c) {
+    const double x0 = (c % nx) * cell, y0 = (c / nx) * cell;
+    const double x1 = std::min(x0 + cell, length), y1 = std::min(y0 + cell, width);
+    double hx = 0.25 * (x1 - x0), hy = 0.25 * (y1 - y0);
+    SurfaceGap local{std::numeric_limits<double>::infinity(), Eigen::Vector2d::Zero()};
+    const auto try_point = [&](double x, double y) {
+      x = std::clamp(x, x0, x1);
+      y = std::clamp(y, y0, y1);
+      const double g = gap_at(x, y);
+      if (g < local.gap_m) local = {g, {x, y}};
+    };
+    for (int j = 0; j <= 4; ++j)
+      for (int i = 0; i <= 4; ++i) try_point(x0 + i * hx, y0 + j * hy);
+    while (std::max(hx, hy) > kSurfaceGapResolution_m) {
+      hx *= 0.5;
+      hy *= 0.5;
+      const Eigen::Vector2d p = local.point_m;
+      for (int j = -1; j <= 1; ++j)
+        for (int i = -1; i <= 1; ++i)
+          if (i != 0 || j != 0) try_point(p.x() + i * hx, p.y() + j * hy);
+    }
+    if (local.gap_m < best.gap_m) best = local;
+  };
+  // A cell's bound: the sharp surface's (cell_bound_m) plus the least rise of the outline's
+  // blend over the cell's box (ContactSurface: the blend removes at least the outline's arc
+  // R - sqrt(R^2 - d^2), d the distance to the outline inset by R, wherever the recesses'
+  // blends remove less), so the cells of the rounded outline do not all tie with the lowest.
+  const double r = surface_.edge_blend_radius_m();
+  const auto cell_bound = [&](int c) {
+    const double x0 = (c % nx) * cell, y0 = (c / nx) * cell;
+    const double x1 = std::min(x0 + cell, length), y1 = std::min(y0 + cell, width);
+    const double ix = std::max({r - x1, x0 - (length - r), 0.0});
+    const double iy = std::max({r - y1, y0 - (width - r), 0.0});
+    const double d = std::min(std::hypot(ix, iy), r);
+    return surface_.cell_bound_m(c, a) + (r - std::sqrt(r * r - d * d));
+  };
+  const ContactSurface::LowestCell low = surface_.lowest_cell(a);
+  const int lowest = static_cast<int>(std::floor((low.arm_y_m + center.y()) / cell)) * nx +
+                     static_cast<int>(std::floor((low.arm_x_m + center.x()) / cell));
+  search_cell(lowest);
+  // Every other cell whose bound is below the best found, lowest bound first.
+  std::vector<int> cells;
+  surface_.cells_below(a, best.gap_m, cells);
+  std::vector<std::pair<double, int>> order;
+  for (int c : cells)
+    if (c != lowest) order.emplace_back(cell_bound(c), c);
+  std::sort(order.begin(), order.end());
+  for (const auto& [bound, c] : order) {
+    if (!(bound < best.gap_m)) break;
+    search_cell(c);
+  }
+  return best;
+}
+
 std::vector<double> ContactHistory::to_memory() const {
   std::vector<double> memory{impact_speed_m_per_s};
   for (const KeptBox& b : boxes)

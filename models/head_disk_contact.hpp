@@ -231,6 +231,23 @@ class HeadDiskContact {
   ContactHistory accepted_history(const Attitude& a, const Attitude& a_rate,
                                   const ContactHistory& previous) const;
 
+  // The lowest gap of the slider's real surface (ContactSurface::surface_gap_m: its recesses,
+  // crown, camber and twist, and the blended edges and corners the contact acts on) at
+  // attitude a over the whole slider, and where (slider frame). Branch and bound over the
+  // screening cells: a cell is searched while its lower bound (the sharp surface's,
+  // ContactSurface::cell_bound_m) is below the lowest gap found, on a 5 x 5 grid of its box and
+  // then by halving a 3 x 3 pattern about the best point down to kSurfaceGapResolution_m. The
+  // result is continuous in the attitude and independent of the contact patches.
+  struct SurfaceGap {
+    double gap_m;
+    Eigen::Vector2d point_m;
+  };
+  SurfaceGap lowest_surface_gap(const Attitude& a) const;
+  // The pattern search's final spacing [m]: on the blend (curvature 1 / R) a point this far from
+  // the minimum is above it by at most spacing^2 / (2 R) plus the tilt times the spacing at a
+  // kink (an edge): ~1e-13 m at the default tilts.
+  static constexpr double kSurfaceGapResolution_m = 1e-10;
+
   const ContactLaw& law() const { return law_; }
   const ContactSurface& surface() const { return surface_; }
 

@@ -899,3 +899,80 @@ TEST(ContactSurface, ScreeningBoundsHoldOnRampsTapersAndWalls) {
 
 }  // namespace
 }  // namespace opshock
+
+namespace opshock {
+namespace {
+
+// The lowest gap of the real surface against the closed form on the default slider's box
+// without recesses or crown, blended with radius R: tilted by pitch and roll towards the corner
+// (L, W), the lowest point lies on the corner's sphere of radius R about the outline's inset
+// corner c = (L - R, W - R) (at height R), where the linear gap l(x, y) = z - pitch (x - x_c) +
+// roll (y - y_c) with slope t = |grad l| plus the sphere R - sqrt(R^2 - rho^2) is least:
+// rho = R t / sqrt(1 + t^2), gap = l(c) + R (1 - sqrt(1 + t^2)). The sharp corner's gap
+// (what the cell centres and the Reynolds nodes see) lies R (pitch + |roll|) lower.
+TEST(Contact, LowestSurfaceGapMatchesTheBlendedCornerInClosedForm) {
+  SliderGeometryParams plain = slider_geometry_params(default_config());
+  plain.layers.clear();
+  plain.crown_m = plain.camber_m = plain.twist_m = 0.0;
+  const SliderGeometry slider(plain);
+  const ContactParams params = contact_params(default_config());
+  const HeadDiskContact contact(params, slider);
+  const double r = params.edge_blend_radius_m, length = plain.length_m, width = plain.width_m;
+  const Eigen::Vector2d center = slider.center_m();
+  ASSERT_GT(r, 0.0);
+  // The pattern search's resolution on the sphere: (1e-10 m)^2 / (2 R), far below this.
+  constexpr double kGapTolerance_m = 1e-13;
+  struct Tilt {
+    double z_m, pitch_rad, roll_rad;
+  };
+  for (const Tilt& tilt : {Tilt{5e-9, 1e-3, -0.8e-3}, Tilt{-2e-9, 2e-4, -1e-6},
+                           Tilt{10e-9, 131e-6, -3e-6}}) {
+    const Attitude a{tilt.z_m, tilt.pitch_rad, tilt.roll_rad};
+    const double xc = length - r, yc = width - r;
+    const double t = std::hypot(tilt.pitch_rad, tilt.roll_rad);
+    const double exact = gap_m(0.0, a, xc - center.x(), yc - center.y()) +
+                         r * (1.0 - std::sqrt(1.0 + t * t));
+    const double sharp = gap_m(0.0, a, length - center.x(), width - center.y());
+    const HeadDiskContact::SurfaceGap g = contact.lowest_surface_gap(a);
+    std::printf("pitch %.0f urad, roll %.0f urad: lowest surface gap %.6f nm at (%.4f, %.4f) mm, "
+                "closed form %.6f nm (%.1e m), sharp corner %.3f nm\n",
+                tilt.pitch_rad * 1e6, tilt.roll_rad * 1e6, g.gap_m * 1e9, g.point_m.x() * 1e3,
+                g.point_m.y() * 1e3, exact * 1e9, g.gap_m - exact, sharp * 1e9);
+    EXPECT_NEAR(g.gap_m, exact, kGapTolerance_m);
+    // Where: within the sphere's tangent point of the inset corner.
+    const double rho = r * t / std::sqrt(1.0 + t * t);
+    EXPECT_NEAR((g.point_m - Eigen::Vector2d(xc, yc)).norm(), rho, 1e-9);
+    EXPECT_GT(g.gap_m - sharp, 0.9 * r * (tilt.pitch_rad + std::abs(tilt.roll_rad)));
+  }
+}
+
+// The lowest surface gap is continuous along a descent that crosses into the disk: no row
+// jumps by more than the attitude moved it, and wherever it is negative the contact carries
+// an impact force.
+TEST(Contact, LowestSurfaceGapIsContinuousAndANegativeGapCarriesAForce) {
+  const Config config = coarse_default();
+  const AirBearingCase c(air_bearing_params(config));
+  const HeadDiskContact contact(contact_params(config), c.reynolds);
+  const Attitude top = attitude_from_nominal(c.reynolds, 3e-9, 130e-6, 4e-6);
+  const double dz = 0.25e-9;
+  double previous = NAN;
+  int negative = 0;
+  for (int k = 0; k <= 24; ++k) {
+    Attitude a = top;
+    a.z_m -= k * dz;
+    const double g = contact.lowest_surface_gap(a).gap_m;
+    if (k > 0) {
+      EXPECT_NEAR(previous - g, dz, 1e-12) << "step " << k;
+    }
+    previous = g;
+    const HeadDiskContact::Loads l = contact.loads(a);
+    if (g < 0.0) {
+      ++negative;
+      EXPECT_GT(l.impact_force_N, 0.0) << "gap " << g << " m at step " << k;
+    }
+  }
+  EXPECT_GT(negative, 5);
+}
+
+}  // namespace
+}  // namespace opshock
