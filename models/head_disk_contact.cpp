@@ -591,33 +591,71 @@ HeadDiskContact::SurfaceGap HeadDiskContact::lowest_surface_gap(const Attitude& 
     }
     if (local.gap_m < best.gap_m) best = local;
   };
-  // A cell's bound: the sharp surface's (cell_bound_m) plus the least rise of the outline's
-  // blend over the cell's box (ContactSurface: the blend removes at least the outline's arc
-  // R - sqrt(R^2 - d^2), d the distance to the outline inset by R, wherever the recesses'
-  // blends remove less), so the cells of the rounded outline do not all tie with the lowest.
+  // A cell's bound. The blend removes at least the outline's arc phi(d) = R - sqrt(R^2 - d^2),
+  // d = hypot(i_x, i_y) the distance to the outline inset by R (ContactSurface: the recesses'
+  // blends only remove more), so over the cell's box
+  //   gap >= s_min + z + [-pitch (x - x_c)] + [roll (y - y_c)] + max(phi(i_x), phi(i_y)),
+  // s_min the sharp surface's least gap over the cell (from cell_bound_m). Each bracket plus
+  // phi of its own coordinate is convex in that coordinate alone (a line plus a convex
+  // function of a convex one), least at its unconstrained minimizer clamped to the box, so the
+  // larger of the two pairings is a bound that does not tie the rounded outline's cells with
+  // the lowest point.
   const double r = surface_.edge_blend_radius_m();
-  const auto cell_bound = [&](int c) {
-    const double x0 = (c % nx) * cell, y0 = (c / nx) * cell;
-    const double x1 = std::min(x0 + cell, length), y1 = std::min(y0 + cell, width);
-    const double ix = std::max({r - x1, x0 - (length - r), 0.0});
-    const double iy = std::max({r - y1, y0 - (width - r), 0.0});
-    const double d = std::min(std::hypot(ix, iy), r);
-    return surface_.cell_bound_m(c, a) + (r - std::sqrt(r * r - d * d));
+  const auto phi = [r](double d) {
+    d = std::min(d, r);
+    return r - std::sqrt(r * r - d * d);
   };
-  const ContactSurface::LowestCell low = surface_.lowest_cell(a);
-  const int lowest = static_cast<int>(std::floor((low.arm_y_m + center.y()) / cell)) * nx +
-                     static_cast<int>(std::floor((low.arm_x_m + center.x()) / cell));
-  search_cell(lowest);
-  // Every other cell whose bound is below the best found, lowest bound first.
+  // min over u in [u0, u1] of -slope u + phi(inset(u)), inset(u) = max(R - u, u - (E - R), 0).
+  const auto least_edge = [&](double slope, double extent, double u0, double u1) {
+    const double shift = r * std::abs(slope) / std::sqrt(1.0 + slope * slope);
+    double u = slope > 0.0 ? extent - r + shift
+                           : slope < 0.0 ? r - shift : std::clamp(0.5 * (u0 + u1), r, extent - r);
+    u = std::clamp(u, u0, u1);
+    return -slope * u + phi(std::max({r - u, u - (extent - r), 0.0}));
+  };
+  const auto cell_bound = [&](int c) {
+    const int i = c % nx, j = c / nx;
+    const double x0 = i * cell, y0 = j * cell;
+    const double x1 = std::min(x0 + cell, length), y1 = std::min(y0 + cell, width);
+    const double xc = (i + 0.5) * cell, yc = (j + 0.5) * cell;
+    // s_min + z, recovered from cell_bound_m's plane at the cell centre less its rise.
+    const double base = surface_.cell_bound_m(c, a) +
+                        (std::abs(a.pitch_rad) + std::abs(a.roll_rad)) * 0.5 * cell -
+                        gap_m(0.0, a, xc - center.x(), yc - center.y()) + a.z_m;
+    // The plane's parts in x and y as -slope u + const.
+    const double px = a.pitch_rad, cx = a.pitch_rad * center.x();
+    const double py = -a.roll_rad, cy = -a.roll_rad * center.y();
+    const double line_x = std::min(-px * x0, -px * x1) + cx;
+    const double line_y = std::min(-py * y0, -py * y1) + cy;
+    const double with_x = least_edge(px, length, x0, x1) + cx + line_y;
+    const double with_y = line_x + least_edge(py, width, y0, y1) + cy;
+    constexpr double kRounding_m = 1e-15;  // of the recovered s_min + z (gaps of ~1e-5 m)
+    return base + std::max(with_x, with_y) - kRounding_m;
+  };
+  // The cells whose sharp bound is below a threshold, searched by their bound, lowest first,
+  // while it is below the least gap found. A cell left out has a bound at least the threshold,
+  // so once the least gap is below the threshold it is the slider's; otherwise the threshold
+  // rises to it. The first threshold: the lowest sharp bound plus the outline blend's lift
+  // of a tilted edge (R times the tilt) and a cell's rise.
+  const double tilt = std::abs(a.pitch_rad) + std::abs(a.roll_rad);
+  double threshold = surface_.lowest_bound_m(a) + (r + cell) * tilt + kSurfaceGapResolution_m;
   std::vector<int> cells;
-  surface_.cells_below(a, best.gap_m, cells);
+  std::vector<char> searched;
   std::vector<std::pair<double, int>> order;
-  for (int c : cells)
-    if (c != lowest) order.emplace_back(cell_bound(c), c);
-  std::sort(order.begin(), order.end());
-  for (const auto& [bound, c] : order) {
-    if (!(bound < best.gap_m)) break;
-    search_cell(c);
+  for (;;) {
+    surface_.cells_below(a, threshold, cells);
+    order.clear();
+    for (int c : cells) order.emplace_back(cell_bound(c), c);
+    std::sort(order.begin(), order.end());
+    searched.resize(static_cast<std::size_t>(nx * surface_.screening_ny()), 0);
+    for (const auto& [bound, c] : order) {
+      if (!(bound < best.gap_m)) break;
+      if (searched[static_cast<std::size_t>(c)]) continue;
+      searched[static_cast<std::size_t>(c)] = 1;
+      search_cell(c);
+    }
+    if (best.gap_m <= threshold) break;
+    threshold = best.gap_m;
   }
   return best;
 }

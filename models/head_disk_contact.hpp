@@ -235,18 +235,19 @@ class HeadDiskContact {
   // crown, camber and twist, and the blended edges and corners the contact acts on) at
   // attitude a over the whole slider, and where (slider frame). Branch and bound over the
   // screening cells: a cell is searched while its lower bound (the sharp surface's,
-  // ContactSurface::cell_bound_m) is below the lowest gap found, on a 5 x 5 grid of its box and
-  // then by halving a 3 x 3 pattern about the best point down to kSurfaceGapResolution_m. The
-  // result is continuous in the attitude and independent of the contact patches.
+  // ContactSurface::cell_bound_m, with the least lift of the outline's blend over the cell) is
+  // below the lowest gap found, on a 5 x 5 grid of its box and then by halving a 3 x 3 pattern
+  // about the best point down to kSurfaceGapResolution_m. The result is continuous in the
+  // attitude and independent of the contact patches.
   struct SurfaceGap {
     double gap_m;
     Eigen::Vector2d point_m;
   };
   SurfaceGap lowest_surface_gap(const Attitude& a) const;
-  // The pattern search's final spacing [m]: on the blend (curvature 1 / R) a point this far from
-  // the minimum is above it by at most spacing^2 / (2 R) plus the tilt times the spacing at a
-  // kink (an edge): ~1e-13 m at the default tilts.
-  static constexpr double kSurfaceGapResolution_m = 1e-10;
+  // The pattern search's final spacing [m]: a point this far from the minimum lies above it by
+  // at most spacing^2 / (2 R) on the blend (curvature 1 / R; 1e-11 m at R = 5 um) or the tilt
+  // times the spacing at a kink (an edge; 1e-11 m at 1 mrad).
+  static constexpr double kSurfaceGapResolution_m = 1e-8;
 
   const ContactLaw& law() const { return law_; }
   const ContactSurface& surface() const { return surface_; }

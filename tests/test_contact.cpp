@@ -920,8 +920,10 @@ TEST(Contact, LowestSurfaceGapMatchesTheBlendedCornerInClosedForm) {
   const double r = params.edge_blend_radius_m, length = plain.length_m, width = plain.width_m;
   const Eigen::Vector2d center = slider.center_m();
   ASSERT_GT(r, 0.0);
-  // The pattern search's resolution on the sphere: (1e-10 m)^2 / (2 R), far below this.
-  constexpr double kGapTolerance_m = 1e-13;
+  // The pattern search's resolution on the sphere: spacing^2 / (2 R) (header).
+  const double kGapTolerance_m =
+      HeadDiskContact::kSurfaceGapResolution_m * HeadDiskContact::kSurfaceGapResolution_m /
+      (2.0 * r);
   struct Tilt {
     double z_m, pitch_rad, roll_rad;
   };
@@ -941,7 +943,8 @@ TEST(Contact, LowestSurfaceGapMatchesTheBlendedCornerInClosedForm) {
     EXPECT_NEAR(g.gap_m, exact, kGapTolerance_m);
     // Where: within the sphere's tangent point of the inset corner.
     const double rho = r * t / std::sqrt(1.0 + t * t);
-    EXPECT_NEAR((g.point_m - Eigen::Vector2d(xc, yc)).norm(), rho, 1e-9);
+    EXPECT_NEAR((g.point_m - Eigen::Vector2d(xc, yc)).norm(), rho,
+                2.0 * HeadDiskContact::kSurfaceGapResolution_m + std::sqrt(2.0 * r * kGapTolerance_m));
     EXPECT_GT(g.gap_m - sharp, 0.9 * r * (tilt.pitch_rad + std::abs(tilt.roll_rad)));
   }
 }
