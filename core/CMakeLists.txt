@@ -20,6 +20,7 @@ add_library(opshock_core
   state_layout.cpp
   modal_basis.cpp
   tensor_grid.cpp
+  quadrature.cpp
   amplitude_spectrum.cpp
 )
 add_library(opshock::core ALIAS opshock_core)
