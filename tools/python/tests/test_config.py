@@ -37,7 +37,7 @@ def test_a_bad_value_names_key_value_and_allowed(cli):
     e = caught.value
     assert isinstance(e, ValueError)
     assert (e.key, e.value, e.file, e.line) == ("operating.rpm", -5, None, None)
-    assert e.allowed == "a finite number in (0, 30000]"
+    assert e.allowed == "a finite number in [1, 30000]"
     # The command's message for the same --set, word for word.
     done = cli("run", "--set", "operating.rpm=-5", check=False)
     assert done.returncode == 2
