@@ -834,6 +834,23 @@ rail_file = "%s"
       expect_in modesout/modes.json "$key"
     done
     ;;
+  modes-export)
+    # modes' suspension_modes.csv is the modal file of the same suspension: a run that imports
+    # it gives the built-in model's history bit for bit (one modal path, numbers that round-trip).
+    expect_status 0 "$opshock" modes --out m --quiet
+    expect_in m/suspension_modes.csv "frequency_Hz,damping_ratio,dimple_z,slider_z,slider_pitch,slider_roll,participation_z"
+    coarse="--set grid.nx=32 --set grid.ny=28 --set shock.duration_s=4e-4"
+    # shellcheck disable=SC2086
+    expect_status 0 "$opshock" run $coarse --out built-in --quiet
+    # shellcheck disable=SC2086
+    expect_status 0 "$opshock" run $coarse --set suspension.modal_file=m/suspension_modes.csv \
+        --out imported --quiet
+    cmp built-in/history.csv imported/history.csv ||
+      fail "the run with modes' exported modal file differs from the built-in model's"
+    expect_status 0 "$opshock" modes --set suspension.modal_file=m/suspension_modes.csv --out m2
+    expect_in out.txt "imported from "
+    expect_in out.txt "m/suspension_modes.csv)"
+    ;;
   structure)
     expect_status 0 "$opshock" structure --shock-g 200 --duration-s 5e-3 --out st --quiet
     expect_in st/disk_od.csv "time_s,shock_acceleration_G,od_spinning_m,od_rest_m"

@@ -1,9 +1,12 @@
 // opshock modes [CONFIG] [--set ...] [--out DIR]: the structures' modes. The disk's (m, n)
 // frequencies at rest and spinning (and, for n > 0, the forward and backward travelling waves
 // seen from the slider) and the suspension's modes with their damping and character; writes
-// DIR/modes.json and prints both tables.
+// DIR/modes.json and prints both tables, and DIR/suspension_modes.csv: the suspension's modes
+// seen from the slider in the format suspension.modal_file reads (models/modal_import.hpp),
+// so a case run with that file has the same modes as this one.
 
 #include "core/output.hpp"
+#include "models/modal_import.hpp"
 #include "solvers/analysis/case_setup.hpp"
 #include "solvers/analysis/disk_modes.hpp"
 #include "solvers/analysis/suspension_modes.hpp"
@@ -87,6 +90,10 @@ int run_modes(const RunOptions& o) {
   }
   j["suspension"] = sj;
   write_json(dir / "modes.json", j);
+  // The modes as the shock run takes them (the kept ones, with the limiters' load-beam values).
+  write_text_file_atomically(
+      dir / "suspension_modes.csv",
+      suspension_modal_csv(suspension_modal_data(suspension_model_params(config))));
   publish_after_report(*folder);
   return kExitSuccess;
 }
@@ -95,7 +102,8 @@ int run_modes(const RunOptions& o) {
 
 Command add_modes_command(CLI::App& parent) {
   CLI::App* command = parent.add_subcommand(
-      "modes", "the disk's and the suspension's modes; writes modes.json and prints tables");
+      "modes", "the disk's and the suspension's modes; writes modes.json, suspension_modes.csv (the "
+             "format suspension.modal_file reads) and prints tables");
   auto options = std::make_shared<RunOptions>();
   add_run_options(*command, *options);
   return {command, [options] { return run_modes(*options); }};
