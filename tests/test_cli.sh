@@ -29,6 +29,17 @@ expect_status() {
   [ "$got" -eq "$want" ] || { cat err.txt >&2; fail "'$*' exited with $got, expected $want"; }
 }
 
+# wait_for_rows FILE ROWS PID: waits until FILE has at least ROWS lines; after 60 s kills PID
+# and fails.
+wait_for_rows() {
+  tries=0
+  until [ -f "$1" ] && [ "$(wc -l < "$1")" -ge "$2" ]; do
+    tries=$((tries + 1))
+    [ "$tries" -lt 600 ] || { kill -KILL "$3"; fail "no $2 rows in $1 after 60 s"; }
+    sleep 0.1
+  done
+}
+
 expect_in() {  # expect_in FILE TEXT: fixed TEXT occurs in FILE
   grep -qF -- "$2" "$1" || { cat "$1" >&2; fail "$1 does not contain: $2"; }
 }
@@ -224,13 +235,7 @@ TOML
       "$opshock" run --set grid.nx=40 --set grid.ny=36 --out "run$sig" --quiet \
           > out.txt 2> err.txt &
       pid=$!
-      tries=0
-      until [ -f "run$sig.partial/history.csv" ] &&
-            [ "$(wc -l < "run$sig.partial/history.csv")" -ge "$rows" ]; do
-        tries=$((tries + 1))
-        [ "$tries" -lt 600 ] || { kill -KILL "$pid"; fail "no $rows history rows after 60 s"; }
-        sleep 0.1
-      done
+      wait_for_rows "run$sig.partial/history.csv" "$rows" "$pid"
       kill -"$sig" "$pid"
       wait "$pid"
       got=$?
@@ -357,12 +362,7 @@ TOML
     "$opshock" run --set grid.nx=40 --set grid.ny=36 --set shock.amplitude_G=300 --out r \
         --quiet > out.txt 2> err.txt &
     pid=$!
-    tries=0
-    until [ -f r.partial/history.csv ] && [ "$(wc -l < r.partial/history.csv)" -ge 20 ]; do
-      tries=$((tries + 1))
-      [ "$tries" -lt 600 ] || { kill -KILL "$pid"; fail "no history rows after 60 s"; }
-      sleep 0.1
-    done
+    wait_for_rows "r.partial/history.csv" 20 "$pid"
     # Meanwhile a second process on the same folder is refused at once.
     expect_status 2 "$opshock" run $tiny --out r --quiet
     expect_in err.txt "another opshock process (pid $pid) is writing this results folder"
@@ -438,12 +438,7 @@ TOML
     done
     "$opshock" run --set grid.nx=40 --set grid.ny=36 --out R --quiet > run.txt 2>&1 &
     pid=$!
-    tries=0
-    until [ -f R.partial/history.csv ] && [ "$(wc -l < R.partial/history.csv)" -ge 5 ]; do
-      tries=$((tries + 1))
-      [ "$tries" -lt 600 ] || { kill -KILL "$pid"; fail "no history rows after 60 s"; }
-      sleep 0.1
-    done
+    wait_for_rows "R.partial/history.csv" 5 "$pid"
     expect_status 2 "$opshock" run $tiny --out R.partial --quiet
     expect_status 2 "$opshock" run $tiny --out R.partial/inner --quiet
     expect_in err.txt "lies inside"
@@ -566,12 +561,7 @@ TOML
       sig=${plan%%:*}; want=${plan#*:}
       "$opshock" run --set grid.nx=40 --set grid.ny=36 --out "r$sig" --quiet > out.txt 2> err.txt &
       pid=$!
-      tries=0
-      until [ -f "r$sig.partial/history.csv" ] && [ "$(wc -l < "r$sig.partial/history.csv")" -ge 5 ]; do
-        tries=$((tries + 1))
-        [ "$tries" -lt 600 ] || { kill -KILL "$pid"; fail "no history rows after 60 s"; }
-        sleep 0.1
-      done
+      wait_for_rows "r$sig.partial/history.csv" 5 "$pid"
       kill -"$sig" "$pid"
       wait "$pid"
       got=$?
@@ -582,12 +572,7 @@ TOML
     # Two signals at once (held while stopped): the first stops the run, the second ends it.
     "$opshock" run --set grid.nx=40 --set grid.ny=36 --out two --quiet > out.txt 2> err.txt &
     pid=$!
-    tries=0
-    until [ -f two.partial/history.csv ] && [ "$(wc -l < two.partial/history.csv)" -ge 5 ]; do
-      tries=$((tries + 1))
-      [ "$tries" -lt 600 ] || { kill -KILL "$pid"; fail "no history rows after 60 s"; }
-      sleep 0.1
-    done
+    wait_for_rows "two.partial/history.csv" 5 "$pid"
     kill -STOP "$pid" && kill -INT "$pid" && kill -TERM "$pid" && kill -CONT "$pid"
     wait "$pid"
     got=$?
