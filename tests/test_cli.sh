@@ -881,6 +881,69 @@ rail_file = "%s"
     expect_in err.txt '--modes: no-such-file.csv: cannot read the measured-modes file (no such file)'
     expect_status 2 "$opshock" fit --out badfit
     ;;
+  run-check-convergence)
+    # --check-convergence: the reference run at a tenth of the time tolerances and twice the
+    # contact patch's elements in DIR/convergence_reference/, and summary.json's `convergence`
+    # holding, for every extremum and event time, both runs' values and their differences.
+    small="--set grid.nx=32 --set grid.ny=28 --set shock.duration_s=0.1e-3"
+    expect_status 0 "$opshock" run --shock-g 400 $small --check-convergence --out conv --quiet
+    expect_in out.txt "Convergence check (--check-convergence):"
+    expect_in out.txt "solver.time_rtol: 0.0001 (reference 1e-05)"
+    expect_in out.txt "max_air_bearing_force_N"
+    for f in config.toml history.csv summary.json; do
+      [ -s conv/convergence_reference/$f ] || fail "no convergence_reference/$f"
+    done
+    expect_in conv/convergence_reference/config.toml "patch_elements = 64"
+    expect_in conv/convergence_reference/config.toml "time_rtol = 1e-05"
+    python3 - conv/summary.json conv/convergence_reference/summary.json <<'PY' ||
+import json, sys
+run, ref = (json.load(open(p)) for p in sys.argv[1:3])
+c = run["convergence"]
+assert c["checked"] and c["reference_completed"] and not c["reference_interrupted"], c
+assert c["reference_folder"] == "convergence_reference"
+t = c["tolerances"]
+assert t["run"] == {"solver.time_rtol": 1e-4, "solver.time_atol_m": 1e-11,
+                    "solver.time_step_residual_tolerance": 1e-4,
+                    "contact.patch_elements": 32}, t["run"]
+for key in ("solver.time_rtol", "solver.time_atol_m", "solver.time_step_residual_tolerance"):
+    assert t["reference"][key] == t["run"][key] / 10, (key, t["reference"][key])
+assert t["reference"]["contact.patch_elements"] == 64
+keys = ["steady_nominal_fly_height_nm", "steady_pitch_urad", "max_nominal_fly_height_nm",
+        "min_nominal_fly_height_nm", "min_fly_height_nm", "max_air_bearing_force_N",
+        "min_air_bearing_force_N", "max_contact_force_N", "max_impact_force_N",
+        "max_contact_pressure_Pa", "max_contact_area_m2", "max_penetration_nm",
+        "min_dimple_force_N", "max_dimple_separation_m", "max_limiter_force_N",
+        "max_penetration_time_s", "break_time_s", "first_contact_time_s", "first_impact_time_s",
+        "first_dimple_separation_time_s", "first_limiter_contact_time_s"]
+d = c["differences"]
+assert sorted(d) == sorted(keys), sorted(set(d) ^ set(keys))
+moved = 0
+for key in keys:
+    a, b = run[key], ref[key]
+    assert d[key]["run"] == a and d[key]["reference"] == b, (key, d[key], a, b)
+    if a is None or b is None:
+        assert d[key]["absolute"] is None and d[key]["relative"] is None, (key, d[key])
+        continue
+    assert d[key]["absolute"] == a - b, (key, d[key])
+    want = (a - b) / abs(b) if b != 0 else (0.0 if a == 0 else None)
+    assert d[key]["relative"] == want, (key, d[key], want)
+    moved += a != b
+assert moved > 0, "the tighter run changed no extremum"
+assert run["max_nominal_fly_height_nm"] != ref["max_nominal_fly_height_nm"]
+PY
+      fail "convergence differs from the two summaries"
+    # A patch that cannot be refined is refused before anything runs.
+    expect_status 2 "$opshock" run $small --set contact.patch_elements=64 --check-convergence \
+        --out refused --quiet
+    expect_in err.txt "contact.patch_elements = 64"
+    [ ! -e refused ] || fail "a refused --check-convergence left a results folder"
+    # The same for a sweep's levels: each level's run checks its convergence.
+    expect_status 0 "$opshock" sweep --set grid.nx=32 --set grid.ny=28 \
+        --set shock.duration_s=0.05e-3 --g 200 --check-convergence --out sw --quiet
+    expect_in sw/g+200/summary.json '"reference_folder": "convergence_reference"'
+    [ -s sw/g+200/convergence_reference/summary.json ] || fail "a sweep level has no reference run"
+    expect_in sw/study.json "--check-convergence"
+    ;;
   sweep)
     # Three levels on a tiny grid, one and two at a time: each level's run in its folder, one
     # sweep.csv row per level by level, and the same results whatever --jobs (every column but

@@ -26,6 +26,7 @@ add_library(opshock_frontend STATIC
   study_runner.cpp
   study_cluster.cpp
   plot.cpp
+  convergence_check.cpp
 )
 # Two unity batches (one per core of a small machine), not one object per file with a
 # precompiled header: CLI11 2.1 (Debian 12) is header-only, and each file that uses it compiles

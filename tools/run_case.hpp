@@ -33,14 +33,23 @@ struct RunCaseControls {
   std::function<bool()> stop;  // asked after each accepted step: true stops the run; may be empty
   // What stopped an interrupted run ("SIGINT"): its message becomes "interrupted by WHAT: ...".
   std::function<std::string()> stop_cause;
-  // With `files`: prints the run's report once its files are written, before they are moved
-  // into place; a report that cannot be written then fails the command (publish_after_report)
-  // and the files go to DIR.failed. May be empty.
-  std::function<void(const ShockRunResult&)> report;
+  // With `files`: prints the run's report (with RunCaseResult::convergence, null when not
+  // checked) once its files are written, before they are moved into place; a report that cannot
+  // be written then fails the command (publish_after_report) and the files go to DIR.failed.
+  // May be empty.
+  std::function<void(const ShockRunResult&, const nlohmann::json& convergence)> report;
+  // --check-convergence: after a completed run, the case runs again as
+  // convergence_reference_config makes it (tools/convergence_check.hpp), with the same
+  // progress and stop callbacks, and the two summaries are compared.
+  bool check_convergence = false;
 };
 
 struct RunCaseResult {
   ShockRunResult run;
+  // With check_convergence: the reference run (none when the run did not complete) and
+  // summary.json's `convergence` (convergence_json, or convergence_not_run); null without.
+  std::optional<ShockRunResult> reference;
+  nlohmann::json convergence;
   std::filesystem::path folder;  // where the files are (the results folder's DIR); empty without
 };
 
@@ -48,7 +57,10 @@ struct RunCaseResult {
 // results folder as `opshock run --out` does: config.toml, history.csv written row by row,
 // summary.json and the plots (none after an interruption), published when the run ends; without,
 // nothing is written. The result holds every history row. A grid refused for memory throws
-// ConfigError (throw_grid_too_large).
+// ConfigError (throw_grid_too_large). With controls.check_convergence the reference run writes
+// config.toml, history.csv and summary.json (no plots) into DIR/convergence_reference/, and
+// DIR/summary.json holds `convergence`; a case without a finer contact patch is refused
+// (ConfigError) before anything runs.
 RunCaseResult run_case(const Config& config, const std::optional<RunOptions>& files,
                        const RunCaseControls& controls);
 

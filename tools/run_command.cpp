@@ -14,6 +14,7 @@
 #include "solvers/analysis/shock_run.hpp"
 #include "tools/cli_options.hpp"
 #include "tools/command.hpp"
+#include "tools/convergence_check.hpp"
 #include "tools/plot.hpp"
 #include "tools/progress_line.hpp"
 #include "tools/run_case.hpp"
@@ -33,6 +34,7 @@ namespace {
 struct RunCommandOptions {
   RunOptions run;
   std::optional<double> shock_g;
+  bool check_convergence = false;
 };
 
 }  // namespace
@@ -170,16 +172,8 @@ nlohmann::json summary_json(const ShockRunResult& r, const std::vector<std::stri
   j[summary_key::kWarnings] = warnings;
   if (r.history.empty()) {
     // No state was computed (the steady solve failed): no extrema, not zeros.
-    for (const char* key :
-         {summary_key::kSteadyNominalFlyHeight_nm, summary_key::kSteadyPitch_urad,
-          summary_key::kMaxNominalFlyHeight_nm, summary_key::kMinNominalFlyHeight_nm,
-          summary_key::kMinFlyHeight_nm, summary_key::kMaxAirBearingForce_N,
-          summary_key::kMinAirBearingForce_N, summary_key::kMaxContactForce_N,
-          summary_key::kMaxImpactForce_N, summary_key::kMaxContactPressure_Pa,
-          summary_key::kMaxContactArea_m2, summary_key::kMaxPenetration_nm,
-          summary_key::kAirBearingBroke, summary_key::kMinDimpleForce_N,
-          summary_key::kMaxDimpleSeparation_m, summary_key::kMaxLimiterForce_N})
-      j[key] = nullptr;
+    for (const char* key : summary_key::kExtrema) j[key] = nullptr;
+    j[summary_key::kAirBearingBroke] = nullptr;
   }
   return j;
 }
@@ -261,23 +255,89 @@ Config with_shock_level(Config config, double shock_g) {
   return config;
 }
 
-RunCaseResult run_case(const Config& config, const std::optional<RunOptions>& files,
-                       const RunCaseControls& controls) {
+namespace {
+
+ShockRunControls shock_callbacks(const RunCaseControls& controls) {
   ShockRunControls callbacks;
   callbacks.progress = controls.progress;
   callbacks.stop = controls.stop;
-  const auto compute = [&] {
-    return run_shock(shock_case(config), shock_run_options(config), callbacks);
+  return callbacks;
+}
+
+void name_stop_cause(ShockRunResult& r, const RunCaseControls& controls) {
+  if (r.interrupted && controls.stop_cause)
+    r.message = "interrupted by " + controls.stop_cause() + ": " + r.message;
+}
+
+// The reference run of --check-convergence; with a `dir`, its config.toml, history.csv (row by
+// row) and summary.json go there.
+ShockRunResult run_reference(const Config& reference, const std::filesystem::path& dir,
+                             const RunCaseControls& controls) {
+  ShockRunControls callbacks = shock_callbacks(controls);
+  std::optional<CsvWriter> history;
+  if (!dir.empty()) {
+    std::filesystem::create_directory(dir);
+    write_config_toml(dir / "config.toml", reference);
+    history.emplace(dir / "history.csv",
+                    history_columns(reference.slider.points_of_interest_m.size(),
+                                    reference.suspension.limiters));
+    callbacks.on_row = [&history](const ShockHistoryRow& row) {
+      history->write_row(history_values(row));
+    };
+  }
+  ShockRunResult r = run_shock(shock_case(reference), shock_run_options(reference), callbacks);
+  name_stop_cause(r, controls);
+  if (history) {
+    write_json(dir / "summary.json", summary_json(r, {}));
+    history->close();
+  }
+  return r;
+}
+
+// RunCaseResult::reference and ::convergence of a run whose results folder is `dir` (empty:
+// nothing written).
+void check_convergence(RunCaseResult& result, const Config& config, const Config& reference,
+                       const std::filesystem::path& dir, const RunCaseControls& controls) {
+  if (!result.run.completed) {
+    result.convergence = convergence_not_run("the run did not complete: " + result.run.message);
+    return;
+  }
+  const std::filesystem::path reference_dir =
+      dir.empty() ? dir : dir / kConvergenceReferenceFolder;
+  result.reference = run_reference(reference, reference_dir, controls);
+  result.convergence =
+      convergence_json(summary_json(result.run, {}), summary_json(*result.reference, {}), config,
+                       reference, dir.empty() ? "" : kConvergenceReferenceFolder);
+}
+
+nlohmann::json summary_of(const RunCaseResult& result, const std::vector<std::string>& warnings) {
+  nlohmann::json j = summary_json(result.run, warnings);
+  if (!result.convergence.is_null()) j[summary_key::kConvergence] = result.convergence;
+  return j;
+}
+
+}  // namespace
+
+RunCaseResult run_case(const Config& config, const std::optional<RunOptions>& files,
+                       const RunCaseControls& controls) {
+  const std::optional<Config> reference =
+      controls.check_convergence ? std::optional<Config>(convergence_reference_config(config))
+                                 : std::nullopt;
+  ShockRunControls callbacks = shock_callbacks(controls);
+  RunCaseResult result;
+  ShockRunResult& r = result.run;
+  const auto compute = [&](const std::filesystem::path& dir) {
+    r = run_shock(shock_case(config), shock_run_options(config), callbacks);
+    name_stop_cause(r, controls);
+    if (reference) check_convergence(result, config, *reference, dir, controls);
+    return 0;
   };
   if (!files) {
-    RunCaseResult result;
     try {
-      result.run = compute();
+      compute({});
     } catch (const MemoryLimitExceeded& refusal) {
       throw_grid_too_large(config, refusal);
     }
-    if (result.run.interrupted && controls.stop_cause)
-      result.run.message = "interrupted by " + controls.stop_cause() + ": " + result.run.message;
     return result;
   }
   const std::unique_ptr<ResultsFolder> folder = open_results_folder(*files, config, "run");
@@ -293,26 +353,22 @@ RunCaseResult run_case(const Config& config, const std::optional<RunOptions>& fi
   callbacks.on_row = [&history](const ShockHistoryRow& row) {
     history.write_row(history_values(row));
   };
-  RunCaseResult result;
-  ShockRunResult& r = result.run;
-  r = refusing_grids_too_large(config, *folder, compute);
-  if (r.interrupted && controls.stop_cause)
-    r.message = "interrupted by " + controls.stop_cause() + ": " + r.message;
+  refusing_grids_too_large(config, *folder, [&] { return compute(dir); });
   // The summary first (the results), then the plots (a view of them), then the summary again
   // with the plots' warnings; no plots after an interruption.
-  write_json(dir / "summary.json", summary_json(r, {}));
+  write_json(dir / "summary.json", summary_of(result, {}));
   history.close();
   if (!r.interrupted) {
     const std::vector<std::string> warnings =
         r.history.size() > 1
             ? plot_history(dir, r.summary, config.suspension.limiters, files->quiet)
             : std::vector<std::string>{"no time steps: no plot written"};
-    if (!warnings.empty()) write_json(dir / "summary.json", summary_json(r, warnings));
+    if (!warnings.empty()) write_json(dir / "summary.json", summary_of(result, warnings));
   }
   // The report goes out before the results move into place: a report that cannot be written
   // is a failed command, whose files go to DIR.failed (publish_after_report).
   if (controls.report) {
-    controls.report(r);
+    controls.report(r, result.convergence);
     publish_after_report(*folder);
   } else {
     folder->publish();
@@ -343,10 +399,12 @@ int run_shock_command(const RunCommandOptions& o) {
   stop_with_study();
   controls.stop = [] { return StopSignals::received() != 0; };
   controls.stop_cause = [] { return std::string(signal_name(StopSignals::received())); };
-  controls.report = [&progress](const ShockRunResult& r) {
+  controls.report = [&progress](const ShockRunResult& r, const nlohmann::json& convergence) {
     progress.finish();
     print_summary(r);
+    if (!convergence.is_null()) std::fputs(convergence_report(convergence).c_str(), stdout);
   };
+  controls.check_convergence = o.check_convergence;
   const RunCaseResult result = run_case(config, o.run, controls);
   const ShockRunResult& r = result.run;
   if (r.interrupted) {
@@ -356,6 +414,16 @@ int run_shock_command(const RunCommandOptions& o) {
   }
   if (!r.completed) {
     std::cerr << "opshock run: the run stopped: " << r.message << "\n";
+    return kExitFailure;
+  }
+  if (result.reference && result.reference->interrupted) {
+    std::cerr << "opshock run: the convergence reference run was " << result.reference->message
+              << "; the results up to there are in " << result.folder << "\n";
+    return 128 + StopSignals::received();
+  }
+  if (result.reference && !result.reference->completed) {
+    std::cerr << "opshock run: the convergence reference run stopped: "
+              << result.reference->message << "\n";
     return kExitFailure;
   }
   return kExitSuccess;
@@ -375,6 +443,10 @@ Command add_run_command(CLI::App& parent) {
       ->check([](const std::string& text) {
         return text.empty() ? std::string("an empty --shock-g is no shock level") : std::string();
       });
+  command->add_flag(kCheckConvergenceFlag, options->check_convergence,
+                    "run the case a second time at a tenth of the time tolerances and a finer "
+                    "contact patch (into DIR/convergence_reference/) and report the difference "
+                    "of every extremum (summary.json `convergence`)");
   return {command, [options] { return run_shock_command(*options); }};
 }
 

@@ -12,6 +12,7 @@
 #include "core/number_format.hpp"
 #include "tools/cli_options.hpp"
 #include "tools/command.hpp"
+#include "tools/convergence_check.hpp"
 #include "tools/plot.hpp"
 #include "tools/study_points.hpp"
 #include "tools/study_runner.hpp"
@@ -35,8 +36,7 @@ struct StudyOptions {
   std::vector<std::string> vary;  // KEY=SPEC
   std::size_t samples = 0;        // 0: the full grid
   std::uint64_t seed = 1;
-  std::size_t jobs = 0;
-  bool resume = false;
+  PointRunOptions points;
 };
 
 double summary_number(const PointResult& r, const char* key, double factor) {
@@ -174,6 +174,8 @@ int run_study(const StudyOptions& o) {
     Config point_config;
     try {
       point_config = point_config_from_options(plan.run.config, sets);
+      // A point without a finer contact patch is refused here, not in its run.
+      if (o.points.check_convergence) convergence_reference_config(point_config);
     } catch (const ConfigError& e) {
       std::vector<std::string> problems;
       for (const std::string& problem : e.problems())
@@ -181,11 +183,12 @@ int run_study(const StudyOptions& o) {
       throw ConfigError(problems);
     }
     plan.point_bytes = std::max(plan.point_bytes, check_grid_memory(point_config));
+    point.run_args = with_point_run_arguments(std::move(point.run_args), o.points);
     plan.points.push_back(std::move(point));
   }
   plan.csv_name = "study.csv";
-  plan.jobs = o.jobs;
-  plan.resume = o.resume;
+  plan.jobs = o.points.jobs;
+  plan.resume = o.points.resume;
   plan.outcome_column = true;
   const bool quiet = o.run.quiet;
   const std::size_t count = plan.points.size();
@@ -227,7 +230,7 @@ Command add_study_command(CLI::App& parent) {
   CLI::Option* seed = command->add_option("--seed", options->seed,
                       "the seed of the --samples draws (the same points on every machine); "
                       "default 1");
-  add_point_run_options(*command, options->jobs, options->resume, "study", "points");
+  add_point_run_options(*command, options->points, "study", "points");
   return {command, [options, seed] {
             if (options->samples == 0 && seed->count() > 0)
               throw ConfigError({"--seed is for --samples (a grid draws nothing)"});

@@ -6,6 +6,7 @@
 #include "core/output.hpp"
 #include "solvers/memory_limit.hpp"
 #include "tools/command.hpp"
+#include "tools/convergence_check.hpp"
 #include "tools/progress_line.hpp"
 #include "tools/results_folder.hpp"
 #include "tools/stop_signals.hpp"
@@ -750,16 +751,26 @@ std::string study_csv_value(const nlohmann::json& summary, const std::string& co
   return "";  // null: no such event
 }
 
-void add_point_run_options(CLI::App& app, std::size_t& jobs, bool& resume,
-                           const std::string& command, const std::string& noun) {
-  app.add_option("--jobs", jobs,
+void add_point_run_options(CLI::App& app, PointRunOptions& options, const std::string& command,
+                           const std::string& noun) {
+  app.add_option("--jobs", options.jobs,
                  noun + " run at a time (processes); default: the number of cores, or 1 per rank "
                  "under MPI (mpirun -n N opshock " + command + " ...)")
       ->check(CLI::PositiveNumber);
-  app.add_flag("--resume", resume,
+  app.add_flag("--resume", options.resume,
                "continue the " + command + " in --out (interrupted or killed): run only the " +
                    noun + " without a final result, after checking that the case and the " +
                    noun + " are the same");
+  app.add_flag(kCheckConvergenceFlag, options.check_convergence,
+               "each of the " + noun + " runs as `opshock run " + kCheckConvergenceFlag +
+                   "`: a second time at a tenth of the time tolerances and a finer contact "
+                   "patch, its summary.json holding `convergence`");
+}
+
+std::vector<std::string> with_point_run_arguments(std::vector<std::string> run_args,
+                                                  const PointRunOptions& options) {
+  if (options.check_convergence) run_args.emplace_back(kCheckConvergenceFlag);
+  return run_args;
 }
 
 std::string point_outcome(const PointResult& r) {

@@ -87,10 +87,23 @@ inline const std::vector<std::string>& point_outcomes() {
 }
 std::string point_outcome(const PointResult& result);
 
-// Adds --jobs and --resume (what StudyPlan::jobs and ::resume take) to a study-like command;
-// `command` names it ("study"), `noun` its points ("points").
-void add_point_run_options(CLI::App& app, std::size_t& jobs, bool& resume,
-                           const std::string& command, const std::string& noun);
+// The options of a study-like command about running its points.
+struct PointRunOptions {
+  std::size_t jobs = 0;  // StudyPlan::jobs
+  bool resume = false;   // StudyPlan::resume
+  // Each point's run checks its convergence (`opshock run --check-convergence`): the flag is
+  // one of the point's run arguments (with_point_run_arguments).
+  bool check_convergence = false;
+};
+
+// Adds --jobs, --resume and --check-convergence to a study-like command; `command` names it
+// ("study"), `noun` its points ("points").
+void add_point_run_options(CLI::App& app, PointRunOptions& options, const std::string& command,
+                           const std::string& noun);
+
+// `run_args` of a point with what `options` passes to every point's run appended.
+std::vector<std::string> with_point_run_arguments(std::vector<std::string> run_args,
+                                                  const PointRunOptions& options);
 
 // Runs the plan (locally, or under MPI when launched by mpirun/srun) and returns the exit
 // status: 0 when every point completed, 1 when one did not, 128 + signal when interrupted.

@@ -2,6 +2,8 @@
 // The keys of a run's summary.json: written by `opshock run` (run_command.cpp) and read back by
 // `opshock sweep` (sweep_command.cpp) from each level's run, so both name them from here.
 
+#include <array>
+
 namespace opshock::cli::summary_key {
 
 inline constexpr char kCompleted[] = "completed";
@@ -53,5 +55,18 @@ inline constexpr char kJacobianNonzeros[] = "jacobian_nonzeros";
 inline constexpr char kFinalTime_s[] = "final_time_s";
 inline constexpr char kWallTime_s[] = "wall_time_s";
 inline constexpr char kWarnings[] = "warnings";
+inline constexpr char kConvergence[] = "convergence";
+
+// The steady values and the extrema over the run (null when no state was computed).
+inline constexpr std::array kExtrema{
+    kSteadyNominalFlyHeight_nm, kSteadyPitch_urad, kMaxNominalFlyHeight_nm,
+    kMinNominalFlyHeight_nm,    kMinFlyHeight_nm,  kMaxAirBearingForce_N,
+    kMinAirBearingForce_N,      kMaxContactForce_N, kMaxImpactForce_N,
+    kMaxContactPressure_Pa,     kMaxContactArea_m2, kMaxPenetration_nm,
+    kMinDimpleForce_N,          kMaxDimpleSeparation_m, kMaxLimiterForce_N};
+// The times of the run's events (null when the event did not happen).
+inline constexpr std::array kEventTimes{kMaxPenetrationTime_s, kBreakTime_s,
+                                        kFirstContactTime_s,   kFirstImpactTime_s,
+                                        kFirstDimpleSeparationTime_s, kFirstLimiterContactTime_s};
 
 }  // namespace opshock::cli::summary_key

@@ -12,6 +12,7 @@
 #include "core/number_format.hpp"
 #include "tools/cli_options.hpp"
 #include "tools/command.hpp"
+#include "tools/convergence_check.hpp"
 #include "tools/plot.hpp"
 #include "tools/study_points.hpp"
 #include "tools/study_runner.hpp"
@@ -31,8 +32,7 @@ namespace fs = std::filesystem;
 struct SweepOptions {
   RunOptions run;
   std::string levels;  // START:STOP:STEP or a comma list, in G
-  std::size_t jobs = 0;   // 0: the number of cores (1 per rank under MPI)
-  bool resume = false;
+  PointRunOptions points;
 };
 
 // The folder of a level: "g+200", "g-800", "g+0"; a non-integer level keeps its shortest
@@ -126,14 +126,16 @@ int run_sweep(const SweepOptions& o) {
     level_config.shock.amplitude_G = g;
     validate_config(level_config);
   }
+  if (o.points.check_convergence) convergence_reference_config(plan.config);
   plan.point_bytes = check_grid_memory(plan.config);
   plan.leading_columns = {"shock_G"};
   for (double g : gs)
     plan.points.push_back(
-        {level_name(g), {"--shock-g=" + format_shortest(g)}, {format_shortest(g)}});
+        {level_name(g), with_point_run_arguments({"--shock-g=" + format_shortest(g)}, o.points),
+         {format_shortest(g)}});
   plan.csv_name = "sweep.csv";
-  plan.jobs = o.jobs;
-  plan.resume = o.resume;
+  plan.jobs = o.points.jobs;
+  plan.resume = o.points.resume;
   const bool quiet = o.run.quiet;
   plan.plot = [quiet](const fs::path& dir, const std::vector<PointResult>&) {
     plot_sweep(dir, quiet);
@@ -157,7 +159,7 @@ Command add_sweep_command(CLI::App& parent) {
                    "-800:600:100, or a list, e.g. -200,200,500")
       ->type_name("LEVELS")
       ->required();
-  add_point_run_options(*command, options->jobs, options->resume, "sweep", "levels");
+  add_point_run_options(*command, options->points, "sweep", "levels");
   return {command, [options] { return run_sweep(*options); }};
 }
 

@@ -1,0 +1,166 @@
+#include "tools/convergence_check.hpp"
+
+#include "core/config_schema.hpp"
+#include "tools/summary_keys.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstdio>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+namespace opshock::cli {
+
+namespace {
+
+// The keys the reference run tightens: the time tolerances, divided by
+// kConvergenceToleranceDivisor, and the contact patch's resolution, refined by
+// kConvergencePatchRefinement.
+constexpr std::string_view kTimeToleranceKeys[] = {
+    "solver.time_rtol", "solver.time_atol_m", "solver.time_step_residual_tolerance"};
+constexpr std::string_view kPatchResolutionKey = "contact.patch_elements";
+
+const KeySpec& schema_key(std::string_view name) {
+  const std::size_t dot = name.find('.');
+  const KeySpec* spec = find_config_key(name.substr(0, dot), name.substr(dot + 1));
+  if (spec == nullptr) std::abort();  // the names above are schema keys
+  return *spec;
+}
+
+nlohmann::json value_of(const KeySpec& spec, const Config& config) {
+  const ConfigValue v = spec.get(config);
+  if (const auto* integer = std::get_if<std::int64_t>(&v)) return *integer;
+  return std::get<double>(v);
+}
+
+// The refined keys' values in `config`, by key name.
+nlohmann::json tolerances_json(const Config& config) {
+  nlohmann::json j = nlohmann::json::object();
+  for (std::string_view name : kTimeToleranceKeys)
+    j[std::string(name)] = value_of(schema_key(name), config);
+  j[std::string(kPatchResolutionKey)] = value_of(schema_key(kPatchResolutionKey), config);
+  return j;
+}
+
+// The summary's keys compared: its extrema, then its event times.
+const std::vector<const char*>& compared_keys() {
+  static const std::vector<const char*> keys = [] {
+    std::vector<const char*> k(summary_key::kExtrema.begin(), summary_key::kExtrema.end());
+    k.insert(k.end(), summary_key::kEventTimes.begin(), summary_key::kEventTimes.end());
+    return k;
+  }();
+  return keys;
+}
+
+nlohmann::json difference_json(const nlohmann::json& run, const nlohmann::json& reference) {
+  nlohmann::json d{{"run", run}, {"reference", reference}, {"absolute", nullptr},
+                   {"relative", nullptr}};
+  if (!run.is_number() || !reference.is_number()) return d;
+  const double a = run.get<double>();
+  const double b = reference.get<double>();
+  d["absolute"] = a - b;
+  if (b != 0.0) d["relative"] = (a - b) / std::abs(b);
+  else if (a == 0.0) d["relative"] = 0.0;
+  return d;
+}
+
+nlohmann::json key_or_null(const nlohmann::json& summary, const char* key) {
+  return summary.contains(key) ? summary.at(key) : nlohmann::json();
+}
+
+}  // namespace
+
+Config convergence_reference_config(const Config& config) {
+  Config reference = config;
+  for (std::string_view name : kTimeToleranceKeys) {
+    const KeySpec& spec = schema_key(name);
+    spec.set(reference, std::get<double>(spec.get(config)) / kConvergenceToleranceDivisor);
+  }
+  const KeySpec& patch = schema_key(kPatchResolutionKey);
+  const auto elements = std::get<std::int64_t>(patch.get(config));
+  const auto largest = static_cast<std::int64_t>(patch.range.max);
+  if (elements >= largest)
+    throw ConfigError({std::string(kCheckConvergenceFlag) + " refines " + patch.name() + " = " +
+                       std::to_string(elements) + " by " +
+                       std::to_string(kConvergencePatchRefinement) + " (at most " +
+                       std::to_string(largest) + ", " + patch.allowed() +
+                       "): there is no finer patch to compare with; set it below " +
+                       std::to_string(largest)});
+  patch.set(reference, std::min(elements * kConvergencePatchRefinement, largest));
+  validate_config(reference);
+  return reference;
+}
+
+nlohmann::json convergence_json(const nlohmann::json& run_summary,
+                                const nlohmann::json& reference_summary, const Config& run,
+                                const Config& reference, const std::string& reference_folder) {
+  nlohmann::json j;
+  j["checked"] = true;
+  j["reference_completed"] = reference_summary.value(summary_key::kCompleted, false);
+  j["reference_interrupted"] = reference_summary.value(summary_key::kInterrupted, false);
+  j["reference_message"] = reference_summary.value(summary_key::kMessage, std::string());
+  j["reference_folder"] =
+      reference_folder.empty() ? nlohmann::json() : nlohmann::json(reference_folder);
+  j["tolerances"] = {{"run", tolerances_json(run)}, {"reference", tolerances_json(reference)}};
+  j["differences"] = nullptr;  // a reference that did not complete has no full extrema
+  if (!j["reference_completed"].get<bool>()) return j;
+  nlohmann::json differences = nlohmann::json::object();
+  for (const char* key : compared_keys())
+    differences[key] =
+        difference_json(key_or_null(run_summary, key), key_or_null(reference_summary, key));
+  j["differences"] = std::move(differences);
+  return j;
+}
+
+nlohmann::json convergence_not_run(const std::string& reason) {
+  return {{"checked", false}, {"reason", reason}};
+}
+
+namespace {
+
+// A printed figure: six significant digits, "-" for null (no such value or event).
+std::string number_or_dash(const nlohmann::json& v) {
+  if (!v.is_number()) return "-";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", v.get<double>());
+  return text;
+}
+
+std::string percent_or_dash(const nlohmann::json& v) {
+  if (!v.is_number()) return "-";
+  char text[32];
+  std::snprintf(text, sizeof text, "%+.3g %%", 100.0 * v.get<double>());
+  return text;
+}
+
+}  // namespace
+
+std::string convergence_report(const nlohmann::json& c) {
+  std::string out = "\nConvergence check (" + std::string(kCheckConvergenceFlag) + "):\n";
+  if (!c.value("checked", false))
+    return out + "  no reference run: " + c.value("reason", std::string()) + "\n";
+  const nlohmann::json& tol = c.at("tolerances");
+  for (const auto& [key, value] : tol.at("run").items())
+    out += "  " + key + ": " + number_or_dash(value) + " (reference " +
+           number_or_dash(tol.at("reference").at(key)) + ")\n";
+  if (!c.at("reference_completed").get<bool>())
+    return out + "  the reference run did not complete: " +
+           c.at("reference_message").get<std::string>() + "\n";
+  char line[200];
+  std::snprintf(line, sizeof line, "  %-32s %14s %14s %14s %10s\n", "summary key", "run",
+                "reference", "run - ref", "relative");
+  out += line;
+  for (const auto& [key, d] : c.at("differences").items()) {
+    std::snprintf(line, sizeof line, "  %-32s %14s %14s %14s %10s\n", key.c_str(),
+                  number_or_dash(d.at("run")).c_str(), number_or_dash(d.at("reference")).c_str(),
+                  number_or_dash(d.at("absolute")).c_str(),
+                  percent_or_dash(d.at("relative")).c_str());
+    out += line;
+  }
+  return out;
+}
+
+}  // namespace opshock::cli
