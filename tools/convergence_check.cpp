@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <iterator>
 #include <cstdio>
 #include <string_view>
 #include <variant>
@@ -143,9 +144,14 @@ std::string convergence_report(const nlohmann::json& c) {
   if (!c.value("checked", false))
     return out + "  no reference run: " + c.value("reason", std::string()) + "\n";
   const nlohmann::json& tol = c.at("tolerances");
-  for (const auto& [key, value] : tol.at("run").items())
-    out += "  " + key + ": " + number_or_dash(value) + " (reference " +
+  std::vector<std::string_view> refined(std::begin(kTimeToleranceKeys),
+                                        std::end(kTimeToleranceKeys));
+  refined.push_back(kPatchResolutionKey);
+  for (std::string_view name : refined) {
+    const std::string key(name);
+    out += "  " + key + ": " + number_or_dash(tol.at("run").at(key)) + " (reference " +
            number_or_dash(tol.at("reference").at(key)) + ")\n";
+  }
   if (!c.at("reference_completed").get<bool>())
     return out + "  the reference run did not complete: " +
            c.at("reference_message").get<std::string>() + "\n";
@@ -153,8 +159,9 @@ std::string convergence_report(const nlohmann::json& c) {
   std::snprintf(line, sizeof line, "  %-32s %14s %14s %14s %10s\n", "summary key", "run",
                 "reference", "run - ref", "relative");
   out += line;
-  for (const auto& [key, d] : c.at("differences").items()) {
-    std::snprintf(line, sizeof line, "  %-32s %14s %14s %14s %10s\n", key.c_str(),
+  for (const char* key : compared_keys()) {  // in the summary's order
+    const nlohmann::json& d = c.at("differences").at(key);
+    std::snprintf(line, sizeof line, "  %-32s %14s %14s %14s %10s\n", key,
                   number_or_dash(d.at("run")).c_str(), number_or_dash(d.at("reference")).c_str(),
                   number_or_dash(d.at("absolute")).c_str(),
                   percent_or_dash(d.at("relative")).c_str());
