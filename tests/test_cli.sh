@@ -943,6 +943,11 @@ PY
     expect_in sw/g+200/summary.json '"reference_folder": "convergence_reference"'
     [ -s sw/g+200/convergence_reference/summary.json ] || fail "a sweep level has no reference run"
     expect_in sw/study.json "--check-convergence"
+    # A study point without a finer patch is refused before any point runs.
+    expect_status 2 "$opshock" study $small --vary contact.patch_elements=32,64 \
+        --check-convergence --out st --quiet
+    expect_in err.txt "contact.patch_elements = 64"
+    [ ! -e st ] || fail "a refused study left a results folder"
     ;;
   sweep)
     # Three levels on a tiny grid, one and two at a time: each level's run in its folder, one
