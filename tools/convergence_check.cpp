@@ -7,8 +7,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
-#include <iterator>
 #include <cstdio>
+#include <iterator>
 #include <string_view>
 #include <variant>
 #include <vector>
@@ -37,12 +37,21 @@ nlohmann::json value_of(const KeySpec& spec, const Config& config) {
   return std::get<double>(v);
 }
 
+// Every key the reference run changes: the time tolerances, then the patch resolution.
+const std::vector<std::string_view>& refined_keys() {
+  static const std::vector<std::string_view> keys = [] {
+    std::vector<std::string_view> k(std::begin(kTimeToleranceKeys), std::end(kTimeToleranceKeys));
+    k.push_back(kPatchResolutionKey);
+    return k;
+  }();
+  return keys;
+}
+
 // The refined keys' values in `config`, by key name.
 nlohmann::json tolerances_json(const Config& config) {
   nlohmann::json j = nlohmann::json::object();
-  for (std::string_view name : kTimeToleranceKeys)
+  for (std::string_view name : refined_keys())
     j[std::string(name)] = value_of(schema_key(name), config);
-  j[std::string(kPatchResolutionKey)] = value_of(schema_key(kPatchResolutionKey), config);
   return j;
 }
 
@@ -144,10 +153,7 @@ std::string convergence_report(const nlohmann::json& c) {
   if (!c.value("checked", false))
     return out + "  no reference run: " + c.value("reason", std::string()) + "\n";
   const nlohmann::json& tol = c.at("tolerances");
-  std::vector<std::string_view> refined(std::begin(kTimeToleranceKeys),
-                                        std::end(kTimeToleranceKeys));
-  refined.push_back(kPatchResolutionKey);
-  for (std::string_view name : refined) {
+  for (std::string_view name : refined_keys()) {
     const std::string key(name);
     out += "  " + key + ": " + number_or_dash(tol.at("run").at(key)) + " (reference " +
            number_or_dash(tol.at("reference").at(key)) + ")\n";
