@@ -943,6 +943,29 @@ PY
     expect_in sw/g+200/summary.json '"reference_folder": "convergence_reference"'
     [ -s sw/g+200/convergence_reference/summary.json ] || fail "a sweep level has no reference run"
     expect_in sw/study.json "--check-convergence"
+    # SIGTERM while the reference runs: exit 143, the run's results kept and its summary saying
+    # the reference was interrupted (no differences), the reference's rows up to there.
+    "$opshock" run --set grid.nx=32 --set grid.ny=28 --set shock.duration_s=0.3e-3 \
+        --check-convergence --out stopped --quiet \
+        > out.txt 2> err.txt &
+    pid=$!
+    tries=0
+    until [ -f stopped.partial/convergence_reference/history.csv ] &&
+          [ "$(wc -l < stopped.partial/convergence_reference/history.csv)" -ge 20 ]; do
+      tries=$((tries + 1))
+      [ "$tries" -lt 600 ] || { kill -KILL "$pid"; fail "no reference rows after 60 s"; }
+      sleep 0.1
+    done
+    kill -TERM "$pid"
+    wait "$pid"
+    got=$?
+    [ "$got" -eq 143 ] || { cat err.txt >&2; fail "SIGTERM in the reference: exit $got"; }
+    expect_in err.txt "the convergence reference run was interrupted by SIGTERM"
+    expect_in stopped/summary.json '"reference_interrupted": true'
+    expect_in stopped/summary.json '"differences": null'
+    expect_in stopped/summary.json '"completed": true'
+    expect_in stopped/convergence_reference/summary.json '"interrupted": true'
+    expect_in out.txt "the reference run did not complete: interrupted by SIGTERM"
     # A study point without a finer patch is refused before any point runs.
     expect_status 2 "$opshock" study $small --vary contact.patch_elements=32,64 \
         --check-convergence --out st --quiet
