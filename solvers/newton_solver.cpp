@@ -232,6 +232,80 @@ NewtonSummary& NewtonSolver::finish(NewtonSummary& summary, NewtonStatus status,
   return summary;
 }
 
+void NewtonSolver::start_iterate(const Eigen::VectorXd& x, Iterate& it, NewtonSummary& summary) {
+  const auto n = x.size();
+  it.x = x;
+  it.r.resize(n);
+  x_trial_.resize(n);
+  r_trial_.resize(n);
+  it.jacobian_current =
+      !have_factorization_ || options_.linear_iteration == LinearIteration::kKrylov;
+  evaluate(it.x, it.r, it.jacobian_current, summary);
+  it.r_norm = scaled_residual_norm(it.r);
+  summary.residual_norms.push_back(it.r_norm);
+}
+
+std::optional<NewtonSolver::Stop> NewtonSolver::test_point(SearchStart start,
+                                                           const NewtonSummary& summary) const {
+  if (start == SearchStart::kWithinTolerance && summary.iterations >= options_.min_iterations)
+    return Stop{NewtonStatus::kConverged, ConvergenceCriterion::kResidual, ""};
+  if (summary.iterations >= options_.max_iterations)
+    return Stop{NewtonStatus::kMaxIterations, ConvergenceCriterion::kNone, ""};
+  return std::nullopt;
+}
+
+std::optional<NewtonSolver::Stop> NewtonSolver::after_rejected_search(
+    Iterate& it, const Eigen::VectorXd& dx, const Direction& d, const LineSearch& ls,
+    SearchStart start, NewtonSummary& summary) {
+  if (start == SearchStart::kWithinTolerance) {
+    ++summary.iterations;
+    return Stop{NewtonStatus::kConverged, ConvergenceCriterion::kResidual, ""};
+  }
+  if (d.fresh && scaled_step_norm(it.x, dx) <= options_.step_tolerance) {
+    // At the round-off floor of the residual: the full step is negligible, x is the root.
+    return Stop{NewtonStatus::kConverged, ConvergenceCriterion::kStep, ""};
+  }
+  if (!d.fresh) {
+    // The stale factorization gave a poor direction: refactor at x and retry; the failed
+    // attempt is not an iteration. A Krylov direction was computed with the Jacobian at x
+    // (the line search evaluated residuals only), so it is still current; a reused LU's
+    // Jacobian is not.
+    have_factorization_ = false;
+    it.jacobian_current = d.krylov;
+    return std::nullopt;
+  }
+  have_factorization_ = have_factorization_ && options_.reuse_factorization;
+  return Stop{NewtonStatus::kLineSearchFailure, ConvergenceCriterion::kNone,
+              "no step fraction down to " + std::to_string(ls.alpha) +
+                  " reduced the scaled residual norm " + std::to_string(it.r_norm)};
+}
+
+std::optional<NewtonSolver::Stop> NewtonSolver::accept_trial(Iterate& it,
+                                                             const Eigen::VectorXd& dx,
+                                                             const LineSearch& ls,
+                                                             TrialJacobian trial_jacobian,
+                                                             NewtonSummary& summary) {
+  const double step_norm = scaled_step_norm(it.x, ls.alpha * dx);
+  const double previous_norm = it.r_norm;
+  it.x.swap(x_trial_);
+  it.r.swap(r_trial_);
+  it.r_norm = ls.trial_norm;
+  it.jacobian_current = trial_jacobian == TrialJacobian::kEvaluate;
+  ++summary.iterations;
+  summary.residual_norms.push_back(it.r_norm);
+  summary.step_norms.push_back(step_norm);
+  summary.step_fractions.push_back(ls.alpha);
+
+  // Convergence test on a full step.
+  if (ls.alpha == 1.0 && step_norm <= options_.step_tolerance)
+    return Stop{NewtonStatus::kConverged, ConvergenceCriterion::kStep, ""};
+  // Slow convergence with a reused factorization (modified Newton): refactor next iteration.
+  if (options_.linear_iteration != LinearIteration::kKrylov && options_.reuse_factorization &&
+      it.r_norm > options_.reuse_max_ratio * previous_norm)
+    have_factorization_ = false;
+  return std::nullopt;
+}
+
 NewtonSummary NewtonSolver::solve(Eigen::VectorXd& x) {
   if (!system_) throw std::logic_error("NewtonSolver::solve called before bind()");
   const int n = system_->size();
@@ -242,9 +316,10 @@ NewtonSummary NewtonSolver::solve(Eigen::VectorXd& x) {
   const LinearSolverStats before = linear_solver_->stats();
   Iterate it;
   // Ends the solve: x is the last accepted point.
-  const auto stop = [&](NewtonStatus status, const std::string& message) {
+  const auto stop = [&](const Stop& s) {
     x = it.x;
-    return finish(summary, status, message, before, start);
+    summary.criterion = s.criterion;
+    return finish(summary, s.status, s.message, before, start);
   };
   const bool krylov = options_.linear_iteration == LinearIteration::kKrylov;
   if (!options_.reuse_across_solves && !krylov) have_factorization_ = false;
@@ -255,88 +330,29 @@ NewtonSummary NewtonSolver::solve(Eigen::VectorXd& x) {
   const TrialJacobian trial_jacobian =
       !options_.reuse_factorization && !krylov ? TrialJacobian::kEvaluate : TrialJacobian::kSkip;
 
-  it.x = x;
-  it.r.resize(n);
-  x_trial_.resize(n);
-  r_trial_.resize(n);
+  start_iterate(x, it, summary);
   Eigen::VectorXd dx(n);
-  it.jacobian_current = !have_factorization_ || krylov;
-  evaluate(it.x, it.r, it.jacobian_current, summary);
-  it.r_norm = scaled_residual_norm(it.r);
-  summary.residual_norms.push_back(it.r_norm);
   if (!std::isfinite(it.r_norm))
-    return stop(NewtonStatus::kNonFiniteResidual,
-                "the residual at the initial guess is not finite");
+    return stop({NewtonStatus::kNonFiniteResidual, ConvergenceCriterion::kNone,
+                 "the residual at the initial guess is not finite"});
 
   for (;;) {
-    // Convergence test on the residual at the current point.
-    const bool within = it.r_norm <= options_.residual_tolerance;
-    if (within && summary.iterations >= options_.min_iterations) {
-      summary.criterion = ConvergenceCriterion::kResidual;
-      return stop(NewtonStatus::kConverged, "");
-    }
-    if (summary.iterations >= options_.max_iterations) {
-      return stop(NewtonStatus::kMaxIterations, "");
-    }
+    const SearchStart at = it.r_norm <= options_.residual_tolerance
+                               ? SearchStart::kWithinTolerance
+                               : SearchStart::kOutsideTolerance;
+    if (const auto s = test_point(at, summary)) return stop(*s);
 
     const Direction d = newton_direction(it, dx, summary);
-    if (!d.ok) {
-      return stop(NewtonStatus::kLinearSolverFailure, linear_solver_->last_error());
-    }
-    // Within the tolerance only min_iterations asks for this step: the full step is kept when
-    // it stays within the tolerance, and the solve ends at the current point otherwise.
-    const LineSearch ls =
-        line_search(it, dx, trial_jacobian,
-                    within ? SearchStart::kWithinTolerance : SearchStart::kOutsideTolerance,
-                    summary);
+    if (!d.ok)
+      return stop({NewtonStatus::kLinearSolverFailure, ConvergenceCriterion::kNone,
+                   linear_solver_->last_error()});
+    const LineSearch ls = line_search(it, dx, trial_jacobian, at, summary);
     summary.backtracks += ls.backtracks;
-    if (!ls.accepted && within) {
-      ++summary.iterations;
-      summary.criterion = ConvergenceCriterion::kResidual;
-      return stop(NewtonStatus::kConverged, "");
-    }
     if (!ls.accepted) {
-      if (d.fresh && scaled_step_norm(it.x, dx) <= options_.step_tolerance) {
-        // At the round-off floor of the residual: the full step is negligible, x is the root.
-        summary.criterion = ConvergenceCriterion::kStep;
-        return stop(NewtonStatus::kConverged, "");
-      }
-      if (!d.fresh) {
-        // The stale factorization gave a poor direction: refactor at x and retry; the failed
-        // attempt is not an iteration. A Krylov direction was computed with the Jacobian at x
-        // (the line search evaluated residuals only), so it is still current; a reused LU's
-        // Jacobian is not.
-        have_factorization_ = false;
-        it.jacobian_current = d.krylov;
-        continue;
-      }
-      have_factorization_ = have_factorization_ && options_.reuse_factorization;
-      return stop(NewtonStatus::kLineSearchFailure,
-                  "no step fraction down to " + std::to_string(ls.alpha) +
-                      " reduced the scaled residual norm " + std::to_string(it.r_norm));
+      if (const auto s = after_rejected_search(it, dx, d, ls, at, summary)) return stop(*s);
+      continue;  // refactor at x and try again
     }
-
-    // Accept the trial point.
-    const double step_norm = scaled_step_norm(it.x, ls.alpha * dx);
-    const double previous_norm = it.r_norm;
-    it.x.swap(x_trial_);
-    it.r.swap(r_trial_);
-    it.r_norm = ls.trial_norm;
-    it.jacobian_current = trial_jacobian == TrialJacobian::kEvaluate;
-    ++summary.iterations;
-    summary.residual_norms.push_back(it.r_norm);
-    summary.step_norms.push_back(step_norm);
-    summary.step_fractions.push_back(ls.alpha);
-
-    // Convergence test on a full step.
-    if (ls.alpha == 1.0 && step_norm <= options_.step_tolerance) {
-      summary.criterion = ConvergenceCriterion::kStep;
-      return stop(NewtonStatus::kConverged, "");
-    }
-    // Slow convergence with a reused factorization (modified Newton): refactor next iteration.
-    if (!krylov && options_.reuse_factorization &&
-        it.r_norm > options_.reuse_max_ratio * previous_norm)
-      have_factorization_ = false;
+    if (const auto s = accept_trial(it, dx, ls, trial_jacobian, summary)) return stop(*s);
   }
 }
 

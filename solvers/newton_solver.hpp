@@ -13,6 +13,7 @@
 
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -179,6 +180,31 @@ class NewtonSolver {
   // accepted when it meets the tolerance too.
   LineSearch line_search(const Iterate& it, const Eigen::VectorXd& dx, TrialJacobian jacobian,
                          SearchStart start, NewtonSummary& summary);
+  // Why a solve ends: its status, the criterion met (kNone unless converged) and the message.
+  struct Stop {
+    NewtonStatus status;
+    ConvergenceCriterion criterion;
+    std::string message;
+  };
+  // Sizes the work vectors and evaluates r at x into it (and J, unless a kept factorization
+  // serves the direct path), with its scaled norm recorded in summary.
+  void start_iterate(const Eigen::VectorXd& x, Iterate& it, NewtonSummary& summary);
+  // The test at the current point, `start` saying whether its residual is within tolerance:
+  // converged by the residual criterion once min_iterations are done, or stopped at
+  // max_iterations; nullopt to take another step.
+  std::optional<Stop> test_point(SearchStart start, const NewtonSummary& summary) const;
+  // After a line search that met no sufficient decrease: converged within tolerance (the
+  // step min_iterations asked for counts), converged by the step criterion when a fresh
+  // direction's full step is negligible, a line-search failure, or nullopt when the direction
+  // came from a kept factorization, which is dropped so the caller retries the iteration.
+  std::optional<Stop> after_rejected_search(Iterate& it, const Eigen::VectorXd& dx,
+                                            const Direction& d, const LineSearch& ls,
+                                            SearchStart start, NewtonSummary& summary);
+  // Moves it to the line search's trial point and records the step in summary; converged by
+  // the step criterion on a full step below step_tolerance, else nullopt, after dropping a
+  // reused factorization whose residual ratio exceeded reuse_max_ratio.
+  std::optional<Stop> accept_trial(Iterate& it, const Eigen::VectorXd& dx, const LineSearch& ls,
+                                   TrialJacobian trial_jacobian, NewtonSummary& summary);
   // Copies the summary's counters and times from the linear solver's since `before`.
   NewtonSummary& finish(NewtonSummary& summary, NewtonStatus status, const std::string& message,
                         const LinearSolverStats& before,
