@@ -556,82 +556,97 @@ double HeadDiskContact::approach_speed_m_per_s(const Attitude& a, const Attitude
   return -gap_rate_m_per_s(rate, low.arm_x_m, low.arm_y_m);
 }
 
-HeadDiskContact::SurfaceGap HeadDiskContact::lowest_surface_gap(const Attitude& a) const {
+namespace {
+
+// The outline blend's depth phi(d) = R - sqrt(R^2 - d^2) at distance d [m] inside the outline
+// inset by R = r_m, d clipped to R.
+double blend_depth_m(double r_m, double d) {
+  d = std::min(d, r_m);
+  return r_m - std::sqrt(r_m * r_m - d * d);
+}
+
+// min over u in [u0, u1] of -slope u + phi(inset(u)), inset(u) = max(R - u, u - (E - R), 0),
+// E = extent [m] the slider's length or width, R = r_m.
+double least_edge_m(double r_m, double slope, double extent, double u0, double u1) {
+  const double shift = r_m * std::abs(slope) / std::sqrt(1.0 + slope * slope);
+  double u = slope > 0.0   ? extent - r_m + shift
+             : slope < 0.0 ? r_m - shift
+                           : std::clamp(0.5 * (u0 + u1), r_m, extent - r_m);
+  u = std::clamp(u, u0, u1);
+  return -slope * u + blend_depth_m(r_m, std::max({r_m - u, u - (extent - r_m), 0.0}));
+}
+
+}  // namespace
+
+HeadDiskContact::SurfaceGap HeadDiskContact::search_screening_cell(const Attitude& a,
+                                                                   int c) const {
   const Eigen::Vector2d center = surface_.slider().center_m();
   const double length = surface_.slider().params().length_m;
   const double width = surface_.slider().params().width_m;
   const double cell = surface_.screening_cell_m();
   const int nx = surface_.screening_nx();
-  const auto gap_at = [&](double x, double y) {
-    return gap_m(surface_.surface_gap_m(x, y), a, x - center.x(), y - center.y());
+  const double x0 = (c % nx) * cell, y0 = (c / nx) * cell;
+  const double x1 = std::min(x0 + cell, length), y1 = std::min(y0 + cell, width);
+  double hx = 0.25 * (x1 - x0), hy = 0.25 * (y1 - y0);
+  SurfaceGap local{std::numeric_limits<double>::infinity(), Eigen::Vector2d::Zero()};
+  const auto try_point = [&](double x, double y) {
+    x = std::clamp(x, x0, x1);
+    y = std::clamp(y, y0, y1);
+    const double g = gap_m(surface_.surface_gap_m(x, y), a, x - center.x(), y - center.y());
+    if (g < local.gap_m) local = {g, {x, y}};
   };
-  SurfaceGap best{std::numeric_limits<double>::infinity(), Eigen::Vector2d::Zero()};
-  // The lowest gap in cell c's box: a 5 x 5 grid, then a 3 x 3 pattern about the best point,
-  // halved until finer than the resolution, each point clipped to the box.
-  const auto search_cell = [&](int c) {
-    const double x0 = (c % nx) * cell, y0 = (c / nx) * cell;
-    const double x1 = std::min(x0 + cell, length), y1 = std::min(y0 + cell, width);
-    double hx = 0.25 * (x1 - x0), hy = 0.25 * (y1 - y0);
-    SurfaceGap local{std::numeric_limits<double>::infinity(), Eigen::Vector2d::Zero()};
-    const auto try_point = [&](double x, double y) {
-      x = std::clamp(x, x0, x1);
-      y = std::clamp(y, y0, y1);
-      const double g = gap_at(x, y);
-      if (g < local.gap_m) local = {g, {x, y}};
-    };
-    for (int j = 0; j <= 4; ++j)
-      for (int i = 0; i <= 4; ++i) try_point(x0 + i * hx, y0 + j * hy);
-    while (std::max(hx, hy) > kSurfaceGapResolution_m) {
-      hx *= 0.5;
-      hy *= 0.5;
-      const Eigen::Vector2d p = local.point_m;
-      for (int j = -1; j <= 1; ++j)
-        for (int i = -1; i <= 1; ++i)
-          if (i != 0 || j != 0) try_point(p.x() + i * hx, p.y() + j * hy);
-    }
-    if (local.gap_m < best.gap_m) best = local;
-  };
-  // A cell's bound. The blend removes at least the outline's arc phi(d) = R - sqrt(R^2 - d^2),
-  // d = hypot(i_x, i_y) the distance to the outline inset by R (ContactSurface: the recesses'
-  // blends only remove more), so over the cell's box
-  //   gap >= s_min + z + [-pitch (x - x_c)] + [roll (y - y_c)] + max(phi(i_x), phi(i_y)),
-  // s_min the sharp surface's least gap over the cell (from cell_bound_m). Each bracket plus
-  // phi of its own coordinate is convex in that coordinate alone (a line plus a convex
-  // function of a convex one), least at its unconstrained minimizer clamped to the box, so the
-  // larger of the two pairings is a bound that does not tie the rounded outline's cells with
-  // the lowest point.
+  for (int j = 0; j <= 4; ++j)
+    for (int i = 0; i <= 4; ++i) try_point(x0 + i * hx, y0 + j * hy);
+  while (std::max(hx, hy) > kSurfaceGapResolution_m) {
+    hx *= 0.5;
+    hy *= 0.5;
+    const Eigen::Vector2d p = local.point_m;
+    for (int j = -1; j <= 1; ++j)
+      for (int i = -1; i <= 1; ++i)
+        if (i != 0 || j != 0) try_point(p.x() + i * hx, p.y() + j * hy);
+  }
+  return local;
+}
+
+// The blend removes at least the outline's arc phi(d) = R - sqrt(R^2 - d^2), d = hypot(i_x, i_y)
+// the distance to the outline inset by R (ContactSurface: the recesses' blends only remove
+// more), so over the cell's box
+//   gap >= s_min + z + [-pitch (x - x_c)] + [roll (y - y_c)] + max(phi(i_x), phi(i_y)),
+// s_min the sharp surface's least gap over the cell (from cell_bound_m). Each bracket plus phi
+// of its own coordinate is convex in that coordinate alone (a line plus a convex function of a
+// convex one), least at its unconstrained minimizer clamped to the box, so the larger of the
+// two pairings is a bound that does not tie the rounded outline's cells with the lowest point.
+double HeadDiskContact::blended_cell_bound_m(const Attitude& a, int c) const {
+  const Eigen::Vector2d center = surface_.slider().center_m();
+  const double length = surface_.slider().params().length_m;
+  const double width = surface_.slider().params().width_m;
+  const double cell = surface_.screening_cell_m();
+  const int nx = surface_.screening_nx();
   const double r = surface_.edge_blend_radius_m();
-  const auto phi = [r](double d) {
-    d = std::min(d, r);
-    return r - std::sqrt(r * r - d * d);
-  };
-  // min over u in [u0, u1] of -slope u + phi(inset(u)), inset(u) = max(R - u, u - (E - R), 0).
-  const auto least_edge = [&](double slope, double extent, double u0, double u1) {
-    const double shift = r * std::abs(slope) / std::sqrt(1.0 + slope * slope);
-    double u = slope > 0.0 ? extent - r + shift
-                           : slope < 0.0 ? r - shift : std::clamp(0.5 * (u0 + u1), r, extent - r);
-    u = std::clamp(u, u0, u1);
-    return -slope * u + phi(std::max({r - u, u - (extent - r), 0.0}));
-  };
-  const auto cell_bound = [&](int c) {
-    const int i = c % nx, j = c / nx;
-    const double x0 = i * cell, y0 = j * cell;
-    const double x1 = std::min(x0 + cell, length), y1 = std::min(y0 + cell, width);
-    const double xc = (i + 0.5) * cell, yc = (j + 0.5) * cell;
-    // s_min + z, recovered from cell_bound_m's plane at the cell centre less its rise.
-    const double base = surface_.cell_bound_m(c, a) +
-                        (std::abs(a.pitch_rad) + std::abs(a.roll_rad)) * 0.5 * cell -
-                        gap_m(0.0, a, xc - center.x(), yc - center.y()) + a.z_m;
-    // The plane's parts in x and y as -slope u + const.
-    const double px = a.pitch_rad, cx = a.pitch_rad * center.x();
-    const double py = -a.roll_rad, cy = -a.roll_rad * center.y();
-    const double line_x = std::min(-px * x0, -px * x1) + cx;
-    const double line_y = std::min(-py * y0, -py * y1) + cy;
-    const double with_x = least_edge(px, length, x0, x1) + cx + line_y;
-    const double with_y = line_x + least_edge(py, width, y0, y1) + cy;
-    constexpr double kRounding_m = 1e-15;  // of the recovered s_min + z (gaps of ~1e-5 m)
-    return base + std::max(with_x, with_y) - kRounding_m;
-  };
+  const int i = c % nx, j = c / nx;
+  const double x0 = i * cell, y0 = j * cell;
+  const double x1 = std::min(x0 + cell, length), y1 = std::min(y0 + cell, width);
+  const double xc = (i + 0.5) * cell, yc = (j + 0.5) * cell;
+  // s_min + z, recovered from cell_bound_m's plane at the cell centre less its rise.
+  const double base = surface_.cell_bound_m(c, a) +
+                      (std::abs(a.pitch_rad) + std::abs(a.roll_rad)) * 0.5 * cell -
+                      gap_m(0.0, a, xc - center.x(), yc - center.y()) + a.z_m;
+  // The plane's parts in x and y as -slope u + const.
+  const double px = a.pitch_rad, cx = a.pitch_rad * center.x();
+  const double py = -a.roll_rad, cy = -a.roll_rad * center.y();
+  const double line_x = std::min(-px * x0, -px * x1) + cx;
+  const double line_y = std::min(-py * y0, -py * y1) + cy;
+  const double with_x = least_edge_m(r, px, length, x0, x1) + cx + line_y;
+  const double with_y = line_x + least_edge_m(r, py, width, y0, y1) + cy;
+  constexpr double kRounding_m = 1e-15;  // of the recovered s_min + z (gaps of ~1e-5 m)
+  return base + std::max(with_x, with_y) - kRounding_m;
+}
+
+HeadDiskContact::SurfaceGap HeadDiskContact::lowest_surface_gap(const Attitude& a) const {
+  const double cell = surface_.screening_cell_m();
+  const int nx = surface_.screening_nx();
+  const double r = surface_.edge_blend_radius_m();
+  SurfaceGap best{std::numeric_limits<double>::infinity(), Eigen::Vector2d::Zero()};
   // The cells whose sharp bound is below a threshold, searched by their bound, lowest first,
   // while it is below the least gap found. A cell left out has a bound at least the threshold,
   // so once the least gap is below the threshold it is the slider's; otherwise the threshold
@@ -645,14 +660,15 @@ HeadDiskContact::SurfaceGap HeadDiskContact::lowest_surface_gap(const Attitude& 
   for (;;) {
     surface_.cells_below(a, threshold, cells);
     order.clear();
-    for (int c : cells) order.emplace_back(cell_bound(c), c);
+    for (int c : cells) order.emplace_back(blended_cell_bound_m(a, c), c);
     std::sort(order.begin(), order.end());
     searched.resize(static_cast<std::size_t>(nx * surface_.screening_ny()), 0);
     for (const auto& [bound, c] : order) {
       if (!(bound < best.gap_m)) break;
       if (searched[static_cast<std::size_t>(c)]) continue;
       searched[static_cast<std::size_t>(c)] = 1;
-      search_cell(c);
+      const SurfaceGap local = search_screening_cell(a, c);
+      if (local.gap_m < best.gap_m) best = local;
     }
     if (best.gap_m <= threshold) break;
     threshold = best.gap_m;

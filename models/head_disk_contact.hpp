@@ -254,6 +254,13 @@ class HeadDiskContact {
 
  private:
   struct PatchCache;
+  // The lowest gap in screening cell c's box at attitude a: a 5 x 5 grid, then a 3 x 3
+  // pattern about the best point, halved until finer than kSurfaceGapResolution_m, each point
+  // clipped to the box.
+  SurfaceGap search_screening_cell(const Attitude& a, int c) const;
+  // A lower bound [m] of the gap over screening cell c's box at attitude a: the sharp
+  // surface's (ContactSurface::cell_bound_m) with the least lift of the outline's blend.
+  double blended_cell_bound_m(const Attitude& a, int c) const;
   struct CachedPatch;
   CachedPatch& cached(const ScreeningCluster& cluster) const;
   CachedPatch& cached(const ScreeningCluster& cluster, double x0_m, double y0_m, double x1_m,
