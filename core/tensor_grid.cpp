@@ -196,7 +196,11 @@ void ClusteringOptions::validate() const {
   }
 }
 
-Grid1D make_clustered_grid(double length, int cells, const ClusteringOptions& options) {
+namespace {
+
+// Throws std::invalid_argument naming the bad argument: length, cells, an option or a feature
+// outside [0, length].
+void check_clustered_grid_input(double length, int cells, const ClusteringOptions& options) {
   if (!(length > 0.0) || !std::isfinite(length)) {
     throw std::invalid_argument("make_clustered_grid: length must be positive and finite, got " +
                                 format_value(length));
@@ -214,9 +218,10 @@ Grid1D make_clustered_grid(double length, int cells, const ClusteringOptions& op
                                   " lies outside [0, length = " + format_value(length) + "]");
     }
   }
+}
 
-  const double tolerance = kRelativeCoincidenceTolerance * length;
-  std::vector<double> features = options.features;
+// The features sorted, each kept only if more than `tolerance` above the last one kept.
+std::vector<double> distinct_features(std::vector<double> features, double tolerance) {
   std::sort(features.begin(), features.end());
   std::vector<double> unique_features;
   for (double s : features) {
@@ -224,18 +229,28 @@ Grid1D make_clustered_grid(double length, int cells, const ClusteringOptions& op
       unique_features.push_back(s);
     }
   }
+  return unique_features;
+}
 
+// The density's bumps: one per feature, then one at each end, each with a positive amplitude.
+std::vector<Bump> clustering_bumps(const std::vector<double>& unique_features, double length,
+                                   const ClusteringOptions& options) {
   std::vector<Bump> bumps;
   if (options.feature_amplitude > 0.0) {
     for (double s : unique_features) bumps.push_back({s, options.feature_amplitude});
   }
   if (options.start_amplitude > 0.0) bumps.push_back({0.0, options.start_amplitude});
   if (options.end_amplitude > 0.0) bumps.push_back({length, options.end_amplitude});
+  return bumps;
+}
 
-  const int n = cells;
+// The n + 1 faces of [0, length] equidistributing the density of `bumps`, its width widened
+// by kWidthGrowthFactor (at most kMaxWidenings times) until neighbour cells differ by at most
+// max_growth_ratio; `density` is left as the one the faces equidistribute.
+std::vector<double> equidistributed_faces(const std::vector<Bump>& bumps, double length, int n,
+                                          const ClusteringOptions& options, Density& density) {
   std::vector<double> faces(static_cast<std::size_t>(n) + 1);
   double width = options.width_fraction * length;
-  Density density(bumps, width);
   for (int widening = 0;; ++widening) {
     density = Density(bumps, width);
     faces.front() = 0.0;
@@ -248,63 +263,87 @@ Grid1D make_clustered_grid(double length, int cells, const ClusteringOptions& op
     width *= kWidthGrowthFactor;
   }
   if (!strictly_increasing(faces, 0, n)) invariant_broken("equidistributed faces not increasing");
+  return faces;
+}
 
-  if (options.snap) {
-    std::vector<char> anchored(faces.size(), 0);
-    anchored.front() = 1;
-    anchored.back() = 1;
+// Moves a face onto each interior feature, nearest (relative to its cell) first: the nearest
+// face, else its neighbour on the feature's side, when neither is anchored yet and the faces
+// between the neighbouring anchored ones, equidistributed again, keep every touched neighbour
+// pair within 1 / min_snap_ratio. A feature within `tolerance` of an end or of an anchored
+// face is left as it is.
+void snap_faces_to_features(std::vector<double>& faces, const Density& density,
+                            const std::vector<double>& unique_features, double length,
+                            double tolerance, const ClusteringOptions& options) {
+  const int n = static_cast<int>(faces.size()) - 1;
+  std::vector<char> anchored(faces.size(), 0);
+  anchored.front() = 1;
+  anchored.back() = 1;
 
-    auto nearest_face = [&](double s) {
-      const auto it = std::lower_bound(faces.begin(), faces.end(), s);
-      int upper = static_cast<int>(it - faces.begin());
-      upper = std::clamp(upper, 1, n);
-      const int lower = upper - 1;
-      return (s - faces[lower] <= faces[upper] - s) ? lower : upper;
-    };
+  auto nearest_face = [&](double s) {
+    const auto it = std::lower_bound(faces.begin(), faces.end(), s);
+    int upper = static_cast<int>(it - faces.begin());
+    upper = std::clamp(upper, 1, n);
+    const int lower = upper - 1;
+    return (s - faces[lower] <= faces[upper] - s) ? lower : upper;
+  };
 
-    // Nearest first: distance to the nearest face in units of the adjacent cell's width.
-    std::vector<std::pair<double, double>> order;  // (relative distance, feature)
-    for (double s : unique_features) {
-      if (s <= tolerance || s >= length - tolerance) continue;  // on an end face already
-      const int f = nearest_face(s);
-      const int cell = std::clamp(s < faces[f] ? f - 1 : f, 0, n - 1);
-      order.emplace_back(std::abs(s - faces[f]) / (faces[cell + 1] - faces[cell]), s);
-    }
-    std::sort(order.begin(), order.end());
+  // Nearest first: distance to the nearest face in units of the adjacent cell's width.
+  std::vector<std::pair<double, double>> order;  // (relative distance, feature)
+  for (double s : unique_features) {
+    if (s <= tolerance || s >= length - tolerance) continue;  // on an end face already
+    const int f = nearest_face(s);
+    const int cell = std::clamp(s < faces[f] ? f - 1 : f, 0, n - 1);
+    order.emplace_back(std::abs(s - faces[f]) / (faces[cell + 1] - faces[cell]), s);
+  }
+  std::sort(order.begin(), order.end());
 
-    std::vector<double> trial;
-    for (const auto& entry : order) {
-      const double s = entry.second;
-      const int f = nearest_face(s);
-      if (anchored[f] && std::abs(faces[f] - s) <= tolerance) continue;  // already on a face
-      const int other = s < faces[f] ? f - 1 : f + 1;
-      for (int candidate : {f, other}) {
-        if (candidate <= 0 || candidate >= n || anchored[candidate]) continue;
-        int a = candidate - 1;
-        while (!anchored[a]) --a;
-        int b = candidate + 1;
-        while (!anchored[b]) ++b;
-        if (!(s > faces[a] && s < faces[b])) continue;
-        trial = faces;
-        trial[candidate] = s;
-        equidistribute_segment(density, trial, a, candidate);
-        equidistribute_segment(density, trial, candidate, b);
-        if (!strictly_increasing(trial, a, b)) continue;
-        // Every neighbour pair touching the changed cells [a, b).
-        bool acceptable = true;
-        for (int c = std::max(a - 1, 0); c + 1 <= std::min(b, n - 1); ++c) {
-          if (width_ratio(trial, c) * options.min_snap_ratio > 1.0) {
-            acceptable = false;
-            break;
-          }
+  std::vector<double> trial;
+  for (const auto& entry : order) {
+    const double s = entry.second;
+    const int f = nearest_face(s);
+    if (anchored[f] && std::abs(faces[f] - s) <= tolerance) continue;  // already on a face
+    const int other = s < faces[f] ? f - 1 : f + 1;
+    for (int candidate : {f, other}) {
+      if (candidate <= 0 || candidate >= n || anchored[candidate]) continue;
+      int a = candidate - 1;
+      while (!anchored[a]) --a;
+      int b = candidate + 1;
+      while (!anchored[b]) ++b;
+      if (!(s > faces[a] && s < faces[b])) continue;
+      trial = faces;
+      trial[candidate] = s;
+      equidistribute_segment(density, trial, a, candidate);
+      equidistribute_segment(density, trial, candidate, b);
+      if (!strictly_increasing(trial, a, b)) continue;
+      // Every neighbour pair touching the changed cells [a, b).
+      bool acceptable = true;
+      for (int c = std::max(a - 1, 0); c + 1 <= std::min(b, n - 1); ++c) {
+        if (width_ratio(trial, c) * options.min_snap_ratio > 1.0) {
+          acceptable = false;
+          break;
         }
-        if (!acceptable) continue;
-        faces.swap(trial);
-        anchored[candidate] = 1;
-        break;
       }
+      if (!acceptable) continue;
+      faces.swap(trial);
+      anchored[candidate] = 1;
+      break;
     }
   }
+}
+
+}  // namespace
+
+Grid1D make_clustered_grid(double length, int cells, const ClusteringOptions& options) {
+  check_clustered_grid_input(length, cells, options);
+  const double tolerance = kRelativeCoincidenceTolerance * length;
+  const std::vector<double> unique_features = distinct_features(options.features, tolerance);
+  const std::vector<Bump> bumps = clustering_bumps(unique_features, length, options);
+
+  const int n = cells;
+  Density density(bumps, options.width_fraction * length);
+  std::vector<double> faces = equidistributed_faces(bumps, length, n, options, density);
+  if (options.snap)
+    snap_faces_to_features(faces, density, unique_features, length, tolerance, options);
 
   faces.front() = 0.0;
   faces.back() = length;
