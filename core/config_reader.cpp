@@ -513,7 +513,8 @@ class ConfigReader {
     return ConfigValue{std::move(layers)};
   }
 
-  bool read_layer(const toml::table& table, const std::string& where, SurfaceLayer& layer) {
+  // Reports each key of a layer's table that is not a layer key; false if there is one.
+  bool check_layer_keys(const toml::table& table, const std::string& where) {
     bool ok = true;
     std::vector<std::string> known;
     for (const LayerKeySpec& key : layer_keys()) known.emplace_back(key.key);
@@ -526,14 +527,14 @@ class ConfigReader {
         ok = false;
       }
     }
-    if (const toml::node* name = table.get("name")) {
-      if (const auto* text = name->as_string()) {
-        layer.name = text->get();
-      } else {
-        problem(where + ": name: expected a string, got " + describe_node(*name));
-        ok = false;
-      }
-    }
+    return ok;
+  }
+
+  // The layer's depth: depth_m (a step) or depth_plane_m (a ramp through three [x, y, depth]
+  // points), exactly one of them; reports and returns false otherwise.
+  bool read_layer_depth(const toml::table& table, const std::string& where,
+                        SurfaceLayer& layer) {
+    bool ok = true;
     const toml::node* depth = table.get("depth_m");
     const toml::node* plane = table.get("depth_plane_m");
     if (depth != nullptr && plane != nullptr) {
@@ -569,6 +570,14 @@ class ConfigReader {
       problem(where + ": missing depth_m (recess depth, m) or depth_plane_m (a ramp)");
       ok = false;
     }
+    return ok;
+  }
+
+  // The optional walls: one list of wall indices (integers in [0, 1e6]) per polygon; reports
+  // and returns false when malformed.
+  bool read_layer_walls(const toml::table& table, const std::string& where,
+                        SurfaceLayer& layer) {
+    bool ok = true;
     if (const toml::node* walls = table.get("walls")) {
       const toml::array* lists = walls->as_array();
       bool walls_ok = lists != nullptr;
@@ -589,6 +598,14 @@ class ConfigReader {
         ok = false;
       }
     }
+    return ok;
+  }
+
+  // The layer's polygons of [x, y] vertices, each vertex read or reported; false when the
+  // list is missing or any polygon or vertex is malformed.
+  bool read_layer_polygons(const toml::table& table, const std::string& where,
+                           SurfaceLayer& layer) {
+    bool ok = true;
     const toml::node* polygons = table.get("polygons");
     if (polygons == nullptr) {
       problem(where + ": missing polygons (a list of polygons of [x, y] vertices, m)");
@@ -622,6 +639,24 @@ class ConfigReader {
       }
       layer.polygons.push_back(std::move(polygon));
     }
+    return ok;
+  }
+
+  // One layer of a surface's layers list: its keys checked, its name, depth, walls and
+  // polygons read into layer, each problem reported; false if there was one.
+  bool read_layer(const toml::table& table, const std::string& where, SurfaceLayer& layer) {
+    bool ok = check_layer_keys(table, where);
+    if (const toml::node* name = table.get("name")) {
+      if (const auto* text = name->as_string()) {
+        layer.name = text->get();
+      } else {
+        problem(where + ": name: expected a string, got " + describe_node(*name));
+        ok = false;
+      }
+    }
+    ok = read_layer_depth(table, where, layer) && ok;
+    ok = read_layer_walls(table, where, layer) && ok;
+    ok = read_layer_polygons(table, where, layer) && ok;
     return ok;
   }
 
