@@ -87,6 +87,9 @@ opshock_add_test(test_bdf2_integrator SOURCES test_bdf2_integrator.cpp)
 opshock_add_test(test_shock_run SOURCES test_shock_run.cpp)
 # The default case under -200, +200 and +550 G (the study's findings); minutes.
 opshock_add_test(test_shock_run_long SOURCES test_shock_run_long.cpp LABELS long)
+# The shock run's energy balance within its derived bound (+200 G, coarse grid), and far
+# outside it with a mis-signed work.
+opshock_add_test(test_energy_balance SOURCES test_energy_balance.cpp)
 # The inverse tool (opshock fit): the measured-modes reader, the objective's exact gradient
 # against finite differences, recovery of perturbed parameters (also across a mode crossing),
 # noisy data from several starts, the parameter choice, and the defaults as the fit of the

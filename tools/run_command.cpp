@@ -81,6 +81,10 @@ std::vector<std::string> history_columns(std::size_t points_of_interest,
   }
   const auto after = std::find(columns.begin(), columns.end(), "dimple_separation_m") + 1;
   columns.insert(after, limiter_columns.begin(), limiter_columns.end());
+  // The energy balance's terms, its residual and bound (solvers/analysis/energy_balance.hpp).
+  for (const NamedEnergyTerm& term : kEnergyBalanceTerms) columns.emplace_back(term.name);
+  columns.emplace_back("energy_residual_J");
+  columns.emplace_back("energy_residual_bound_J");
   return columns;
 }
 
@@ -102,6 +106,9 @@ std::vector<double> history_values(const ShockHistoryRow& r) {
   }
   values.push_back(r.step_s);
   values.push_back(static_cast<double>(r.newton_iterations));
+  for (const NamedEnergyTerm& term : kEnergyBalanceTerms) values.push_back(r.energy.*term.value);
+  values.push_back(r.energy.residual_J);
+  values.push_back(r.energy.residual_bound_J);
   return values;
 }
 
@@ -147,6 +154,9 @@ nlohmann::json summary_json(const ShockRunResult& r, const std::vector<std::stri
   j[summary_key::kFirstDimpleSeparationTime_s] = time_or_null(s.first_dimple_separation_time_s);
   j[summary_key::kMaxLimiterForce_N] = s.max_limiter_force_N;
   j[summary_key::kFirstLimiterContactTime_s] = time_or_null(s.first_limiter_contact_time_s);
+  j[summary_key::kEnergyResidualMaxRelative] = s.energy_residual_max_relative();
+  j[summary_key::kEnergyResidualBoundRelative] = s.energy_residual_bound_relative();
+  j[summary_key::kEnergyLargestTerm] = s.energy_largest_term;
   j[summary_key::kSteps] = s.integration.steps;
   j[summary_key::kRejectedSteps] = s.integration.rejected();
   j[summary_key::kRejectedStepsError] = s.integration.rejected_error;

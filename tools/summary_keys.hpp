@@ -32,6 +32,11 @@ inline constexpr char kMaxDimpleSeparation_m[] = "max_dimple_separation_m";
 inline constexpr char kFirstDimpleSeparationTime_s[] = "first_dimple_separation_time_s";
 inline constexpr char kMaxLimiterForce_N[] = "max_limiter_force_N";
 inline constexpr char kFirstLimiterContactTime_s[] = "first_limiter_contact_time_s";
+// The energy balance (solvers/analysis/energy_balance.hpp): the largest |residual| over the
+// largest |term|, the residual's bound at the end over the same, and that term's column name.
+inline constexpr char kEnergyResidualMaxRelative[] = "energy_residual_max_relative";
+inline constexpr char kEnergyResidualBoundRelative[] = "energy_residual_bound_relative";
+inline constexpr char kEnergyLargestTerm[] = "energy_largest_term";
 inline constexpr char kSteps[] = "steps";
 inline constexpr char kRejectedSteps[] = "rejected_steps";
 inline constexpr char kRejectedStepsError[] = "rejected_steps_error";

@@ -1,7 +1,8 @@
 # This application's drivers: the configuration's parameters (case_setup, the one place where a
 # Config becomes option and parameter structs), steady flying, the modes of the suspension and
 # the disk and their modal structures, the exact modal response, the shock run and the
-# partitioned scheme's split of its step system. Models and the generic solvers meet here.
+# partitioned scheme's split of its step system,
+# the shock run's energy balance. Models and the generic solvers meet here.
 add_library(opshock_analysis
   air_bearing_case.cpp
   case_setup.cpp
@@ -12,6 +13,7 @@ add_library(opshock_analysis
   structure_builders.cpp
   shock_partition.cpp
   shock_run.cpp
+  energy_balance.cpp
   history_difference.cpp
 )
 add_library(opshock::analysis ALIAS opshock_analysis)

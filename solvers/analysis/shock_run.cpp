@@ -113,6 +113,14 @@ std::string ShockRunSummary::report() const {
   return text;
 }
 
+double ShockRunSummary::energy_residual_max_relative() const {
+  return energy_largest_term_J > 0.0 ? energy_residual_max_J / energy_largest_term_J : 0.0;
+}
+
+double ShockRunSummary::energy_residual_bound_relative() const {
+  return energy_largest_term_J > 0.0 ? energy_residual_bound_J / energy_largest_term_J : 0.0;
+}
+
 ShockRunSummary summarize_history(const std::vector<ShockHistoryRow>& history,
                                   double steady_fh) {
   ShockRunSummary s;
@@ -150,11 +158,18 @@ ShockRunSummary summarize_history(const std::vector<ShockHistoryRow>& history,
       if (r.limiter_touching[k] && std::isnan(s.first_limiter_contact_time_s))
         s.first_limiter_contact_time_s = r.time_s;
     }
+    s.energy_residual_max_J = std::max(s.energy_residual_max_J, std::abs(r.energy.residual_J));
+    for (const NamedEnergyTerm& term : kEnergyBalanceTerms)
+      if (std::abs(r.energy.*term.value) > s.energy_largest_term_J) {
+        s.energy_largest_term_J = std::abs(r.energy.*term.value);
+        s.energy_largest_term = term.name;
+      }
     if (!s.air_bearing_broke && r.nominal_fly_height_m > kLiftOffFlyHeightRatio * steady_fh) {
       s.air_bearing_broke = true;
       s.break_time_s = r.time_s;
     }
   }
+  s.energy_residual_bound_J = history.back().energy.residual_bound_J;
   return s;
 }
 
@@ -205,7 +220,9 @@ ShockRunResult run_shock(const ShockCase& shock_case, const ShockRunOptions& opt
   result.unknowns = system.size();
 
   Eigen::VectorXd x = system.initial_state();
+  EnergyBalance energy(system, suspension, disk, pulse, &suspension_contacts_model, 0.0, x);
   result.history.push_back(history_row(system, pulse, 0.0, system.initial_memory(), x));
+  result.history.back().energy = energy.terms();
   if (controls.on_row) controls.on_row(result.history.back());
   const double t_end = options.duration_s;
   Bdf2Integrator integrator(step, *step_solver, options.integrator);
@@ -215,6 +232,8 @@ ShockRunResult run_shock(const ShockCase& shock_case, const ShockRunOptions& opt
         ShockHistoryRow row = history_row(system, pulse, info.time_s, *info.memory, state);
         row.step_s = info.step_s;
         row.newton_iterations = info.newton_iterations;
+        energy.accept(info.time_s, info.order, state);
+        row.energy = energy.terms();
         result.history.push_back(row);
         if (controls.on_row) controls.on_row(row);
         if (controls.progress)

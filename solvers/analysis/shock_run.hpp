@@ -12,6 +12,7 @@
 #include "models/shock_pulse.hpp"
 #include "models/steady_air_bearing_system.hpp"
 #include "solvers/analysis/air_bearing_case.hpp"
+#include "solvers/analysis/energy_balance.hpp"
 #include "solvers/analysis/structure_builders.hpp"
 #include "solvers/analysis/steady_flying.hpp"
 #include "solvers/bdf2_integrator.hpp"
@@ -83,6 +84,7 @@ struct ShockHistoryRow {
   std::vector<bool> limiter_touching;
   double step_s = 0.0;
   int newton_iterations = 0;
+  EnergyTerms energy;  // the energy balance from the initial state (energy_balance.hpp)
 };
 
 // How "the air bearing broke" is decided: the nominal fly height exceeded this multiple of its
@@ -118,6 +120,16 @@ struct ShockRunSummary {
   double first_limiter_contact_time_s = std::numeric_limits<double>::quiet_NaN();
   // false: the bilateral dimple, whose "separation" is where its spring is stretched.
   bool dimple_unilateral = true;
+  // The energy balance (energy_balance.hpp): the largest |residual| over the run and the
+  // largest |term| of any row (kEnergyBalanceTerms), its name, and the residual's bound at the
+  // end (it grows with every step).
+  double energy_residual_max_J = 0.0;
+  double energy_largest_term_J = 0.0;
+  std::string energy_largest_term;
+  double energy_residual_bound_J = 0.0;
+  // energy_residual_max_J / energy_largest_term_J (0 with no term), and the bound's share.
+  double energy_residual_max_relative() const;
+  double energy_residual_bound_relative() const;
   Bdf2Summary integration;
   CouplingScheme coupling = CouplingScheme::kMonolithic;
   int partition_iterations = 0;  // over every step attempt; 0 when monolithic
