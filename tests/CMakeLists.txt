@@ -90,6 +90,9 @@ opshock_add_test(test_shock_run_long SOURCES test_shock_run_long.cpp LABELS long
 # The shock run's energy balance within its derived bound (+200 G, coarse grid), and far
 # outside it with a mis-signed work.
 opshock_add_test(test_energy_balance SOURCES test_energy_balance.cpp)
+# The same through a +600 G break and slaps, with the contact's, the air bearing's and the
+# damping's work mis-signed (a run of seconds: long).
+opshock_add_test(test_energy_balance_long SOURCES test_energy_balance_long.cpp LABELS long)
 # The inverse tool (opshock fit): the measured-modes reader, the objective's exact gradient
 # against finite differences, recovery of perturbed parameters (also across a mode crossing),
 # noisy data from several starts, the parameter choice, and the defaults as the fit of the
