@@ -180,6 +180,12 @@ TOML
       expect_in runout/summary.json "$key"
     done
     [ "$(wc -l < runout/history.csv)" -gt 10 ] || fail "history.csv has too few rows"
+    # The energy balance's columns end the row; its summary keys.
+    expect_in runout/history.csv "newton_iterations,energy_kinetic_J,energy_strain_J,work_shock_J,work_air_bearing_J,work_contact_J,work_suspension_contacts_J,dissipated_damping_J,energy_residual_J,energy_residual_bound_J"
+    for key in energy_residual_max_relative energy_residual_bound_relative \
+               '"energy_largest_term": "work_shock_J"'; do
+      expect_in runout/summary.json "$key"
+    done
     expect_in runout/summary.json '"first_dimple_separation_time_s": null'
     # A limiter's columns, summary keys and plot.
     printf '[[suspension.limiters]]\nname = "tongue"\nx_m = -0.4e-3\ny_m = 0.0\n' > limiter.toml
