@@ -224,7 +224,7 @@ TOML
     # summary with completed false and interrupted true, exit 128 + the signal's number, the
     # results moved into place (no work folder or lock left); after SIGKILL they stay in the
     # work folder DIR.partial.
-    columns=27
+    columns=36  # 27, then the energy balance's 9
     for plan in INT:60:130 TERM:300:143 KILL:150:137; do
       sig=${plan%%:*}; rest=${plan#*:}; rows=${rest%%:*}; want=${rest#*:}
       "$opshock" run --set grid.nx=40 --set grid.ny=36 --out "run$sig" --quiet \
