@@ -510,7 +510,9 @@ const std::vector<SectionSpec>& config_sections() {
       {"disk", "Annular plate clamped to the hub at clamp_radius_m, free at outer_radius_m."},
       {"shock", "Base acceleration pulse, 1 G = 9.80665 m/s^2."},
       {"contact", "Head-disk contact: Greenwood-Williamson asperity contact below the glide "
-                  "height, Hunt-Crossley penalty impact where the gap is negative."},
+                  "height; where the slider's real surface interpenetrates the disk, the "
+                  "elastic-plastic half-space pressure on contact patches, with Hunt-Crossley "
+                  "damping for the restitution."},
       {"solver", "Newton, linear solver and time-step control."},
   };
   return sections;
