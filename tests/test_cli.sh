@@ -957,13 +957,7 @@ PY
         --check-convergence --out stopped --quiet \
         > out.txt 2> err.txt &
     pid=$!
-    tries=0
-    until [ -f stopped.partial/convergence_reference/history.csv ] &&
-          [ "$(wc -l < stopped.partial/convergence_reference/history.csv)" -ge 20 ]; do
-      tries=$((tries + 1))
-      [ "$tries" -lt 600 ] || { kill -KILL "$pid"; fail "no reference rows after 60 s"; }
-      sleep 0.1
-    done
+    wait_for_rows "stopped.partial/convergence_reference/history.csv" 20 "$pid"
     kill -TERM "$pid"
     wait "$pid"
     got=$?
