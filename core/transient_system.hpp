@@ -13,6 +13,14 @@
 // S is the list of "storage" quantities (P H of every Reynolds cell, modal coordinates and
 // velocities, ...), in an order the system defines.
 // TransientStep is the NonlinearSystem of one step: the system at a time level.
+//
+// Events: a system may name event functions g_k(x) of the state (e.g. the lowest gap between a
+// slider's surface and the disk), continuous in x, each with a tolerance. An event of g_k is
+// its fall from clear (g_k > tolerance_k) to below -tolerance_k; the stepper locates the time
+// on its step's polynomial and retries the step to land on it (|g_k| <= tolerance_k), then
+// takes the next step small (EventFunction::restart_change). The stepper evaluates g only at
+// accepted states and at the solved states of trial steps, never inside a Newton solve, and
+// knows nothing of what g means.
 
 #include "core/csc_matrix.hpp"
 #include "core/nonlinear_system.hpp"
@@ -21,6 +29,7 @@
 #include <Eigen/Core>
 
 #include <limits>
+#include <string>
 #include <vector>
 
 namespace opshock {
@@ -30,6 +39,16 @@ struct TimeLevel {
   double c0_per_s = 0.0;          // 0 with a zero history: the steady rows
   Eigen::VectorXd history_per_s;  // storage_size() values
   std::vector<double> memory;     // the system's memory after the last accepted step
+};
+
+// One event function's description (TransientSystem::event_functions).
+struct EventFunction {
+  std::string name;
+  // A state with |g| <= tolerance is on the event (g's unit, > 0).
+  double tolerance = 0.0;
+  // How far g should move in the step after the stepper landed on the event (g's unit, > 0):
+  // that step is at most restart_change / |dg/dt| at the landing.
+  double restart_change = 0.0;
 };
 
 class TransientSystem {
@@ -73,6 +92,15 @@ class TransientSystem {
                                               const Eigen::VectorXd& x) const {
     (void)x;
     return level.memory;
+  }
+
+  // The event functions (header comment; default: none).
+  virtual std::vector<EventFunction> event_functions() const { return {}; }
+  // g_k(x) in event_functions()'s order. Called at accepted and solved trial states only, so
+  // it may cost more than a residual row but should stay cheap beside a step's solve.
+  virtual Eigen::VectorXd event_values(const Eigen::VectorXd& x) const {
+    (void)x;
+    return {};
   }
 };
 

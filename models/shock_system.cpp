@@ -368,6 +368,21 @@ std::vector<double> ShockSystem::accepted_memory(const TimeLevel& level,
       .to_memory();
 }
 
+std::vector<EventFunction> ShockSystem::event_functions() const {
+  if (!contact_) return {};
+  return {{"surface_gap", kEventToleranceFactor * displacement_tolerance_m_,
+           kEventRestartFactor * displacement_tolerance_m_}};
+}
+
+Eigen::VectorXd ShockSystem::event_values(const Eigen::VectorXd& x) const {
+  if (!contact_) return {};
+  const Attitude a = attitude_at(x, layout_.relative);
+  const double bound = contact_->surface().lowest_bound_m(a);
+  return Eigen::VectorXd::Constant(1, bound >= kEventGateFactor * displacement_tolerance_m_
+                                          ? bound
+                                          : contact_->lowest_surface_gap(a).gap_m);
+}
+
 Eigen::VectorXd ShockSystem::initial_state() const {
   Eigen::VectorXd x = Eigen::VectorXd::Zero(size());
   x.head(reynolds_.cells()) = p0_;

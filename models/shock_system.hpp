@@ -112,6 +112,25 @@ class ShockSystem final : public TransientSystem {
   std::vector<double> accepted_memory(const TimeLevel& level,
                                       const Eigen::VectorXd& x) const override;
 
+  // With a head-disk contact, one event function, "surface_gap" (m): the lowest gap of the
+  // slider's real surface at the relative attitude (HeadDiskContact::lowest_surface_gap), whose
+  // fall through zero is an impact's onset, wherever the screening's lower bound
+  // (ContactSurface::lowest_bound_m) is below kEventGateFactor times the displacement
+  // tolerance; above that, the bound itself. The real surface's search costs milliseconds
+  // (tens of screening cells searched while the slider flies level), the bound microseconds;
+  // the bound is below the gap, so where it is used g is positive and at most jumps up into
+  // the gap at the gate: it never shows a crossing that is not one, and a crossing's onset
+  // located from bounds at the earlier states is corrected by the landing attempts, whose
+  // states are below the gate. Its tolerance is kEventToleranceFactor times the displacement
+  // tolerance (the onset's time error that over the approach speed) and its restart change
+  // kEventRestartFactor times it (the first step in contact goes about that deep). None
+  // without a contact.
+  std::vector<EventFunction> event_functions() const override;
+  Eigen::VectorXd event_values(const Eigen::VectorXd& x) const override;
+  static constexpr double kEventToleranceFactor = 10.0;
+  static constexpr double kEventRestartFactor = 100.0;
+  static constexpr double kEventGateFactor = 100.0;
+
   void set_error_tolerance(double displacement_tolerance_m,
                            double gap_error_scale_cap_m = std::numeric_limits<double>::infinity());
 

@@ -89,33 +89,65 @@ double local_error_norm(const std::vector<double>& t, double step, const Bdf2Coe
   return norm;
 }
 
+// The root in (t[1], t_new) of the quadratic through (t[k], g[k]) for the two newest accepted
+// states (t[0] newest, t[1] before it; only t[0] when `two_past` is false: the line) and
+// (t_new, g_new), where g[0] > 0 > g_new; by bisection to rounding (the polynomial changes sign
+// an odd number of times on the interval, so once for a quadratic).
+double event_root(const double t[2], const double g[2], bool two_past, double t_new,
+                  double g_new) {
+  const auto p = [&](double time) {
+    if (!two_past) return g[0] + (g_new - g[0]) * (time - t[0]) / (t_new - t[0]);
+    const double times[3] = {t_new, t[0], t[1]};
+    const Eigen::Vector3d w = quadratic_weights(times, time);
+    return w[0] * g_new + w[1] * g[0] + w[2] * g[1];
+  };
+  double lo = t[0], hi = t_new;
+  for (int i = 0; i < 200 && hi - lo > 4.0 * std::numeric_limits<double>::epsilon() * hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (p(mid) > 0.0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// The derivative at t[0] of the quadratic through (t[k], g[k]), k = 0..2 (newest first).
+double quadratic_slope_at_newest(const double t[3], const double g[3]) {
+  const double d01 = (g[0] - g[1]) / (t[0] - t[1]), d12 = (g[1] - g[2]) / (t[1] - t[2]);
+  return d01 + (d01 - d12) / (t[0] - t[2]) * (t[0] - t[1]);
+}
+
 }  // namespace
 
 struct Bdf2Integrator::AcceptedStates {
   std::vector<Eigen::VectorXd> x;  // states, newest first (three for the quadratic predictor)
   std::vector<Eigen::VectorXd> s;  // their storages
   std::vector<double> t;           // their times (s)
+  std::vector<Eigen::VectorXd> g;  // their event values
   Eigen::VectorXd rate;            // dS/dt at the newest; empty at the initial state or when
                                    // no trapezoidal weight asks for it
   std::vector<double> memory;      // the system's memory after the newest
   int steps = 0;                   // accepted steps
   double last_step_s = 0.0;        // the newest step's size
   bool after_breakpoint = false;   // the newest step landed on a step boundary
+  std::vector<char> armed;         // per event: g > tol at the newest (an onset may follow)
+  int landing_attempts = 0;        // attempts to land on the event being approached
 
   AcceptedStates(double t0, const Eigen::VectorXd& x0, Eigen::VectorXd storage,
-                 std::vector<double> initial_memory)
-      : x{x0}, s{std::move(storage)}, t{t0}, memory(std::move(initial_memory)) {}
+                 std::vector<double> initial_memory, Eigen::VectorXd events)
+      : x{x0}, s{std::move(storage)}, t{t0}, g{std::move(events)},
+        memory(std::move(initial_memory)) {}
   void push(const StepPlan& plan, const Eigen::VectorXd& state, Eigen::VectorXd storage,
-            Eigen::VectorXd new_rate, std::vector<double> new_memory) {
+            Eigen::VectorXd new_rate, std::vector<double> new_memory, Eigen::VectorXd events) {
     x.insert(x.begin(), state);
     s.insert(s.begin(), std::move(storage));
     t.insert(t.begin(), plan.time_s);
+    g.insert(g.begin(), std::move(events));
     rate = std::move(new_rate);
     memory = std::move(new_memory);
     if (x.size() > 3) {
       x.pop_back();
       s.pop_back();
       t.pop_back();
+      g.pop_back();
     }
     ++steps;
     last_step_s = plan.step_s;
@@ -142,6 +174,8 @@ void Bdf2Options::validate() const {
           "newton_failure_shrink", newton_failure_shrink, "in (0, 1)");
   require(trapezoidal_weight >= 0.0 && trapezoidal_weight <= 1.0, "trapezoidal_weight",
           trapezoidal_weight, "in [0, 1]");
+  require(event_landing_attempts >= 1, "event_landing_attempts", event_landing_attempts,
+          ">= 1");
 }
 
 Bdf2Coefficients bdf2_coefficients(double h, double w, double theta) {
@@ -218,6 +252,7 @@ Bdf2StepOutcome Bdf2Integrator::try_step(const AcceptedStates& past, const StepP
   summary.add(attempt.solved);
   attempt.error_norm = std::numeric_limits<double>::quiet_NaN();
   if (!attempt.solved.converged()) return Bdf2StepOutcome::kRejectedByNewton;
+  if (!events_.empty()) attempt.events = system.event_values(attempt.x_new);
   if (options_.fixed_step || past.size() < 3) return Bdf2StepOutcome::kAccepted;
   attempt.error_norm = local_error_norm(past.t, plan.step_s, attempt.coefficients, attempt.x_new,
                                         attempt.x_pred, error_tolerance_, error_scale_cap_,
@@ -257,11 +292,53 @@ void Bdf2Integrator::accept_step(const StepAttempt& attempt, const StepPlan& pla
   if (options_.trapezoidal_weight > 0.0)
     rate = step_.level().c0_per_s * storage + step_.level().history_per_s;
   past.push(plan, x, std::move(storage), std::move(rate),
-            system.accepted_memory(step_.level(), x));
+            system.accepted_memory(step_.level(), x), attempt.events);
+}
+
+Bdf2Integrator::EventCrossing Bdf2Integrator::locate_event(const AcceptedStates& past,
+                                                           const StepPlan& plan,
+                                                           const StepAttempt& attempt) const {
+  EventCrossing crossing;
+  if (events_.empty() || options_.fixed_step) return crossing;
+  for (std::size_t k = 0; k < events_.size(); ++k) {
+    const Eigen::Index i = static_cast<Eigen::Index>(k);
+    if (!past.armed[k] || !(attempt.events[i] < -events_[k].tolerance)) continue;
+    const bool two_past = past.size() >= 2;
+    const double t[2] = {past.t[0], two_past ? past.t[1] : 0.0};
+    const double g[2] = {past.g[0][i], two_past ? past.g[1][i] : 0.0};
+    const double onset = event_root(t, g, two_past, plan.time_s, attempt.events[i]);
+    if (crossing.index < 0 || onset < crossing.time_s) crossing = {static_cast<int>(k), onset};
+  }
+  return crossing;
+}
+
+int Bdf2Integrator::note_events(AcceptedStates& past, double& h) const {
+  int landed = -1;
+  for (std::size_t k = 0; k < events_.size(); ++k) {
+    const double g = past.g[0][static_cast<Eigen::Index>(k)];
+    const double tol = events_[k].tolerance;
+    if (g > tol) {
+      past.armed[k] = 1;
+      continue;
+    }
+    if (past.armed[k] && g >= -tol && landed < 0 && !options_.fixed_step) {
+      landed = static_cast<int>(k);
+      if (past.size() >= 3) {
+        const double t[3] = {past.t[0], past.t[1], past.t[2]};
+        const double gk[3] = {g, past.g[1][static_cast<Eigen::Index>(k)],
+                              past.g[2][static_cast<Eigen::Index>(k)]};
+        const double rate = std::abs(quadratic_slope_at_newest(t, gk));
+        if (rate > 0.0)
+          h = std::max(std::min(h, events_[k].restart_change / rate), options_.min_step_s);
+      }
+    }
+    past.armed[k] = 0;
+  }
+  return landed;
 }
 
 void Bdf2Integrator::report_step(const StepAttempt& attempt, const StepPlan& plan,
-                                 int rejected_before, const AcceptedStates& past,
+                                 int rejected_before, int event, const AcceptedStates& past,
                                  const Eigen::VectorXd& x, const Observer& on_accept) {
   if (!on_accept) return;
   Bdf2StepInfo info;
@@ -273,6 +350,8 @@ void Bdf2Integrator::report_step(const StepAttempt& attempt, const StepPlan& pla
   info.partition_iterations = attempt.solved.partition_iterations;
   info.rejected_before = rejected_before;
   info.memory = &past.memory;
+  info.event_values = &past.g.front();
+  info.event = event;
   on_accept(info, x);
 }
 
@@ -284,9 +363,19 @@ Bdf2Summary Bdf2Integrator::integrate(double t0, double t_end, Eigen::VectorXd& 
   const TransientSystem& system = step_.system();
   error_tolerance_ = system.error_tolerance();
   error_scale_cap_ = system.error_scale_cap();
+  events_ = system.event_functions();
+  for (const EventFunction& e : events_)
+    if (!(e.tolerance > 0.0) || !(e.restart_change > 0.0))
+      throw std::invalid_argument("Bdf2Integrator: event function '" + e.name +
+                                  "' needs a positive tolerance and restart change");
   Bdf2Summary summary;
-  AcceptedStates past(t0, x, system.storage(x), system.initial_memory());
+  AcceptedStates past(t0, x, system.storage(x), system.initial_memory(),
+                      events_.empty() ? Eigen::VectorXd() : system.event_values(x));
+  past.armed.assign(events_.size(), 0);
+  for (std::size_t k = 0; k < events_.size(); ++k)
+    past.armed[k] = past.g[0][static_cast<Eigen::Index>(k)] > events_[k].tolerance;
   double h = options_.initial_step_s;  // the next step planned
+  bool to_event = false;               // h ends on a located event's onset
   std::size_t next_stop = 0;
   int rejected_here = 0;  // rejected attempts of the step being taken
   StepAttempt attempt;
@@ -294,11 +383,34 @@ Bdf2Summary Bdf2Integrator::integrate(double t0, double t_end, Eigen::VectorXd& 
   while (next_stop < stops.size()) {
     StepPlan plan;
     const double remaining = stops[next_stop] - past.time_s();
-    plan.step_s = step_toward_stop(h, remaining);
+    plan.step_s = to_event ? (h >= remaining * (1.0 - kLandingSlack) ? remaining : h)
+                           : step_toward_stop(h, remaining);
     plan.lands = plan.step_s == remaining;
     plan.time_s = plan.lands ? stops[next_stop] : past.time_s() + plan.step_s;
+    to_event = false;
 
     const Bdf2StepOutcome outcome = try_step(past, plan, summary, attempt);
+    if (outcome != Bdf2StepOutcome::kRejectedByNewton &&
+        past.landing_attempts < options_.event_landing_attempts) {
+      const EventCrossing crossing = locate_event(past, plan, attempt);
+      const double to_onset = crossing.time_s - past.time_s();
+      if (crossing.index >= 0 && to_onset >= options_.min_step_s) {
+        ++rejected_here;
+        const double error_step = outcome == Bdf2StepOutcome::kRejectedByErrorTest
+                                      ? plan.step_s * error_shrink(attempt.error_norm)
+                                      : to_onset;
+        if (error_step < to_onset) {
+          ++summary.rejected_error;
+          h = error_step;
+        } else {
+          ++summary.event_retries;
+          ++past.landing_attempts;
+          h = to_onset;
+          to_event = true;
+        }
+        continue;
+      }
+    }
     if (outcome != Bdf2StepOutcome::kAccepted) {
       ++rejected_here;
       if (!reject_step(outcome, attempt, plan, past, h, summary)) break;
@@ -307,9 +419,13 @@ Bdf2Summary Bdf2Integrator::integrate(double t0, double t_end, Eigen::VectorXd& 
     accept_step(attempt, plan, x, past);
     summary.steps = past.steps;
     if (plan.lands) ++next_stop;
-    report_step(attempt, plan, rejected_here, past, x, on_accept);
-    rejected_here = 0;
     h = next_step_size(plan.step_s, attempt.error_norm, past.size());
+    const int event = note_events(past, h);
+    if (event >= 0) ++summary.event_landings;
+    if (event >= 0 || !std::count(past.armed.begin(), past.armed.end(), 1))
+      past.landing_attempts = 0;
+    report_step(attempt, plan, rejected_here, event, past, x, on_accept);
+    rejected_here = 0;
     if (stop && next_stop < stops.size() && stop()) {
       summary.stopped_on_request = true;
       std::ostringstream s;
@@ -353,6 +469,8 @@ std::string Bdf2Summary::report() const {
     << " by Newton; " << newton_iterations << " Newton iterations, " << factorizations
     << " factorizations, " << linear_solves << " linear solves";
   if (partition_iterations > 0) s << ", " << partition_iterations << " partition iterations";
+  if (event_landings > 0 || event_retries > 0)
+    s << "; " << event_landings << " event landings, " << event_retries << " retries to land";
   if (!completed) s << " (" << message << ")";
   return s.str();
 }

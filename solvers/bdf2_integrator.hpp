@@ -31,6 +31,18 @@
 // are taken at the initial step. Breakpoints (the shock pulse's start, kinks and end) and the
 // final time are step boundaries; a step that would stop just short of one is shortened to land
 // on it in two.
+// Events (TransientSystem::event_functions): the event values g_k are evaluated at every
+// accepted state and at each converged trial state. An event is armed while g_k > tol_k at the
+// newest accepted state; a trial step (accepted by the error test or not) that ends with an
+// armed g_k < -tol_k crossed it, and its onset is the root of the quadratic through g_k at the
+// two newest accepted states and the trial state (the line through two at the start), found
+// by bisection to rounding. The step is retried to end there (or at the error test's shorter
+// step, when that is shorter), up to event_landing_attempts times per event; an accepted state
+// with |g_k| <= tol_k that was armed is the landing (Bdf2StepInfo::event), after which the next
+// step is at most restart_change_k / |dg_k/dt|, the rate from the same quadratic. A landing
+// attempt that ends early (g_k > tol_k) is an ordinary accepted step, and one that ends inside
+// again (g_k < -tol_k) is located again from its own state; past the attempts the step is taken
+// through the event. Events are not landed with fixed_step.
 
 #include "core/transient_system.hpp"
 #include "solvers/newton_solver.hpp"
@@ -61,6 +73,8 @@ struct Bdf2Options {
                              // (the blend's parasitic root is smaller than BDF2's)
   double min_shrink = 0.2;
   double newton_failure_shrink = 0.25;
+  // Attempts to land on one event before the step is taken through it (header comment).
+  int event_landing_attempts = 4;
   void validate() const;  // std::invalid_argument naming the bad field and value
 };
 
@@ -75,6 +89,10 @@ struct Bdf2StepInfo {
   // The system's memory after the step (TransientSystem::accepted_memory); valid during the
   // observer's call.
   const std::vector<double>* memory = nullptr;
+  // The event values at the state (TransientSystem::event_values; empty without events), valid
+  // during the observer's call, and the event function the step landed on (-1: none).
+  const Eigen::VectorXd* event_values = nullptr;
+  int event = -1;
 };
 
 struct Bdf2Summary {
@@ -95,6 +113,10 @@ struct Bdf2Summary {
   double solve_time_s = 0.0;
   double newton_time_s = 0.0;
   int partition_iterations = 0;  // every attempt's; 0 for monolithic steps
+  int event_landings = 0;  // accepted steps that landed on an event
+  // Trial steps that crossed an event and were retried to land on it (not counted as rejected,
+  // unless the error test's own step was the shorter retry).
+  int event_retries = 0;
   std::string last_newton_failure;  // the message of the last failed Newton solve, if any
   bool stopped_on_request = false;  // ended by the StopRequest before the final time
   int rejected() const { return rejected_error + rejected_newton; }
@@ -153,6 +175,12 @@ class Bdf2Integrator {
     double step_s = 0.0;
     bool lands = false;
   };
+  // Where a trial step crossed an event: the event function's index (-1: none crossed) and the
+  // onset's time on the step's polynomial.
+  struct EventCrossing {
+    int index = -1;
+    double time_s = 0.0;
+  };
   // One attempt of a step: its coefficients, predictor, solved state, the solve's summary and
   // the error estimate (NaN where none is made).
   struct StepAttempt {
@@ -161,6 +189,7 @@ class Bdf2Integrator {
     Eigen::VectorXd x_new;
     StepSolveSummary solved;
     double error_norm = 0.0;
+    Eigen::VectorXd events;  // the event values at x_new once the solve converged
   };
 
   // The step's coefficients: backward Euler on the first step, BDF2 at the ratio to the last
@@ -188,8 +217,15 @@ class Bdf2Integrator {
                    AcceptedStates& past) const;
   // Calls on_accept (if any) with the step just accepted into `past` and its state x.
   static void report_step(const StepAttempt& attempt, const StepPlan& plan, int rejected_before,
-                          const AcceptedStates& past, const Eigen::VectorXd& x,
+                          int event, const AcceptedStates& past, const Eigen::VectorXd& x,
                           const Observer& on_accept);
+  // The earliest armed event (g > tol at the newest accepted state) the converged `attempt`
+  // crossed (g < -tol at its state), located on the quadratic of g (header comment).
+  EventCrossing locate_event(const AcceptedStates& past, const StepPlan& plan,
+                             const StepAttempt& attempt) const;
+  // After an accepted step: arms, disarms and lands the events on the newest state; returns
+  // the event landed on (-1: none) and, for one, limits h to its restart step.
+  int note_events(AcceptedStates& past, double& h) const;
   // The step after an accepted one: error_norm^(-1/3) with safety, within the growth limits
   // and max_step_s (the same step while fewer than three states give no estimate).
   double next_step_size(double step, double error_norm, std::size_t past_states) const;
@@ -203,6 +239,7 @@ class Bdf2Integrator {
   // The system's error_tolerance() and error_scale_cap(), read as integrate() starts.
   Eigen::VectorXd error_tolerance_;
   Eigen::VectorXd error_scale_cap_;
+  std::vector<EventFunction> events_;  // the system's event_functions(), read likewise
 };
 
 }  // namespace opshock
