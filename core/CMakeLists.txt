@@ -3,6 +3,7 @@ add_library(opshock_core
   sparsity_pattern.cpp
   nonlinear_system.cpp
   transient_system.cpp
+  quadratic_interpolation.cpp
   jacobian_check.cpp
   polygon.cpp
   number_format.cpp

@@ -1,6 +1,7 @@
 #include "solvers/bdf2_integrator.hpp"
 
 #include "core/option_check.hpp"
+#include "core/quadratic_interpolation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -89,30 +90,14 @@ double local_error_norm(const std::vector<double>& t, double step, const Bdf2Coe
   return norm;
 }
 
-// The root in (t[1], t_new) of the quadratic through (t[k], g[k]) for the two newest accepted
-// states (t[0] newest, t[1] before it; only t[0] when `two_past` is false: the line) and
-// (t_new, g_new), where g[0] > 0 > g_new; by bisection to rounding (the polynomial changes sign
-// an odd number of times on the interval, so once for a quadratic).
-double event_root(const double t[2], const double g[2], bool two_past, double t_new,
-                  double g_new) {
-  const auto p = [&](double time) {
-    if (!two_past) return g[0] + (g_new - g[0]) * (time - t[0]) / (t_new - t[0]);
-    const double times[3] = {t_new, t[0], t[1]};
-    const Eigen::Vector3d w = quadratic_weights(times, time);
-    return w[0] * g_new + w[1] * g[0] + w[2] * g[1];
-  };
-  double lo = t[0], hi = t_new;
-  for (int i = 0; i < 200 && hi - lo > 4.0 * std::numeric_limits<double>::epsilon() * hi; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (p(mid) > 0.0 ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-
-// The derivative at t[0] of the quadratic through (t[k], g[k]), k = 0..2 (newest first).
-double quadratic_slope_at_newest(const double t[3], const double g[3]) {
-  const double d01 = (g[0] - g[1]) / (t[0] - t[1]), d12 = (g[1] - g[2]) / (t[1] - t[2]);
-  return d01 + (d01 - d12) / (t[0] - t[2]) * (t[0] - t[1]);
+// The onset in (t[0], t_new) of an event function that is g[0] > 0 at the newest accepted
+// state (time t[0]) and g_new < 0 at the trial state: the root of the quadratic through the
+// trial state and the two newest accepted states (t[1], g[1] the older), or of the line through
+// the trial state and the newest when `two_past` is false.
+double event_onset(const double t[2], const double g[2], bool two_past, double t_new,
+                   double g_new) {
+  if (!two_past) return t[0] + g[0] / (g[0] - g_new) * (t_new - t[0]);
+  return QuadraticThrough{{t_new, t[0], t[1]}, {g_new, g[0], g[1]}}.root(t[0], t_new);
 }
 
 }  // namespace
@@ -306,7 +291,7 @@ Bdf2Integrator::EventCrossing Bdf2Integrator::locate_event(const AcceptedStates&
     const bool two_past = past.size() >= 2;
     const double t[2] = {past.t[0], two_past ? past.t[1] : 0.0};
     const double g[2] = {past.g[0][i], two_past ? past.g[1][i] : 0.0};
-    const double onset = event_root(t, g, two_past, plan.time_s, attempt.events[i]);
+    const double onset = event_onset(t, g, two_past, plan.time_s, attempt.events[i]);
     if (crossing.index < 0 || onset < crossing.time_s) crossing = {static_cast<int>(k), onset};
   }
   return crossing;
@@ -324,10 +309,10 @@ int Bdf2Integrator::note_events(AcceptedStates& past, double& h) const {
     if (past.armed[k] && g >= -tol && landed < 0 && !options_.fixed_step) {
       landed = static_cast<int>(k);
       if (past.size() >= 3) {
-        const double t[3] = {past.t[0], past.t[1], past.t[2]};
-        const double gk[3] = {g, past.g[1][static_cast<Eigen::Index>(k)],
-                              past.g[2][static_cast<Eigen::Index>(k)]};
-        const double rate = std::abs(quadratic_slope_at_newest(t, gk));
+        const QuadraticThrough q{{past.t[0], past.t[1], past.t[2]},
+                                 {g, past.g[1][static_cast<Eigen::Index>(k)],
+                                  past.g[2][static_cast<Eigen::Index>(k)]}};
+        const double rate = std::abs(q.slope(past.t[0]));
         if (rate > 0.0)
           h = std::max(std::min(h, events_[k].restart_change / rate), options_.min_step_s);
       }
