@@ -20,6 +20,7 @@ add_library(opshock_frontend STATIC
   structure_command.cpp
   fit_command.cpp
   run_command.cpp
+  impacts_table.cpp
   sweep_command.cpp
   study_command.cpp
   study_points.cpp

@@ -130,6 +130,10 @@ void render(const LinePlot& p) {
     g << "set yrange [-1:1]\nset label 1 " << quoted(p.no_positive_values_note)
       << " at graph 0.5, graph 0.6 center font 'Sans,16'\n";
   }
+  for (std::size_t k = 0; k < p.spans.size(); ++k)
+    g << "set object " << k + 1 << " rect from " << p.spans[k].first << ", graph 0 to "
+      << p.spans[k].second
+      << ", graph 1 behind fillcolor rgb '#f4c7c3' fillstyle solid 0.6 noborder\n";
   for (std::size_t k = 0; k < p.markers.size(); ++k) {
     const auto& [x, label] = p.markers[k];
     g << "set arrow " << k + 1 << " from " << x << ", graph 0 to " << x

@@ -37,6 +37,8 @@ struct LinePlot {
   std::string no_positive_values_note = "no positive values";
   // Events marked as dashed vertical lines at x (plotted units), each with its label.
   std::vector<std::pair<double, std::string>> markers = {};
+  // Spans [x0, x1] (plotted units) shaded behind the curves, e.g. impacts.
+  std::vector<std::pair<double, double>> spans = {};
 };
 
 // A scalar field on a tensor grid of nodes: values[j * x.size() + i] at (x[i], y[j]); each

@@ -15,6 +15,7 @@
 #include "tools/cli_options.hpp"
 #include "tools/command.hpp"
 #include "tools/convergence_check.hpp"
+#include "tools/impacts_table.hpp"
 #include "tools/plot.hpp"
 #include "tools/progress_line.hpp"
 #include "tools/run_case.hpp"
@@ -156,6 +157,9 @@ nlohmann::json summary_json(const ShockRunResult& r, const std::vector<std::stri
   j[summary_key::kFirstDimpleSeparationTime_s] = time_or_null(s.first_dimple_separation_time_s);
   j[summary_key::kMaxLimiterForce_N] = s.max_limiter_force_N;
   j[summary_key::kFirstLimiterContactTime_s] = time_or_null(s.first_limiter_contact_time_s);
+  j[summary_key::kImpacts] = impacts_json(s.impacts);
+  j[summary_key::kEventLandings] = s.integration.event_landings;
+  j[summary_key::kEventRetries] = s.integration.event_retries;
   j[summary_key::kEnergyResidualMaxRelative] = s.energy_residual_max_relative();
   j[summary_key::kEnergyResidualBoundRelative] = s.energy_residual_bound_relative();
   j[summary_key::kEnergyLargestTerm] = s.energy_largest_term;
@@ -241,6 +245,14 @@ std::vector<std::string> plot_history(const std::filesystem::path& dir,
       p.curves.push_back(Curve{"time_s", "limiter_" + l.name + "_force_N", l.name, 1e3, 1e3});
     plots.push_back(std::move(p));
   }
+  // Each impact's span, from its onset to its release (or the run's end), on the plots of
+  // the gap, the forces and the contact.
+  for (LinePlot& p : plots)
+    if (p.png.filename() == "fly_height.png" || p.png.filename() == "contact_force.png" ||
+        p.png.filename() == "contact.png" || p.png.filename() == "relative_attitude.png")
+      for (const Impact& i : summary.impacts)
+        p.spans.emplace_back(i.start_time_s * 1e3,
+                             (i.ongoing ? summary.integration.final_time_s : i.end_time_s) * 1e3);
   if (!std::isnan(summary.first_dimple_separation_time_s))
     for (LinePlot& p : plots)
       if (p.png.filename().string().rfind("absolute_", 0) == 0 ||
@@ -367,6 +379,7 @@ RunCaseResult run_case(const Config& config, const std::optional<RunOptions>& fi
   // The summary first (the results), then the plots (a view of them), then the summary again
   // with the plots' warnings; no plots after an interruption.
   write_json(dir / "summary.json", summary_of(result, {}));
+  write_impacts_csv(dir / "impacts.csv", r.summary.impacts);
   history.close();
   if (!r.interrupted) {
     const std::vector<std::string> warnings =

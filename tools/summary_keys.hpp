@@ -34,6 +34,11 @@ inline constexpr char kMaxDimpleSeparation_m[] = "max_dimple_separation_m";
 inline constexpr char kFirstDimpleSeparationTime_s[] = "first_dimple_separation_time_s";
 inline constexpr char kMaxLimiterForce_N[] = "max_limiter_force_N";
 inline constexpr char kFirstLimiterContactTime_s[] = "first_limiter_contact_time_s";
+// The impacts (solvers/analysis/impacts.hpp; tools/impacts_table.hpp), and the integrator's
+// landings on their onsets and the retries they took.
+inline constexpr char kImpacts[] = "impacts";
+inline constexpr char kEventLandings[] = "event_landings";
+inline constexpr char kEventRetries[] = "event_retries";
 // The energy balance (solvers/analysis/energy_balance.hpp): the largest |residual| over the
 // largest |term|, the residual's bound at the end over the same, and that term's column name.
 inline constexpr char kEnergyResidualMaxRelative[] = "energy_residual_max_relative";

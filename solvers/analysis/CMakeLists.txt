@@ -14,6 +14,7 @@ add_library(opshock_analysis
   shock_partition.cpp
   shock_run.cpp
   energy_balance.cpp
+  impacts.cpp
   history_difference.cpp
 )
 add_library(opshock::analysis ALIAS opshock_analysis)

@@ -110,6 +110,19 @@ std::string ShockRunSummary::report() const {
   if (!std::isnan(first_limiter_contact_time_s))
     add("  first limiter contact       %10s, max force %.4f mN\n",
         when(first_limiter_contact_time_s).c_str(), max_limiter_force_N * 1e3);
+  add("  impacts                     %10zu (%d onsets landed on)\n", impacts.size(),
+      integration.event_landings);
+  constexpr std::size_t kImpactsListed = 5;
+  for (std::size_t k = 0; k < std::min(impacts.size(), kImpactsListed); ++k) {
+    const Impact& i = impacts[k];
+    add("    %2zu: start %.5f ms, peak %.4f mN at %.5f ms, impulse %.4e N s, %s\n", k + 1,
+        i.start_time_s * 1e3, i.peak_force_N * 1e3, i.peak_time_s * 1e3, i.impulse_N_s,
+        i.ongoing ? "still going at the end"
+                  : ("lasting " + std::to_string((i.end_time_s - i.start_time_s) * 1e6)
+                                      .substr(0, 7) + " us").c_str());
+  }
+  if (impacts.size() > kImpactsListed)
+    add("    ... (%zu more in impacts.csv)\n", impacts.size() - kImpactsListed);
   return text;
 }
 
@@ -170,6 +183,7 @@ ShockRunSummary summarize_history(const std::vector<ShockHistoryRow>& history,
     }
   }
   s.energy_residual_bound_J = history.back().energy.residual_bound_J;
+  s.impacts = find_impacts(history);
   return s;
 }
 
@@ -223,6 +237,8 @@ ShockRunResult run_shock(const ShockCase& shock_case, const ShockRunOptions& opt
   EnergyBalance energy(system, suspension, disk, pulse, &suspension_contacts_model, 0.0, x);
   result.history.push_back(history_row(system, pulse, 0.0, system.initial_memory(), x));
   result.history.back().energy = energy.terms();
+  const Eigen::VectorXd initial_events = system.event_values(x);
+  if (initial_events.size() > 0) result.history.back().surface_event_gap_m = initial_events[0];
   if (controls.on_row) controls.on_row(result.history.back());
   const double t_end = options.duration_s;
   Bdf2Integrator integrator(step, *step_solver, options.integrator);
@@ -232,6 +248,9 @@ ShockRunResult run_shock(const ShockCase& shock_case, const ShockRunOptions& opt
         ShockHistoryRow row = history_row(system, pulse, info.time_s, *info.memory, state);
         row.step_s = info.step_s;
         row.newton_iterations = info.newton_iterations;
+        if (info.event_values && info.event_values->size() > 0)
+          row.surface_event_gap_m = (*info.event_values)[0];
+        row.landed_on_impact = info.event == 0;
         energy.accept(info.time_s, info.order, state);
         row.energy = energy.terms();
         result.history.push_back(row);

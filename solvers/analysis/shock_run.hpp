@@ -13,6 +13,7 @@
 #include "models/steady_air_bearing_system.hpp"
 #include "solvers/analysis/air_bearing_case.hpp"
 #include "solvers/analysis/energy_balance.hpp"
+#include "solvers/analysis/impacts.hpp"
 #include "solvers/analysis/structure_builders.hpp"
 #include "solvers/analysis/steady_flying.hpp"
 #include "solvers/bdf2_integrator.hpp"
@@ -84,6 +85,12 @@ struct ShockHistoryRow {
   std::vector<bool> limiter_touching;
   double step_s = 0.0;
   int newton_iterations = 0;
+  // The head-disk contact's event value (ShockSystem::event_values): the lowest gap of the
+  // slider's real surface where the screening's bound is within the gate of the disk, that
+  // bound above it; < 0 where the surface interpenetrates the disk (impacts.hpp). NaN without
+  // a contact model. Not a history.csv column.
+  double surface_event_gap_m = std::numeric_limits<double>::quiet_NaN();
+  bool landed_on_impact = false;  // the integrator landed this step on an impact's onset
   EnergyTerms energy;  // the energy balance from the initial state (energy_balance.hpp)
 };
 
@@ -130,6 +137,8 @@ struct ShockRunSummary {
   // energy_residual_max_J / energy_largest_term_J (0 with no term), and the bound's share.
   double energy_residual_max_relative() const;
   double energy_residual_bound_relative() const;
+  // The impacts (impacts.hpp), in time order.
+  std::vector<Impact> impacts;
   Bdf2Summary integration;
   CouplingScheme coupling = CouplingScheme::kMonolithic;
   int partition_iterations = 0;  // over every step attempt; 0 when monolithic
