@@ -104,7 +104,7 @@ opshock_add_test(test_suspension_fit SOURCES test_suspension_fit.cpp)
 # check-config, --set, exit status 2 on bad input, each subcommand's result files, fit, sweeps
 # and parameter studies, locally and, when built with MPI, over mpirun's ranks. The cases are
 # the script's (test_cli.sh --list, read again whenever the script changes), each the test
-# cli_CASE; a case named *-mpi needs opshock built with MPI.
+# cli_CASE; a case named *-mpi needs opshock built with MPI, one named *-long is labelled long.
 execute_process(COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh --list
                 OUTPUT_VARIABLE cli_cases RESULT_VARIABLE cli_list_status)
 if(NOT cli_list_status EQUAL 0 OR NOT cli_cases)
@@ -121,7 +121,12 @@ foreach(cli_case IN LISTS cli_cases)
   add_test(NAME cli_${cli_case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:opshock> ${cli_case}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli/${cli_case})
-  set_tests_properties(cli_${cli_case} PROPERTIES LABELS fast)
+  # A case named *-long runs for tens of seconds: label "long".
+  if(cli_case MATCHES "-long$")
+    set_tests_properties(cli_${cli_case} PROPERTIES LABELS long)
+  else()
+    set_tests_properties(cli_${cli_case} PROPERTIES LABELS fast)
+  endif()
 endforeach()
 
 # The partitioned coupling scheme: subsystem views' Jacobians (finite differences, the full

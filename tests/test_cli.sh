@@ -229,6 +229,50 @@ TOML
     expect_status 2 "$opshock" run --shock-g 2e5 --out runbad --quiet
     expect_in err.txt "shock.amplitude_G"
     ;;
+  run-impacts-long)
+    # +600 G to just past the first slap (0.5853 ms): impacts.csv and summary.json's `impacts`
+    # agree, one row per impact; each onset comes before its first row of impact force, and the
+    # slap's (the largest force's) within 5 % of its duration: the integrator lands on the real
+    # surface's touch, and the contact's patches, sampling that surface on elements, see it a
+    # few nanometres deeper, three small steps later (docs/outputs.md). A run of about 20 s of
+    # CPU: long.
+    expect_status 0 "$opshock" run --shock-g 600 --set shock.duration_s=0.59e-3 --out imp --quiet
+    expect_in out.txt "  impacts  "
+    expect_in imp/impacts.csv "start_time_s,peak_time_s,end_time_s,ongoing,peak_force_N,impulse_N_s,impulse_error_N_s,max_pressure_Pa,max_penetration_m,x_m,y_m,energy_dissipated_J,landed_on_onset"
+    python3 - imp/summary.json imp/impacts.csv imp/history.csv <<'PY' ||
+import csv, json, math, sys
+summary = json.load(open(sys.argv[1]))
+rows = list(csv.DictReader(open(sys.argv[2])))
+history = list(csv.DictReader(open(sys.argv[3])))
+impacts = summary["impacts"]
+assert len(impacts) == len(rows) >= 2, (len(impacts), len(rows))
+for i, r in zip(impacts, rows):
+    for key, value in r.items():
+        want = i[key]
+        if isinstance(want, bool):
+            assert float(value) == float(want), (key, value, want)
+        elif want is None:
+            assert math.isnan(float(value)), (key, value)
+        else:
+            assert math.isclose(float(value), want, rel_tol=1e-12, abs_tol=0.0), (key, value, want)
+t = [float(h["time_s"]) for h in history]
+f = [float(h["impact_force_N"]) for h in history]
+for n, i in enumerate(impacts):
+    if i["peak_force_N"] == 0.0:
+        continue
+    k = next(k for k in range(len(t)) if t[k] >= i["start_time_s"] and f[k] > 0.0)
+    assert i["start_time_s"] <= t[k], (n, i["start_time_s"], t[k])
+slap = max(impacts, key=lambda i: i["peak_force_N"])
+assert slap["peak_force_N"] > 0.1 and slap["landed_on_onset"], slap
+k = next(k for k in range(len(t)) if t[k] >= slap["start_time_s"] and f[k] > 0.0)
+duration = slap["end_time_s"] - slap["start_time_s"]
+assert 0.0 <= t[k] - slap["start_time_s"] <= 0.05 * duration, (slap, t[k - 3:k + 1])
+assert slap["start_time_s"] < slap["peak_time_s"] < slap["end_time_s"], slap
+assert slap["impulse_N_s"] > 0.0 and slap["energy_dissipated_J"] > 0.0, slap
+assert summary["event_landings"] >= 1, summary["event_landings"]
+PY
+        fail "impacts.csv and summary.json's impacts disagree, or an onset is off its rows"
+    ;;
   run-interrupt)
     # A run stopped by SIGINT (at about 10 %), SIGTERM (about 50 %) or SIGKILL keeps what it
     # computed: history.csv up to its last step, every row whole; after SIGINT/SIGTERM a
