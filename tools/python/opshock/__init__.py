@@ -256,6 +256,8 @@ class RunResult:
                 the initial state, then each accepted step); views of one C++-made buffer
     history     a pandas DataFrame of the same columns when pandas is installed, else `arrays`
     summary     summary.json as a dict
+    impacts     summary.json's `impacts`: a list of dicts, one per impact (start, peak and end
+                times, peak force, impulse, ...; docs/outputs.md)
     completed   whether the run reached its end; interrupted: whether it was stopped
     message     the run's message
     folder      the results folder (with out=...), else None
@@ -271,6 +273,7 @@ class RunResult:
         else:
             self.history = self.arrays
         self.summary = summary
+        self.impacts = summary.get("impacts", [])
         self.completed = d["completed"]
         self.interrupted = d["interrupted"]
         self.message = d["message"]

@@ -68,6 +68,7 @@ def test_arrays_view_one_buffer(coarse):
     if opshock._has_pandas():
         assert np.shares_memory(result.history["time_s"].to_numpy(), base)
     assert result.summary["shock_g"] == 200
+    assert result.impacts == result.summary["impacts"] == []  # no impact at +200 G
     assert np.all(np.diff(result.arrays["time_s"]) > 0)
 
 
