@@ -84,6 +84,7 @@ opshock_add_test(test_contact SOURCES test_contact.cpp)
 opshock_add_test(test_bdf2_integrator SOURCES test_bdf2_integrator.cpp)
 opshock_add_test(test_bdf2_events SOURCES test_bdf2_events.cpp)
 opshock_add_test(test_slider_drop_events SOURCES test_slider_drop_events.cpp)
+opshock_add_test(test_impacts SOURCES test_impacts.cpp)
 # The operational-shock run: the whole step Jacobian against finite differences, the rest
 # state, BDF2's order on a moderate shock, zero shock on the default case.
 opshock_add_test(test_shock_run SOURCES test_shock_run.cpp)
