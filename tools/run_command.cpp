@@ -1,6 +1,7 @@
 // opshock run [CONFIG] [--shock-g G] [--set ...] [--out DIR]: the operational-shock run
 // (solvers/analysis/shock_run.hpp). Writes DIR/history.csv (one row per accepted step, as the
-// run goes), DIR/summary.json and PNG plots of attitudes, fly heights and forces; a progress
+// run goes), DIR/summary.json, DIR/impacts.csv and PNG plots of attitudes, fly heights and
+// forces (each impact's span shaded); a progress
 // line on stderr. The files are written into DIR.partial and moved into place as DIR when the
 // run ends (tools/results_folder.hpp), once the summary printed on stdout was written. SIGINT,
 // SIGTERM, SIGHUP, SIGUSR1 or SIGPIPE (tools/stop_signals.hpp) stops the run after its current
@@ -457,7 +458,8 @@ int run_shock_command(const RunCommandOptions& o) {
 Command add_run_command(CLI::App& parent) {
   CLI::App* command = parent.add_subcommand(
       "run", "operational-shock run: the shock pulse from the steady flying state, one Newton "
-             "system per time step; writes history.csv, summary.json and PNG plots");
+             "system per time step; writes history.csv, summary.json, impacts.csv and PNG "
+             "plots");
   auto options = std::make_shared<RunCommandOptions>();
   add_run_options(*command, options->run);
   command->add_option("--shock-g", options->shock_g,
