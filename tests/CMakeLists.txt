@@ -82,6 +82,9 @@ opshock_add_test(test_contact SOURCES test_contact.cpp)
 # The BDF2 integrator on ODEs with known solutions: its order, the trapezoidal blend, the error
 # estimate and control, the stop request, the variable-step coefficients.
 opshock_add_test(test_bdf2_integrator SOURCES test_bdf2_integrator.cpp)
+opshock_add_test(test_bdf2_events SOURCES test_bdf2_events.cpp)
+opshock_add_test(test_slider_drop_events SOURCES test_slider_drop_events.cpp)
+opshock_add_test(test_impacts SOURCES test_impacts.cpp)
 # The operational-shock run: the whole step Jacobian against finite differences, the rest
 # state, BDF2's order on a moderate shock, zero shock on the default case.
 opshock_add_test(test_shock_run SOURCES test_shock_run.cpp)
@@ -102,7 +105,7 @@ opshock_add_test(test_suspension_fit SOURCES test_suspension_fit.cpp)
 # check-config, --set, exit status 2 on bad input, each subcommand's result files, fit, sweeps
 # and parameter studies, locally and, when built with MPI, over mpirun's ranks. The cases are
 # the script's (test_cli.sh --list, read again whenever the script changes), each the test
-# cli_CASE; a case named *-mpi needs opshock built with MPI.
+# cli_CASE; a case named *-mpi needs opshock built with MPI, one named *-long is labelled long.
 execute_process(COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh --list
                 OUTPUT_VARIABLE cli_cases RESULT_VARIABLE cli_list_status)
 if(NOT cli_list_status EQUAL 0 OR NOT cli_cases)
@@ -119,7 +122,12 @@ foreach(cli_case IN LISTS cli_cases)
   add_test(NAME cli_${cli_case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:opshock> ${cli_case}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli/${cli_case})
-  set_tests_properties(cli_${cli_case} PROPERTIES LABELS fast)
+  # A case named *-long runs for tens of seconds: label "long".
+  if(cli_case MATCHES "-long$")
+    set_tests_properties(cli_${cli_case} PROPERTIES LABELS long)
+  else()
+    set_tests_properties(cli_${cli_case} PROPERTIES LABELS fast)
+  endif()
 endforeach()
 
 # The partitioned coupling scheme: subsystem views' Jacobians (finite differences, the full
