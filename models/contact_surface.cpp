@@ -53,6 +53,18 @@ ContactSurface::ContactSurface(const SliderGeometry& slider, double blend_m, int
         segments_.push_back({Eigen::Vector2d(a.x_m, a.y_m), Eigen::Vector2d(b.x_m, b.y_m)});
       }
   cell_segments_.assign(static_cast<std::size_t>(nx_ * ny_), {});
+  // Cells with a polygon edge within the blend radius and a cell (the same ranges as the
+  // blend's segments, whatever the radius).
+  std::vector<char> near_edge(static_cast<std::size_t>(nx_ * ny_), 0);
+  for (std::size_t s = 0; s < segments_.size(); ++s) {
+    const Segment& g = segments_[s];
+    const int i0 = std::max(0, static_cast<int>((std::min(g.a.x(), g.b.x()) - blend_m_) / cell_m_) - 1);
+    const int i1 = std::min(nx_ - 1, static_cast<int>((std::max(g.a.x(), g.b.x()) + blend_m_) / cell_m_) + 1);
+    const int j0 = std::max(0, static_cast<int>((std::min(g.a.y(), g.b.y()) - blend_m_) / cell_m_) - 1);
+    const int j1 = std::min(ny_ - 1, static_cast<int>((std::max(g.a.y(), g.b.y()) + blend_m_) / cell_m_) + 1);
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) near_edge[static_cast<std::size_t>(i + nx_ * j)] = 1;
+  }
   if (blend_m_ > 0.0) {
     for (std::size_t s = 0; s < segments_.size(); ++s) {
       const Segment& g = segments_[s];
@@ -70,11 +82,14 @@ ContactSurface::ContactSurface(const SliderGeometry& slider, double blend_m, int
   // to the slider, for the profile,
   cell_min_gap_m_.assign(static_cast<std::size_t>(nx_ * ny_), std::numeric_limits<double>::infinity());
   const double half = 0.5 * cell_m_;
+  const int raster_nx = 2 * nx_ + 1;
+  std::vector<double> raster(static_cast<std::size_t>(raster_nx * (2 * ny_ + 1)));
   for (int b = 0; b <= 2 * ny_; ++b) {
     const double y = std::min(b * half, width_m_);
     for (int a = 0; a <= 2 * nx_; ++a) {
       const double x = std::min(a * half, length_m_);
       const double g = slider.geometric_gap_m(x, y);
+      raster[static_cast<std::size_t>(a + raster_nx * b)] = g;
       // The raster point belongs to the cells whose closed square holds it.
       for (int j = std::max(0, (b - 1) / 2); j <= std::min(ny_ - 1, b / 2); ++j)
         for (int i = std::max(0, (a - 1) / 2); i <= std::min(nx_ - 1, a / 2); ++i) {
@@ -90,6 +105,40 @@ ContactSurface::ContactSurface(const SliderGeometry& slider, double blend_m, int
       double& m = cell_min_gap_m_[static_cast<std::size_t>(i + nx_ * j)];
       m = std::min(m, slider.min_geometric_gap_m(i * cell_m_, std::min((i + 1) * cell_m_, length_m_),
                                                  j * cell_m_, std::min((j + 1) * cell_m_, width_m_)));
+    }
+  // The smooth faces' quadratics from the raster (central differences, exact for a quadratic),
+  // checked at two points off the raster.
+  face_.assign(static_cast<std::size_t>(nx_ * ny_),
+               {std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0, 0.0, 0.0, 0.0});
+  constexpr double kQuadraticCheck_m = 1e-15;  // the raster's rounding is ~1e-21 m
+  for (int j = 0; j < ny_; ++j)
+    for (int i = 0; i < nx_; ++i) {
+      const std::size_t c = static_cast<std::size_t>(i + nx_ * j);
+      const double x0 = i * cell_m_, y0 = j * cell_m_;
+      if (near_edge[c] || x0 < blend_m_ || y0 < blend_m_ || x0 + cell_m_ > length_m_ - blend_m_ ||
+          y0 + cell_m_ > width_m_ - blend_m_)
+        continue;
+      const auto at = [&](int da, int db) {
+        return raster[static_cast<std::size_t>(2 * i + 1 + da + raster_nx * (2 * j + 1 + db))];
+      };
+      FaceQuadratic q{at(0, 0),
+                      (at(1, 0) - at(-1, 0)) / (2.0 * half),
+                      (at(0, 1) - at(0, -1)) / (2.0 * half),
+                      (at(1, 0) - 2.0 * at(0, 0) + at(-1, 0)) / (half * half),
+                      (at(1, 1) - at(-1, 1) - at(1, -1) + at(-1, -1)) / (4.0 * half * half),
+                      (at(0, 1) - 2.0 * at(0, 0) + at(0, -1)) / (half * half)};
+      const auto quadratic = [&q](double dx, double dy) {
+        return q.s_m + q.sx * dx + q.sy * dy +
+               0.5 * (q.sxx * dx * dx + 2.0 * q.sxy * dx * dy + q.syy * dy * dy);
+      };
+      const double xc = x0 + half, yc = y0 + half;
+      bool quadratic_face = true;
+      for (const Eigen::Vector2d& d : {Eigen::Vector2d(-0.5 * half, -0.5 * half),
+                                       Eigen::Vector2d(0.5 * half, 0.2 * half)})
+        quadratic_face = quadratic_face &&
+                         std::abs(slider.geometric_gap_m(xc + d.x(), yc + d.y()) -
+                                  quadratic(d.x(), d.y())) <= kQuadraticCheck_m;
+      if (quadratic_face) face_[c] = q;
     }
   // The asperity lattice: each cell clipped to the slider, at its centre.
   lattice_.resize(static_cast<std::size_t>(nx_ * ny_));
@@ -215,6 +264,20 @@ double ContactSurface::cell_bound_m(int c, const Attitude& a) const {
   return gap_m(cell_min_gap_m_[static_cast<std::size_t>(c)], a, xc - center.x(),
                yc - center.y()) -
          (std::abs(a.pitch_rad) + std::abs(a.roll_rad)) * half;
+}
+
+double ContactSurface::smooth_cell_bound_m(int c, const Attitude& a) const {
+  const FaceQuadratic& q = face_[static_cast<std::size_t>(c)];
+  if (std::isnan(q.s_m)) return -std::numeric_limits<double>::infinity();
+  const int i = c % nx_, j = c / nx_;
+  const double h = 0.5 * cell_m_;
+  const Eigen::Vector2d center = slider_.center_m();
+  const double value = gap_m(q.s_m, a, (i + 0.5) * cell_m_ - center.x(),
+                             (j + 0.5) * cell_m_ - center.y());
+  constexpr double kRounding_m = 1e-15;  // of the centre value (gaps of ~1e-5 m)
+  return value - (std::abs(q.sx - a.pitch_rad) + std::abs(q.sy + a.roll_rad)) * h +
+         0.5 * (std::min(q.sxx, 0.0) + std::min(q.syy, 0.0)) * h * h -
+         std::abs(q.sxy) * h * h - kRounding_m;
 }
 
 ContactSurface::LowestCell ContactSurface::lowest_cell(const Attitude& a) const {

@@ -90,6 +90,17 @@ class ContactSurface {
   // lowest_cell() and cells_below() give what evaluating it at every cell gives.
   double cell_bound_m(int c, const Attitude& a) const;
   double lowest_bound_m(const Attitude& a) const { return lowest_cell(a).bound_m; }
+  // A lower bound on the REAL surface's gap over screening cell c at attitude a [m] where the
+  // cell is a smooth face (no polygon edge within the blend radius and a cell of it, farther
+  // than the blend radius from the outline, not clipped): there s is a quadratic in (x, y)
+  // (a depth constant or linear in the cell, and the crown, camber and twist), whose centre
+  // value, gradient and second derivatives the cell's 3 x 3 raster gives exactly (checked at
+  // construction at two more points), so with the plane the gap is a quadratic q and
+  //   q >= q(c) - |q_x| h - |q_y| h + min(q_xx, 0) h^2 / 2 + min(q_yy, 0) h^2 / 2 - |q_xy| h^2,
+  // h the half side, within the second-order terms (~1e-12 m) of the least gap over the cell:
+  // far tighter than cell_bound_m's sum of the depth's and the plane's least values. -infinity
+  // for any other cell.
+  double smooth_cell_bound_m(int c, const Attitude& a) const;
 
   // The asperity lattice: each screening cell (clipped to the slider) sampled at its centre,
   // a fixed midpoint rule over the slider. The cells whose lower bound at attitude a is below
@@ -145,6 +156,12 @@ class ContactSurface {
   double length_m_, width_m_, cell_m_;
   int nx_ = 0, ny_ = 0;
   std::vector<double> cell_min_gap_m_;       // per cell, i + nx j
+  // Per cell: s at its centre, its gradient and second derivatives (smooth_cell_bound_m); a NaN
+  // centre value where the cell is not a smooth face.
+  struct FaceQuadratic {
+    double s_m, sx, sy, sxx, sxy, syy;
+  };
+  std::vector<FaceQuadratic> face_;
   std::vector<LatticeCell> lattice_;         // per cell, i + nx j
   std::vector<Segment> segments_;            // every polygon edge
   std::vector<std::vector<int>> cell_segments_;  // per cell: segments within R of it

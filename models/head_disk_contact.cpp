@@ -335,11 +335,16 @@ HeadDiskContact::CachedPatch& HeadDiskContact::refine(const ScreeningCluster& k,
     i1 = std::min(i1 + 1, g.grid.nx - 1);
     j1 = std::min(j1 + 1, g.grid.ny - 1);
     if (2 * (i1 - i0 + 1) > g.grid.nx && 2 * (j1 - j0 + 1) > g.grid.ny) break;
-    refined = &cached(k, g.x0_m + i0 * g.grid.dx_m, g.y0_m + j0 * g.grid.dy_m,
-                      i1 + 1 == g.grid.nx ? refined->x1_m : g.x0_m + (i1 + 1) * g.grid.dx_m,
-                      j1 + 1 == g.grid.ny ? refined->y1_m : g.y0_m + (j1 + 1) * g.grid.dy_m);
-    h = element_gaps(refined->geometry, a);
-    lowest.add(refined->geometry, h);
+    CachedPatch* finer =
+        &cached(k, g.x0_m + i0 * g.grid.dx_m, g.y0_m + j0 * g.grid.dy_m,
+                i1 + 1 == g.grid.nx ? refined->x1_m : g.x0_m + (i1 + 1) * g.grid.dx_m,
+                j1 + 1 == g.grid.ny ? refined->y1_m : g.y0_m + (j1 + 1) * g.grid.dy_m);
+    Eigen::VectorXd finer_h = element_gaps(finer->geometry, a);
+    lowest.add(finer->geometry, finer_h);
+    // A contact smaller than the finer elements' spacing may fall between their centres.
+    if (!(finer_h.minCoeff() < 0.0)) break;
+    refined = finer;
+    h = std::move(finer_h);
   }
   return *refined;
 }
@@ -352,13 +357,15 @@ void HeadDiskContact::LowestGap::add(const ContactPatchGeometry& g, const Eigen:
     }
 }
 
-int HeadDiskContact::holding_box(const ContactPatchGeometry& g, const Eigen::VectorXd& h,
+int HeadDiskContact::holding_box(const CachedPatch& cluster_patch, const Eigen::VectorXd& h,
                                  const std::vector<KeptBox>& boxes,
                                  const std::vector<char>& used) {
+  const ContactPatchGeometry& g = cluster_patch.geometry;
   for (std::size_t b = 0; b < boxes.size(); ++b) {
     if (used[b]) continue;
     const KeptBox& box = boxes[b];
-    bool holds = true;
+    bool holds = box.x0_m <= cluster_patch.x1_m && box.x1_m >= g.x0_m &&
+                 box.y0_m <= cluster_patch.y1_m && box.y1_m >= g.y0_m;
     for (int e = 0; e < g.grid.size() && holds; ++e) {
       if (!(h[e] < 0.0)) continue;
       const Eigen::Vector2d c = g.element_center_m(e);
@@ -424,7 +431,7 @@ HeadDiskContact::ImpactPatch HeadDiskContact::impact_patch(const ScreeningCluste
                                            recorded_impact_speed(*impact.patch, history.boxes));
   // A box kept from the last accepted step that holds every interpenetrating element of the
   // cluster's patch: within a step the discretization then stays put and the loads smooth.
-  const int b = holding_box(impact.patch->geometry, impact.gap_m, history.boxes, used_boxes);
+  const int b = holding_box(*impact.patch, impact.gap_m, history.boxes, used_boxes);
   if (b < 0) {
     impact.patch = &refine(k, impact.patch, a, impact.gap_m, lowest);
     return impact;
@@ -435,6 +442,35 @@ HeadDiskContact::ImpactPatch HeadDiskContact::impact_patch(const ScreeningCluste
   impact.gap_m = element_gaps(impact.patch->geometry, a);
   lowest.add(impact.patch->geometry, impact.gap_m);
   return impact;
+}
+
+HeadDiskContact::CachedPatch* HeadDiskContact::onset_patch(const ScreeningCluster& k,
+                                                           const Attitude& a, Eigen::VectorXd& h,
+                                                           LowestGap& lowest) const {
+  const SurfaceGap low = lowest_surface_gap(a, k, 0.0);
+  if (!(low.gap_m < 0.0)) return nullptr;
+  CachedPatch& cluster_patch = cached(k);
+  const ContactPatchGeometry& c = cluster_patch.geometry;
+  const int n = c.grid.nx;
+  // Elements of 3 / n of the cluster patch's; the box shifted within the cluster's so that the
+  // lowest point is the centre of element i: x0 = p - (i + 1/2) e, x0 >= lo, x0 + n e <= hi
+  // (a point within half an element of the cluster's edge: element 0's, its box half an
+  // element past the edge; every centre stays inside).
+  const auto corner = [n](double p, double lo, double hi, double e) {
+    const double i_lo = std::ceil(n - 0.5 - (hi - p) / e);
+    const double i_hi = std::floor((p - lo) / e - 0.5);
+    double i = std::max(std::min(std::floor(0.5 * n), i_hi), i_lo);
+    i = std::clamp(i, 0.0, n - 1.0);
+    return p - (i + 0.5) * e;
+  };
+  const double ex = 3.0 * c.grid.dx_m / n, ey = 3.0 * c.grid.dy_m / n;
+  const double x0 = corner(low.point_m.x(), c.x0_m, cluster_patch.x1_m, ex);
+  const double y0 = corner(low.point_m.y(), c.y0_m, cluster_patch.y1_m, ey);
+  CachedPatch* onset = &cached(k, x0, y0, x0 + n * ex, y0 + n * ey);
+  h = element_gaps(onset->geometry, a);
+  lowest.add(onset->geometry, h);
+  if (!(h.minCoeff() < 0.0)) return nullptr;  // the lowest point within rounding of the disk
+  return &refine(k, onset, a, h, lowest);
 }
 
 HeadDiskContact::ImpactSpeed HeadDiskContact::impact_speed(const ImpactPatch& impact,
@@ -503,13 +539,42 @@ void HeadDiskContact::add_impact_loads(const CachedPatch& patch, const Eigen::Ve
   }
 }
 
+void HeadDiskContact::add_impact_energy(CachedPatch& patch, const Eigen::VectorXd& h,
+                                        const ElasticPatchSolver::Solution& s,
+                                        const Eigen::Vector3d& w, const ImpactSpeed& speed,
+                                        Energy& energy) const {
+  const double area = patch.geometry.grid.element_area_m2();
+  const double hardness = law_.params().hardness_Pa;
+  // dp/dt on the elastic set (zero elsewhere), from the pressure's attitude derivative.
+  const Eigen::VectorXd dp_dt = pressure_derivative(patch) * w;
+  double elastic_J = 0.0, plastic_J = 0.0, undamped_W = 0.0, elastic_W = 0.0, damping_W = 0.0;
+  for (int e = 0; e < h.size(); ++e) {
+    elastic_W += h[e] * dp_dt[e];
+    const double p = s.pressure_Pa[e];
+    if (!(p > 0.0)) continue;
+    const double h_rate = patch.gap_gradient.row(e).dot(w);
+    const double g = law_.damping(h_rate, speed.speed_m_per_s).factor;
+    elastic_J += p * (s.deformed_gap_m[e] - h[e]);
+    if (s.state[static_cast<std::size_t>(e)] == ElasticPatchSolver::ElementState::kPlastic)
+      plastic_J -= s.deformed_gap_m[e];
+    undamped_W += p * h_rate;
+    damping_W += p * (g - 1.0) * h_rate;
+  }
+  energy.elastic_J += 0.5 * area * elastic_J;
+  energy.plastic_J += area * hardness * plastic_J;
+  energy.elastic_power_W += area * elastic_W;
+  energy.plastic_power_W += area * (undamped_W - elastic_W);
+  energy.damping_power_W += area * damping_W;
+}
+
 HeadDiskContact::Loads HeadDiskContact::loads(const Attitude& a, const Attitude& a_rate,
                                               const ContactHistory& history,
                                               Eigen::Matrix3d* d_attitude,
-                                              Eigen::Matrix3d* d_rate) const {
+                                              Eigen::Matrix3d* d_rate, Energy* energy) const {
   Loads out;
   if (d_attitude) d_attitude->setZero();
   if (d_rate) d_rate->setZero();
+  if (energy) *energy = Energy{};
   // Asperity patches: the cells below the asperity onset (GW is smooth in the gap, so their
   // elements may be coarse); impact patches: the cells that may interpenetrate, a tighter box
   // and finer elements where the slider is lowest.
@@ -517,6 +582,7 @@ HeadDiskContact::Loads HeadDiskContact::loads(const Attitude& a, const Attitude&
       surface_.clusters(a, std::max(law_.asperity_onset_gap_m(), 0.0));
   out.patches = static_cast<int>(near.size());
   if (near.empty()) return out;
+  const Eigen::Vector3d w(a_rate.z_m, a_rate.pitch_rad, a_rate.roll_rad);
   // The near patches' elements locate the lowest point; the asperity pressure acts on the
   // fixed lattice of the screening cells (a cluster's patch moves and changes its elements
   // when a cell joins it, and the pressure, steep in the gap, with them).
@@ -526,11 +592,15 @@ HeadDiskContact::Loads HeadDiskContact::loads(const Attitude& a, const Attitude&
     lowest.add(g, element_gaps(g, a));
   }
   add_asperity_loads(a, out, d_attitude);
-  const Eigen::Vector3d w(a_rate.z_m, a_rate.pitch_rad, a_rate.roll_rad);
+  if (energy) energy->asperity_power_W = out.asperity.dot(w);
   std::vector<char> used_boxes(history.boxes.size(), 0);
   for (const ScreeningCluster& k : surface_.clusters(a, 0.0)) {
     ImpactPatch impact = impact_patch(k, a, history, used_boxes, lowest);
-    if (!(impact.gap_m.minCoeff() < 0.0)) continue;
+    if (!(impact.gap_m.minCoeff() < 0.0)) {
+      CachedPatch* onset = onset_patch(k, a, impact.gap_m, lowest);
+      if (!onset) continue;
+      impact.patch = onset;
+    }
     const ImpactSpeed speed = impact_speed(impact, w);
     CachedPatch& patch = *impact.patch;
     out.impact_boxes_m.emplace_back(patch.geometry.x0_m, patch.geometry.y0_m, patch.x1_m,
@@ -539,6 +609,7 @@ HeadDiskContact::Loads HeadDiskContact::loads(const Attitude& a, const Attitude&
     out.converged = out.converged && s.converged;
     if (d_attitude) pressure_derivative(patch);
     add_impact_loads(patch, impact.gap_m, s, w, speed, out, d_attitude, d_rate);
+    if (energy) add_impact_energy(patch, impact.gap_m, s, w, speed, *energy);
   }
   out.min_gap_m = lowest.gap_m;
   out.min_gap_point_m = lowest.point_m;
@@ -639,40 +710,61 @@ double HeadDiskContact::blended_cell_bound_m(const Attitude& a, int c) const {
   const double with_x = least_edge_m(r, px, length, x0, x1) + cx + line_y;
   const double with_y = line_x + least_edge_m(r, py, width, y0, y1) + cy;
   constexpr double kRounding_m = 1e-15;  // of the recovered s_min + z (gaps of ~1e-5 m)
-  return base + std::max(with_x, with_y) - kRounding_m;
+  return std::max(base + std::max(with_x, with_y) - kRounding_m,
+                  surface_.smooth_cell_bound_m(c, a));
+}
+
+void HeadDiskContact::search_cells(const Attitude& a, const std::vector<int>& cells,
+                                   double slack_m, SurfaceGap& best) const {
+  std::vector<std::pair<double, int>> order;
+  order.reserve(cells.size());
+  for (int c : cells) order.emplace_back(blended_cell_bound_m(a, c), c);
+  std::sort(order.begin(), order.end());
+  for (const auto& [bound, c] : order) {
+    if (!(bound < best.gap_m - slack_m)) break;
+    const SurfaceGap local = search_screening_cell(a, c);
+    if (local.gap_m < best.gap_m) best = local;
+  }
 }
 
 HeadDiskContact::SurfaceGap HeadDiskContact::lowest_surface_gap(const Attitude& a) const {
   const double cell = surface_.screening_cell_m();
-  const int nx = surface_.screening_nx();
   const double r = surface_.edge_blend_radius_m();
   SurfaceGap best{std::numeric_limits<double>::infinity(), Eigen::Vector2d::Zero()};
   // The cells whose sharp bound is below a threshold, searched by their bound, lowest first,
   // while it is below the least gap found. A cell left out has a bound at least the threshold,
   // so once the least gap is below the threshold it is the slider's; otherwise the threshold
-  // rises to it. The first threshold: the lowest sharp bound plus the outline blend's lift
-  // of a tilted edge (R times the tilt) and a cell's rise.
+  // rises to it and the cells not yet searched are. The first threshold: the lowest sharp
+  // bound plus the outline blend's lift of a tilted edge (R times the tilt) and a cell's rise.
   const double tilt = std::abs(a.pitch_rad) + std::abs(a.roll_rad);
   double threshold = surface_.lowest_bound_m(a) + (r + cell) * tilt + kSurfaceGapResolution_m;
-  std::vector<int> cells;
-  std::vector<char> searched;
-  std::vector<std::pair<double, int>> order;
+  std::vector<int> cells, fresh;
+  std::vector<char> searched(static_cast<std::size_t>(surface_.screening_nx() *
+                                                      surface_.screening_ny()), 0);
   for (;;) {
     surface_.cells_below(a, threshold, cells);
-    order.clear();
-    for (int c : cells) order.emplace_back(blended_cell_bound_m(a, c), c);
-    std::sort(order.begin(), order.end());
-    searched.resize(static_cast<std::size_t>(nx * surface_.screening_ny()), 0);
-    for (const auto& [bound, c] : order) {
-      if (!(bound < best.gap_m)) break;
-      if (searched[static_cast<std::size_t>(c)]) continue;
-      searched[static_cast<std::size_t>(c)] = 1;
-      const SurfaceGap local = search_screening_cell(a, c);
-      if (local.gap_m < best.gap_m) best = local;
-    }
+    fresh.clear();
+    for (int c : cells)
+      if (!searched[static_cast<std::size_t>(c)]) {
+        searched[static_cast<std::size_t>(c)] = 1;
+        fresh.push_back(c);
+      }
+    search_cells(a, fresh, kSurfaceGapPruning_m, best);
     if (best.gap_m <= threshold) break;
     threshold = best.gap_m;
   }
+  return best;
+}
+
+HeadDiskContact::SurfaceGap HeadDiskContact::lowest_surface_gap(const Attitude& a,
+                                                                const ScreeningCluster& k,
+                                                                double below_m) const {
+  SurfaceGap best{below_m, Eigen::Vector2d::Constant(Loads::kNaN)};
+  const int nx = surface_.screening_nx();
+  std::vector<int> cells;
+  for (int j = k.j0; j <= k.j1; ++j)
+    for (int i = k.i0; i <= k.i1; ++i) cells.push_back(i + nx * j);
+  search_cells(a, cells, 0.0, best);
   return best;
 }
 
@@ -718,11 +810,17 @@ ContactHistory HeadDiskContact::accepted_history(const Attitude& a, const Attitu
   for (const ScreeningCluster& k : surface_.clusters(a, 0.0)) {
     CachedPatch* parent = &cached(k);
     Eigen::VectorXd h = element_gaps(parent->geometry, a);
-    if (!(h.minCoeff() < 0.0)) continue;
     const double cx0 = parent->geometry.x0_m, cy0 = parent->geometry.y0_m;
     const double cx1 = parent->x1_m, cy1 = parent->y1_m;
     const double recorded = recorded_impact_speed(*parent, previous.boxes);
-    const CachedPatch& p = refine(k, parent, a, h, unused);
+    const CachedPatch* chosen = nullptr;
+    if (h.minCoeff() < 0.0) {
+      chosen = &refine(k, parent, a, h, unused);
+    } else {
+      chosen = onset_patch(k, a, h, unused);
+      if (!chosen) continue;
+    }
+    const CachedPatch& p = *chosen;
     const double speed = std::max(recorded, fastest_approach_m_per_s(p, h, w, nullptr));
     const double wx = kKeptBoxWidening * (p.x1_m - p.geometry.x0_m);
     const double wy = kKeptBoxWidening * (p.y1_m - p.geometry.y0_m);

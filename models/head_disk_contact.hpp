@@ -63,9 +63,36 @@
 // the patches of the cells that can interpenetrate (lower bound < 0: a tighter box, finer
 // elements), each refined up to kMaxRefinements times to the box of its interpenetrating
 // elements with one element of margin while that is at most half as wide or long (a corner's
-// contact of a fraction of a micrometre gets elements of a few nanometres). Patches are
+// contact of a fraction of a micrometre gets elements of a few nanometres), never to a box
+// whose elements all clear the disk. A cluster whose patch has no element inside the disk
+// while its real surface is (a corner's sphere between the element centres: its lowest point,
+// found by the search of lowest_surface_gap over the cluster's cells, has a negative gap) gets
+// an onset patch about that point instead: elements of 3 / n of the cluster patch's, the
+// lowest point at the centre of one of them (the box shifted within the cluster's box), then
+// refined as above; so wherever the real surface is inside the disk an element is, and the
+// contact carries a force. Patches are
 // elastically independent of each other (their interaction is neglected: they are apart by a
 // screening cell). The contact loads depend only on the relative attitude and its rate.
+//
+// The contact's work on the slider (HeadDiskContact::Energy): its loads' power (loads . rate)
+// is, element by element of the impact patches (area A, rigid gap h, its rate hdot = dh . rate,
+// pressure p of the elastic-plastic solve, damping factor g),
+//   A p g hdot = A p hdot + A p (g - 1) hdot,
+// plus the asperity loads' power. The elastic-plastic pressure is the minimizer of
+// (1/2) p'Kp + h'p over 0 <= p <= H (models/elastic_contact.hpp), so by the envelope theorem
+// A sum p hdot = -dV/dt with the potential V = -A ((1/2) p'Kp + h'p). With the deformed gap
+// g_d = h + Kp (0 on the elastic set E, <= 0 on the plastic set U, where p = H):
+//   V = U_el + U_pl,  U_el = (A/2) sum p (g_d - h)   (the half-space's elastic energy),
+//                     U_pl = A H sum_U (-g_d)      (the hardness times the plastic overlap),
+// and the powers split as
+//   elastic  -dU_el/dt = -A sum (Kp) dp/dt = A sum_E h dp/dt    (dp/dt = the pressure's
+//            attitude derivative times the rate: zero off E),
+//   plastic  A sum p hdot + dU_el/dt = -dU_pl/dt,
+//   damping  A sum p (g - 1) hdot <= 0 (g > 1 exactly while the element approaches, hdot < 0,
+//            and g < 1 while it leaves: Hunt-Crossley's part always dissipates).
+// The plastic cap keeps no dent: U_pl, like U_el, is a function of the attitude and returns to
+// zero after release, so over a whole impact the elastic and plastic works cancel and the
+// impact's loss is the damping's (calibrated with e to include plastic flow).
 //
 // Not thread-safe: the patches' geometry, influence tables and last active sets are cached
 // (results do not depend on the cache).
@@ -206,12 +233,26 @@ class HeadDiskContact {
     static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   };
 
+  // The contact's energies at a state and the powers of its loads on the slider at the rate
+  // (header): elastic_power_W + plastic_power_W + damping_power_W = impact . rate, and with
+  // asperity_power_W = asperity . rate the whole power, to rounding.
+  struct Energy {
+    double elastic_J = 0.0;  // U_el: the half-space's elastic energy of the impact patches
+    double plastic_J = 0.0;  // U_pl: the hardness times the plastic overlap volume
+    double asperity_power_W = 0.0;
+    double elastic_power_W = 0.0;  // -dU_el/dt
+    double plastic_power_W = 0.0;  // -dU_pl/dt
+    double damping_power_W = 0.0;  // Hunt-Crossley's part, <= 0
+  };
+
   // Loads for the relative attitude a (slider minus disk plane), its rate a_rate (d/dt of z,
   // pitch, roll) and the history kept by accepted_history. d_attitude, d_rate (when not null):
   // 3 x 3 Jacobians of the total (asperity + impact) loads, rows force / pitch / roll moment,
-  // columns z / pitch / roll and their rates.
+  // columns z / pitch / roll and their rates. energy (when not null): the energies and powers
+  // (header) at the state.
   Loads loads(const Attitude& a, const Attitude& a_rate, const ContactHistory& history,
-              Eigen::Matrix3d* d_attitude, Eigen::Matrix3d* d_rate) const;
+              Eigen::Matrix3d* d_attitude, Eigen::Matrix3d* d_rate,
+              Energy* energy = nullptr) const;
   // Static loads: the loads at rest (zero rate: the damping factor is 1) with no history.
   Loads loads(const Attitude& a, Eigen::Matrix3d* d_attitude = nullptr) const;
 
@@ -236,18 +277,27 @@ class HeadDiskContact {
   // attitude a over the whole slider, and where (slider frame). Branch and bound over the
   // screening cells: a cell is searched while its lower bound (the sharp surface's,
   // ContactSurface::cell_bound_m, with the least lift of the outline's blend over the cell) is
-  // below the lowest gap found, on a 5 x 5 grid of its box and then by halving a 3 x 3 pattern
-  // about the best point down to kSurfaceGapResolution_m. The result is continuous in the
-  // attitude and independent of the contact patches.
+  // below the lowest gap found less kSurfaceGapPruning_m, on a 5 x 5 grid of its box and then
+  // by halving a 3 x 3 pattern about the best point down to kSurfaceGapResolution_m. The
+  // result is continuous in the attitude (to the search's resolution) and independent of the
+  // contact patches; where it is negative the contact carries an impact force.
   struct SurfaceGap {
     double gap_m;
     Eigen::Vector2d point_m;
   };
   SurfaceGap lowest_surface_gap(const Attitude& a) const;
+  // The same over the cells of a cluster's box, below below_m and pruned without slack (the
+  // onset patches' search: it finds a point of the cluster at least as low as
+  // lowest_surface_gap does there); gap below_m and a NaN point when none is below it.
+  SurfaceGap lowest_surface_gap(const Attitude& a, const ScreeningCluster& cluster,
+                                double below_m) const;
   // The pattern search's final spacing [m]: a point this far from the minimum lies above it by
   // at most spacing^2 / (2 R) on the blend (curvature 1 / R; 1e-11 m at R = 5 um) or the tilt
   // times the spacing at a kink (an edge; 1e-11 m at 1 mrad).
   static constexpr double kSurfaceGapResolution_m = 1e-8;
+  // A cell whose bound is within this of the lowest gap found is not searched [m]: it can hold
+  // a gap at most this much lower (a face's cells tie with the cell of the lowest point).
+  static constexpr double kSurfaceGapPruning_m = 1e-11;
 
   const ContactLaw& law() const { return law_; }
   const ContactSurface& surface() const { return surface_; }
@@ -258,6 +308,10 @@ class HeadDiskContact {
   // pattern about the best point, halved until finer than kSurfaceGapResolution_m, each point
   // clipped to the box.
   SurfaceGap search_screening_cell(const Attitude& a, int c) const;
+  // Branch and bound over `cells` (searched by their blended bound, lowest first, while it is
+  // below the best found less `slack_m`), from `best`.
+  void search_cells(const Attitude& a, const std::vector<int>& cells, double slack_m,
+                    SurfaceGap& best) const;
   // A lower bound [m] of the gap over screening cell c's box at attitude a: the sharp
   // surface's (ContactSurface::cell_bound_m) with the least lift of the outline's blend.
   double blended_cell_bound_m(const Attitude& a, int c) const;
@@ -291,9 +345,9 @@ class HeadDiskContact {
     Eigen::Vector3d d_rate = Eigen::Vector3d::Zero();
   };
 
-  // The first of `boxes` not yet used that holds every interpenetrating element (h < 0) of the
-  // patch g; -1 if none.
-  static int holding_box(const ContactPatchGeometry& g, const Eigen::VectorXd& h,
+  // The first of `boxes` not yet used that overlaps the cluster's patch and holds every
+  // interpenetrating element (h < 0) of it; -1 if none.
+  static int holding_box(const CachedPatch& cluster_patch, const Eigen::VectorXd& h,
                          const std::vector<KeptBox>& boxes, const std::vector<char>& used);
   // The largest impact speed of the boxes that overlap a cluster's patch box (0 if none): the
   // contact the cluster continues, also where it has outgrown its box.
@@ -322,9 +376,19 @@ class HeadDiskContact {
                         const ImpactSpeed& speed, Loads& out, Eigen::Matrix3d* d_attitude,
                         Eigen::Matrix3d* d_rate) const;
   // From the cluster's patch `start`, with its gaps h at attitude a, the patch refined to the
-  // box of its interpenetrating elements; h becomes the refined patch's gaps.
+  // box of its interpenetrating elements, never to one whose elements all clear the disk; h
+  // becomes the refined patch's gaps.
   CachedPatch& refine(const ScreeningCluster& cluster, CachedPatch* start, const Attitude& a,
                       Eigen::VectorXd& h, LowestGap& lowest) const;
+  // For a cluster whose chosen patch has no element inside the disk: the onset patch about the
+  // lowest point of its real surface (header), refined, with its gaps in h; null when that
+  // surface clears the disk.
+  CachedPatch* onset_patch(const ScreeningCluster& cluster, const Attitude& a,
+                           Eigen::VectorXd& h, LowestGap& lowest) const;
+  // The energies and powers of one impact patch (header) added to `energy`.
+  void add_impact_energy(CachedPatch& patch, const Eigen::VectorXd& h,
+                         const ElasticPatchSolver::Solution& solution, const Eigen::Vector3d& w,
+                         const ImpactSpeed& speed, Energy& energy) const;
   // The approach speed -dh/dt of the lowest point (the centre of the lowest screening cell) at
   // attitude a and rate.
   double approach_speed_m_per_s(const Attitude& a, const Attitude& rate) const;

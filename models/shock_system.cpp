@@ -176,15 +176,16 @@ std::vector<SuspensionContacts::State> ShockSystem::suspension_contact_states(
 
 void ShockSystem::contact_loads(const Eigen::VectorXd& x, const std::vector<double>& memory,
                                 HeadDiskContact::Loads& loads, Eigen::Matrix3d* d_attitude,
-                                Eigen::Matrix3d* d_rate) const {
+                                Eigen::Matrix3d* d_rate, HeadDiskContact::Energy* energy) const {
   if (!contact_) {
     loads = HeadDiskContact::Loads{};
     if (d_attitude) d_attitude->setZero();
     if (d_rate) d_rate->setZero();
+    if (energy) *energy = HeadDiskContact::Energy{};
     return;
   }
   loads = contact_->loads(attitude_at(x, layout_.relative), attitude_at(x, layout_.rate),
-                          ContactHistory::from_memory(memory), d_attitude, d_rate);
+                          ContactHistory::from_memory(memory), d_attitude, d_rate, energy);
 }
 
 void ShockSystem::evaluate(const TimeLevel& level, const Eigen::VectorXd& x,
@@ -385,17 +386,32 @@ ShockSystemOutputs ShockSystem::outputs(const std::vector<double>& memory,
   o.relative = attitude_at(x, layout_.relative);
   o.relative_rate = attitude_at(x, layout_.rate);
   o.air = reynolds_.loads(x, {layout_.pressure, layout_.relative});
-  contact_loads(x, memory, o.contact, nullptr, nullptr);
+  contact_loads(x, memory, o.contact, nullptr, nullptr, &o.contact_energy);
   o.suspension_contacts = suspension_contact_states(x);
-  const Eigen::Vector2d np = reynolds_.slider().params().nominal_point_m;
+  const SliderGeometryParams& sp = reynolds_.slider().params();
+  const Eigen::Vector2d np = sp.nominal_point_m;
   o.nominal_fly_height_m = reynolds_.gap_at_m(np.x(), np.y(), o.relative);
-  for (const Eigen::Vector2d& q : reynolds_.slider().params().points_of_interest_m)
+  for (const Eigen::Vector2d& q : sp.points_of_interest_m)
     o.poi_gap_m.push_back(reynolds_.gap_at_m(q.x(), q.y(), o.relative));
-  // The lowest point: the contact surface's where it is near the disk (the points the contact
-  // laws act on), the ABS's nodes elsewhere.
-  o.min_gap = reynolds_.min_gap(o.relative);
-  if (o.contact.patches > 0)
-    o.min_gap = {o.contact.min_gap_m, o.contact.min_gap_point_m.x(), o.contact.min_gap_point_m.y()};
+  o.min_node_gap = reynolds_.min_gap(o.relative);
+  if (!contact_) {
+    o.nominal_surface_gap_m = o.nominal_fly_height_m;
+    o.min_gap = o.min_node_gap;
+    return o;
+  }
+  // The real surface: the nominal point on the face inside the outline's blend, and the
+  // lowest point (the nominal surface point a candidate, the search's resolution aside).
+  const double r = contact_->surface().edge_blend_radius_m();
+  const double nx = std::clamp(np.x(), std::min(r, 0.5 * sp.length_m),
+                               std::max(sp.length_m - r, 0.5 * sp.length_m));
+  const double ny = std::clamp(np.y(), std::min(r, 0.5 * sp.width_m),
+                               std::max(sp.width_m - r, 0.5 * sp.width_m));
+  const Eigen::Vector2d center = reynolds_.slider().center_m();
+  o.nominal_surface_gap_m = gap_m(contact_->surface().surface_gap_m(nx, ny), o.relative,
+                                  nx - center.x(), ny - center.y());
+  const HeadDiskContact::SurfaceGap low = contact_->lowest_surface_gap(o.relative);
+  o.min_gap = {low.gap_m, low.point_m.x(), low.point_m.y()};
+  if (o.nominal_surface_gap_m < o.min_gap.gap_m) o.min_gap = {o.nominal_surface_gap_m, nx, ny};
   return o;
 }
 

@@ -62,9 +62,18 @@ struct ShockSystemOutputs {
   Attitude slider, plane, relative, relative_rate;
   AirBearingLoads air;
   HeadDiskContact::Loads contact{};
+  HeadDiskContact::Energy contact_energy{};  // the contact's energies and powers
+  // The sharp air-bearing surface's gap at the nominal point, and the real surface's (the
+  // blended one the contact acts on) where the face meets the outline's blend nearest it:
+  // the nominal point moved into the outline inset by the blend radius.
   double nominal_fly_height_m = 0.0;
+  double nominal_surface_gap_m = 0.0;
   std::vector<double> poi_gap_m;  // at the slider's points of interest
+  // The real surface's lowest gap and where (HeadDiskContact::lowest_surface_gap, with the
+  // nominal surface point among the candidates, so it never lies above nominal_surface_gap_m);
+  // without a contact model, the sharp surface's over the Reynolds nodes and the nominal point.
   ReynoldsModel::MinGap min_gap{};
+  ReynoldsModel::MinGap min_node_gap{};  // the sharp surface's over the Reynolds nodes
   std::vector<SuspensionContacts::State> suspension_contacts;  // in the contacts' order
 };
 
@@ -136,7 +145,7 @@ class ShockSystem final : public TransientSystem {
   std::vector<SuspensionContacts::State> suspension_contact_states(const Eigen::VectorXd& x) const;
   void contact_loads(const Eigen::VectorXd& x, const std::vector<double>& memory,
                      HeadDiskContact::Loads& loads, Eigen::Matrix3d* d_attitude,
-                     Eigen::Matrix3d* d_rate) const;
+                     Eigen::Matrix3d* d_rate, HeadDiskContact::Energy* energy = nullptr) const;
   // The coupling block, entry by entry with its value, in one walk: the constant rows of s,
   // d, w, r and the modal rows' load columns, then the load rows (with `d`; null: the pattern
   // only, values 0). The block's entries and the values evaluate() writes both come from it,

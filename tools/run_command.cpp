@@ -87,6 +87,13 @@ std::vector<std::string> history_columns(std::size_t points_of_interest,
   for (const NamedEnergyTerm& term : kEnergyBalanceTerms) columns.emplace_back(term.name);
   columns.emplace_back("energy_residual_J");
   columns.emplace_back("energy_residual_bound_J");
+  // Where min_fly_height_m is, the real surface's nominal gap, the sharp surface's lowest over
+  // the Reynolds nodes (docs/contact.md); the head-disk contact's work by parts and its
+  // energies.
+  for (const char* name : {"min_fly_height_x_m", "min_fly_height_y_m", "nominal_surface_gap_m",
+                           "min_node_gap_m"})
+    columns.emplace_back(name);
+  for (const NamedEnergyTerm& term : kContactEnergyTerms) columns.emplace_back(term.name);
   return columns;
 }
 
@@ -111,6 +118,9 @@ std::vector<double> history_values(const ShockHistoryRow& r) {
   for (const NamedEnergyTerm& term : kEnergyBalanceTerms) values.push_back(r.energy.*term.value);
   values.push_back(r.energy.residual_J);
   values.push_back(r.energy.residual_bound_J);
+  values.insert(values.end(), {r.min_fly_height_point_m.x(), r.min_fly_height_point_m.y(),
+                               r.nominal_surface_gap_m, r.min_node_gap_m});
+  for (const NamedEnergyTerm& term : kContactEnergyTerms) values.push_back(r.energy.*term.value);
   return values;
 }
 

@@ -22,7 +22,7 @@ Eigen::Vector3d load_vector(const AirBearingLoads& l) {
 EnergyBalance::EnergyBalance(const ShockSystem& system, const ModalStructure& suspension,
                              const ModalStructure& disk, const ShockPulse& pulse,
                              const SuspensionContacts* suspension_contacts, double t0_s,
-                             const Eigen::VectorXd& x0)
+                             const Eigen::VectorXd& x0, const ShockSystemOutputs& outputs0)
     : system_(system),
       suspension_(suspension),
       disk_(disk),
@@ -30,7 +30,10 @@ EnergyBalance::EnergyBalance(const ShockSystem& system, const ModalStructure& su
       suspension_contacts_(suspension_contacts) {
   const ShockSystemLayout& l = system_.layout();
   air_loads_0_ = load_vector(system_.reynolds().loads(x0, {l.pressure, l.relative}));
-  points_[0] = {t0_s, modal(x0), powers(t0_s, x0)};
+  contact_loads_0_ = system_.static_loads() - air_loads_0_;
+  points_[0] = {t0_s, modal(x0), powers(t0_s, x0, outputs0)};
+  terms_.contact_elastic_energy_J = outputs0.contact_energy.elastic_J;
+  terms_.contact_plastic_energy_J = outputs0.contact_energy.plastic_J;
   accepted_ = 1;
   energies(points_[0].modal, terms_.kinetic_J, terms_.strain_J);
   energy_0_J_ = terms_.kinetic_J + terms_.strain_J;
@@ -74,7 +77,8 @@ double EnergyBalance::energy_change(const Eigen::VectorXd& m, const Eigen::Vecto
   return change;
 }
 
-EnergyBalance::Powers EnergyBalance::powers(double t_s, const Eigen::VectorXd& x) const {
+EnergyBalance::Powers EnergyBalance::powers(double t_s, const Eigen::VectorXd& x,
+                                            const ShockSystemOutputs& o) const {
   const ShockSystemLayout& l = system_.layout();
   Powers p;
   const double a = pulse_.acceleration_m_per_s2(t_s);
@@ -92,6 +96,13 @@ EnergyBalance::Powers EnergyBalance::powers(double t_s, const Eigen::VectorXd& x
       load_vector(system_.reynolds().loads(x, {l.pressure, l.relative})) - air_loads_0_;
   p.air_W = air.dot(w);
   p.contact_W = (f - air).dot(w);
+  const HeadDiskContact::Energy& e = o.contact_energy;
+  p.asperity_W = e.asperity_power_W - contact_loads_0_.dot(w);
+  p.elastic_W = e.elastic_power_W;
+  p.plastic_W = e.plastic_power_W;
+  p.contact_damping_W = e.damping_power_W;
+  p.remainder_W =
+      (f - air - (o.contact.asperity + o.contact.impact - contact_loads_0_)).dot(w);
   if (suspension_contacts_) {
     const Eigen::VectorXd v = x.segment(l.suspension_v, suspension_.modes());
     for (int k = 0; k < suspension_contacts_->size(); ++k)
@@ -101,8 +112,9 @@ EnergyBalance::Powers EnergyBalance::powers(double t_s, const Eigen::VectorXd& x
   return p;
 }
 
-void EnergyBalance::accept(double t_s, int order, const Eigen::VectorXd& x) {
-  const Point now{t_s, modal(x), powers(t_s, x)};
+void EnergyBalance::accept(double t_s, int order, const Eigen::VectorXd& x,
+                           const ShockSystemOutputs& outputs) {
+  const Point now{t_s, modal(x), powers(t_s, x, outputs)};
   const Point& before = points_[0];
   const double h = t_s - before.t_s;
   const auto trapezoid = [&](double Powers::*p) {
@@ -113,6 +125,13 @@ void EnergyBalance::accept(double t_s, int order, const Eigen::VectorXd& x) {
   terms_.work_contact_J += trapezoid(&Powers::contact_W);
   terms_.work_suspension_contacts_J += trapezoid(&Powers::suspension_contacts_W);
   terms_.dissipated_damping_J += trapezoid(&Powers::damping_W);
+  terms_.work_contact_asperity_J += trapezoid(&Powers::asperity_W);
+  terms_.work_contact_elastic_J += trapezoid(&Powers::elastic_W);
+  terms_.work_contact_plastic_J += trapezoid(&Powers::plastic_W);
+  terms_.work_contact_damping_J += trapezoid(&Powers::contact_damping_W);
+  terms_.work_contact_remainder_J += trapezoid(&Powers::remainder_W);
+  terms_.contact_elastic_energy_J = outputs.contact_energy.elastic_J;
+  terms_.contact_plastic_energy_J = outputs.contact_energy.plastic_J;
   energies(now.modal, terms_.kinetic_J, terms_.strain_J);
   terms_.residual_J = terms_.kinetic_J + terms_.strain_J - energy_0_J_ -
                       (terms_.work_shock_J + terms_.work_air_bearing_J + terms_.work_contact_J +

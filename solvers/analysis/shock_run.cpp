@@ -18,9 +18,7 @@ namespace opshock {
 
 namespace {
 
-ShockHistoryRow history_row(const ShockSystem& system, const ShockPulse& pulse, double t,
-                            const std::vector<double>& memory, const Eigen::VectorXd& x) {
-  const ShockSystemOutputs o = system.outputs(memory, x);
+ShockHistoryRow history_row(const ShockSystemOutputs& o, const ShockPulse& pulse, double t) {
   ShockHistoryRow row;
   row.time_s = t;
   row.shock_m_per_s2 = pulse.acceleration_m_per_s2(t);
@@ -30,6 +28,9 @@ ShockHistoryRow history_row(const ShockSystem& system, const ShockPulse& pulse, 
   row.nominal_fly_height_m = o.nominal_fly_height_m;
   row.poi_gap_m = o.poi_gap_m;
   row.min_fly_height_m = o.min_gap.gap_m;
+  row.min_fly_height_point_m = {o.min_gap.x_m, o.min_gap.y_m};
+  row.nominal_surface_gap_m = o.nominal_surface_gap_m;
+  row.min_node_gap_m = o.min_node_gap.gap_m;
   row.air_bearing_force_N = o.air.force_N;
   row.positive_force_N = o.air.positive_force_N;
   row.negative_force_N = o.air.negative_force_N;
@@ -220,8 +221,10 @@ ShockRunResult run_shock(const ShockCase& shock_case, const ShockRunOptions& opt
   result.unknowns = system.size();
 
   Eigen::VectorXd x = system.initial_state();
-  EnergyBalance energy(system, suspension, disk, pulse, &suspension_contacts_model, 0.0, x);
-  result.history.push_back(history_row(system, pulse, 0.0, system.initial_memory(), x));
+  const ShockSystemOutputs outputs0 = system.outputs(system.initial_memory(), x);
+  EnergyBalance energy(system, suspension, disk, pulse, &suspension_contacts_model, 0.0, x,
+                       outputs0);
+  result.history.push_back(history_row(outputs0, pulse, 0.0));
   result.history.back().energy = energy.terms();
   if (controls.on_row) controls.on_row(result.history.back());
   const double t_end = options.duration_s;
@@ -229,10 +232,11 @@ ShockRunResult run_shock(const ShockCase& shock_case, const ShockRunOptions& opt
   const Bdf2Summary integration = integrator.integrate(
       0.0, t_end, x, pulse.step_boundaries_s(),
       [&](const Bdf2StepInfo& info, const Eigen::VectorXd& state) {
-        ShockHistoryRow row = history_row(system, pulse, info.time_s, *info.memory, state);
+        const ShockSystemOutputs o = system.outputs(*info.memory, state);
+        ShockHistoryRow row = history_row(o, pulse, info.time_s);
         row.step_s = info.step_s;
         row.newton_iterations = info.newton_iterations;
-        energy.accept(info.time_s, info.order, state);
+        energy.accept(info.time_s, info.order, state, o);
         row.energy = energy.terms();
         result.history.push_back(row);
         if (controls.on_row) controls.on_row(row);

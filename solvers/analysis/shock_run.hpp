@@ -59,7 +59,13 @@ struct ShockHistoryRow {
   Attitude relative;  // slider minus plane
   double nominal_fly_height_m = 0.0;
   std::vector<double> poi_gap_m;  // at the slider's points of interest, in their order
+  // The real surface's lowest gap and where (slider frame), its gap at the nominal point moved
+  // onto the face inside the outline's blend, and the sharp surface's lowest over the
+  // Reynolds nodes (ShockSystemOutputs).
   double min_fly_height_m = 0.0;
+  Eigen::Vector2d min_fly_height_point_m = Eigen::Vector2d::Zero();
+  double nominal_surface_gap_m = 0.0;
+  double min_node_gap_m = 0.0;
   double air_bearing_force_N = 0.0;
   double positive_force_N = 0.0;
   double negative_force_N = 0.0;
