@@ -5,13 +5,20 @@
 // over the contact patches, a force wherever the slider is inside the disk, and their Jacobians
 // against finite differences, also inside the steady flying system; the Hunt-Crossley
 // restitution of a point mass on a Hertzian contact at several speeds; the contact history;
-// bad parameters.
+// bad parameters; the real surface's lowest gap (closed form of a blended corner, through the
+// shock system's outputs; a corner inside the disk between the element centres carries a
+// force); the contact's energies and powers (Hertz's stored energy, finite differences, drops
+// with and without damping).
 
 #include "core/jacobian_check.hpp"
 #include "models/head_disk_contact.hpp"
+#include "models/shock_system.hpp"
 #include "models/steady_air_bearing_system.hpp"
+#include "solvers/analysis/air_bearing_case.hpp"
 #include "solvers/analysis/case_setup.hpp"
 #include "solvers/analysis/steady_flying.hpp"
+#include "solvers/analysis/structure_builders.hpp"
+#include "tests/support/shock_case.hpp"
 
 #include <gtest/gtest.h>
 
@@ -975,6 +982,271 @@ TEST(Contact, LowestSurfaceGapIsContinuousAndANegativeGapCarriesAForce) {
     }
   }
   EXPECT_GT(negative, 5);
+}
+
+// The default slider's box without recesses, crown, camber or twist, blended with radius R.
+SliderGeometryParams plain_box_slider() {
+  SliderGeometryParams plain = slider_geometry_params(default_config());
+  plain.layers.clear();
+  plain.crown_m = plain.camber_m = plain.twist_m = 0.0;
+  return plain;
+}
+
+// The closed form of the blended corner (LowestSurfaceGapMatchesTheBlendedCornerInClosedForm):
+// the lowest gap at attitude a on the corner (L, W).
+double blended_corner_gap_m(const Attitude& a, const SliderGeometryParams& p, double r,
+                            const Eigen::Vector2d& center) {
+  const double t = std::hypot(a.pitch_rad, a.roll_rad);
+  return gap_m(0.0, a, p.length_m - r - center.x(), p.width_m - r - center.y()) +
+         r * (1.0 - std::sqrt(1.0 + t * t));
+}
+
+// What history.csv's min_fly_height_m is made of (ShockSystem::outputs at a state) on the
+// tilted blended box: the corner's closed form, where it lies, never above the nominal point's
+// real-surface gap; and the sharp surface's figures beside it (the Reynolds nodes and the
+// nominal point on the trailing edge lie R (pitch + |roll|) and R pitch lower).
+TEST(Contact, ShockSystemOutputsGiveTheBlendedCornersLowestGap) {
+  Config config = test_support::small_shock_case(24, 20);
+  AirBearingParams abp = air_bearing_params(config);
+  abp.slider = plain_box_slider();
+  const AirBearingCase air(abp);
+  const ContactParams params = contact_params(config);
+  const HeadDiskContact contact(params, air.reynolds);
+  const ModalStructure suspension = suspension_modal_structure(suspension_model_params(config));
+  const ModalStructure disk = disk_modal_structure(disk_structure_params(config));
+  const ShockPulse pulse(ShockShape::kHalfSine, 300.0, 0.5e-3);
+  const double r = params.edge_blend_radius_m;
+  const Eigen::Vector2d center = air.slider.center_m();
+  const double kGapTolerance_m =
+      HeadDiskContact::kSurfaceGapResolution_m * HeadDiskContact::kSurfaceGapResolution_m /
+          (2.0 * r) +
+      HeadDiskContact::kSurfaceGapPruning_m;
+  for (const Attitude& a : {Attitude{20e-9, 1e-3, -0.8e-3}, Attitude{8e-9, 150e-6, -3e-6}}) {
+    const ShockSystem system(air.reynolds, suspension, disk, pulse,
+                             Eigen::VectorXd::Ones(air.reynolds.cells()), a, &contact);
+    const ShockSystemOutputs o = system.outputs(system.initial_memory(), system.initial_state());
+    const double exact = blended_corner_gap_m(a, abp.slider, r, center);
+    std::printf("pitch %.0f urad, roll %.0f urad: min_fly_height %.6f nm at (%.4f, %.4f) mm, "
+                "closed form %.6f nm; nominal %.3f nm (sharp), %.3f nm (real); Reynolds nodes "
+                "%.3f nm\n",
+                a.pitch_rad * 1e6, a.roll_rad * 1e6, o.min_gap.gap_m * 1e9, o.min_gap.x_m * 1e3,
+                o.min_gap.y_m * 1e3, exact * 1e9, o.nominal_fly_height_m * 1e9,
+                o.nominal_surface_gap_m * 1e9, o.min_node_gap.gap_m * 1e9);
+    EXPECT_NEAR(o.min_gap.gap_m, exact, kGapTolerance_m);
+    const double t = std::hypot(a.pitch_rad, a.roll_rad);
+    EXPECT_NEAR(std::hypot(o.min_gap.x_m - (abp.slider.length_m - r),
+                           o.min_gap.y_m - (abp.slider.width_m - r)),
+                r * t / std::sqrt(1.0 + t * t), 1e-6);
+    EXPECT_LE(o.min_gap.gap_m, o.nominal_surface_gap_m);
+    EXPECT_GT(o.min_gap.gap_m - o.min_node_gap.gap_m,
+              0.9 * r * (a.pitch_rad + std::abs(a.roll_rad)));
+    // The nominal point on the trailing edge: the real surface's gap where the face meets the
+    // blend, R inside it, is R pitch above the sharp edge's.
+    const Eigen::Vector2d np = abp.slider.nominal_point_m;
+    ASSERT_EQ(np.x(), abp.slider.length_m);
+    EXPECT_NEAR(o.nominal_surface_gap_m - o.nominal_fly_height_m, r * a.pitch_rad, 1e-15);
+  }
+}
+
+// A corner's sphere 0.2 nm inside the disk between the element centres of its cluster's patch
+// (every centre clear of the disk, so a patch refined only at an interpenetrating element would
+// carry nothing): the onset patch about the lowest point carries an impact force, with the
+// lowest point's penetration.
+TEST(Contact, ACornerInsideTheDiskBetweenTheElementCentresCarriesAForce) {
+  const SliderGeometry slider(plain_box_slider());
+  const ContactParams params = contact_params(default_config());
+  const HeadDiskContact contact(params, slider);
+  Attitude a{0.0, 1e-3, -0.8e-3};
+  a.z_m = -0.2e-9 - blended_corner_gap_m(a, slider.params(), params.edge_blend_radius_m,
+                                          slider.center_m());
+  const HeadDiskContact::SurfaceGap low = contact.lowest_surface_gap(a);
+  ASSERT_NEAR(low.gap_m, -0.2e-9, 1e-12);
+  double cluster_centres_m = std::numeric_limits<double>::infinity();
+  for (const ScreeningCluster& k : contact.surface().clusters(a, 0.0)) {
+    const ContactPatchGeometry g = contact.surface().patch(k);
+    for (int e = 0; e < g.grid.size(); ++e) {
+      const std::size_t u = static_cast<std::size_t>(e);
+      cluster_centres_m =
+          std::min(cluster_centres_m, gap_m(g.surface_gap_m[u], a, g.arm_x_m[u], g.arm_y_m[u]));
+    }
+  }
+  const HeadDiskContact::Loads l = contact.loads(a);
+  std::printf("lowest surface gap %.4f nm; lowest element centre of the clusters' patches "
+              "%.4f nm; impact %.4e N, penetration %.4f nm, %d elements pressed\n",
+              low.gap_m * 1e9, cluster_centres_m * 1e9, l.impact_force_N,
+              l.max_penetration_m * 1e9, l.elements_in_contact);
+  ASSERT_GT(cluster_centres_m, 0.0);
+  EXPECT_GT(l.impact_force_N, 0.0);
+  EXPECT_GT(l.elements_in_contact, 0);
+  // No element deeper than the lowest point (to the search's resolution), and the refined
+  // patch's nearest centre to it within a few percent of its depth.
+  EXPECT_LE(l.max_penetration_m, -low.gap_m + 1e-11);
+  EXPECT_GT(l.max_penetration_m, 0.9 * -low.gap_m);
+}
+
+// A corner's sphere of radius R, tilted so that its lowest point lies 1 um from the inset
+// corner (well inside the sphere's part of the surface for contacts of ~0.2 um), pressed by
+// delta into the elastic half-space.
+struct SphereCase {
+  SliderGeometry slider{plain_box_slider()};
+  ContactParams params;
+  Attitude tilt{0.0, 0.15, -0.15};
+  explicit SphereCase(double hardness_Pa) : params(contact_params(default_config())) {
+    params.hardness_Pa = hardness_Pa;
+    params.summit_density_per_m2 = 1e-30;  // no asperity loads
+  }
+  Attitude at_depth(double delta_m) const {
+    Attitude a = tilt;
+    a.z_m = -delta_m - blended_corner_gap_m(a, slider.params(), params.edge_blend_radius_m,
+                                            slider.center_m());
+    return a;
+  }
+};
+
+// Hertz: a rigid sphere pressed delta into the half-space stores U = (8/15) E' sqrt(R)
+// delta^(5/2) (the work of F = (4/3) E' sqrt(R) delta^(3/2)); the patch's elastic energy
+// (A/2) p'Kp matches it to the patch's discretization (the force's own error, ~1 %).
+TEST(Contact, ElasticEnergyOfASphereIsHertzs) {
+  const SphereCase c(1e20);
+  const HeadDiskContact contact(c.params, c.slider);
+  const double r = c.params.edge_blend_radius_m, e_modulus = c.params.composite_modulus_Pa;
+  constexpr double kDiscretizationTolerance = 0.03;
+  for (double delta : {2e-9, 5e-9}) {
+    HeadDiskContact::Energy energy;
+    const HeadDiskContact::Loads l =
+        contact.loads(c.at_depth(delta), Attitude{}, ContactHistory{}, nullptr, nullptr, &energy);
+    const double hertz_force = (4.0 / 3.0) * e_modulus * std::sqrt(r) * std::pow(delta, 1.5);
+    const double hertz_energy = (8.0 / 15.0) * e_modulus * std::sqrt(r) * std::pow(delta, 2.5);
+    std::printf("delta %.1f nm: force %.5e N (Hertz %.5e), elastic energy %.5e J (Hertz %.5e), "
+                "plastic %.1e J\n",
+                delta * 1e9, l.impact_force_N, hertz_force, energy.elastic_J, hertz_energy,
+                energy.plastic_J);
+    EXPECT_NEAR(l.impact_force_N / hertz_force, 1.0, kDiscretizationTolerance);
+    EXPECT_NEAR(energy.elastic_J / hertz_energy, 1.0, kDiscretizationTolerance);
+    EXPECT_EQ(energy.plastic_J, 0.0);
+  }
+}
+
+// The powers are the rates of the energies: at a fixed patch (the same active elements for
+// +/- a tiny step) -dU_el/dt and -dU_pl/dt by central differences along the rate, elastic and
+// plastic (the hardness capping the middle of the contact); and the three impact powers sum to
+// the impact loads' power.
+TEST(Contact, ContactPowersAreTheRatesOfItsEnergies) {
+  const Attitude rate{-0.02, 0.3, 0.2};  // m/s, rad/s
+  for (double hardness : {1e20, 1e9}) {
+    const SphereCase c(hardness);
+    const HeadDiskContact contact(c.params, c.slider);
+    const Attitude a = c.at_depth(5e-9);
+    ContactHistory history;
+    history.impact_speed_m_per_s = 0.05;
+    HeadDiskContact::Energy e;
+    const HeadDiskContact::Loads l = contact.loads(a, rate, history, nullptr, nullptr, &e);
+    ASSERT_GT(l.elements_in_contact, 0);
+    const double dt = 1e-9 / 0.02 * 1e-3;  // the gap moves by ~1e-12 m
+    const auto energy_at = [&](double s) {
+      const Attitude b{a.z_m + s * rate.z_m, a.pitch_rad + s * rate.pitch_rad,
+                       a.roll_rad + s * rate.roll_rad};
+      HeadDiskContact::Energy out;
+      contact.loads(b, rate, history, nullptr, nullptr, &out);
+      return out;
+    };
+    const HeadDiskContact::Energy ahead = energy_at(dt), behind = energy_at(-dt);
+    const double elastic_rate = (ahead.elastic_J - behind.elastic_J) / (2.0 * dt);
+    const double plastic_rate = (ahead.plastic_J - behind.plastic_J) / (2.0 * dt);
+    const Eigen::Vector3d w(rate.z_m, rate.pitch_rad, rate.roll_rad);
+    std::printf("hardness %.0e Pa: %d elements pressed, %d plastic; elastic power %.6e W "
+                "(-dU/dt %.6e), plastic %.6e W (-dU/dt %.6e), damping %.6e W; impact . rate "
+                "%.6e W\n",
+                hardness, l.elements_in_contact, l.plastic_elements, e.elastic_power_W,
+                -elastic_rate, e.plastic_power_W, -plastic_rate, e.damping_power_W,
+                l.impact.dot(w));
+    const double scale = std::abs(e.elastic_power_W) + std::abs(e.plastic_power_W);
+    EXPECT_NEAR(e.elastic_power_W, -elastic_rate, 1e-5 * scale);
+    EXPECT_NEAR(e.plastic_power_W, -plastic_rate, 1e-5 * scale);
+    EXPECT_LT(e.damping_power_W, 0.0);  // approaching: the damping takes energy
+    EXPECT_NEAR(e.elastic_power_W + e.plastic_power_W + e.damping_power_W, l.impact.dot(w),
+                1e-12 * (scale + std::abs(e.damping_power_W)));
+    if (hardness < 1e12) {
+      EXPECT_GT(l.plastic_elements, 0);
+      EXPECT_GT(e.plastic_J, 0.0);
+    }
+  }
+}
+
+// A point mass dropped on the corner's sphere along z (the tilt fixed), under the contact's
+// impact loads with its approach speed recorded (as accepted_history records it), by RK4 with
+// the energies' works integrated beside it: every element approaches at the same rate, so the
+// patch's force is its law of the depth times one damping factor and the rebound ratio is e
+// (the calibration, header). With e = 1 the damping's work is exactly zero and the kinetic
+// energy comes back; with e = 0.5 the damping dissipates (1 - e^2) of the entry energy; the
+// elastic and plastic works return to zero with U_el and U_pl after the release. What is left
+// is RK4's error at 600 steps with the patch's force law kinked where its refinement changes.
+TEST(Contact, DropsDissipateOneMinusESquaredOfTheEntryEnergyInTheDamping) {
+  constexpr double kMass_kg = 5.8e-7, kSpeed_m_per_s = 0.01;
+  constexpr double kEnergyTolerance = 2e-3;  // of the entry energy
+  for (double restitution : {1.0, 0.5}) {
+    SphereCase c(1e20);
+    c.params.coefficient_of_restitution = restitution;
+    c.params.patch_elements = 8;
+    const HeadDiskContact contact(c.params, c.slider);
+    ContactHistory history;
+    history.impact_speed_m_per_s = kSpeed_m_per_s;
+    // State: z, dz/dt, and the works of the elastic, plastic and damping powers.
+    using State = Eigen::Matrix<double, 5, 1>;
+    const double z_touch = c.at_depth(0.0).z_m;
+    const auto derivative = [&](const State& s) {
+      Attitude a = c.tilt;
+      a.z_m = s[0];
+      HeadDiskContact::Energy e;
+      const HeadDiskContact::Loads l =
+          contact.loads(a, Attitude{s[1], 0.0, 0.0}, history, nullptr, nullptr, &e);
+      State d;
+      d << s[1], l.impact_force_N / kMass_kg, e.elastic_power_W, e.plastic_power_W,
+          e.damping_power_W;
+      return d;
+    };
+    // Hertz's contact time, 3.2 (m^2 / (E'^2 R v))^(1/5), sets the step.
+    const double k = (4.0 / 3.0) * c.params.composite_modulus_Pa *
+                     std::sqrt(c.params.edge_blend_radius_m);
+    const double duration =
+        3.22 * std::pow(kMass_kg * kMass_kg / (k * k * kSpeed_m_per_s), 0.2);
+    const double dt = duration / 600.0;
+    State s;
+    s << z_touch + 0.5 * dt * kSpeed_m_per_s, -kSpeed_m_per_s, 0.0, 0.0, 0.0;
+    State at_deepest = s;  // the last approaching state
+    int steps = 0;
+    for (; steps < 20000 && !(s[1] > 0.0 && s[0] > z_touch); ++steps) {
+      const State k1 = derivative(s), k2 = derivative(s + 0.5 * dt * k1),
+                  k3 = derivative(s + 0.5 * dt * k2), k4 = derivative(s + dt * k3);
+      s += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+      if (s[1] < 0.0) at_deepest = s;
+    }
+    Attitude at_exit = c.tilt;
+    at_exit.z_m = s[0];
+    HeadDiskContact::Energy exit;
+    contact.loads(at_exit, Attitude{s[1], 0.0, 0.0}, history, nullptr, nullptr, &exit);
+    const double entry_J = 0.5 * kMass_kg * kSpeed_m_per_s * kSpeed_m_per_s;
+    const double exit_J = 0.5 * kMass_kg * s[1] * s[1];
+    const double dissipated_J = -s[4];
+    // At the deepest point the entry energy is in the works: stored (-W_el - W_pl, with the
+    // speed ~0 there) and dissipated.
+    const double deepest_J = -(at_deepest[2] + at_deepest[3] + at_deepest[4]) +
+                             0.5 * kMass_kg * at_deepest[1] * at_deepest[1];
+    std::printf("e = %.1f: %d steps, rebound %.6f m/s, kinetic energy lost %.6e of the entry's, "
+                "damping's %.6e (1 - e^2 = %.3f); elastic work %.2e J, plastic %.2e J at the "
+                "exit; works and kinetic energy at the deepest point %.6e of the entry's\n",
+                restitution, steps, s[1], (entry_J - exit_J) / entry_J, dissipated_J / entry_J,
+                1.0 - restitution * restitution, s[2], s[3], deepest_J / entry_J);
+    EXPECT_NEAR(dissipated_J / entry_J, 1.0 - restitution * restitution, kEnergyTolerance);
+    EXPECT_NEAR((entry_J - exit_J) / entry_J, 1.0 - restitution * restitution, kEnergyTolerance);
+    EXPECT_NEAR((s[2] + s[3]) / entry_J, 0.0, kEnergyTolerance);
+    EXPECT_NEAR(deepest_J / entry_J, 1.0, kEnergyTolerance);
+    EXPECT_EQ(exit.elastic_J, 0.0);
+    EXPECT_EQ(exit.plastic_J, 0.0);
+    if (restitution == 1.0) {
+      EXPECT_EQ(s[4], 0.0);
+    }
+  }
 }
 
 }  // namespace
