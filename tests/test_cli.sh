@@ -193,6 +193,8 @@ TOML
     [ "$(wc -l < runout/history.csv)" -gt 10 ] || fail "history.csv has too few rows"
     # The energy balance's columns end the row; its summary keys.
     expect_in runout/history.csv "newton_iterations,energy_kinetic_J,energy_strain_J,work_shock_J,work_air_bearing_J,work_contact_J,work_suspension_contacts_J,dissipated_damping_J,energy_residual_J,energy_residual_bound_J"
+    # Then the real surface's gaps and the contact's work by parts.
+    expect_in runout/history.csv "energy_residual_bound_J,min_fly_height_x_m,min_fly_height_y_m,nominal_surface_gap_m,min_node_gap_m,work_contact_asperity_J,work_contact_elastic_J,work_contact_plastic_J,work_contact_damping_J,work_contact_remainder_J,contact_elastic_energy_J,contact_plastic_energy_J"
     for key in energy_residual_max_relative energy_residual_bound_relative \
                '"energy_largest_term": "work_shock_J"'; do
       expect_in runout/summary.json "$key"

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <vector>
 
 namespace opshock {
@@ -56,6 +57,29 @@ TEST(EnergyBalanceSlap, ClosesThroughTheBreakAndTheSlaps) {
               residual, bound, contact, air, damping);
   ASSERT_GT(s.max_impact_force_N, 0.0);
   EXPECT_LE(std::abs(residual), bound);
+
+  // The head-disk contact's parts sum to its work at every row, to the rounding of the sums (a
+  // few ulps of the parts' size per step).
+  double worst_J = 0.0, size_J = 0.0;
+  for (const ShockHistoryRow& r : run.history) {
+    const EnergyTerms& e = r.energy;
+    const double parts = e.work_contact_asperity_J + e.work_contact_elastic_J +
+                         e.work_contact_plastic_J + e.work_contact_damping_J +
+                         e.work_contact_remainder_J;
+    worst_J = std::max(worst_J, std::abs(parts - e.work_contact_J));
+    size_J = std::max({size_J, std::abs(e.work_contact_asperity_J), std::abs(e.work_contact_elastic_J),
+                       std::abs(e.work_contact_plastic_J), std::abs(e.work_contact_damping_J),
+                       std::abs(e.work_contact_J)});
+  }
+  std::printf("contact work at the end %.4e J: asperity %.4e, elastic %.4e, plastic %.4e, "
+              "damping %.4e, remainder %.4e; stored U_el %.4e, U_pl %.4e J; parts against the "
+              "total: %.3e J at worst\n",
+              b.work_contact_J, b.work_contact_asperity_J, b.work_contact_elastic_J,
+              b.work_contact_plastic_J, b.work_contact_damping_J, b.work_contact_remainder_J,
+              b.contact_elastic_energy_J, b.contact_plastic_energy_J, worst_J);
+  EXPECT_LT(b.work_contact_damping_J, 0.0);
+  EXPECT_LE(worst_J, 16.0 * std::numeric_limits<double>::epsilon() * size_J *
+                         static_cast<double>(run.history.size()));
   // W_contact -> -W_contact, W_air -> -W_air, D -> -D.
   EXPECT_GT(std::abs(residual - 2.0 * contact), kMutationMargin * bound);
   EXPECT_GT(std::abs(residual + 2.0 * air), kMutationMargin * bound);
