@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace opshock {
 
@@ -133,6 +134,9 @@ ReynoldsModel::ReynoldsModel(const SliderGeometry& slider, TensorGrid grid,
   if (!(air_.viscosity_Pa_s > 0.0) || !(air_.mean_free_path_m > 0.0) ||
       !(air_.ambient_pressure_Pa > 0.0))
     throw std::invalid_argument("AirProperties: viscosity, mean free path and pressure must be > 0");
+  if (options_.threads < 1)
+    throw std::invalid_argument("ReynoldsOptions: threads must be >= 1, not " +
+                                std::to_string(options_.threads));
 
   const auto& params = slider_.params();
   length_m_ = params.length_m;
@@ -180,6 +184,14 @@ ReynoldsModel::ReynoldsModel(const SliderGeometry& slider, TensorGrid grid,
       const Eigen::Vector2d p(grid_.x.centers[i], grid_.y.faces[j]);
       lambda_y_north_[j * nx + i] = lambda_per_velocity * disk_.velocity_m_per_s(p, center_m_).y();
     }
+  // Each cell's row holds its own pressure, its neighbours' and the three attitude columns.
+  jacobian_row_start_.assign(static_cast<std::size_t>(ny) + 1, 0);
+  for (int j = 0; j < ny; ++j) {
+    const int neighbours_across = (j > 0 ? 1 : 0) + (j < ny - 1 ? 1 : 0);
+    const int row_entries = nx * (1 + neighbours_across + 3) + 2 * (nx - 1);
+    jacobian_row_start_[static_cast<std::size_t>(j) + 1] =
+        jacobian_row_start_[static_cast<std::size_t>(j)] + static_cast<std::size_t>(row_entries);
+  }
 }
 
 JacobianEntries ReynoldsModel::jacobian_entries(const Offsets& at) const {
@@ -204,6 +216,8 @@ void ReynoldsModel::cell_coefficients(const Eigen::VectorXd& x, const Offsets& a
   const int n = cells();
   out.resize(static_cast<std::size_t>(n));
   const double z = x[at.attitude], pitch = x[at.attitude + 1], roll = x[at.attitude + 2];
+  const int threads = options_.threads;
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
   for (int c = 0; c < n; ++c) {
     const double h_m = gap_m(geometric_gap_m_[c], z, pitch, roll, arm_x_m_[c], arm_y_m_[c]);
     const RoughnessFlow f = roughness_.at(h_m);
@@ -236,60 +250,52 @@ void ReynoldsModel::evaluate(const Eigen::VectorXd& x, const Offsets& at,
     evaluate_rows<false>(x, at, time, residual, nullptr);
 }
 
+namespace {
+
 // Stencil positions of a row's neighbours.
 enum StencilPosition { kSelf = 0, kWest = 1, kEast = 2, kSouth = 3, kNorth = 4 };
 
-struct ReynoldsModel::RowJacobian {
+// One cell's row being summed: its residual and, with kJacobian, its derivatives by the
+// pressures and gaps of its stencil.
+template <bool kJacobian>
+struct CellSum {
+  double residual = 0.0;
   double dp[5] = {0, 0, 0, 0, 0};  // d(residual)/d(P) of self, W, E, S, N
   double dh[5] = {0, 0, 0, 0, 0};  // d(residual)/d(H) of self, W, E, S, N
-};
 
-template <bool kJacobian>
-struct ReynoldsModel::RowSums {
-  Eigen::VectorXd& residual;
-  int pressure;                   // the rows' offset in residual
-  std::vector<RowJacobian> jacobian;  // per cell; empty without kJacobian
-
-  RowSums(Eigen::VectorXd& r, int offset, int cells)
-      : residual(r), pressure(offset),
-        jacobian(kJacobian ? static_cast<std::size_t>(cells) : 0) {
-    for (int c = 0; c < cells; ++c) residual[pressure + c] = 0.0;
-  }
-  // Adds a face flux m (from `left` to `right`) times the face length to both cells' rows:
-  // + for the cell it leaves, - for the one it enters. A cell index -1 is the boundary.
-  // dir_left: the position of `right` in left's stencil; dir_right: of `left` in right's.
-  void add_face(int left, int right, const FaceFlux& f, double length, int dir_left,
-                int dir_right) {
-    if (left >= 0) {
-      residual[pressure + left] += f.m * length;
-      if constexpr (kJacobian) {
-        RowJacobian& r = jacobian[static_cast<std::size_t>(left)];
-        r.dp[kSelf] += f.dm_dp_left * length;
-        r.dh[kSelf] += f.dm_dh_left * length;
-        if (right >= 0) {
-          r.dp[dir_left] += f.dm_dp_right * length;
-          r.dh[dir_left] += f.dm_dh_right * length;
-        } else {
-          r.dh[kSelf] += f.dm_dh_right * length;  // the boundary side carries left's gap
-        }
+  // Adds a face's flux f (from its left cell to its right one) times the face length, for the
+  // face's left cell (the flux leaves it: +). `neighbour`: the right side is a cell, at stencil
+  // position `dir`; else the slider's edge, whose side carries this cell's gap.
+  void add_leaving(const FaceFlux& f, double length, bool neighbour, int dir) {
+    residual += f.m * length;
+    if constexpr (kJacobian) {
+      dp[kSelf] += f.dm_dp_left * length;
+      dh[kSelf] += f.dm_dh_left * length;
+      if (neighbour) {
+        dp[dir] += f.dm_dp_right * length;
+        dh[dir] += f.dm_dh_right * length;
+      } else {
+        dh[kSelf] += f.dm_dh_right * length;
       }
     }
-    if (right >= 0) {
-      residual[pressure + right] -= f.m * length;
-      if constexpr (kJacobian) {
-        RowJacobian& r = jacobian[static_cast<std::size_t>(right)];
-        r.dp[kSelf] -= f.dm_dp_right * length;
-        r.dh[kSelf] -= f.dm_dh_right * length;
-        if (left >= 0) {
-          r.dp[dir_right] -= f.dm_dp_left * length;
-          r.dh[dir_right] -= f.dm_dh_left * length;
-        } else {
-          r.dh[kSelf] -= f.dm_dh_left * length;
-        }
+  }
+  // The same for the face's right cell (the flux enters it: -).
+  void add_entering(const FaceFlux& f, double length, bool neighbour, int dir) {
+    residual -= f.m * length;
+    if constexpr (kJacobian) {
+      dp[kSelf] -= f.dm_dp_right * length;
+      dh[kSelf] -= f.dm_dh_right * length;
+      if (neighbour) {
+        dp[dir] -= f.dm_dp_left * length;
+        dh[dir] -= f.dm_dh_left * length;
+      } else {
+        dh[kSelf] -= f.dm_dh_left * length;
       }
     }
   }
 };
+
+}  // namespace
 
 template <bool kJacobian>
 void ReynoldsModel::evaluate_rows(const Eigen::VectorXd& x, const Offsets& at,
@@ -297,98 +303,113 @@ void ReynoldsModel::evaluate_rows(const Eigen::VectorXd& x, const Offsets& at,
                                   std::vector<double>* jacobian_values) const {
   std::vector<CellCoefficients> cc;
   cell_coefficients(x, at, cc);
-  RowSums<kJacobian> sums(residual, at.pressure, cells());
-  add_face_fluxes(cc, sums);
-  if (time && time->history_per_s) add_time_term(cc, *time, sums);
-  if constexpr (kJacobian) write_jacobian_values(cc, sums.jacobian, *jacobian_values);
+  std::vector<FaceFlux> y_faces;
+  y_face_fluxes<kJacobian>(cc, y_faces);
+  const ReynoldsTimeTerm* storage_term = time && time->history_per_s ? time : nullptr;
+  double* values = nullptr;
+  if constexpr (kJacobian) {
+    jacobian_values->resize(jacobian_row_start_.back());
+    values = jacobian_values->data();
+  }
+  const int ny = grid_.ny(), threads = options_.threads;
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
+  for (int j = 0; j < ny; ++j)
+    sum_grid_row<kJacobian>(j, cc, y_faces, storage_term, at.pressure, residual, values);
 }
 
+// The flux through a face between cells `left` and `right` (-1: the slider's edge), from the
+// two cells' coefficients and the half-cell lengths (non-dimensional).
 template <bool kJacobian>
-void ReynoldsModel::add_face_fluxes(const std::vector<CellCoefficients>& cc,
-                                    RowSums<kJacobian>& rows) const {
-  const int nx = grid_.nx(), ny = grid_.ny();
+auto ReynoldsModel::flux_between(const std::vector<CellCoefficients>& cc, int left,
+                                     int right, double half_l, double half_r,
+                                     double lambda) const {
   auto side_of = [&](int c, double distance) {
     const CellCoefficients& k = cc[static_cast<std::size_t>(c)];
     return Side{k.p, k.h, k.dh, k.d, k.dd_dp, k.dd_dh, distance};
   };
+  if (left < 0) return edge_flux<kJacobian>(side_of(right, half_r), lambda, false);
+  if (right < 0) return edge_flux<kJacobian>(side_of(left, half_l), lambda, true);
+  return face_flux<kJacobian>(side_of(left, half_l), side_of(right, half_r), lambda);
+}
+
+template <bool kJacobian, class Faces>
+void ReynoldsModel::y_face_fluxes(const std::vector<CellCoefficients>& cc, Faces& faces) const {
+  const int nx = grid_.nx(), ny = grid_.ny(), threads = options_.threads;
   const double inv_l = 1.0 / length_m_;
-  // The flux through a face between cells `left` and `right` (-1: the slider's edge).
-  auto flux = [&](int left, int right, double half_l, double half_r, double lambda) {
-    if (left < 0) return edge_flux<kJacobian>(side_of(right, half_r), lambda, false);
-    if (right < 0) return edge_flux<kJacobian>(side_of(left, half_l), lambda, true);
-    return face_flux<kJacobian>(side_of(left, half_l), side_of(right, half_r), lambda);
-  };
-  // x faces (normal +X), face length dY.
-  for (int j = 0; j < ny; ++j) {
-    const double len = grid_.y.widths[j] * inv_l;
-    for (int i = 0; i <= nx; ++i) {
-      const int left = i > 0 ? grid_.index(i - 1, j) : -1;
-      const int right = i < nx ? grid_.index(i, j) : -1;
-      const double half_l = i > 0 ? 0.5 * grid_.x.widths[i - 1] * inv_l : 0.0;
-      const double half_r = i < nx ? 0.5 * grid_.x.widths[i] * inv_l : 0.0;
-      rows.add_face(left, right,
-                    flux(left, right, half_l, half_r, lambda_x_east_[j * (nx + 1) + i]), len,
-                    kEast, kWest);
-    }
-  }
-  // y faces (normal +Y), face length dX.
+  faces.resize(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny + 1));
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
   for (int j = 0; j <= ny; ++j) {
     for (int i = 0; i < nx; ++i) {
-      const double len = grid_.x.widths[i] * inv_l;
       const int left = j > 0 ? grid_.index(i, j - 1) : -1;
       const int right = j < ny ? grid_.index(i, j) : -1;
       const double half_l = j > 0 ? 0.5 * grid_.y.widths[j - 1] * inv_l : 0.0;
       const double half_r = j < ny ? 0.5 * grid_.y.widths[j] * inv_l : 0.0;
-      rows.add_face(left, right, flux(left, right, half_l, half_r, lambda_y_north_[j * nx + i]),
-                    len, kNorth, kSouth);
+      faces[static_cast<std::size_t>(j * nx + i)] =
+          flux_between<kJacobian>(cc, left, right, half_l, half_r, lambda_y_north_[j * nx + i]);
     }
   }
 }
 
-template <bool kJacobian>
-void ReynoldsModel::add_time_term(const std::vector<CellCoefficients>& cc,
-                                  const ReynoldsTimeTerm& time, RowSums<kJacobian>& rows) const {
+template <bool kJacobian, class Faces>
+void ReynoldsModel::sum_grid_row(int j, const std::vector<CellCoefficients>& cc,
+                                 const Faces& y_faces,
+                                 const ReynoldsTimeTerm* time, int pressure,
+                                 Eigen::VectorXd& residual, double* values) const {
+  const int nx = grid_.nx(), ny = grid_.ny();
   const double inv_l = 1.0 / length_m_;
-  for (int j = 0; j < grid_.ny(); ++j)
-    for (int i = 0; i < grid_.nx(); ++i) {
-      const int c = grid_.index(i, j);
-      const CellCoefficients& k = cc[static_cast<std::size_t>(c)];
+  const double x_face_length = grid_.y.widths[j] * inv_l;  // x faces (normal +X): dY
+  // The x face i of this row, between cells i - 1 and i (-1 beyond the edges).
+  auto x_face = [&](int i) {
+    const int left = i > 0 ? grid_.index(i - 1, j) : -1;
+    const int right = i < nx ? grid_.index(i, j) : -1;
+    const double half_l = i > 0 ? 0.5 * grid_.x.widths[i - 1] * inv_l : 0.0;
+    const double half_r = i < nx ? 0.5 * grid_.x.widths[i] * inv_l : 0.0;
+    return flux_between<kJacobian>(cc, left, right, half_l, half_r,
+                                   lambda_x_east_[j * (nx + 1) + i]);
+  };
+  std::size_t w = kJacobian ? jacobian_row_start_[static_cast<std::size_t>(j)] : 0;
+  FaceFlux west = x_face(0);
+  for (int i = 0; i < nx; ++i) {
+    const int c = grid_.index(i, j);
+    const FaceFlux east = x_face(i + 1);
+    const double y_face_length = grid_.x.widths[i] * inv_l;  // y faces (normal +Y): dX
+    CellSum<kJacobian> sum;
+    sum.add_entering(west, x_face_length, i > 0, kWest);
+    sum.add_leaving(east, x_face_length, i < nx - 1, kEast);
+    sum.add_entering(y_faces[static_cast<std::size_t>(j * nx + i)], y_face_length, j > 0,
+                     kSouth);
+    sum.add_leaving(y_faces[static_cast<std::size_t>((j + 1) * nx + i)], y_face_length,
+                    j < ny - 1, kNorth);
+    const CellCoefficients& k = cc[static_cast<std::size_t>(c)];
+    if (time) {
+      // sigma_t A (c0 P H_T + history), A the non-dimensional cell area.
       const double area = grid_.area(i, j) * inv_l * inv_l;
       const double coef = sigma_s_ * area;
-      rows.residual[rows.pressure + c] +=
-          coef * (time.c0_per_s * k.p * k.hs + (*time.history_per_s)[c]);
+      sum.residual += coef * (time->c0_per_s * k.p * k.hs + (*time->history_per_s)[c]);
       if constexpr (kJacobian) {
-        RowJacobian& r = rows.jacobian[static_cast<std::size_t>(c)];
-        r.dp[kSelf] += coef * time.c0_per_s * k.hs;
-        r.dh[kSelf] += coef * time.c0_per_s * k.p * k.dhs;
+        sum.dp[kSelf] += coef * time->c0_per_s * k.hs;
+        sum.dh[kSelf] += coef * time->c0_per_s * k.p * k.dhs;
       }
     }
-}
-
-void ReynoldsModel::write_jacobian_values(const std::vector<CellCoefficients>& cc,
-                                          const std::vector<RowJacobian>& rows,
-                                          std::vector<double>& v) const {
-  const int nx = grid_.nx(), ny = grid_.ny();
-  v.resize(static_cast<std::size_t>(cells()) * 8);
-  std::size_t w = 0;
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const int c = grid_.index(i, j);
-      const RowJacobian& r = rows[static_cast<std::size_t>(c)];
+    residual[pressure + c] = sum.residual;
+    if constexpr (kJacobian) {
+      // Self, W, E, S, N pressures, then z, pitch, roll, each attitude derivative summing
+      // dR/dH_k dH_k/da over the stencil cells k.
       const int nb[5] = {c, i > 0 ? c - 1 : -1, i < nx - 1 ? c + 1 : -1, j > 0 ? c - nx : -1,
                          j < ny - 1 ? c + nx : -1};
       double da[3] = {0, 0, 0};
-      for (int k = 0; k < 5; ++k) {
-        if (nb[k] < 0) continue;
-        v[w++] = r.dp[k];
-        const CellCoefficients& kk = cc[static_cast<std::size_t>(nb[k])];
-        da[0] += r.dh[k] * kk.dh_dz;
-        da[1] += r.dh[k] * kk.dh_dpitch;
-        da[2] += r.dh[k] * kk.dh_droll;
+      for (int s = 0; s < 5; ++s) {
+        if (nb[s] < 0) continue;
+        values[w++] = sum.dp[s];
+        const CellCoefficients& ks = cc[static_cast<std::size_t>(nb[s])];
+        da[0] += sum.dh[s] * ks.dh_dz;
+        da[1] += sum.dh[s] * ks.dh_dpitch;
+        da[2] += sum.dh[s] * ks.dh_droll;
       }
-      for (double d : da) v[w++] = d;
+      for (double d : da) values[w++] = d;
     }
-  v.resize(w);
+    west = east;
+  }
 }
 
 Eigen::VectorXd ReynoldsModel::storage(const Eigen::VectorXd& x, const Offsets& at) const {

@@ -55,6 +55,9 @@ struct ReynoldsOptions {
   // Include the moments of the air's shear stress on the ABS about the load point, a slider
   // thickness above it (DESIGN.md 2.1), in the pitch and roll moments.
   bool shear_moments = false;
+  // Threads the evaluation shares its cells and grid rows among (>= 1; the results do not
+  // depend on it).
+  int threads = 1;
 };
 
 // Air-bearing loads on the slider about its centre; signs of DESIGN.md 1: force along +z
@@ -155,28 +158,31 @@ class ReynoldsModel {
 
  private:
   struct CellCoefficients;
-  // The derivatives of one row by the pressures and gaps of its stencil (defined in the .cpp).
-  struct RowJacobian;
-  // The rows being summed: the residual and, with kJacobian, each row's RowJacobian.
-  template <bool kJacobian>
-  struct RowSums;
   // evaluate() with and without the Jacobian, so that a residual alone skips the derivatives:
-  // the face fluxes, then the time term, then the Jacobian values.
+  // the cells' coefficients, the y faces' fluxes, then each grid row's sums (its x faces'
+  // fluxes computed in passing), the cells and the rows shared among options().threads
+  // threads. Given the coefficients and the y faces every grid row is independent of the
+  // others, and each cell's row is summed in one fixed order (west, east, south, north face,
+  // then the time term): the result is the same, bit for bit, at any number of threads.
   template <bool kJacobian>
   void evaluate_rows(const Eigen::VectorXd& x, const Offsets& at, const ReynoldsTimeTerm* time,
                      Eigen::VectorXd& residual, std::vector<double>* jacobian_values) const;
-  // Adds every face's flux times its length to the rows of the two cells it separates: the x
-  // faces row by row, then the y faces.
+  // The flux through a face between cells `left` and `right` (-1: the slider's edge), from the
+  // half-cell lengths and the face's Lambda (non-dimensional); the .cpp's FaceFlux.
   template <bool kJacobian>
-  void add_face_fluxes(const std::vector<CellCoefficients>& cc, RowSums<kJacobian>& rows) const;
-  // Adds the time term sigma_t A (c0 P H_T + history), A the non-dimensional cell area.
-  template <bool kJacobian>
-  void add_time_term(const std::vector<CellCoefficients>& cc, const ReynoldsTimeTerm& time,
-                     RowSums<kJacobian>& rows) const;
-  // The values in the order of jacobian_entries(): self, W, E, S, N pressures, then z, pitch,
-  // roll, each attitude derivative summing dR/dH_k dH_k/da over the stencil cells k.
-  void write_jacobian_values(const std::vector<CellCoefficients>& cc,
-                             const std::vector<RowJacobian>& rows, std::vector<double>& v) const;
+  auto flux_between(const std::vector<CellCoefficients>& cc, int left, int right, double half_l,
+                    double half_r, double lambda) const;
+  // The fluxes of the y faces (normal +Y; face row j = 0..ny at index j nx + i) into `faces`,
+  // a std::vector of the .cpp's FaceFlux.
+  template <bool kJacobian, class Faces>
+  void y_face_fluxes(const std::vector<CellCoefficients>& cc, Faces& faces) const;
+  // Grid row j's residuals, at residual[pressure + c], and, with kJacobian, its Jacobian values
+  // from values[jacobian_row_start_[j]] on, in the order of jacobian_entries(): self, W, E,
+  // S, N pressures, then z, pitch, roll. `time`: the time term, or null.
+  template <bool kJacobian, class Faces>
+  void sum_grid_row(int j, const std::vector<CellCoefficients>& cc, const Faces& y_faces,
+                    const ReynoldsTimeTerm* time, int pressure, Eigen::VectorXd& residual,
+                    double* values) const;
   void cell_coefficients(const Eigen::VectorXd& x, const Offsets& at,
                          std::vector<CellCoefficients>& cells) const;
 
@@ -198,6 +204,7 @@ class ReynoldsModel {
   std::vector<double> arm_y_m_;          // y_cell - y_c
   std::vector<double> lambda_x_east_;    // Lambda_x at the east face of cell (i, j), i = 0..nx
   std::vector<double> lambda_y_north_;   // Lambda_y at the north face, j = 0..ny
+  std::vector<std::size_t> jacobian_row_start_;  // grid row j's first Jacobian value, j = 0..ny
   Eigen::Matrix<double, 3, Eigen::Dynamic> load_gradient_;  // pressure part, constant
   std::vector<Eigen::Vector2d> velocity_m_per_s_;          // disk velocity at cell centres
 };
