@@ -22,6 +22,7 @@ add_library(opshock_core
   tensor_grid.cpp
   quadrature.cpp
   amplitude_spectrum.cpp
+  thread_count.cpp
 )
 add_library(opshock::core ALIAS opshock_core)
 target_include_directories(opshock_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -204,6 +204,7 @@ struct SolverConfig {
   double initial_step_s = 0.0;
   double max_step_s = 0.0;
   double min_step_s = 0.0;
+  int threads = 0;  // threads of one run; 0: the cores the process may use
 };
 
 struct Config {

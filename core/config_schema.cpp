@@ -439,6 +439,13 @@ std::vector<KeySpec> build_keys() {
            "largest time step (s)"),
       real(OPSHOCK_FIELD(solver, min_step_s), 1e-12, left_open(0.0, 1.0),
            "smallest time step before the run gives up (s), <= initial_step_s <= max_step_s"),
+      integer(OPSHOCK_FIELD(solver, threads), 1, closed(0, 1024),
+              "threads of one run: 1 = serial, 0 = the cores this process may use (its CPU "
+              "affinity); the Reynolds rows' residual and Jacobian are shared among them, with "
+              "the same results bit for bit at any count; 1 by default because on a machine "
+              "whose cores other jobs keep busy a second thread made runs slower "
+              "(docs/performance.md, \"Threads\"); with 0 the points of a sweep or study share "
+              "the cores (each of N points at a time gets cores / N threads)"),
   };
   return keys;
 }

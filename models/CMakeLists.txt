@@ -18,7 +18,7 @@ add_library(opshock_models
   suspension_contacts.cpp
 )
 add_library(opshock::models ALIAS opshock_models)
-# OpenMP (GCC's libgomp) shares the Reynolds evaluation's cells and rows among threads.
-find_package(OpenMP REQUIRED COMPONENTS CXX)
+# std::thread shares the Reynolds evaluation's cells and rows among threads.
+find_package(Threads REQUIRED)
 target_link_libraries(opshock_models PUBLIC opshock::core PRIVATE opshock::build_flags
-                      OpenMP::OpenMP_CXX)
+                      Threads::Threads)

@@ -1,5 +1,6 @@
 #include "models/reynolds.hpp"
 
+#include "core/parallel_chunks.hpp"
 #include "models/bernoulli.hpp"
 #include "models/flow_factor.hpp"
 
@@ -12,6 +13,10 @@
 namespace opshock {
 
 namespace {
+
+// The chunks of cells and grid rows the threads take as they become free (parallel_chunks).
+constexpr int kCellChunk = 1024;  // cells
+constexpr int kRowChunk = 4;      // grid rows
 
 // The gap of the shear stress, h_T [m], and dh_T/dh.
 struct FlowGap {
@@ -216,29 +221,29 @@ void ReynoldsModel::cell_coefficients(const Eigen::VectorXd& x, const Offsets& a
   const int n = cells();
   out.resize(static_cast<std::size_t>(n));
   const double z = x[at.attitude], pitch = x[at.attitude + 1], roll = x[at.attitude + 2];
-  const int threads = options_.threads;
-#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
-  for (int c = 0; c < n; ++c) {
-    const double h_m = gap_m(geometric_gap_m_[c], z, pitch, roll, arm_x_m_[c], arm_y_m_[c]);
-    const RoughnessFlow f = roughness_.at(h_m);
-    CellCoefficients& k = out[static_cast<std::size_t>(c)];
-    k.p = x[at.pressure + c];
-    k.h = f.couette_gap_m / h_ref_m_;
-    k.dh = f.dcouette_gap;
-    k.hs = f.mean_gap_m / h_ref_m_;
-    k.dhs = f.dmean_gap;
-    const double dH_dh = 1.0 / h_ref_m_;
-    k.dh_dz = dH_dh;
-    k.dh_dpitch = -dH_dh * arm_x_m_[c];
-    k.dh_droll = dH_dh * arm_y_m_[c];
-    const double cond = f.conductance_m3 / (h_ref_m_ * h_ref_m_ * h_ref_m_);
-    const double dcond = f.dconductance_m2 / (h_ref_m_ * h_ref_m_);
-    const double d0 = inverse_knudsen_per_PH_;
-    const FlowFactor q = poiseuille_flow_factor(air_.slip_model, d0 * k.p * k.hs);
-    k.d = q.q * k.p * cond;
-    k.dd_dp = q.dq_dD * d0 * k.hs * k.p * cond + q.q * cond;
-    k.dd_dh = q.dq_dD * d0 * k.p * k.dhs * k.p * cond + q.q * k.p * dcond;
-  }
+  parallel_chunks(options_.threads, n, kCellChunk, [&](int first, int end) {
+    for (int c = first; c < end; ++c) {
+      const double h_m = gap_m(geometric_gap_m_[c], z, pitch, roll, arm_x_m_[c], arm_y_m_[c]);
+      const RoughnessFlow f = roughness_.at(h_m);
+      CellCoefficients& k = out[static_cast<std::size_t>(c)];
+      k.p = x[at.pressure + c];
+      k.h = f.couette_gap_m / h_ref_m_;
+      k.dh = f.dcouette_gap;
+      k.hs = f.mean_gap_m / h_ref_m_;
+      k.dhs = f.dmean_gap;
+      const double dH_dh = 1.0 / h_ref_m_;
+      k.dh_dz = dH_dh;
+      k.dh_dpitch = -dH_dh * arm_x_m_[c];
+      k.dh_droll = dH_dh * arm_y_m_[c];
+      const double cond = f.conductance_m3 / (h_ref_m_ * h_ref_m_ * h_ref_m_);
+      const double dcond = f.dconductance_m2 / (h_ref_m_ * h_ref_m_);
+      const double d0 = inverse_knudsen_per_PH_;
+      const FlowFactor q = poiseuille_flow_factor(air_.slip_model, d0 * k.p * k.hs);
+      k.d = q.q * k.p * cond;
+      k.dd_dp = q.dq_dD * d0 * k.hs * k.p * cond + q.q * cond;
+      k.dd_dh = q.dq_dD * d0 * k.p * k.dhs * k.p * cond + q.q * k.p * dcond;
+    }
+  });
 }
 
 void ReynoldsModel::evaluate(const Eigen::VectorXd& x, const Offsets& at,
@@ -311,18 +316,15 @@ void ReynoldsModel::evaluate_rows(const Eigen::VectorXd& x, const Offsets& at,
     jacobian_values->resize(jacobian_row_start_.back());
     values = jacobian_values->data();
   }
-  const int ny = grid_.ny(), threads = options_.threads;
-#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
-  for (int j = 0; j < ny; ++j)
-    sum_grid_row<kJacobian>(j, cc, y_faces, storage_term, at.pressure, residual, values);
+  parallel_chunks(options_.threads, grid_.ny(), kRowChunk, [&](int first, int end) {
+    for (int j = first; j < end; ++j)
+      sum_grid_row<kJacobian>(j, cc, y_faces, storage_term, at.pressure, residual, values);
+  });
 }
 
-// The flux through a face between cells `left` and `right` (-1: the slider's edge), from the
-// two cells' coefficients and the half-cell lengths (non-dimensional).
 template <bool kJacobian>
-auto ReynoldsModel::flux_between(const std::vector<CellCoefficients>& cc, int left,
-                                     int right, double half_l, double half_r,
-                                     double lambda) const {
+auto ReynoldsModel::flux_between(const std::vector<CellCoefficients>& cc, int left, int right,
+                                 double half_l, double half_r, double lambda) const {
   auto side_of = [&](int c, double distance) {
     const CellCoefficients& k = cc[static_cast<std::size_t>(c)];
     return Side{k.p, k.h, k.dh, k.d, k.dd_dp, k.dd_dh, distance};
@@ -334,20 +336,21 @@ auto ReynoldsModel::flux_between(const std::vector<CellCoefficients>& cc, int le
 
 template <bool kJacobian, class Faces>
 void ReynoldsModel::y_face_fluxes(const std::vector<CellCoefficients>& cc, Faces& faces) const {
-  const int nx = grid_.nx(), ny = grid_.ny(), threads = options_.threads;
+  const int nx = grid_.nx(), ny = grid_.ny();
   const double inv_l = 1.0 / length_m_;
   faces.resize(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny + 1));
-#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
-  for (int j = 0; j <= ny; ++j) {
-    for (int i = 0; i < nx; ++i) {
-      const int left = j > 0 ? grid_.index(i, j - 1) : -1;
-      const int right = j < ny ? grid_.index(i, j) : -1;
-      const double half_l = j > 0 ? 0.5 * grid_.y.widths[j - 1] * inv_l : 0.0;
-      const double half_r = j < ny ? 0.5 * grid_.y.widths[j] * inv_l : 0.0;
-      faces[static_cast<std::size_t>(j * nx + i)] =
-          flux_between<kJacobian>(cc, left, right, half_l, half_r, lambda_y_north_[j * nx + i]);
+  parallel_chunks(options_.threads, ny + 1, kRowChunk, [&](int first, int end) {
+    for (int j = first; j < end; ++j) {
+      for (int i = 0; i < nx; ++i) {
+        const int left = j > 0 ? grid_.index(i, j - 1) : -1;
+        const int right = j < ny ? grid_.index(i, j) : -1;
+        const double half_l = j > 0 ? 0.5 * grid_.y.widths[j - 1] * inv_l : 0.0;
+        const double half_r = j < ny ? 0.5 * grid_.y.widths[j] * inv_l : 0.0;
+        faces[static_cast<std::size_t>(j * nx + i)] =
+            flux_between<kJacobian>(cc, left, right, half_l, half_r, lambda_y_north_[j * nx + i]);
+      }
     }
-  }
+  });
 }
 
 template <bool kJacobian, class Faces>

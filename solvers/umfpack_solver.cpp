@@ -32,8 +32,10 @@ inline double sparse_dot(int begin, int end, const int* index, const double* val
 
 }  // namespace
 
-UmfpackSolver::UmfpackSolver() : control_(UMFPACK_CONTROL) {
+UmfpackSolver::UmfpackSolver(UmfpackOrdering ordering) : control_(UMFPACK_CONTROL) {
   umfpack_di_defaults(control_.data());
+  control_[UMFPACK_ORDERING] =
+      ordering == UmfpackOrdering::kMetis ? UMFPACK_ORDERING_METIS : UMFPACK_ORDERING_AMD;
   // No iterative refinement: Newton corrects the linear error itself, and refinement would
   // need the matrix to outlive factorize().
   control_[UMFPACK_IRSTEP] = 0;
@@ -111,6 +113,11 @@ UmfpackSolver::Extraction UmfpackSolver::extract_factors() {
   }
   lu_.ready = true;
   return Extraction::kCopied;
+}
+
+double UmfpackSolver::factor_entries() const {
+  if (!lu_.ready) return 0.0;
+  return static_cast<double>(lu_.l_val.size() + lu_.u_val.size() + lu_.u_inverse_diagonal.size());
 }
 
 double UmfpackSolver::copy_bytes() const {

@@ -12,9 +12,13 @@
 
 namespace opshock {
 
+// UMFPACK's fill-reducing column ordering (Control[UMFPACK_ORDERING]): AMD (COLAMD for an
+// unsymmetric pattern), UMFPACK's default, or METIS nested dissection (of A + A' or A' A).
+enum class UmfpackOrdering { kAmd, kMetis };
+
 class UmfpackSolver final : public SparseLinearSolver {
  public:
-  UmfpackSolver();
+  explicit UmfpackSolver(UmfpackOrdering ordering = UmfpackOrdering::kAmd);
   ~UmfpackSolver() override;
   UmfpackSolver(const UmfpackSolver&) = delete;
   UmfpackSolver& operator=(const UmfpackSolver&) = delete;
@@ -22,6 +26,8 @@ class UmfpackSolver final : public SparseLinearSolver {
   FactorizationStatus factorize(const CscMatrix& a) override;
   bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
   LinearSolverKind type() const override { return LinearSolverKind::kUmfpack; }
+  // Entries of the last factorization's L and U (diagonals included); 0 without one.
+  double factor_entries() const;
 
  private:
   void free_symbolic();

@@ -1003,6 +1003,20 @@ PY
       done
     fi
     ;;
+  threads)
+    # solver.threads: the same history bit for bit at 1 and 2 threads (40 x 32 cells: more
+    # than one chunk of cells and of grid rows for each thread), bad counts refused, and a
+    # sweep whose points' threads do not fit in the cores refused before it starts.
+    small="--set grid.nx=40 --set grid.ny=32 --set shock.duration_s=0.2e-3 --quiet"
+    expect_status 0 "$opshock" run $small --set solver.threads=1 --out one
+    expect_status 0 "$opshock" run $small --set solver.threads=2 --out two
+    cmp -s one/history.csv two/history.csv || fail "history.csv differs between 1 and 2 threads"
+    expect_status 2 "$opshock" run --set solver.threads=-1 --out bad
+    expect_in err.txt "solver.threads = -1 is out of range; allowed: an integer in [0, 1024]"
+    expect_status 2 "$opshock" sweep $small --set solver.threads=1024 --g 0,100 --jobs 2 --out bad
+    expect_in err.txt "--jobs 2 with solver.threads = 1024 needs 2048 cores"
+    [ ! -e bad/sweep.csv ] || fail "the refused sweep wrote bad/sweep.csv"
+    ;;
   sweep-bad-levels)
     # Bad --g or --jobs: status 2, a message saying what is wrong, nothing run.
     expect_status 2 "$opshock" sweep --g 0:100:0 --out bad

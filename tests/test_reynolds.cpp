@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <utility>
 
 namespace opshock {
@@ -296,6 +297,53 @@ TEST(Reynolds, TimeTermJacobianMatchesFiniteDifferences) {
   EXPECT_NEAR(r_time[0] - r_steady[0],
               model.sigma_s() * area0 * (1.5e6 * ph[0] - 3e4),
               1e-9 * std::abs(model.sigma_s() * area0 * 1.5e6 * ph[0]));
+}
+
+// The evaluation shares its cells and grid rows among ReynoldsOptions::threads threads; every
+// cell's row is summed by one thread in one fixed order, so the residual and the Jacobian are
+// the same bits at any thread count. 37 x 29 cells: more than one chunk of cells (1024) and
+// of grid rows (4) for every thread, and a remainder chunk; the time term included.
+TEST(Reynolds, EvaluationIsBitwiseTheSameAtAnyThreadCount) {
+  auto same_bits = [](const double* a, const double* b, std::size_t n) {
+    return std::memcmp(a, b, n * sizeof(double)) == 0;
+  };
+  const SliderGeometry g = small_abs();
+  const Config config = default_config();
+  const TensorGrid grid = make_abs_grid(g, 37, 29);
+  auto evaluate_with = [&](int threads, Eigen::VectorXd& r, std::vector<double>& values) {
+    ReynoldsOptions o = reynolds_options(config);
+    o.threads = threads;
+    ReynoldsModel model(g, grid, air_properties(config), disk_motion(config), o);
+    Eigen::VectorXd x(model.cells() + 3);
+    for (int c = 0; c < model.cells(); ++c) x[c] = 1.0 + 0.5 * std::cos(0.3 * c);
+    const Attitude a = attitude_from_nominal(model, 12e-9, 150e-6, 3e-6);
+    x.tail(3) << a.z_m, a.pitch_rad, a.roll_rad;
+    const Eigen::VectorXd history = -0.7 * model.storage(x, {0, model.cells()});
+    const ReynoldsTimeTerm time{1.5e6, &history};
+    r.resize(x.size());
+    r.setConstant(std::nan(""));
+    model.evaluate(x, {0, model.cells()}, &time, r, &values);
+    r.conservativeResize(model.cells());
+    Eigen::VectorXd r_alone(x.size());
+    model.evaluate(x, {0, model.cells()}, &time, r_alone, nullptr);
+    EXPECT_TRUE(same_bits(r.data(), r_alone.data(), static_cast<std::size_t>(r.size())))
+        << "the residual alone differs from the one with the Jacobian";
+  };
+  Eigen::VectorXd serial_r;
+  std::vector<double> serial_values;
+  evaluate_with(1, serial_r, serial_values);
+  ASSERT_TRUE(serial_r.allFinite());
+  for (int threads : {2, 3, 4}) {
+    Eigen::VectorXd r;
+    std::vector<double> values;
+    evaluate_with(threads, r, values);
+    ASSERT_EQ(r.size(), serial_r.size());
+    ASSERT_EQ(values.size(), serial_values.size());
+    EXPECT_TRUE(same_bits(r.data(), serial_r.data(), static_cast<std::size_t>(r.size())))
+        << threads << " threads: the residual differs from the serial one";
+    EXPECT_TRUE(same_bits(values.data(), serial_values.data(), values.size()))
+        << threads << " threads: the Jacobian differs from the serial one";
+  }
 }
 
 // Near contact the flow goes through the disk's roughness (models/roughness_flow): the Reynolds

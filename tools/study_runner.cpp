@@ -4,6 +4,7 @@
 #include "core/csv_fields.hpp"
 #include "core/number_format.hpp"
 #include "core/output.hpp"
+#include "core/thread_count.hpp"
 #include "solvers/memory_limit.hpp"
 #include "tools/command.hpp"
 #include "tools/convergence_check.hpp"
@@ -61,14 +62,16 @@ fs::path running_log(const fs::path& study_dir, const StudyPoint& p) {
   return study_dir / (p.name + ".log");
 }
 
-// Starts `exe run CONFIG --out DIR --quiet ARGS...` with stdout and stderr to DIR.log and stdin
-// from /dev/null, in a process group of its own (a terminal's Ctrl-C reaches the study alone,
-// which forwards it once to every running point). Returns the pid, or -1 with `error` set.
+// Starts `exe run CONFIG --out DIR --quiet ARGS... SHARED_ARGS...` with stdout and stderr to
+// DIR.log and stdin from /dev/null, in a process group of its own (a terminal's Ctrl-C reaches
+// the study alone, which forwards it once to every running point). Returns the pid, or -1 with
+// `error` set.
 pid_t spawn_point(const fs::path& exe, const fs::path& study_dir, const StudyPoint& p,
-                  std::string& error) {
+                  const std::vector<std::string>& shared_args, std::string& error) {
   std::vector<std::string> args{exe.string(), "run", (study_dir / "config.toml").string(),
                                 "--out", point_dir(study_dir, p).string(), "--quiet"};
   args.insert(args.end(), p.run_args.begin(), p.run_args.end());
+  args.insert(args.end(), shared_args.begin(), shared_args.end());
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -345,8 +348,11 @@ std::string duration_text(double s) {
 // The points running in this process: child pid -> point index.
 class LocalPoints {
  public:
-  LocalPoints(fs::path exe, fs::path dir, const StudyPlan& plan)
-      : exe_(std::move(exe)), dir_(std::move(dir)), plan_(plan) {}
+  // shared_args: after every point's own run arguments (point_thread_arguments).
+  LocalPoints(fs::path exe, fs::path dir, const StudyPlan& plan,
+              std::vector<std::string> shared_args)
+      : exe_(std::move(exe)), dir_(std::move(dir)), plan_(plan),
+        shared_args_(std::move(shared_args)) {}
   ~LocalPoints() { stop_and_wait(); }
   LocalPoints(const LocalPoints&) = delete;
   LocalPoints& operator=(const LocalPoints&) = delete;
@@ -355,7 +361,7 @@ class LocalPoints {
 
   // Starts point k; false (with `error`) when it could not start.
   bool start(std::size_t k, std::string& error) {
-    const pid_t pid = spawn_point(exe_, dir_, plan_.points[k], error);
+    const pid_t pid = spawn_point(exe_, dir_, plan_.points[k], shared_args_, error);
     if (pid < 0) return false;
     running_[pid] = k;
     return true;
@@ -397,8 +403,22 @@ class LocalPoints {
   fs::path exe_;
   fs::path dir_;
   const StudyPlan& plan_;
+  std::vector<std::string> shared_args_;
   std::map<pid_t, std::size_t> running_;
 };
+
+// The run arguments every point of this process gets after its own, sharing the cores among
+// the points at a time: with solver.threads = 0 (the cores) each of `jobs` points gets
+// usable_cores() / jobs threads (at least 1), and under MPI (`cluster`, whose ranks share a
+// node's cores) 1. An explicit solver.threads stays; jobs_that_fit checks that it fits.
+std::vector<std::string> point_thread_arguments(const StudyPlan& plan, std::size_t jobs,
+                                                bool cluster) {
+  if (plan.config.solver.threads > 0) return {};
+  const std::size_t cores = static_cast<std::size_t>(usable_cores());
+  const std::size_t threads =
+      cluster ? 1 : std::max<std::size_t>(1, cores / std::max<std::size_t>(1, jobs));
+  return {"--set", "solver.threads=" + std::to_string(threads)};
+}
 
 void pause_briefly() { std::this_thread::sleep_for(std::chrono::milliseconds(50)); }
 
@@ -410,7 +430,8 @@ int run_worker(StudyCluster& cluster, const StudyPlan& plan, std::size_t jobs) {
     throw std::runtime_error("MPI: rank " + std::to_string(cluster.rank()) +
                              " expected the study's folder first");
   if (folder.text.empty()) return kExitSuccess;  // rank 0 did not start the study; it reports
-  LocalPoints local(this_executable(), folder.text, plan);
+  LocalPoints local(this_executable(), folder.text, plan,
+                    point_thread_arguments(plan, jobs, true));
   const StopSignals signals;
   bool asked = false, exhausted = false, forwarded = false;
   for (;;) {
@@ -466,8 +487,18 @@ int run_worker(StudyCluster& cluster, const StudyPlan& plan, std::size_t jobs) {
 // than there are points locally, and no more than fit together in opshock's memory (said on
 // standard error by rank 0 when that is fewer).
 std::size_t jobs_that_fit(const StudyPlan& plan, const StudyCluster* cluster) {
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  std::size_t jobs = plan.jobs > 0 ? plan.jobs : cluster ? 1 : cores;
+  const auto cores = static_cast<std::size_t>(usable_cores());
+  // An explicit solver.threads: as many points at a time as their threads fit in the cores,
+  // and --jobs refused when the points' threads (more than one each) do not.
+  const auto threads = static_cast<std::size_t>(plan.config.solver.threads);
+  if (threads > 1 && plan.jobs > 0 && !cluster && plan.jobs * threads > cores)
+    throw ConfigError({"--jobs " + std::to_string(plan.jobs) + " with solver.threads = " +
+                       std::to_string(threads) + " needs " + std::to_string(plan.jobs * threads) +
+                       " cores, and this process may use " + std::to_string(cores) +
+                       ": lower either, or set solver.threads = 0 to share the cores among the " +
+                       plan.noun});
+  const std::size_t default_jobs = threads > 0 ? std::max<std::size_t>(1, cores / threads) : cores;
+  std::size_t jobs = plan.jobs > 0 ? plan.jobs : cluster ? 1 : default_jobs;
   if (!cluster) jobs = std::min(jobs, plan.points.size());
   if (plan.point_bytes <= 0.0) return jobs;
   const auto fitting =
@@ -538,7 +569,8 @@ class PointDispatcher {
         jobs_(jobs),
         ranks_(cluster ? cluster->size() : 1),
         study_(study),
-        local_(this_executable(), study.dir, plan),
+        local_(this_executable(), study.dir, plan,
+               point_thread_arguments(plan, jobs, cluster != nullptr)),
         workers_left_(ranks_ - 1) {
     std::vector<bool> ended(plan.points.size(), false);
     for (const PointResult& r : study.results) ended[r.index] = true;
@@ -754,8 +786,10 @@ std::string study_csv_value(const nlohmann::json& summary, const std::string& co
 void add_point_run_options(CLI::App& app, PointRunOptions& options, const std::string& command,
                            const std::string& noun) {
   app.add_option("--jobs", options.jobs,
-                 noun + " run at a time (processes); default: the number of cores, or 1 per rank "
-                 "under MPI (mpirun -n N opshock " + command + " ...)")
+                 noun + " run at a time (processes); default: the number of cores (divided by "
+                 "solver.threads when that is set), or 1 per rank under MPI (mpirun -n N "
+                 "opshock " + command + " ...); with solver.threads = 0 the " + noun +
+                 " share the cores")
       ->check(CLI::PositiveNumber);
   app.add_flag("--resume", options.resume,
                "continue the " + command + " in --out (interrupted or killed): run only the " +

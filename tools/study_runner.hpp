@@ -56,7 +56,8 @@ struct StudyPlan {
   std::vector<std::string> leading_columns;  // the CSV names of StudyPoint::fields
   std::vector<StudyPoint> points;
   std::string csv_name;  // "study.csv" or "sweep.csv"
-  // Points at a time in this process; 0: the number of cores, or 1 per rank under MPI. Fewer
+  // Points at a time in this process; 0: the number of cores (divided by an explicit
+  // solver.threads), or 1 per rank under MPI. Fewer
   // when `point_bytes` (the largest point's predicted need) times them exceeds memory_limit().
   std::size_t jobs = 0;
   double point_bytes = 0.0;

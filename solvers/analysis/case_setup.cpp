@@ -4,6 +4,7 @@
 #include "core/config_schema.hpp"
 #include "core/config_validation.hpp"
 #include "core/number_format.hpp"
+#include "core/thread_count.hpp"
 #include "models/modal_import.hpp"
 
 #include <cmath>
@@ -85,6 +86,7 @@ ReynoldsOptions reynolds_options(const Config& config) {
   o.roughness.roughness_std_m = config.contact.summit_height_std_m;
   o.roughness.min_mean_gap_per_sigma = config.contact.min_mean_flow_gap_per_sigma;
   o.shear_moments = config.air.shear_moments;
+  o.threads = resolve_thread_count(config.solver.threads);
   return o;
 }
 
