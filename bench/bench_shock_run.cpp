@@ -9,6 +9,10 @@
 // the wall time per step and the largest nominal fly height.
 // BM_DefaultRun: the whole default run at +200 G and +600 G, with the default time stepping
 // and with the trapezoidal blend's (blend = 1).
+// BM_GridCost: the first 1 ms of the +200 G run on 64 x 56 to 512 x 448 cells at 1 and 2
+// threads (solver.threads), with the cost per step split into residual and Jacobian assembly,
+// factorization and solves (the docs/performance.md table by grid); filter the 512 x 448 runs
+// (minutes each) in or out with --benchmark_filter.
 // Run: bench_shock_run --benchmark_counters_tabular=true ; compare times within one run (the
 // machine's load changes between runs).
 
@@ -89,6 +93,28 @@ BENCHMARK(BM_DefaultRun)
     ->Args({200, 1})
     ->Args({600, 0})
     ->Args({600, 1})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
+
+void BM_GridCost(benchmark::State& state) {
+  Config config = default_config();
+  config.grid.nx = static_cast<int>(state.range(0));
+  config.grid.ny = config.grid.nx * 7 / 8;
+  config.shock.duration_s = 1e-3;
+  config.solver.threads = static_cast<int>(state.range(1));
+  const ShockRunResult result = timed_run(state, config);
+  const Bdf2Summary& s = result.summary.integration;
+  const double steps = std::max(1, s.steps);
+  state.counters["unknowns"] = result.unknowns;
+  state.counters["assembly_ms/step"] = 1e3 * s.assembly_time_s / steps;
+  state.counters["factor_ms/step"] = 1e3 * s.factorization_time_s / steps;
+  state.counters["solve_ms/step"] = 1e3 * s.solve_time_s / steps;
+  state.counters["newton_ms/step"] = 1e3 * s.newton_time_s / steps;
+  state.counters["gmres/step"] = s.krylov_iterations / steps;
+}
+BENCHMARK(BM_GridCost)
+    ->ArgNames({"nx", "threads"})
+    ->ArgsProduct({{64, 128, 256, 512}, {1, 2}})
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
 

@@ -7,7 +7,10 @@
 //    NewtonSummary of each Newton solve), the nominal fly height (checked), the Jacobian's
 //    nonzeros and the peak RSS;
 //  - BM_SteadyEvaluation: one residual + Jacobian evaluation of the flying system;
-//  - BM_SteadyFactorization: one numeric factorization of that Jacobian (analysis outside).
+//  - BM_SteadyFactorization: one numeric factorization of that Jacobian (analysis outside);
+//  - BM_BorderedOrdering: the bordered factorization and one block-elimination solve (a
+//    GMRES iteration's preconditioner) with UMFPACK's AMD and METIS orderings on the shock
+//    run's grids 128 x 112, 256 x 224 and 512 x 448, with the entries of L and U.
 // Their ratio per grid is read from one run. The UMFPACK factor size (Lnz, Unz) is not
 // exposed by SparseLinearSolver, so memory is the Jacobian's nnz and the resident set size.
 // Run: bench_steady_flying --benchmark_counters_tabular=true ; compare times within one run.
@@ -17,7 +20,9 @@
 #include "models/steady_air_bearing_system.hpp"
 #include "solvers/analysis/case_setup.hpp"
 #include "solvers/analysis/steady_flying.hpp"
+#include "solvers/bordered_solver.hpp"
 #include "solvers/linear_solver.hpp"
+#include "solvers/umfpack_solver.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -268,6 +273,55 @@ void BM_SteadyFactorization(benchmark::State& state) {
   state.SetLabel(to_string(solver->type()) + (border ? ", bordered" : ", whole matrix"));
 }
 
+// range(2): 0 AMD, 1 METIS. Times the numeric factorization (manual time)
+// and, apart, the block-elimination solve as GMRES applies it (precondition_ms); the symbolic
+// analysis (analysis_ms) outside the loop.
+void BM_BorderedOrdering(benchmark::State& state) {
+  Fixture& f = fixture(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const SteadySolution* s = converged_solution(f, state);
+  if (!s) return;
+  FlyingJacobian fj(f, *s);
+  const UmfpackOrdering ordering =
+      state.range(2) != 0 ? UmfpackOrdering::kMetis : UmfpackOrdering::kAmd;
+  auto inner = std::make_unique<UmfpackSolver>(ordering);
+  const UmfpackSolver& umfpack = *inner;
+  BorderedSolver solver(std::move(inner), fj.system.dense_border_size());
+  if (solver.factorize(fj.jacobian) != FactorizationStatus::kSuccess) {  // analysis, untimed
+    state.SkipWithError(solver.last_error().c_str());
+    return;
+  }
+  for (auto _ : state) {
+    const double before = solver.stats().factorization_time_s;
+    if (solver.factorize(fj.jacobian) != FactorizationStatus::kSuccess) {
+      state.SkipWithError(solver.last_error().c_str());
+      return;
+    }
+    state.SetIterationTime(solver.stats().factorization_time_s - before);
+  }
+  constexpr int kSolves = 20;
+  Eigen::VectorXd dx;
+  const double solve_before = solver.stats().solve_time_s;
+  for (int k = 0; k < kSolves; ++k)
+    if (!solver.precondition(-fj.residual, dx)) {
+      state.SkipWithError(solver.last_error().c_str());
+      return;
+    }
+  const double solve_s = (solver.stats().solve_time_s - solve_before) / kSolves;
+  // One Newton step's linear solve (with the refinement) checks the factorization.
+  if (!solver.solve(-fj.residual, dx)) {
+    state.SkipWithError(solver.last_error().c_str());
+    return;
+  }
+  const double misfit = (fj.jacobian.multiply(dx) + fj.residual).lpNorm<Eigen::Infinity>();
+  if (!(misfit <= 1e-8 * (1.0 + fj.residual.lpNorm<Eigen::Infinity>())))
+    state.SkipWithError("linear solve residual too large");
+  state.counters["cells"] = f.air_bearing->reynolds.cells();
+  state.counters["lu_entries"] = umfpack.factor_entries();
+  state.counters["analysis_ms"] = 1e3 * solver.stats().analysis_time_s;
+  state.counters["precondition_ms"] = 1e3 * solve_s;
+  state.SetLabel(ordering == UmfpackOrdering::kMetis ? "METIS" : "AMD");
+}
+
 // Full solves: a fixed, small number of iterations per grid (Iterations() holds for a whole
 // registration, hence one per grid) so the program runs in minutes on 2 cores.
 BENCHMARK(BM_SteadyFlying)->Args({65, 65})->Iterations(5)->ArgNames({"nx", "ny"})
@@ -290,6 +344,12 @@ void GridsAndBorder(benchmark::internal::Benchmark* b) {
   b->ArgNames({"nx", "ny", "bordered"})->Unit(benchmark::kMillisecond);
 }
 BENCHMARK(BM_SteadyFactorization)->Apply(GridsAndBorder)->UseManualTime();
+void ShockGridsAndOrderings(benchmark::internal::Benchmark* b) {
+  for (long m : {128, 256, 512})
+    for (long ordering : {0, 1}) b->Args({m, m * 7 / 8, ordering});
+  b->ArgNames({"nx", "ny", "metis"})->Unit(benchmark::kMillisecond)->Iterations(3);
+}
+BENCHMARK(BM_BorderedOrdering)->Apply(ShockGridsAndOrderings)->UseManualTime();
 
 }  // namespace
 }  // namespace opshock

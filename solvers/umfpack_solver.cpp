@@ -32,10 +32,9 @@ inline double sparse_dot(int begin, int end, const int* index, const double* val
 
 }  // namespace
 
-UmfpackSolver::UmfpackSolver(UmfpackOrdering ordering) : control_(UMFPACK_CONTROL) {
+UmfpackSolver::UmfpackSolver(UmfpackOrdering ordering)
+    : ordering_(ordering), control_(UMFPACK_CONTROL) {
   umfpack_di_defaults(control_.data());
-  control_[UMFPACK_ORDERING] =
-      ordering == UmfpackOrdering::kMetis ? UMFPACK_ORDERING_METIS : UMFPACK_ORDERING_AMD;
   // No iterative refinement: Newton corrects the linear error itself, and refinement would
   // need the matrix to outlive factorize().
   control_[UMFPACK_IRSTEP] = 0;
@@ -167,6 +166,9 @@ FactorizationStatus UmfpackSolver::factorize(const CscMatrix& a) {
   if (!symbolic_ || !a.same_pattern(analysed_pattern_)) {
     free_symbolic();
     ScopedTimer timer(stats_.analysis_time_s);
+    const bool metis = ordering_ == UmfpackOrdering::kMetis ||
+                       (ordering_ == UmfpackOrdering::kBySize && a.rows >= kMetisMinimumRows);
+    control_[UMFPACK_ORDERING] = metis ? UMFPACK_ORDERING_METIS : UMFPACK_ORDERING_AMD;
     const int status = umfpack_di_symbolic(a.rows, a.cols, a.col_ptr.data(), a.row_index.data(),
                                            a.values.data(), &symbolic_, control_.data(), info);
     ++stats_.analyses;

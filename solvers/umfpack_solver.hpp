@@ -13,12 +13,21 @@
 namespace opshock {
 
 // UMFPACK's fill-reducing column ordering (Control[UMFPACK_ORDERING]): AMD (COLAMD for an
-// unsymmetric pattern), UMFPACK's default, or METIS nested dissection (of A + A' or A' A).
-enum class UmfpackOrdering { kAmd, kMetis };
+// unsymmetric pattern), UMFPACK's default, or METIS nested dissection (of A + A' or A' A);
+// kBySize: AMD below kMetisMinimumRows rows, METIS from it.
+enum class UmfpackOrdering { kBySize, kAmd, kMetis };
+
+// From this many rows kBySize orders with METIS. The bordered flying-attitude Jacobian's
+// leading block (bench_steady_flying, BM_BorderedOrdering; docs/performance.md, "Orderings"):
+// on 128 x 112 cells (14 336 rows) METIS's factors hold 7 % fewer entries but its
+// factorization and solves are no faster and its analysis is 6 times slower (and the default
+// run keeps its history); on 256 x 224 (57 344 rows) and 512 x 448 its factors hold 14 % and
+// 24 % fewer entries and its solves take 12-15 % less time. 2^15 lies between.
+inline constexpr int kMetisMinimumRows = 32768;
 
 class UmfpackSolver final : public SparseLinearSolver {
  public:
-  explicit UmfpackSolver(UmfpackOrdering ordering = UmfpackOrdering::kAmd);
+  explicit UmfpackSolver(UmfpackOrdering ordering = UmfpackOrdering::kBySize);
   ~UmfpackSolver() override;
   UmfpackSolver(const UmfpackSolver&) = delete;
   UmfpackSolver& operator=(const UmfpackSolver&) = delete;
@@ -55,6 +64,7 @@ class UmfpackSolver final : public SparseLinearSolver {
     bool ready = false;
   };
 
+  UmfpackOrdering ordering_;
   std::vector<double> control_;
   void* symbolic_ = nullptr;
   void* numeric_ = nullptr;
