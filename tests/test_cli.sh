@@ -1016,6 +1016,12 @@ PY
     expect_status 2 "$opshock" sweep $small --set solver.threads=1024 --g 0,100 --jobs 2 --out bad
     expect_in err.txt "--jobs 2 with solver.threads = 1024 needs 2048 cores"
     [ ! -e bad/sweep.csv ] || fail "the refused sweep wrote bad/sweep.csv"
+    # solver.threads = 0: two levels at a time share the cores (nproc: the affinity's cores).
+    per_level=$(( $(nproc) / 2 ))
+    [ "$per_level" -ge 1 ] || per_level=1
+    expect_status 0 "$opshock" sweep $small --set solver.threads=0 --g 0,100 --jobs 2 --out shared
+    expect_in shared/config.toml "threads = 0"
+    expect_in shared/g+0/config.toml "threads = $per_level"
     ;;
   sweep-bad-levels)
     # Bad --g or --jobs: status 2, a message saying what is wrong, nothing run.
