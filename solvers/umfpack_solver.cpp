@@ -32,7 +32,8 @@ inline double sparse_dot(int begin, int end, const int* index, const double* val
 
 }  // namespace
 
-UmfpackSolver::UmfpackSolver() : control_(UMFPACK_CONTROL) {
+UmfpackSolver::UmfpackSolver(UmfpackOrdering ordering)
+    : ordering_(ordering), control_(UMFPACK_CONTROL) {
   umfpack_di_defaults(control_.data());
   // No iterative refinement: Newton corrects the linear error itself, and refinement would
   // need the matrix to outlive factorize().
@@ -113,6 +114,11 @@ UmfpackSolver::Extraction UmfpackSolver::extract_factors() {
   return Extraction::kCopied;
 }
 
+double UmfpackSolver::factor_entries() const {
+  if (!lu_.ready) return 0.0;
+  return static_cast<double>(lu_.l_val.size() + lu_.u_val.size() + lu_.u_inverse_diagonal.size());
+}
+
 double UmfpackSolver::copy_bytes() const {
   const auto bytes = [](const auto& v) {
     using Value = typename std::decay_t<decltype(v)>::value_type;
@@ -160,6 +166,9 @@ FactorizationStatus UmfpackSolver::factorize(const CscMatrix& a) {
   if (!symbolic_ || !a.same_pattern(analysed_pattern_)) {
     free_symbolic();
     ScopedTimer timer(stats_.analysis_time_s);
+    const bool metis = ordering_ == UmfpackOrdering::kMetis ||
+                       (ordering_ == UmfpackOrdering::kBySize && a.rows >= kMetisMinimumRows);
+    control_[UMFPACK_ORDERING] = metis ? UMFPACK_ORDERING_METIS : UMFPACK_ORDERING_AMD;
     const int status = umfpack_di_symbolic(a.rows, a.cols, a.col_ptr.data(), a.row_index.data(),
                                            a.values.data(), &symbolic_, control_.data(), info);
     ++stats_.analyses;
