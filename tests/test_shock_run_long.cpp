@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -89,6 +90,31 @@ TEST(DefaultCaseShock, Positive550GBreaksTheBearingLiftsOffAndSlapsBack) {
   }
   EXPECT_GT(s.max_penetration_m, 0.0);
   EXPECT_FALSE(std::isnan(s.max_penetration_time_s));
+  // The impacts (solvers/analysis/impacts.hpp): in time order, each onset before its peak and
+  // release; the slap after the break among them, an onset after the break landed on by the
+  // integrator (a landing's attempts may run out on a glancing one); and the largest impact
+  // force is the largest row's or, at the peak's vertex, a little above it.
+  ASSERT_FALSE(s.impacts.empty());
+  bool slap_impact = false, landed_after_break = false;
+  double largest_peak = 0.0, previous_end = -1.0;
+  for (const Impact& i : s.impacts) {
+    EXPECT_GT(i.start_time_s, previous_end);
+    EXPECT_LE(i.start_time_s, i.peak_time_s);
+    if (!i.ongoing) {
+      EXPECT_LE(i.peak_time_s, i.end_time_s);
+    }
+    EXPECT_GE(i.impulse_N_s, 0.0);
+    previous_end = i.ongoing ? INFINITY : i.end_time_s;
+    largest_peak = std::max(largest_peak, i.peak_force_N);
+    if (i.start_time_s > s.break_time_s && i.peak_force_N > 0.0) {
+      slap_impact = true;
+      landed_after_break = landed_after_break || i.landed_on_onset;
+    }
+  }
+  EXPECT_TRUE(slap_impact);
+  EXPECT_TRUE(landed_after_break);
+  EXPECT_GE(largest_peak, s.max_impact_force_N);
+  EXPECT_GE(s.integration.event_landings, 1);
 }
 
 }  // namespace
