@@ -247,13 +247,18 @@ std::vector<std::string> plot_history(const std::filesystem::path& dir,
     plots.push_back(std::move(p));
   }
   // Each impact's span, from its onset to its release (or the run's end), on the plots of
-  // the gap, the forces and the contact.
+  // the gap, the forces and the contact; drawn at least kMinSpanShare of the time axis wide,
+  // so that a slap of half a microsecond shows on a run of milliseconds.
+  constexpr double kMinSpanShare = 2e-3;
+  const double t_end_ms = summary.integration.final_time_s * 1e3;
   for (LinePlot& p : plots)
     if (p.png.filename() == "fly_height.png" || p.png.filename() == "contact_force.png" ||
         p.png.filename() == "contact.png" || p.png.filename() == "relative_attitude.png")
-      for (const Impact& i : summary.impacts)
-        p.spans.emplace_back(i.start_time_s * 1e3,
-                             (i.ongoing ? summary.integration.final_time_s : i.end_time_s) * 1e3);
+      for (const Impact& i : summary.impacts) {
+        const double start_ms = i.start_time_s * 1e3;
+        const double end_ms = i.ongoing ? t_end_ms : i.end_time_s * 1e3;
+        p.spans.emplace_back(start_ms, std::max(end_ms, start_ms + kMinSpanShare * t_end_ms));
+      }
   if (!std::isnan(summary.first_dimple_separation_time_s))
     for (LinePlot& p : plots)
       if (p.png.filename().string().rfind("absolute_", 0) == 0 ||
