@@ -85,7 +85,8 @@ struct Bdf2StepInfo {
   double error_norm = 0.0;   // max_i |e_i| / tol_i; NaN where no estimate exists
   int newton_iterations = 0;
   int partition_iterations = 0;  // 0 for a monolithic step
-  int rejected_before = 0;   // attempts of this step that were rejected (error or Newton)
+  int rejected_before = 0;   // attempts of this step that were rejected (error or Newton) or
+                             // retried to land on an event
   // The system's memory after the step (TransientSystem::accepted_memory); valid during the
   // observer's call.
   const std::vector<double>* memory = nullptr;
