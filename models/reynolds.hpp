@@ -42,8 +42,8 @@ struct AirProperties {
   SlipModel slip_model = SlipModel::kFukuiKaneko;
 };
 
-// roughness and shear_moments are configuration keys (case_setup's reynolds_options); the
-// others are the model's own.
+// roughness, shear_moments and threads (solver.threads) are configuration keys (case_setup's
+// reynolds_options); the others are the model's own.
 struct ReynoldsOptions {
   // The disk's roughness the flow goes through, and the floor of the mean gap.
   RoughnessFlowParams roughness;
