@@ -29,6 +29,8 @@ add_test(NAME words COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_words.sh ${PROJ
 set_tests_properties(words PROPERTIES LABELS fast)
 
 opshock_add_test(test_sparse_core SOURCES test_sparse_core.cpp)
+# parallel_chunks and solver.threads' resolution (core/parallel_chunks.hpp, thread_count.hpp).
+opshock_add_test(test_threads SOURCES test_threads.cpp)
 opshock_add_test(test_quadrature SOURCES test_quadrature.cpp)
 opshock_add_test(test_linear_solvers SOURCES test_linear_solvers.cpp)
 # The command's malloc tuning (tools/heap_reuse.hpp): freed blocks stay in the heap.
