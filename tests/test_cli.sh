@@ -237,7 +237,7 @@ TOML
     # summary with completed false and interrupted true, exit 128 + the signal's number, the
     # results moved into place (no work folder or lock left); after SIGKILL they stay in the
     # work folder DIR.partial.
-    columns=36  # 27, then the energy balance's 9
+    columns=47  # 27, the energy balance's 9, the real surface's gaps' 4, the contact work's 7
     for plan in INT:60:130 TERM:300:143 KILL:150:137; do
       sig=${plan%%:*}; rest=${plan#*:}; rows=${rest%%:*}; want=${rest#*:}
       "$opshock" run --set grid.nx=40 --set grid.ny=36 --out "run$sig" --quiet \
