@@ -846,6 +846,64 @@ TEST(ContactSurface, BlockScreeningGivesWhatEveryCellGives) {
   }
 }
 
+// The smooth-face bound (ContactSurface::smooth_cell_bound_m) on a ramp, a walled pad and a
+// taper with crown, camber and twist, blended with R = 5 um: at four attitudes every cell that
+// has it lies below the real surface's gap over the cell (sampled on 13 x 13 points, the
+// corners among them), and above the sharp bound's cell_bound_m on most of them (it is the
+// tighter one); the cells near an edge or the outline have none.
+TEST(ContactSurface, SmoothFaceBoundsHoldBelowTheRealSurface) {
+  SliderGeometryParams p = slider_geometry_params(default_config());
+  p.twist_m = 2e-9;
+  RecessLayer ramp;
+  ramp.depth_m = 0.3e-6;
+  ramp.depth_slope_x = -0.4e-3;
+  ramp.polygons = {{{0.0, 0.1e-3}, {0.4e-3, 0.05e-3}, {0.4e-3, 0.65e-3}, {0.0, 0.6e-3}}};
+  p.layers.push_back(ramp);
+  const Polygon pad{{0.45e-3, 0.2e-3}, {0.6e-3, 0.2e-3}, {0.6e-3, 0.5e-3}, {0.45e-3, 0.5e-3}};
+  p.layers.push_back({0.0, {pad}});
+  const WallShape wall{{0.0, 15e-6}, {0.0, 2.3e-6}};
+  for (RecessLayer& l : wall_layers(pad, 0.0, {&wall, &wall, &wall, &wall}, p.length_m, p.width_m))
+    p.layers.push_back(std::move(l));
+  p.layers.push_back(taper_layer(p.length_m, p.width_m, 40e-6, 0.02));
+  const SliderGeometry slider(p);
+  const double r = 5e-6;
+  const ContactSurface surface(slider, r, 64, 8);
+  const double cell = surface.screening_cell_m();
+  const Eigen::Vector2d center = slider.center_m();
+  int smooth = 0, tighter = 0, near_outline_with_bound = 0;
+  for (const Attitude& a : {Attitude{10e-9, 150e-6, 3e-6}, Attitude{0.0, -2e-3, 1e-3},
+                            Attitude{5e-9, 0.0, 0.0}, Attitude{0.0, 0.1, -0.05}}) {
+    double worst_m = -std::numeric_limits<double>::infinity();
+    for (int c = 0; c < surface.screening_nx() * surface.screening_ny(); ++c) {
+      const double bound = surface.smooth_cell_bound_m(c, a);
+      if (!std::isfinite(bound)) continue;
+      ++smooth;
+      const double x0 = (c % surface.screening_nx()) * cell, y0 = (c / surface.screening_nx()) * cell;
+      if (x0 < r || y0 < r || x0 + cell > p.length_m - r || y0 + cell > p.width_m - r)
+        ++near_outline_with_bound;
+      double sampled = std::numeric_limits<double>::infinity();
+      constexpr int kSamples = 12;
+      for (int b = 0; b <= kSamples; ++b)
+        for (int q = 0; q <= kSamples; ++q) {
+          const double x = x0 + cell * q / kSamples, y = y0 + cell * b / kSamples;
+          sampled = std::min(sampled, gap_m(surface.surface_gap_m(x, y), a, x - center.x(),
+                                            y - center.y()));
+        }
+      worst_m = std::max(worst_m, bound - sampled);
+      if (bound > surface.cell_bound_m(c, a)) ++tighter;
+    }
+    std::printf("pitch %.0f urad, roll %.0f urad: smooth-face bound minus the sampled least "
+                "gap at most %.3e m\n",
+                a.pitch_rad * 1e6, a.roll_rad * 1e6, worst_m);
+    EXPECT_LE(worst_m, 0.0);
+  }
+  std::printf("%d cell bounds on smooth faces, %d tighter than the sharp bound\n", smooth,
+              tighter);
+  EXPECT_GT(smooth, 0);
+  EXPECT_GT(tighter, smooth / 2);
+  EXPECT_EQ(near_outline_with_bound, 0);
+}
+
 TEST(ContactSurface, ScreeningBoundsHoldOnRampsTapersAndWalls) {
   // A ramp, a taper and a walled pad: each screening cell's lowest depth
   // (SliderGeometry::min_geometric_gap_m) is below the sharp surface everywhere in the cell
