@@ -108,5 +108,37 @@ TEST(Impacts, AClearRowSeparatesTwoImpacts) {
   EXPECT_TRUE(find_impacts(h).empty());
 }
 
+// The first slap is the first impact starting at or after the break; the envelope takes the
+// largest peak, penetration and pressure and the summed impulse and dissipation of the rest.
+TEST(Impacts, TheLaterSlapsEnvelope) {
+  std::vector<Impact> impacts(5);
+  const double peaks[5] = {0.001, 0.5, 0.2, 0.3, 0.1};
+  for (std::size_t k = 0; k < impacts.size(); ++k) {
+    Impact& i = impacts[k];
+    i.start_time_s = 1e-4 * static_cast<double>(k + 1);
+    i.end_time_s = i.start_time_s + 1e-6;
+    i.peak_force_N = peaks[k];
+    i.impulse_N_s = 1e-7 * static_cast<double>(k + 1);
+    i.max_penetration_m = 1e-8 * static_cast<double>(5 - k);
+    i.max_pressure_Pa = 1e9 * peaks[k];
+    i.energy_dissipated_J = 1e-9;
+  }
+  impacts.back().ongoing = true;
+  impacts.back().end_time_s = Impact::kNaN;
+  const SlapEnvelope e = slap_envelope(impacts, 1.5e-4);  // the break after the first impact
+  EXPECT_EQ(e.first_slap, 1);
+  EXPECT_EQ(e.later_slaps, 3);
+  EXPECT_DOUBLE_EQ(e.max_peak_force_N, 0.3);
+  EXPECT_DOUBLE_EQ(e.total_impulse_N_s, 1e-7 * (3 + 4 + 5));
+  EXPECT_DOUBLE_EQ(e.max_penetration_m, 3e-8);
+  EXPECT_DOUBLE_EQ(e.max_pressure_Pa, 0.3e9);
+  EXPECT_DOUBLE_EQ(e.energy_dissipated_J, 3e-9);
+  EXPECT_TRUE(std::isnan(e.last_end_time_s));  // the last one is still going
+  EXPECT_EQ(slap_envelope(impacts, 2e-4).first_slap, 1);  // starting at the break counts
+  EXPECT_EQ(slap_envelope(impacts, Impact::kNaN).first_slap, -1);  // no break, no slap
+  EXPECT_EQ(slap_envelope(impacts, 1.0).first_slap, -1);  // no impact after the break
+  EXPECT_EQ(slap_envelope(impacts, 4.5e-4).later_slaps, 0);
+}
+
 }  // namespace
 }  // namespace opshock

@@ -64,6 +64,20 @@ nlohmann::json impacts_json(const std::vector<Impact>& impacts) {
   return list;
 }
 
+nlohmann::json slaps_json(const SlapEnvelope& slaps) {
+  const auto number = [](double v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); };
+  nlohmann::json j;
+  j["first_slap"] = slaps.first_slap >= 0 ? nlohmann::json(slaps.first_slap) : nlohmann::json();
+  j["later_slaps"] = slaps.later_slaps;
+  j["max_peak_force_N"] = slaps.max_peak_force_N;
+  j["total_impulse_N_s"] = slaps.total_impulse_N_s;
+  j["max_penetration_m"] = slaps.max_penetration_m;
+  j["max_pressure_Pa"] = slaps.max_pressure_Pa;
+  j["energy_dissipated_J"] = slaps.energy_dissipated_J;
+  j["last_end_time_s"] = number(slaps.last_end_time_s);
+  return j;
+}
+
 void write_impacts_csv(const std::filesystem::path& path, const std::vector<Impact>& impacts) {
   CsvWriter csv(path, impact_columns());
   for (const Impact& impact : impacts) csv.write_row(impact_values(impact));

@@ -169,6 +169,7 @@ nlohmann::json summary_json(const ShockRunResult& r, const std::vector<std::stri
   j[summary_key::kMaxLimiterForce_N] = s.max_limiter_force_N;
   j[summary_key::kFirstLimiterContactTime_s] = time_or_null(s.first_limiter_contact_time_s);
   j[summary_key::kImpacts] = impacts_json(s.impacts);
+  j[summary_key::kSlaps] = slaps_json(s.slaps);
   j[summary_key::kEventLandings] = s.integration.event_landings;
   j[summary_key::kEventRetries] = s.integration.event_retries;
   j[summary_key::kEnergyResidualMaxRelative] = s.energy_residual_max_relative();

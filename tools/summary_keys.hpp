@@ -37,6 +37,7 @@ inline constexpr char kFirstLimiterContactTime_s[] = "first_limiter_contact_time
 // The impacts (solvers/analysis/impacts.hpp; tools/impacts_table.hpp), and the integrator's
 // landings on their onsets and the retries they took.
 inline constexpr char kImpacts[] = "impacts";
+inline constexpr char kSlaps[] = "slaps";
 inline constexpr char kEventLandings[] = "event_landings";
 inline constexpr char kEventRetries[] = "event_retries";
 // The energy balance (solvers/analysis/energy_balance.hpp): the largest |residual| over the

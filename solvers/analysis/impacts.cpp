@@ -118,4 +118,24 @@ std::vector<Impact> find_impacts(const Rows& history) {
   return impacts;
 }
 
+SlapEnvelope slap_envelope(const std::vector<Impact>& impacts, double break_time_s) {
+  SlapEnvelope e;
+  if (std::isnan(break_time_s)) return e;
+  const auto first = std::find_if(impacts.begin(), impacts.end(), [&](const Impact& i) {
+    return i.start_time_s >= break_time_s;
+  });
+  if (first == impacts.end()) return e;
+  e.first_slap = static_cast<int>(first - impacts.begin());
+  for (auto i = first + 1; i != impacts.end(); ++i) {
+    ++e.later_slaps;
+    e.max_peak_force_N = std::max(e.max_peak_force_N, i->peak_force_N);
+    e.total_impulse_N_s += i->impulse_N_s;
+    e.max_penetration_m = std::max(e.max_penetration_m, i->max_penetration_m);
+    e.max_pressure_Pa = std::max(e.max_pressure_Pa, i->max_pressure_Pa);
+    e.energy_dissipated_J += i->energy_dissipated_J;
+    e.last_end_time_s = i->end_time_s;
+  }
+  return e;
+}
+
 }  // namespace opshock

@@ -67,4 +67,24 @@ struct Impact {
 // event values (NaN: no head-disk contact).
 std::vector<Impact> find_impacts(const std::vector<ShockHistoryRow>& history);
 
+// The slaps of a run whose air bearing broke: the first slap is the first impact that starts
+// after the break; the later slaps, every impact after it, are reported as an envelope. Their
+// single figures (which rebound comes when, and how hard) change by tens of percent with
+// perturbations far below the model's accuracy (a gram load changed by 1e-6 of itself, Newton's
+// tolerance by 10 x; docs/validation.md, "The later slaps"), while the envelope's figures, the
+// largest of them and their sums, stay within a few percent.
+struct SlapEnvelope {
+  int first_slap = -1;       // index into the impacts; -1: no break, or no impact after it
+  int later_slaps = 0;       // impacts after the first slap
+  double max_peak_force_N = 0.0;      // of the later slaps
+  double total_impulse_N_s = 0.0;
+  double max_penetration_m = 0.0;
+  double max_pressure_Pa = 0.0;
+  double energy_dissipated_J = 0.0;   // summed
+  double last_end_time_s = Impact::kNaN;  // the last later slap's release (NaN: still going)
+};
+// The envelope of `impacts` (find_impacts, in time order) for a break at break_time_s (NaN: the
+// air bearing did not break, and there is no slap).
+SlapEnvelope slap_envelope(const std::vector<Impact>& impacts, double break_time_s);
+
 }  // namespace opshock

@@ -124,6 +124,16 @@ std::string ShockRunSummary::report() const {
   }
   if (impacts.size() > kImpactsListed)
     add("    ... (%zu more in impacts.csv)\n", impacts.size() - kImpactsListed);
+  if (slaps.first_slap >= 0) {
+    const Impact& first = impacts[static_cast<std::size_t>(slaps.first_slap)];
+    add("  first slap                  impact %d: peak %.4f mN, impulse %.4e N s\n",
+        slaps.first_slap + 1, first.peak_force_N * 1e3, first.impulse_N_s);
+    if (slaps.later_slaps > 0)
+      add("  later slaps, an envelope    %10d: peak up to %.4f mN, impulse %.4e N s in all, "
+          "penetration up to %.3f nm\n",
+          slaps.later_slaps, slaps.max_peak_force_N * 1e3, slaps.total_impulse_N_s,
+          slaps.max_penetration_m * 1e9);
+  }
   return text;
 }
 
@@ -185,6 +195,7 @@ ShockRunSummary summarize_history(const std::vector<ShockHistoryRow>& history,
   }
   s.energy_residual_bound_J = history.back().energy.residual_bound_J;
   s.impacts = find_impacts(history);
+  s.slaps = slap_envelope(s.impacts, s.break_time_s);
   return s;
 }
 

@@ -145,6 +145,8 @@ struct ShockRunSummary {
   double energy_residual_bound_relative() const;
   // The impacts (impacts.hpp), in time order.
   std::vector<Impact> impacts;
+  // The first slap after the break and the later ones' envelope (impacts.hpp).
+  SlapEnvelope slaps;
   Bdf2Summary integration;
   CouplingScheme coupling = CouplingScheme::kMonolithic;
   int partition_iterations = 0;  // over every step attempt; 0 when monolithic

@@ -258,6 +258,8 @@ class RunResult:
     summary     summary.json as a dict
     impacts     summary.json's `impacts`: a list of dicts, one per impact (start, peak and end
                 times, peak force, impulse, ...; docs/outputs.md)
+    slaps       summary.json's `slaps`: the first slap after the break and the later slaps'
+                envelope (docs/outputs.md)
     completed   whether the run reached its end; interrupted: whether it was stopped
     message     the run's message
     folder      the results folder (with out=...), else None
@@ -274,6 +276,7 @@ class RunResult:
             self.history = self.arrays
         self.summary = summary
         self.impacts = summary.get("impacts", [])
+        self.slaps = summary.get("slaps")
         self.completed = d["completed"]
         self.interrupted = d["interrupted"]
         self.message = d["message"]
