@@ -142,6 +142,11 @@ nlohmann::json summary_json(const ShockRunResult& r, const std::vector<std::stri
   j[summary_key::kMaxNominalFlyHeight_nm] = s.max_nominal_fly_height_m * 1e9;
   j[summary_key::kMinNominalFlyHeight_nm] = s.min_nominal_fly_height_m * 1e9;
   j[summary_key::kMinFlyHeight_nm] = s.min_fly_height_m * 1e9;
+  j[summary_key::kMinFlyHeightTime_s] = time_or_null(s.min_fly_height_time_s);
+  j[summary_key::kMinFlyHeightPoint_m] =
+      std::isnan(s.min_fly_height_time_s)
+          ? nlohmann::json()
+          : nlohmann::json({s.min_fly_height_point_m.x(), s.min_fly_height_point_m.y()});
   j[summary_key::kMaxAirBearingForce_N] = s.max_air_bearing_force_N;
   j[summary_key::kMinAirBearingForce_N] = s.min_air_bearing_force_N;
   j[summary_key::kMaxContactForce_N] = s.max_contact_force_N;

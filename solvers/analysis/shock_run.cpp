@@ -78,7 +78,12 @@ std::string ShockRunSummary::report() const {
       steady_nominal_fly_height_m * 1e9, steady_pitch_rad * 1e6);
   add("  nominal fly height          %10.3f .. %.3f nm\n", min_nominal_fly_height_m * 1e9,
       max_nominal_fly_height_m * 1e9);
-  add("  minimum fly height          %10.3f nm\n", min_fly_height_m * 1e9);
+  if (std::isnan(min_fly_height_time_s))
+    add("  minimum fly height          %10.3f nm\n", min_fly_height_m * 1e9);
+  else
+    add("  minimum fly height          %10.3f nm at %s, (%.4f, %.4f) mm\n",
+        min_fly_height_m * 1e9, when(min_fly_height_time_s).c_str(),
+        min_fly_height_point_m.x() * 1e3, min_fly_height_point_m.y() * 1e3);
   add("  air-bearing force           %10.4f .. %.4f mN\n", min_air_bearing_force_N * 1e3,
       max_air_bearing_force_N * 1e3);
   add("  max contact / impact force  %10.4f / %.4f mN\n", max_contact_force_N * 1e3,
@@ -129,12 +134,18 @@ ShockRunSummary summarize_history(const std::vector<ShockHistoryRow>& history,
   s.steady_nominal_fly_height_m = steady_fh;
   s.max_nominal_fly_height_m = s.min_nominal_fly_height_m = history.front().nominal_fly_height_m;
   s.min_fly_height_m = history.front().min_fly_height_m;
+  s.min_fly_height_time_s = history.front().time_s;
+  s.min_fly_height_point_m = history.front().min_fly_height_point_m;
   s.max_air_bearing_force_N = s.min_air_bearing_force_N = history.front().air_bearing_force_N;
   s.min_dimple_force_N = history.front().dimple_force_N;
   for (const ShockHistoryRow& r : history) {
     s.max_nominal_fly_height_m = std::max(s.max_nominal_fly_height_m, r.nominal_fly_height_m);
     s.min_nominal_fly_height_m = std::min(s.min_nominal_fly_height_m, r.nominal_fly_height_m);
-    s.min_fly_height_m = std::min(s.min_fly_height_m, r.min_fly_height_m);
+    if (r.min_fly_height_m < s.min_fly_height_m) {
+      s.min_fly_height_m = r.min_fly_height_m;
+      s.min_fly_height_time_s = r.time_s;
+      s.min_fly_height_point_m = r.min_fly_height_point_m;
+    }
     s.max_air_bearing_force_N = std::max(s.max_air_bearing_force_N, r.air_bearing_force_N);
     s.min_air_bearing_force_N = std::min(s.min_air_bearing_force_N, r.air_bearing_force_N);
     s.max_contact_force_N = std::max(s.max_contact_force_N, r.contact_force_N);

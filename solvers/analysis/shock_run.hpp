@@ -104,6 +104,10 @@ struct ShockRunSummary {
   double max_nominal_fly_height_m = 0.0;
   double min_nominal_fly_height_m = 0.0;
   double min_fly_height_m = 0.0;
+  // Where and when min_fly_height_m was least (its first row), slider frame; NaN: no row.
+  double min_fly_height_time_s = std::numeric_limits<double>::quiet_NaN();
+  Eigen::Vector2d min_fly_height_point_m =
+      Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
   double max_air_bearing_force_N = 0.0;
   double min_air_bearing_force_N = 0.0;
   double max_contact_force_N = 0.0;
