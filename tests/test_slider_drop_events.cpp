@@ -184,6 +184,7 @@ DropRun drop(double work_sign) {
   };
   std::vector<Point> past;  // newest last
   double work = 0.0, bound = 0.0;
+  bool previous_landed = false;  // the last row is a step landed on the onset
   // The work of the load rows' residual Newton leaves (its tolerance times the rows' scale)
   // over the step's motion: the balance's floor in free flight.
   const Eigen::VectorXd row_scale = system.residual_scale();
@@ -211,13 +212,20 @@ DropRun drop(double work_sign) {
         const double f = (t - p.t) / (p.t - q.t);
         const Eigen::VectorXd extrapolated = p.x + f * (p.x - q.x);
         const Eigen::Vector3d local = (2.0 / 11.0) * (state - extrapolated).tail<3>();
-        bound += kEnergyBoundSafety * (h * h * h * std::abs(second) / 12.0 +
+        // The step after the landing on the onset starts at the power's kink (zero before, the
+        // contact's from the onset on, growing like a power of the penetration): P'' over
+        // the previous, free-flight step says nothing of it. There the power is monotone
+        // over the step, and the trapezoidal rule's error is at most h |P_1 - P_0| / 2.
+        const double quadrature = previous_landed ? 0.5 * h * std::abs(power - p.power)
+                                                  : h * h * h * std::abs(second) / 12.0;
+        bound += kEnergyBoundSafety * (quadrature +
                                        std::abs(system.mass().cwiseProduct(state.tail<3>())
                                                     .dot(local)) +
                                        newton_work(h, state));
       }
     }
     past.push_back({t, power, state});
+    previous_landed = landed;
     ShockHistoryRow row;
     row.time_s = t;
     row.impact_force_N = l.impact_force_N;
