@@ -53,29 +53,28 @@ ContactSurface::ContactSurface(const SliderGeometry& slider, double blend_m, int
         segments_.push_back({Eigen::Vector2d(a.x_m, a.y_m), Eigen::Vector2d(b.x_m, b.y_m)});
       }
   cell_segments_.assign(static_cast<std::size_t>(nx_ * ny_), {});
+  // Calls f(cell index) for each cell within the blend radius and a cell of segment g.
+  const auto for_cells_near = [&](const Segment& g, const auto& f) {
+    const auto lower = [&](double v) {
+      return std::max(0, static_cast<int>((v - blend_m_) / cell_m_) - 1);
+    };
+    const auto upper = [&](double v, int n) {
+      return std::min(n - 1, static_cast<int>((v + blend_m_) / cell_m_) + 1);
+    };
+    const int i0 = lower(std::min(g.a.x(), g.b.x())), i1 = upper(std::max(g.a.x(), g.b.x()), nx_);
+    const int j0 = lower(std::min(g.a.y(), g.b.y())), j1 = upper(std::max(g.a.y(), g.b.y()), ny_);
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) f(static_cast<std::size_t>(i + nx_ * j));
+  };
   // Cells with a polygon edge within the blend radius and a cell (the same ranges as the
   // blend's segments, whatever the radius).
   std::vector<char> near_edge(static_cast<std::size_t>(nx_ * ny_), 0);
-  for (std::size_t s = 0; s < segments_.size(); ++s) {
-    const Segment& g = segments_[s];
-    const int i0 = std::max(0, static_cast<int>((std::min(g.a.x(), g.b.x()) - blend_m_) / cell_m_) - 1);
-    const int i1 = std::min(nx_ - 1, static_cast<int>((std::max(g.a.x(), g.b.x()) + blend_m_) / cell_m_) + 1);
-    const int j0 = std::max(0, static_cast<int>((std::min(g.a.y(), g.b.y()) - blend_m_) / cell_m_) - 1);
-    const int j1 = std::min(ny_ - 1, static_cast<int>((std::max(g.a.y(), g.b.y()) + blend_m_) / cell_m_) + 1);
-    for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i) near_edge[static_cast<std::size_t>(i + nx_ * j)] = 1;
-  }
+  for (const Segment& g : segments_) for_cells_near(g, [&](std::size_t c) { near_edge[c] = 1; });
   if (blend_m_ > 0.0) {
-    for (std::size_t s = 0; s < segments_.size(); ++s) {
-      const Segment& g = segments_[s];
-      const int i0 = std::max(0, static_cast<int>((std::min(g.a.x(), g.b.x()) - blend_m_) / cell_m_) - 1);
-      const int i1 = std::min(nx_ - 1, static_cast<int>((std::max(g.a.x(), g.b.x()) + blend_m_) / cell_m_) + 1);
-      const int j0 = std::max(0, static_cast<int>((std::min(g.a.y(), g.b.y()) - blend_m_) / cell_m_) - 1);
-      const int j1 = std::min(ny_ - 1, static_cast<int>((std::max(g.a.y(), g.b.y()) + blend_m_) / cell_m_) + 1);
-      for (int j = j0; j <= j1; ++j)
-        for (int i = i0; i <= i1; ++i)
-          cell_segments_[static_cast<std::size_t>(i + nx_ * j)].push_back(static_cast<int>(s));
-    }
+    for (std::size_t s = 0; s < segments_.size(); ++s)
+      for_cells_near(segments_[s], [&](std::size_t c) {
+        cell_segments_[c].push_back(static_cast<int>(s));
+      });
   }
 
   // Lowest sharp gap per cell: a half-cell raster (corners, edge midpoints, centres) clipped
