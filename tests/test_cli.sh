@@ -944,6 +944,7 @@ rail_file = "%s"
     expect_in out.txt "Convergence check (--check-convergence):"
     expect_in out.txt "solver.time_rtol: 0.0001 (reference 1e-05)"
     expect_in out.txt "max_air_bearing_force_N"
+    expect_in out.txt "first_slap.peak_force_N"
     for f in config.toml history.csv summary.json; do
       [ -s conv/convergence_reference/$f ] || fail "no convergence_reference/$f"
     done
@@ -984,6 +985,20 @@ for key in keys:
     moved += a != b
 assert moved > 0, "the tighter run changed no extremum"
 assert run["max_nominal_fly_height_nm"] != ref["max_nominal_fly_height_nm"]
+# The impacts' figures: their count, the first impact's and the first slap's, the later
+# slaps' envelope; this short run has no impact, so each is null but the count (0 and 0).
+figures = ["start_time_s", "peak_force_N", "impulse_N_s", "max_penetration_m",
+           "max_pressure_Pa", "energy_dissipated_J"]
+envelope = ["later_slaps", "max_peak_force_N", "total_impulse_N_s", "max_penetration_m",
+            "max_pressure_Pa", "energy_dissipated_J"]
+names = (["impacts"] + ["first_impact." + f for f in figures] +
+         ["first_slap." + f for f in figures] + ["later_slaps." + f for f in envelope])
+i = c["impacts"]
+assert sorted(i) == sorted(names), sorted(set(i) ^ set(names))
+assert run["impacts"] == [] and ref["impacts"] == [], (run["impacts"], ref["impacts"])
+assert i["impacts"] == {"run": 0, "reference": 0, "absolute": 0, "relative": 0.0}, i["impacts"]
+for name in names[1:]:
+    assert i[name] == {"run": None, "reference": None, "absolute": None, "relative": None}, name
 PY
       fail "convergence differs from the two summaries"
     # A patch that cannot be refined is refused before anything runs.

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <iterator>
 #include <string_view>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -81,7 +82,55 @@ nlohmann::json key_or_null(const nlohmann::json& summary, const char* key) {
   return summary.contains(key) ? summary.at(key) : nlohmann::json();
 }
 
+// The impacts' figures compared (summary.json `impacts` and `slaps`): their count, the first
+// impact's and the first slap's figures, and the later slaps' envelope, as "first_slap.
+// peak_force_N" and so on; null where the run has no such impact.
+constexpr const char* kImpactFigures[] = {"start_time_s",      "peak_force_N",
+                                          "impulse_N_s",       "max_penetration_m",
+                                          "max_pressure_Pa",   "energy_dissipated_J"};
+constexpr const char* kEnvelopeFigures[] = {"later_slaps",       "max_peak_force_N",
+                                            "total_impulse_N_s", "max_penetration_m",
+                                            "max_pressure_Pa",   "energy_dissipated_J"};
+
+// The summary's impact k (null when there is none).
+nlohmann::json impact_at(const nlohmann::json& summary, const nlohmann::json& k) {
+  const nlohmann::json impacts = key_or_null(summary, summary_key::kImpacts);
+  if (!impacts.is_array() || !k.is_number_integer()) return nullptr;
+  const auto index = k.get<std::int64_t>();
+  if (index < 0 || index >= static_cast<std::int64_t>(impacts.size())) return nullptr;
+  return impacts[static_cast<std::size_t>(index)];
+}
+
+// The impact figures of a summary, by name (impact_figure_names' order).
+std::vector<std::pair<std::string, nlohmann::json>> impact_figures(const nlohmann::json& summary) {
+  std::vector<std::pair<std::string, nlohmann::json>> out;
+  const nlohmann::json impacts = key_or_null(summary, summary_key::kImpacts);
+  out.emplace_back("impacts", impacts.is_array() ? nlohmann::json(impacts.size())
+                                                 : nlohmann::json());
+  const nlohmann::json slaps = key_or_null(summary, summary_key::kSlaps);
+  const nlohmann::json first_slap = slaps.is_object() ? key_or_null(slaps, "first_slap")
+                                                      : nlohmann::json();
+  const std::pair<const char*, nlohmann::json> singles[] = {
+      {"first_impact.", impact_at(summary, 0)}, {"first_slap.", impact_at(summary, first_slap)}};
+  for (const auto& [prefix, impact] : singles)
+    for (const char* f : kImpactFigures)
+      out.emplace_back(prefix + std::string(f),
+                       impact.is_object() ? key_or_null(impact, f) : nlohmann::json());
+  const bool envelope = !first_slap.is_null();
+  for (const char* f : kEnvelopeFigures)
+    out.emplace_back("later_slaps." + std::string(f),
+                     envelope ? key_or_null(slaps, f) : nlohmann::json());
+  return out;
+}
+
 }  // namespace
+
+std::vector<std::string> impact_figure_names() {
+  std::vector<std::string> names;
+  for (const auto& [name, value] : impact_figures(nlohmann::json::object()))
+    names.push_back(name);
+  return names;
+}
 
 Config convergence_reference_config(const Config& config) {
   Config reference = config;
@@ -122,6 +171,13 @@ nlohmann::json convergence_json(const nlohmann::json& run_summary,
     differences[key] =
         difference_json(key_or_null(run_summary, key), key_or_null(reference_summary, key));
   j["differences"] = std::move(differences);
+  const auto run_impacts = impact_figures(run_summary);
+  const auto reference_impacts = impact_figures(reference_summary);
+  nlohmann::json impacts = nlohmann::json::object();
+  for (std::size_t k = 0; k < run_impacts.size(); ++k)
+    impacts[run_impacts[k].first] =
+        difference_json(run_impacts[k].second, reference_impacts[k].second);
+  j["impacts"] = std::move(impacts);
   return j;
 }
 
@@ -165,14 +221,16 @@ std::string convergence_report(const nlohmann::json& c) {
   std::snprintf(line, sizeof line, "  %-32s %14s %14s %14s %10s\n", "summary key", "run",
                 "reference", "run - ref", "relative");
   out += line;
-  for (const char* key : compared_keys()) {  // in the summary's order
-    const nlohmann::json& d = c.at("differences").at(key);
-    std::snprintf(line, sizeof line, "  %-32s %14s %14s %14s %10s\n", key,
+  const auto add_row = [&](const std::string& key, const nlohmann::json& d) {
+    std::snprintf(line, sizeof line, "  %-32s %14s %14s %14s %10s\n", key.c_str(),
                   number_or_dash(d.at("run")).c_str(), number_or_dash(d.at("reference")).c_str(),
                   number_or_dash(d.at("absolute")).c_str(),
                   percent_or_dash(d.at("relative")).c_str());
     out += line;
-  }
+  };
+  for (const char* key : compared_keys())  // in the summary's order
+    add_row(key, c.at("differences").at(key));
+  for (const std::string& key : impact_figure_names()) add_row(key, c.at("impacts").at(key));
   return out;
 }
 

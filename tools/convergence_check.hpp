@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include <vector>
 
 namespace opshock::cli {
 
@@ -29,10 +30,16 @@ Config convergence_reference_config(const Config& config);
 // completed, `differences`: for each extremum and event time, the run's value, the reference's,
 // absolute = run - reference and relative = absolute / |reference| (null where either value is
 // null, relative null where the reference is 0 and the run is not). `reference_folder` is the
-// folder's name relative to the run's, or empty when nothing was written.
+// folder's name relative to the run's, or empty when nothing was written. `impacts`: the same
+// for the impacts' figures (impact_figure_names): their count, the first impact's and the first
+// slap's start, peak force, impulse, penetration, pressure and dissipated energy, and the later
+// slaps' envelope (summary.json `impacts` and `slaps`; null where a run has no such impact).
 nlohmann::json convergence_json(const nlohmann::json& run_summary,
                                 const nlohmann::json& reference_summary, const Config& run,
                                 const Config& reference, const std::string& reference_folder);
+
+// The keys of `convergence`'s `impacts`, in the printed report's order.
+std::vector<std::string> impact_figure_names();
 
 // A `convergence` without a reference run (the run did not complete): its reason.
 nlohmann::json convergence_not_run(const std::string& reason);
